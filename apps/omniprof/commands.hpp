@@ -1,0 +1,18 @@
+#pragma once
+// Each subcommand registers itself on the CLI11 app; main() runs the chosen one.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+namespace omniprof::cli {
+
+/// Set by a subcommand's registration: what to run when it is selected. Returns the exit status.
+using Action = std::function<int()>;
+
+void register_design(CLI::App& app, Action& action);
+
+/// Prints one JSON object on stdout (CONTRACT section 5).
+inline void print_json(const nlohmann::json& doc) { std::cout << doc.dump(2) << '\n'; }
+
+}  // namespace omniprof::cli

@@ -1,0 +1,28 @@
+// The `omniprof` program: thin subcommands over the libraries.
+#include <exception>
+#include <iostream>
+
+#include "commands.hpp"
+#include "omniprof/errors.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"OmniProf: driver and SDK for the catadioptric laser profilometer", "omniprof"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "omniprof 0.1.0");
+  omniprof::cli::Action action;
+  omniprof::cli::register_design(app, action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    return action();
+  } catch (const omniprof::Error& e) {
+    std::cerr << "omniprof: error: " << e.what() << '\n';
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "omniprof: internal error: " << e.what() << '\n';
+    return 2;
+  }
+}

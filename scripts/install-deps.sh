@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package OmniProf needs to build, test and run.
+# Idempotent: apt-get skips what is already installed.
+set -euo pipefail
+if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; else SUDO=; fi
+export DEBIAN_FRONTEND=noninteractive
+packages=(
+  build-essential cmake ninja-build pkg-config git ca-certificates
+  clang-format clang-tidy
+  libgtest-dev libgmock-dev googletest libbenchmark-dev
+  nlohmann-json3-dev libyaml-cpp-dev libfmt-dev libeigen3-dev libcli11-dev libhwy-dev
+  libopencv-dev libceres-dev
+  libglib2.0-dev libusb-1.0-0-dev libaravis-dev aravis-tools
+  libboost-dev libboost-system-dev
+  python3 python3-dev python3-numpy python3-pytest python3-matplotlib pybind11-dev
+  util-linux iproute2
+)
+$SUDO apt-get update
+$SUDO apt-get install -y --no-install-recommends "${packages[@]}"

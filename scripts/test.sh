@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# README command (2): install dependencies, build, run the whole test suite.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+bash "$root/scripts/install-deps.sh"
+bash "$root/scripts/build.sh" "$root/build"
+ctest --test-dir "$root/build" --output-on-failure -j "${OMNIPROF_JOBS:-2}" --timeout 900

@@ -1,0 +1,38 @@
+#pragma once
+// Writes a file under a temporary name in the same folder and renames it on
+// commit, so a failed run never leaves a partial file under the requested name.
+#include <cstdio>
+#include <filesystem>
+#include <string_view>
+
+namespace omniprof {
+
+class AtomicFile {
+ public:
+  /// Opens `<dir>/.<name>.tmp-<pid>-<n>` for binary writing; throws IoError.
+  explicit AtomicFile(std::filesystem::path target);
+  ~AtomicFile();  ///< removes the temporary file unless committed
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  std::FILE* handle() { return file_; }
+  void write(const void* data, std::size_t size);  ///< throws IoError (disk full...)
+  void write(std::string_view text) { write(text.data(), text.size()); }
+  /// Flushes, closes and renames onto the target; throws IoError.
+  void commit();
+  const std::filesystem::path& target() const { return target_; }
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path temp_;
+  std::FILE* file_ = nullptr;
+  bool committed_ = false;
+};
+
+/// Whole-file convenience wrapper around AtomicFile.
+void write_file_atomically(const std::filesystem::path& target, std::string_view content);
+
+/// Reads a whole file; throws IoError naming it.
+std::string read_text_file(const std::filesystem::path& path);
+
+}  // namespace omniprof

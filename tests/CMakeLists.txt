@@ -1,0 +1,27 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One gtest program per area keeps rebuilds small.
+function(omniprof_unit_test name)
+  add_executable(${name} ${ARGN})
+  omniprof_program_settings(${name})
+  target_link_libraries(${name} PRIVATE omniprof::sdk GTest::gtest_main GTest::gmock)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endfunction()
+
+omniprof_unit_test(test_sensor_config unit/test_sensor_config.cpp)
+omniprof_unit_test(test_sensor_model unit/test_sensor_model.cpp)
+omniprof_unit_test(test_design unit/test_design.cpp)
+
+# The CLI as a user runs it.
+add_test(NAME cli_design COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_design -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/design.cmake)
+set_tests_properties(cli_design PROPERTIES LABELS cli)
+
+# A consumer project built against the installed tree with find_package(OmniProf).
+if(NOT OMNIPROF_SANITIZE)
+  add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND}
+           -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_work -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+  set_tests_properties(install_consumer PROPERTIES LABELS install)
+endif()
