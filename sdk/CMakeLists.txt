@@ -1,6 +1,8 @@
 add_library(omniprof_sdk STATIC
   src/atomic_file.cpp
   src/design.cpp
+  src/frame.cpp
+  src/frame_source.cpp
   src/sensor_config.cpp
   src/sensor_model.cpp
 )

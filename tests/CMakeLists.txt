@@ -12,6 +12,7 @@ endfunction()
 omniprof_unit_test(test_sensor_config unit/test_sensor_config.cpp)
 omniprof_unit_test(test_sensor_model unit/test_sensor_model.cpp)
 omniprof_unit_test(test_design unit/test_design.cpp)
+omniprof_unit_test(test_frame unit/test_frame.cpp)
 
 # The CLI as a user runs it.
 add_test(NAME cli_design COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
