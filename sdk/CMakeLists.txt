@@ -3,6 +3,7 @@ add_library(omniprof_sdk STATIC
   src/design.cpp
   src/frame.cpp
   src/frame_source.cpp
+  src/pose.cpp
   src/sensor_config.cpp
   src/sensor_model.cpp
 )
