@@ -23,8 +23,10 @@ find_package(fmt REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Threads REQUIRED)
+find_package(Ceres REQUIRED)
 
 add_subdirectory(sdk)
+add_subdirectory(calibration)
 add_subdirectory(apps)
 
 if(OMNIPROF_BUILD_TESTS)
