@@ -1,9 +1,16 @@
 add_library(omniprof_sdk STATIC
   src/atomic_file.cpp
+  src/builtin_sources.cpp
+  src/csv.cpp
+  src/dataset_reader.cpp
+  src/dataset_writer.cpp
   src/design.cpp
   src/frame.cpp
   src/frame_source.cpp
+  src/image_format.cpp
+  src/odometry.cpp
   src/pose.cpp
+  src/raw_frames.cpp
   src/sensor_config.cpp
   src/sensor_model.cpp
 )

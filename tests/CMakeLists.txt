@@ -16,6 +16,8 @@ omniprof_unit_test(test_frame unit/test_frame.cpp)
 omniprof_unit_test(test_pose unit/test_pose.cpp)
 omniprof_unit_test(test_mirror_center unit/test_mirror_center.cpp)
 target_link_libraries(test_mirror_center PRIVATE omniprof::calibration ${OpenCV_LIBS})
+omniprof_unit_test(test_dataset unit/test_dataset.cpp)
+omniprof_unit_test(test_odometry unit/test_odometry.cpp)
 
 # The CLI as a user runs it.
 add_test(NAME cli_design COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>

@@ -63,6 +63,7 @@ std::unique_ptr<FrameSource> open_source(const std::string& uri, const SourceOpt
       start = amp + 1;
     }
   }
+  register_builtin_sources();
   SourceFactory factory;
   {
     auto& r = registry();

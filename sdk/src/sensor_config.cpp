@@ -136,6 +136,9 @@ void validate(const SensorConfig& c) {
   if (c.camera.width <= 0) throw ConfigError("camera.width", "must be a positive integer");
   if (c.camera.height <= 0) throw ConfigError("camera.height", "must be a positive integer");
   positive(c.camera.pixel_size, "camera.pixel_size");
+  if (c.camera.bit_depth != 0 && (c.camera.bit_depth < 8 || c.camera.bit_depth > 16)) {
+    throw ConfigError("camera.bit_depth", "must be between 8 and 16");
+  }
   positive(c.magnification, "lens.magnification");
   positive(c.focal_length, "mirror.focal_length");
   if (!std::isfinite(c.baseline) || c.baseline <= 0) {
@@ -191,6 +194,7 @@ SensorConfig parse_sensor_config(const std::string& text, const std::string& sou
     c.camera.width = r.integer("camera.width");
     c.camera.height = r.integer("camera.height");
     c.camera.pixel_size = r.number("camera.pixel_size");
+    c.camera.bit_depth = r.integer_or("camera.bit_depth", 0);
     c.magnification = r.number("lens.magnification");
 
     const json* focal = r.find("mirror.focal_length");
@@ -259,6 +263,7 @@ std::string to_json(const SensorConfig& c) {
         {"r_max", c.extraction.r_max}}},
       {"mount", {{"translation", {t.x(), t.y(), t.z()}}, {"rotation", {q.w(), q.x(), q.y(), q.z()}}}},
   };
+  if (c.camera.bit_depth != 0) doc["camera"]["bit_depth"] = c.camera.bit_depth;
   return doc.dump(2) + "\n";
 }
 

@@ -91,4 +91,8 @@ using SourceFactory = std::function<std::unique_ptr<FrameSource>(const std::stri
 /// Makes `scheme:` openable by open_source(). Returns true (for static registration).
 bool register_source_scheme(const std::string& scheme, SourceFactory factory);
 
+/// Registers the SDK's own schemes (replay:, sim:). open_source() calls it once;
+/// an explicit call keeps a static link from dropping them. Idempotent.
+void register_builtin_sources();
+
 }  // namespace omniprof

@@ -10,6 +10,7 @@ struct CameraGeometry {
   int width = 0;           ///< pixels
   int height = 0;          ///< pixels
   double pixel_size = 0;   ///< metres
+  int bit_depth = 0;       ///< significant bits of a pixel (8..16); 0 = not stated
 };
 
 struct ExtractionSettings {

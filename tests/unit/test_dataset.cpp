@@ -1,0 +1,332 @@
+// Dataset writer and reader: every frame layout, frames.csv forms, bad input.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "omniprof/atomic_file.hpp"
+#include "omniprof/dataset_reader.hpp"
+#include "omniprof/dataset_writer.hpp"
+#include "omniprof/errors.hpp"
+
+namespace fs = std::filesystem;
+using namespace omniprof;
+using ::testing::HasSubstr;
+
+namespace {
+
+class TempDir {
+ public:
+  TempDir() {
+    path_ = fs::temp_directory_path() /
+            ("omniprof-dataset-" + std::to_string(::getpid()) + "-" + std::to_string(counter_++));
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  const fs::path& path() const { return path_; }
+
+ private:
+  static inline int counter_ = 0;
+  fs::path path_;
+};
+
+constexpr int kW = 64;
+constexpr int kH = 48;
+
+SensorConfig small_sensor() { return default_sensor_config(kW, kH); }
+
+// A frame whose pixels encode (u, v, k) so that any mix-up shows.
+std::vector<std::uint8_t> make_pixels(int k, int bytes, int max_value) {
+  std::vector<std::uint8_t> px(static_cast<std::size_t>(kW) * kH * bytes);
+  for (int v = 0; v < kH; ++v) {
+    for (int u = 0; u < kW; ++u) {
+      const int value = (u * 7 + v * 13 + k * 31) % (max_value + 1);
+      const std::size_t i = static_cast<std::size_t>(v) * kW + u;
+      if (bytes == 1) {
+        px[i] = static_cast<std::uint8_t>(value);
+      } else {
+        reinterpret_cast<std::uint16_t*>(px.data())[i] = static_cast<std::uint16_t>(value);
+      }
+    }
+  }
+  return px;
+}
+
+FrameView view_of(const std::vector<std::uint8_t>& px, int bit_depth) {
+  const bool eight = bit_depth == 8;
+  return {px.data(), kW, kH, kW * (eight ? 1 : 2), eight ? PixelFormat::Mono8 : PixelFormat::Mono16, bit_depth};
+}
+
+void write_dataset(const fs::path& dir, ImageFormat format, int bit_depth, int frames, SensorConfig sensor = small_sensor()) {
+  DatasetWriter writer(dir, sensor, {.format = format});
+  for (int k = 0; k < frames; ++k) {
+    const auto px = make_pixels(k, bit_depth == 8 ? 1 : 2, (1 << bit_depth) - 1);
+    FrameInfo info{.index = static_cast<std::uint64_t>(10 + 2 * k),
+                   .device_timestamp_ns = 1'000'000 * (k + 1),
+                   .host_timestamp_ns = 5'000'000 * (k + 1),
+                   .status = k == 1 ? FrameStatus::Incomplete : FrameStatus::Ok};
+    writer.write_frame(view_of(px, bit_depth), info);
+  }
+}
+
+void write_text(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+template <typename F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+struct Layout {
+  ImageFormat format;
+  int bit_depth;
+};
+
+class DatasetRoundTrip : public ::testing::TestWithParam<Layout> {};
+
+TEST_P(DatasetRoundTrip, PixelsAndFrameInfoSurvive) {
+  TempDir tmp;
+  const auto [format, depth] = GetParam();
+  write_dataset(tmp.path(), format, depth, 3);
+  DatasetReader reader(tmp.path());
+  ASSERT_EQ(reader.size(), 3u);
+  EXPECT_EQ(reader.raw_container(), format == ImageFormat::Raw);
+  DecodeBuffer buffer;
+  for (int k = 0; k < 3; ++k) {
+    const FrameView view = reader.read(k, buffer);
+    EXPECT_EQ(view.bit_depth, depth);
+    const auto expected = make_pixels(k, depth == 8 ? 1 : 2, (1 << depth) - 1);
+    for (int v = 0; v < kH; ++v) {
+      for (int u = 0; u < kW; ++u) ASSERT_EQ(view.at(u, v), view_of(expected, depth).at(u, v)) << u << "," << v;
+    }
+    EXPECT_EQ(reader.info(k).index, 10u + 2 * k);
+    EXPECT_EQ(reader.info(k).device_timestamp_ns, 1'000'000 * (k + 1));
+    EXPECT_EQ(reader.info(k).host_timestamp_ns, 5'000'000 * (k + 1));
+    EXPECT_EQ(reader.info(k).status, k == 1 ? FrameStatus::Incomplete : FrameStatus::Ok);
+  }
+  EXPECT_EQ(reader.ignored_tail(), 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Layouts, DatasetRoundTrip,
+                         ::testing::Values(Layout{ImageFormat::Png, 8}, Layout{ImageFormat::Png, 12},
+                                           Layout{ImageFormat::Pgm, 8}, Layout{ImageFormat::Pgm, 16},
+                                           Layout{ImageFormat::Tiff, 8}, Layout{ImageFormat::Tiff, 10},
+                                           Layout{ImageFormat::Raw, 8}, Layout{ImageFormat::Raw, 12}));
+
+TEST(DatasetReader, ReplaySourceIteratesInOrder) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Pgm, 8, 4);
+  auto source = open_source("replay:" + tmp.path().string());
+  std::vector<std::uint64_t> indices;
+  for (Frame& frame : *source) {
+    indices.push_back(frame.info().index);
+    EXPECT_EQ(frame.view().width, kW);
+  }
+  EXPECT_THAT(indices, ::testing::ElementsAre(10u, 12u, 14u, 16u));
+  EXPECT_EQ(source->counters().completed + source->counters().incomplete, 4u);
+}
+
+TEST(DatasetReader, WithoutFramesCsvUsesNameOrderAt25Hz) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Png, 8, 3);
+  fs::remove(tmp.path() / "frames.csv");
+  // Names, not directory order, decide: rename so that the order is reversed.
+  fs::rename(tmp.path() / "frames/00000000.png", tmp.path() / "frames/c.png");
+  fs::rename(tmp.path() / "frames/00000002.png", tmp.path() / "frames/a.png");
+  fs::rename(tmp.path() / "frames/00000001.png", tmp.path() / "frames/b.png");
+  DatasetReader reader(tmp.path());
+  ASSERT_EQ(reader.size(), 3u);
+  EXPECT_EQ(reader.info(2).device_timestamp_ns, 80'000'000);
+  EXPECT_EQ(reader.frame_file(0).filename(), "a.png");
+  DecodeBuffer buffer;
+  EXPECT_EQ(reader.read(0, buffer).at(0, 0), make_pixels(2, 1, 255)[0]);
+}
+
+TEST(DatasetReader, AcceptsTheTwoColumnFramesCsv) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Png, 8, 2);
+  write_text(tmp.path() / "frames.csv", "index,timestamp_ns\n0,100\n1,200\n");
+  DatasetReader reader(tmp.path());
+  ASSERT_EQ(reader.size(), 2u);
+  EXPECT_EQ(reader.info(1).device_timestamp_ns, 200);
+}
+
+TEST(DatasetReader, ImageWithoutRowIsIgnoredAndCounted) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Png, 8, 3);
+  write_text(tmp.path() / "frames.csv", "index,timestamp_ns\n0,100\n1,200\n");
+  DatasetReader reader(tmp.path());
+  EXPECT_EQ(reader.size(), 2u);
+  EXPECT_EQ(reader.ignored_tail(), 1u);
+}
+
+TEST(DatasetReader, RowWithoutImageIsAnErrorNamingTheLine) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Png, 8, 1);
+  write_text(tmp.path() / "frames.csv", "index,timestamp_ns\n0,100\n1,200\n");
+  EXPECT_THAT(error_of([&] { DatasetReader r(tmp.path()); }), HasSubstr("frames.csv:3:"));
+}
+
+TEST(DatasetReader, MalformedFramesCsvRowNamesFileAndLine) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Png, 8, 2);
+  write_text(tmp.path() / "frames.csv", "index,timestamp_ns\n0,100\n1,2x0\n");
+  EXPECT_THAT(error_of([&] { DatasetReader r(tmp.path()); }), HasSubstr("frames.csv:3: timestamp_ns '2x0'"));
+  write_text(tmp.path() / "frames.csv", "index,timestamp_ns\n0,100,7\n");
+  EXPECT_THAT(error_of([&] { DatasetReader r(tmp.path()); }), HasSubstr("frames.csv:2: expected 2 fields"));
+}
+
+TEST(DatasetReader, TruncatedImageIsAFormatErrorNamingTheFile) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Png, 8, 2);
+  const auto file = tmp.path() / "frames/00000001.png";
+  fs::resize_file(file, fs::file_size(file) / 2);
+  DatasetReader reader(tmp.path());
+  DecodeBuffer buffer;
+  EXPECT_NO_THROW(reader.read(0, buffer));
+  try {
+    reader.read(1, buffer);
+    FAIL() << "a truncated PNG decoded";
+  } catch (const FormatError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("00000001.png"));
+  }
+}
+
+TEST(DatasetReader, TruncatedPgmIsAFormatError) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Pgm, 16, 1);
+  const auto file = tmp.path() / "frames/00000000.pgm";
+  fs::resize_file(file, fs::file_size(file) - 100);
+  DatasetReader reader(tmp.path());
+  DecodeBuffer buffer;
+  EXPECT_THROW(reader.read(0, buffer), FormatError);
+}
+
+TEST(DatasetReader, CorruptImageIsAFormatErrorNamingTheFile) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Tiff, 8, 1);
+  write_text(tmp.path() / "frames/00000000.tiff", std::string(5000, 'x'));
+  DatasetReader reader(tmp.path());
+  DecodeBuffer buffer;
+  EXPECT_THAT(error_of([&] { reader.read(0, buffer); }), HasSubstr("00000000.tiff"));
+}
+
+TEST(DatasetReader, ImageSizeMustMatchTheSensorFile) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Png, 8, 1);
+  save_sensor_config(default_sensor_config(80, 48), tmp.path() / "sensor.json");
+  DatasetReader reader(tmp.path());
+  DecodeBuffer buffer;
+  EXPECT_THAT(error_of([&] { reader.read(0, buffer); }),
+              ::testing::AllOf(HasSubstr("00000000.png"), HasSubstr("64 x 48"), HasSubstr("80 x 48")));
+}
+
+TEST(DatasetReader, BitDepthMustMatchTheSensorFile) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Png, 8, 1);
+  SensorConfig twelve = small_sensor();
+  twelve.camera.bit_depth = 12;
+  save_sensor_config(twelve, tmp.path() / "sensor.json");
+  DatasetReader reader(tmp.path());
+  DecodeBuffer buffer;
+  EXPECT_THAT(error_of([&] { reader.read(0, buffer); }), HasSubstr("camera.bit_depth 12"));
+}
+
+TEST(DatasetReader, PixelsBeyondTheRecordedBitDepthAreAnError) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Png, 16, 1);
+  write_text(tmp.path() / "frames.csv", "index,timestamp_ns,bit_depth\n0,0,10\n");
+  DatasetReader reader(tmp.path());
+  DecodeBuffer buffer;
+  EXPECT_THAT(error_of([&] { reader.read(0, buffer); }), HasSubstr("10 significant bits"));
+}
+
+TEST(DatasetReader, EmptyDatasetIsAClearError) {
+  TempDir tmp;
+  save_sensor_config(small_sensor(), tmp.path() / "sensor.json");
+  EXPECT_THAT(error_of([&] { DatasetReader r(tmp.path()); }), HasSubstr("holds no frames"));
+  EXPECT_THAT(error_of([&] { DatasetReader r(tmp.path() / "missing"); }), HasSubstr("does not exist"));
+}
+
+TEST(DatasetReader, MissingSensorFileIsAClearError) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Png, 8, 1);
+  fs::remove(tmp.path() / "sensor.json");
+  EXPECT_THAT(error_of([&] { DatasetReader r(tmp.path()); }), HasSubstr("no sensor.json"));
+}
+
+TEST(DatasetWriter, RefusesFramesOfAnotherSize) {
+  TempDir tmp;
+  DatasetWriter writer(tmp.path(), default_sensor_config(80, 48));
+  const auto px = make_pixels(0, 1, 255);
+  EXPECT_THROW(writer.write_frame(view_of(px, 8), {}), ConfigError);
+  EXPECT_EQ(writer.frames_written(), 0u);
+}
+
+TEST(DatasetWriter, RefusesToMixIntoAnExistingDatasetUnlessTold) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Png, 8, 2);
+  EXPECT_THROW(DatasetWriter(tmp.path(), small_sensor()), IoError);
+  {
+    DatasetWriter writer(tmp.path(), small_sensor(), {.format = ImageFormat::Raw, .overwrite = true});
+  }
+  EXPECT_FALSE(fs::exists(tmp.path() / "frames"));
+  EXPECT_THAT(error_of([&] { DatasetReader r(tmp.path()); }), HasSubstr("holds no frames"));
+}
+
+TEST(DatasetWriter, EveryRowHasItsImageWhileWriting) {
+  TempDir tmp;
+  DatasetWriter writer(tmp.path(), small_sensor(), {.format = ImageFormat::Png});
+  const auto px = make_pixels(0, 1, 255);
+  writer.write_frame(view_of(px, 8), {.index = 0});
+  writer.write_frame(view_of(px, 8), {.index = 1});
+  // Not closed: a reader (another process, after a crash) still sees both frames.
+  DatasetReader reader(tmp.path());
+  EXPECT_EQ(reader.size(), 2u);
+}
+
+TEST(RawContainer, TruncatedLastFrameIsIgnoredAndReported) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Raw, 8, 3);
+  const auto file = tmp.path() / "frames.raw";
+  const auto full = fs::file_size(file);
+  for (const std::uintmax_t cut : {full - 1000, full - (kW * kH) - 40, full - (kW * kH) - 64 - 100}) {
+    fs::resize_file(file, cut);
+    DatasetReader reader(tmp.path());
+    EXPECT_EQ(reader.size(), 2u) << cut;
+    EXPECT_GT(reader.ignored_tail(), 0u) << cut;
+    DecodeBuffer buffer;
+    EXPECT_EQ(reader.read(1, buffer).at(3, 2), make_pixels(1, 1, 255)[2 * kW + 3]);
+  }
+}
+
+TEST(RawContainer, GarbageInARecordHeaderEndsTheIndexThere) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Raw, 16, 3);
+  const auto file = tmp.path() / "frames.raw";
+  {
+    RawFrameReader raw(file);
+    ASSERT_EQ(raw.size(), 3u);
+    std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(raw.records()[1].offset - 64 + 8));  // the index field
+    f.write("\xff\xff", 2);
+  }
+  RawFrameReader raw(file);
+  EXPECT_EQ(raw.size(), 1u);
+  EXPECT_GT(raw.trailing_bytes(), 0u);
+}
+
+TEST(RawContainer, NotAContainerIsAFormatError) {
+  TempDir tmp;
+  write_text(tmp.path() / "x.raw", "hello");
+  EXPECT_THROW(RawFrameReader(tmp.path() / "x.raw"), FormatError);
+}
+
+}  // namespace
