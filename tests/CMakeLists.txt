@@ -31,3 +31,11 @@ if(NOT OMNIPROF_SANITIZE)
            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_work -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
   set_tests_properties(install_consumer PROPERTIES LABELS install)
 endif()
+
+# The Python module, through Debian's interpreter and pytest.
+if(OMNIPROF_BUILD_PYTHON)
+  add_test(NAME python_tests
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_tests PROPERTIES LABELS python
+    ENVIRONMENT "OMNIPROF_PYTHONPATH=${CMAKE_BINARY_DIR}/python_bindings;OMNIPROF_BIN=$<TARGET_FILE:omniprof>")
+endif()

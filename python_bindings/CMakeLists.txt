@@ -1,0 +1,33 @@
+# The `omniprof` Python module, built with Debian's /usr/bin/python3 by default.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+find_package(pybind11 2.10 CONFIG REQUIRED)
+
+pybind11_add_module(omniprof_python MODULE NO_EXTRAS
+  src/module.cpp
+  src/bind_errors.cpp
+  src/bind_sensor.cpp
+  src/bind_design.cpp
+)
+set_target_properties(omniprof_python PROPERTIES OUTPUT_NAME omniprof
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+target_compile_features(omniprof_python PRIVATE cxx_std_20)
+target_link_libraries(omniprof_python PRIVATE omniprof::sdk)
+if(OMNIPROF_SANITIZE)
+  message(FATAL_ERROR "the Python module is not built with sanitizers: pass -DOMNIPROF_BUILD_PYTHON=OFF")
+endif()
+# Type stubs sit next to the module so editors and help() find them.
+configure_file(omniprof.pyi ${CMAKE_CURRENT_BINARY_DIR}/omniprof.pyi COPYONLY)
+
+# Installed into the interpreter's own package directory under the install prefix.
+execute_process(
+  COMMAND ${Python_EXECUTABLE} -c
+    "import sys; v='%d.%d' % sys.version_info[:2]; print('lib/python%s/%s' % (v, 'dist-packages' if any(p.endswith('dist-packages') for p in sys.path) else 'site-packages'))"
+  OUTPUT_VARIABLE OMNIPROF_PYTHON_DEFAULT_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
+set(OMNIPROF_PYTHON_INSTALL_DIR ${OMNIPROF_PYTHON_DEFAULT_DIR} CACHE STRING
+    "Where `cmake --install` puts the omniprof module, relative to the prefix")
+install(TARGETS omniprof_python LIBRARY DESTINATION ${OMNIPROF_PYTHON_INSTALL_DIR})
+install(FILES omniprof.pyi DESTINATION ${OMNIPROF_PYTHON_INSTALL_DIR})

@@ -1,0 +1,11 @@
+#include "bindings.hpp"
+
+PYBIND11_MODULE(omniprof, m) {
+  m.doc() =
+      "OmniProf: sensor model, extraction, reconstruction and I/O for the catadioptric laser "
+      "profilometer. Units are SI (metres) unless a name says pixels.";
+  m.attr("__version__") = "0.1.0";
+  omniprof::python::bind_errors(m);
+  omniprof::python::bind_sensor(m);
+  omniprof::python::bind_design(m);
+}
