@@ -3,6 +3,7 @@ add_library(omniprof_calibration STATIC
   src/image.cpp
   src/mirror_center.cpp
   src/overlay.cpp
+  src/param_estimation.cpp
 )
 add_library(omniprof::calibration ALIAS omniprof_calibration)
 omniprof_target_settings(omniprof_calibration)

@@ -18,6 +18,8 @@ omniprof_unit_test(test_mirror_center unit/test_mirror_center.cpp)
 target_link_libraries(test_mirror_center PRIVATE omniprof::calibration ${OpenCV_LIBS})
 omniprof_unit_test(test_dataset unit/test_dataset.cpp)
 omniprof_unit_test(test_odometry unit/test_odometry.cpp)
+omniprof_unit_test(test_param_estimation unit/test_param_estimation.cpp)
+target_link_libraries(test_param_estimation PRIVATE omniprof::calibration Ceres::ceres)
 
 # The CLI as a user runs it.
 add_test(NAME cli_design COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
