@@ -13,6 +13,7 @@ add_library(omniprof_sdk STATIC
   src/raw_frames.cpp
   src/sensor_config.cpp
   src/sensor_model.cpp
+  src/uri.cpp
 )
 add_library(omniprof::sdk ALIAS omniprof_sdk)
 omniprof_target_settings(omniprof_sdk)

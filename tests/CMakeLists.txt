@@ -41,3 +41,24 @@ if(OMNIPROF_BUILD_PYTHON)
   set_tests_properties(python_tests PROPERTIES LABELS python
     ENVIRONMENT "OMNIPROF_PYTHONPATH=${CMAKE_BINARY_DIR}/python_bindings;OMNIPROF_BIN=$<TARGET_FILE:omniprof>")
 endif()
+
+# Device drivers against simulated devices (pseudo-terminals; no network).
+add_library(omniprof_test_support STATIC support/laser_simulator.cpp)
+omniprof_program_settings(omniprof_test_support)
+target_include_directories(omniprof_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(omniprof_test_support PUBLIC Threads::Threads)
+
+omniprof_unit_test(test_serial_line unit/test_serial_line.cpp)
+target_link_libraries(test_serial_line PRIVATE omniprof::serial)
+omniprof_unit_test(test_laser unit/test_laser.cpp)
+target_link_libraries(test_laser PRIVATE omniprof::laser omniprof_test_support)
+omniprof_unit_test(test_usb_io_protocol unit/test_usb_io_protocol.cpp)
+target_link_libraries(test_usb_io_protocol PRIVATE omniprof::laser)
+
+add_executable(laser_session_child support/laser_session_child.cpp)
+omniprof_program_settings(laser_session_child)
+target_link_libraries(laser_session_child PRIVATE omniprof::laser)
+omniprof_unit_test(test_laser_signals unit/test_laser_signals.cpp)
+target_link_libraries(test_laser_signals PRIVATE omniprof_test_support)
+target_compile_definitions(test_laser_signals PRIVATE LASER_SESSION_CHILD="$<TARGET_FILE:laser_session_child>")
+add_dependencies(test_laser_signals laser_session_child)

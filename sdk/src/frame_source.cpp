@@ -3,6 +3,7 @@
 #include <mutex>
 
 #include "omniprof/errors.hpp"
+#include "omniprof/uri.hpp"
 
 namespace omniprof {
 namespace {
@@ -41,28 +42,11 @@ bool register_source_scheme(const std::string& scheme, SourceFactory factory) {
 }
 
 std::unique_ptr<FrameSource> open_source(const std::string& uri, const SourceOptions& options) {
-  const auto colon = uri.find(':');
-  if (colon == std::string::npos || colon == 0) {
-    throw ConfigError("source", "'" + uri + "' is not a source URI (scheme:target, e.g. replay:DATASET)");
-  }
-  const std::string scheme = uri.substr(0, colon);
-  std::string rest = uri.substr(colon + 1);
+  const Uri parsed = parse_uri(uri, "source");
+  const std::string& scheme = parsed.scheme;
+  const std::string& rest = parsed.target;
   SourceOptions merged = options;
-  if (const auto q = rest.find('?'); q != std::string::npos) {
-    std::string query = rest.substr(q + 1);
-    rest.resize(q);
-    std::size_t start = 0;
-    while (start <= query.size()) {
-      const auto amp = query.find('&', start);
-      const std::string pair = query.substr(start, amp == std::string::npos ? std::string::npos : amp - start);
-      if (!pair.empty()) {
-        const auto eq = pair.find('=');
-        merged[pair.substr(0, eq)] = eq == std::string::npos ? "" : pair.substr(eq + 1);
-      }
-      if (amp == std::string::npos) break;
-      start = amp + 1;
-    }
-  }
+  for (const auto& [k, v] : parsed.options) merged[k] = v;
   register_builtin_sources();
   SourceFactory factory;
   {

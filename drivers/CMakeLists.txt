@@ -1,0 +1,2 @@
+add_subdirectory(serial)
+add_subdirectory(laser)

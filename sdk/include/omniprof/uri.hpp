@@ -1,0 +1,19 @@
+#pragma once
+// `scheme:target[?key=value&...]`, the one URI form of sources, lasers and
+// odometry links.
+#include <map>
+#include <string>
+
+namespace omniprof {
+
+struct Uri {
+  std::string scheme;                         ///< before the first ':'
+  std::string target;                         ///< between ':' and '?'
+  std::map<std::string, std::string> options;  ///< the query's key=value pairs ("" for a bare key)
+};
+
+/// Splits `text`; throws ConfigError naming `key` (the option that held the URI)
+/// when there is no scheme.
+Uri parse_uri(const std::string& text, const std::string& key);
+
+}  // namespace omniprof
