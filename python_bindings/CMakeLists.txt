@@ -1,6 +1,6 @@
 # The `omniprof` Python module, built with Debian's /usr/bin/python3 by default.
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
-  set(Python_EXECUTABLE /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter for the module and its tests")
 endif()
 set(PYBIND11_FINDPYTHON ON)
 find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
