@@ -34,6 +34,10 @@ if(OMNIPROF_BUILD_PYTHON)
   add_subdirectory(python_bindings)
 endif()
 
+if(OMNIPROF_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
 if(OMNIPROF_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -1,6 +1,10 @@
 add_library(omniprof_sdk STATIC
   src/atomic_file.cpp
   src/builtin_sources.cpp
+  src/cloud_obj.cpp
+  src/cloud_pcd.cpp
+  src/cloud_ply.cpp
+  src/cloud_writer.cpp
   src/csv.cpp
   src/dataset_reader.cpp
   src/dataset_writer.cpp
@@ -11,6 +15,7 @@ add_library(omniprof_sdk STATIC
   src/odometry.cpp
   src/pose.cpp
   src/raw_frames.cpp
+  src/reconstruction.cpp
   src/sensor_config.cpp
   src/sensor_model.cpp
   src/uri.cpp
