@@ -9,6 +9,8 @@ add_library(omniprof_sdk STATIC
   src/dataset_reader.cpp
   src/dataset_writer.cpp
   src/design.cpp
+  src/extractor.cpp
+  src/extractor_batch.cpp
   src/frame.cpp
   src/frame_source.cpp
   src/image_format.cpp
@@ -18,6 +20,7 @@ add_library(omniprof_sdk STATIC
   src/reconstruction.cpp
   src/sensor_config.cpp
   src/sensor_model.cpp
+  src/thread_pool.cpp
   src/uri.cpp
 )
 add_library(omniprof::sdk ALIAS omniprof_sdk)

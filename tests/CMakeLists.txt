@@ -9,6 +9,14 @@ function(omniprof_unit_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
 
+# Synthetic frames with known line radii, shared by the extraction tests and benchmarks.
+add_library(omniprof_synthetic_frame STATIC support/synthetic_frame.cpp)
+omniprof_program_settings(omniprof_synthetic_frame)
+target_include_directories(omniprof_synthetic_frame PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(omniprof_synthetic_frame PUBLIC omniprof::sdk)
+omniprof_unit_test(test_extractor unit/test_extractor.cpp)
+target_link_libraries(test_extractor PRIVATE omniprof_synthetic_frame)
+
 omniprof_unit_test(test_sensor_config unit/test_sensor_config.cpp)
 omniprof_unit_test(test_sensor_model unit/test_sensor_model.cpp)
 omniprof_unit_test(test_design unit/test_design.cpp)

@@ -1,0 +1,359 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <numbers>
+#include <thread>
+
+#include "synthetic_frame.hpp"
+#include "omniprof/errors.hpp"
+#include "omniprof/extract_batch.hpp"
+#include "omniprof/extractor.hpp"
+
+namespace omniprof {
+namespace {
+
+using test::RingLine;
+using test::SyntheticFrameSpec;
+
+SensorConfig sensor_for(const SyntheticFrameSpec& spec, double r_min, double r_max, double threshold = 20) {
+  SensorConfig c = default_sensor_config(spec.width, spec.height);
+  c.center = {spec.cx, spec.cy};
+  c.extraction.r_min = r_min;
+  c.extraction.r_max = r_max;
+  c.extraction.threshold = threshold;
+  return c;
+}
+
+double ray_phi(const Profile& p, const Peak& peak) { return 2.0 * std::numbers::pi * peak.ray / p.rays_total; }
+
+struct ErrorStats {
+  double mean_abs = 0;
+  double mean = 0;
+  std::array<double, 4> phase_bias{};  // mean error by the fractional part of the true radius
+  int count = 0;
+};
+
+ErrorStats errors(const Profile& p, const RingLine& line) {
+  ErrorStats s;
+  std::array<int, 4> n{};
+  for (const Peak& peak : p.peaks) {
+    const double truth = line.radius(ray_phi(p, peak));
+    const double e = peak.radius - truth;
+    s.mean_abs += std::abs(e);
+    s.mean += e;
+    const int bin = std::min(3, static_cast<int>(4 * (truth - std::floor(truth))));
+    s.phase_bias[bin] += e;
+    ++n[bin];
+    ++s.count;
+  }
+  if (s.count > 0) {
+    s.mean_abs /= s.count;
+    s.mean /= s.count;
+  }
+  for (int b = 0; b < 4; ++b) s.phase_bias[b] = n[b] > 0 ? s.phase_bias[b] / n[b] : 0.0;
+  return s;
+}
+
+void expect_accurate(const Profile& p, const RingLine& line, double max_mean_abs, double max_bias) {
+  const ErrorStats s = errors(p, line);
+  EXPECT_GT(s.count, p.rays_in_fan * 95 / 100) << "peaks found";
+  EXPECT_LE(s.mean_abs, max_mean_abs);
+  for (double b : s.phase_bias) EXPECT_LE(std::abs(b), max_bias) << "bias in a subpixel phase bin";
+}
+
+class GaussianLine : public ::testing::TestWithParam<double> {};
+
+TEST_P(GaussianLine, Mono8MeetsTheAccuracyTarget) {
+  SyntheticFrameSpec spec;
+  spec.lines = {test::wavy_ring(180.0, GetParam())};
+  const Frame frame = render_synthetic(spec);
+  const Extractor ex(sensor_for(spec, 40, 235));
+  const Profile p = ex.extract(frame.view());
+  EXPECT_EQ(p.rays_total, 2048);
+  EXPECT_EQ(p.rays_in_fan, 1537);  // [-45, 225] degrees, both ends included
+  expect_accurate(p, spec.lines[0], 0.03, 0.01);
+  EXPECT_EQ(p.ambiguous, 0);
+  EXPECT_EQ(p.saturated, 0);
+  EXPECT_EQ(p.rays_with_peak + p.rays_without_peak, p.rays_in_fan);
+}
+
+TEST_P(GaussianLine, Mono16At12BitsScaledAlike) {
+  SyntheticFrameSpec spec;
+  spec.bit_depth = 12;
+  spec.scale = 16.0;
+  spec.row_padding = 6;
+  spec.seed = 7;
+  spec.lines = {test::wavy_ring(180.0, GetParam())};
+  const Frame frame = render_synthetic(spec);
+  ExtractorOptions opt;
+  opt.noise_sigma = 32.0;
+  const Extractor ex(sensor_for(spec, 40, 235, 20.0 * 16.0), opt);
+  const Profile p = ex.extract(frame.view());
+  expect_accurate(p, spec.lines[0], 0.03, 0.01);
+}
+
+INSTANTIATE_TEST_SUITE_P(Sigmas, GaussianLine, ::testing::Values(1.0, 1.5, 2.0, 3.0));
+
+TEST(Extractor, SigmaPredictsTheScatter) {
+  SyntheticFrameSpec spec;
+  spec.lines = {test::wavy_ring(180.0, 2.0)};
+  const Frame frame = render_synthetic(spec);
+  const Profile p = Extractor(sensor_for(spec, 40, 235)).extract(frame.view());
+  double sq = 0;
+  double predicted = 0;
+  for (const Peak& peak : p.peaks) {
+    const double e = peak.radius - spec.lines[0].radius(ray_phi(p, peak));
+    sq += e * e;
+    predicted += peak.sigma;
+    EXPECT_GT(peak.width, 4.0F);
+    EXPECT_NEAR(peak.intensity, 145.0F, 25.0F);
+    EXPECT_GT(peak.sum, 300.0F);
+  }
+  const double rms = std::sqrt(sq / p.peaks.size());
+  predicted /= p.peaks.size();
+  // Bilinear sampling averages neighbouring pixels' noise, so sigma is an upper bound.
+  EXPECT_GT(predicted, 0.8 * rms);
+  EXPECT_LT(predicted, 4.0 * rms);
+}
+
+TEST(Extractor, SaturatedFlatTopIsFlaggedAndCentred) {
+  SyntheticFrameSpec spec;
+  spec.lines = {test::wavy_ring(180.0, 2.0, 900.0)};  // clips to a flat top several pixels wide
+  const Frame frame = render_synthetic(spec);
+  const Profile p = Extractor(sensor_for(spec, 40, 235)).extract(frame.view());
+  expect_accurate(p, spec.lines[0], 0.1, 0.1);
+  EXPECT_GT(p.saturated, p.rays_with_peak * 9 / 10);
+  EXPECT_EQ(p.saturated, static_cast<int>(std::count_if(p.peaks.begin(), p.peaks.end(),
+                                                        [](const Peak& k) { return k.saturated; })));
+}
+
+TEST(Extractor, AmbientGradientDoesNotShiftTheLine) {
+  SyntheticFrameSpec spec;
+  spec.gradient_u = 0.05;  // 5 to 37 grey levels across the frame, above the threshold on the right
+  spec.gradient_v = -0.01;
+  spec.background = 10.0;
+  spec.lines = {test::wavy_ring(180.0, 2.0)};
+  const Frame frame = render_synthetic(spec);
+  const Profile p = Extractor(sensor_for(spec, 40, 235, 45)).extract(frame.view());
+  expect_accurate(p, spec.lines[0], 0.035, 0.015);
+}
+
+TEST(Extractor, CentralSelfReflectionIsIgnored) {
+  SyntheticFrameSpec spec;
+  spec.spot_radius = 55.0;  // ends 5 px inside r_min, its blur reaches past it
+  spec.spot_level = 250.0;
+  spec.lines = {test::wavy_ring(180.0, 1.5)};
+  const Frame frame = render_synthetic(spec);
+  const Profile p = Extractor(sensor_for(spec, 58, 235)).extract(frame.view());
+  expect_accurate(p, spec.lines[0], 0.03, 0.01);
+  EXPECT_EQ(p.ambiguous, 0);
+}
+
+TEST(Extractor, SecondWeakerReflectionSelection) {
+  SyntheticFrameSpec spec;
+  const RingLine main = test::wavy_ring(150.0, 2.0);
+  RingLine ghost = test::wavy_ring(200.0, 2.0, 60.0);
+  spec.lines = {main, ghost};
+  const Frame frame = render_synthetic(spec);
+  const SensorConfig sensor = sensor_for(spec, 40, 235);
+
+  const Profile strongest = Extractor(sensor).extract(frame.view());
+  expect_accurate(strongest, main, 0.03, 0.01);
+  EXPECT_GT(strongest.ambiguous, strongest.rays_with_peak * 9 / 10);
+
+  ExtractorOptions far;
+  far.selection = PeakSelection::Farthest;
+  expect_accurate(Extractor(sensor, far).extract(frame.view()), ghost, 0.05, 0.02);
+
+  ExtractorOptions near;
+  near.selection = PeakSelection::Nearest;
+  expect_accurate(Extractor(sensor, near).extract(frame.view()), main, 0.03, 0.01);
+}
+
+TEST(Extractor, WeakerReflectionNearerThanTheLine) {
+  SyntheticFrameSpec spec;
+  const RingLine main = test::wavy_ring(190.0, 2.0);
+  RingLine ghost = test::wavy_ring(120.0, 2.0, 80.0);
+  spec.lines = {ghost, main};
+  const Frame frame = render_synthetic(spec);
+  const Profile p = Extractor(sensor_for(spec, 40, 235)).extract(frame.view());
+  expect_accurate(p, main, 0.03, 0.01);
+}
+
+TEST(Extractor, AllBlackAndAllWhiteFramesYieldNoPeaks) {
+  for (double level : {0.0, 255.0}) {
+    SyntheticFrameSpec spec;
+    spec.fill = level;
+    const Frame frame = render_synthetic(spec);
+    const Profile p = Extractor(sensor_for(spec, 40, 235)).extract(frame.view());
+    EXPECT_EQ(p.rays_with_peak, 0) << level;
+    EXPECT_EQ(p.rays_without_peak, p.rays_in_fan);
+    EXPECT_TRUE(p.peaks.empty());
+  }
+}
+
+TEST(Extractor, PeakCutByTheImageEdgeIsNotReported) {
+  SyntheticFrameSpec spec;
+  spec.lines = {RingLine{[](double) { return 239.0; }, 2.0, 150.0}};  // crosses the top and bottom rows
+  const Frame frame = render_synthetic(spec);
+  const Profile p = Extractor(sensor_for(spec, 40, 300)).extract(frame.view());
+  for (const Peak& peak : p.peaks) {
+    EXPECT_NEAR(peak.radius, 239.0, 0.1) << "ray " << peak.ray;
+  }
+}
+
+TEST(Extractor, TinyRoi) {
+  for (int size : {1, 2, 3, 9}) {
+    SyntheticFrameSpec spec;
+    spec.width = size;
+    spec.height = size;
+    spec.cx = spec.cy = (size - 1) / 2.0;
+    spec.lines = {RingLine{[](double) { return 3.0; }, 1.0, 150.0}};
+    const Frame frame = render_synthetic(spec);
+    SensorConfig s = sensor_for(spec, 0, 6);
+    const Profile p = Extractor(s).extract(frame.view());
+    EXPECT_EQ(p.rays_with_peak + p.rays_without_peak, p.rays_in_fan);
+    for (const Peak& peak : p.peaks) {
+      EXPECT_GE(peak.radius, 0.0);
+      EXPECT_LE(peak.radius, 6.0);
+    }
+  }
+}
+
+TEST(Extractor, CentreAtTheEdgeAndOutside) {
+  for (const std::array<double, 2> c : {std::array{0.0, 239.5}, std::array{639.0, 479.0}, std::array{320.0, 0.0}}) {
+    SyntheticFrameSpec spec;
+    spec.cx = c[0];
+    spec.cy = c[1];
+    spec.lines = {test::wavy_ring(180.0, 2.0)};
+    const Frame frame = render_synthetic(spec);
+    SensorConfig s = sensor_for(spec, 20, 400);
+    s.fan_start_deg = 0;
+    s.fan_end_deg = 360;
+    const Profile p = Extractor(s).extract(frame.view());
+    EXPECT_GT(p.rays_with_peak, 100) << c[0] << ", " << c[1];
+    const ErrorStats e = errors(p, spec.lines[0]);
+    EXPECT_LE(e.mean_abs, 0.05) << c[0] << ", " << c[1];
+  }
+}
+
+TEST(Extractor, ZeroWidthFanProcessesOneRay) {
+  SyntheticFrameSpec spec;
+  spec.lines = {test::wavy_ring(180.0, 2.0)};
+  const Frame frame = render_synthetic(spec);
+  SensorConfig s = sensor_for(spec, 40, 235);
+  s.fan_start_deg = s.fan_end_deg = 90.0;
+  const Profile p = Extractor(s).extract(frame.view());
+  EXPECT_EQ(p.rays_in_fan, 1);
+  ASSERT_EQ(p.peaks.size(), 1U);
+  EXPECT_EQ(p.peaks[0].ray, 512);
+  EXPECT_NEAR(p.peaks[0].radius, spec.lines[0].radius(std::numbers::pi / 2), 0.1);
+}
+
+TEST(Extractor, FanLimitsTheRays) {
+  SyntheticFrameSpec spec;
+  spec.lines = {test::wavy_ring(180.0, 2.0)};
+  const Frame frame = render_synthetic(spec);
+  const Profile p = Extractor(sensor_for(spec, 40, 235)).extract(frame.view());
+  for (const Peak& peak : p.peaks) {
+    const double deg = peak.ray * 360.0 / 2048;
+    EXPECT_TRUE(deg <= 225.0 || deg >= 315.0) << peak.ray;
+  }
+  EXPECT_TRUE(std::is_sorted(p.peaks.begin(), p.peaks.end(), [](const Peak& a, const Peak& b) { return a.ray < b.ray; }));
+}
+
+TEST(Extractor, RejectsMismatchedFramesAndBadOptions) {
+  SyntheticFrameSpec spec;
+  const Frame frame = render_synthetic(spec);
+  SensorConfig s = sensor_for(spec, 40, 235);
+  s.camera.width = 641;
+  const Extractor ex(s);
+  try {
+    ex.extract(frame.view());
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "camera");
+  }
+  FrameView broken = frame.view();
+  broken.stride = 10;
+  EXPECT_THROW(Extractor(sensor_for(spec, 40, 235)).extract(broken), ConfigError);
+  ExtractorOptions bad;
+  bad.max_width = 1;
+  EXPECT_THROW(Extractor(sensor_for(spec, 40, 235), bad), ConfigError);
+  EXPECT_THROW(parse_peak_selection("loudest"), ConfigError);
+  EXPECT_EQ(parse_peak_selection("farthest"), PeakSelection::Farthest);
+}
+
+TEST(Extractor, ReusesProfileCapacityAndIsDeterministic) {
+  SyntheticFrameSpec spec;
+  spec.lines = {test::wavy_ring(180.0, 2.0)};
+  const Frame frame = render_synthetic(spec);
+  const Extractor ex(sensor_for(spec, 40, 235));
+  Profile p;
+  FrameInfo info;
+  info.index = 42;
+  ex.extract(frame.view(), info, p);
+  const Peak* data = p.peaks.data();
+  const auto first = p.peaks;
+  ex.extract(frame.view(), info, p);
+  EXPECT_EQ(p.peaks.data(), data);
+  EXPECT_EQ(p.frame.index, 42U);
+  ASSERT_EQ(p.peaks.size(), first.size());
+  for (std::size_t k = 0; k < first.size(); ++k) EXPECT_EQ(p.peaks[k].radius, first[k].radius);
+}
+
+TEST(Extractor, ConcurrentCallsAndBatchAgreeWithSequential) {
+  std::vector<Frame> frames;
+  for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+    SyntheticFrameSpec spec;
+    spec.seed = seed;
+    spec.lines = {test::wavy_ring(140.0 + 15.0 * seed, 2.0)};
+    frames.push_back(render_synthetic(spec));
+  }
+  const Extractor ex(sensor_for(SyntheticFrameSpec{}, 40, 235));
+  std::vector<Profile> expected;
+  std::vector<FrameView> views;
+  for (const Frame& f : frames) {
+    expected.push_back(ex.extract(f.view()));
+    views.push_back(f.view());
+  }
+  std::vector<Profile> threaded(frames.size());
+  std::vector<std::thread> threads;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    threads.emplace_back([&, k] { ex.extract(frames[k].view(), {}, threaded[k]); });
+  }
+  for (auto& t : threads) t.join();
+
+  ThreadPool pool(3);
+  EXPECT_EQ(pool.size(), 3);
+  std::vector<Profile> batch(frames.size());
+  extract_batch(ex, views, {}, batch, pool);
+  extract_batch(ex, views, {}, batch, pool);  // the pool is reusable
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    ASSERT_EQ(threaded[k].peaks.size(), expected[k].peaks.size());
+    ASSERT_EQ(batch[k].peaks.size(), expected[k].peaks.size());
+    for (std::size_t j = 0; j < expected[k].peaks.size(); ++j) {
+      EXPECT_EQ(threaded[k].peaks[j].radius, expected[k].peaks[j].radius);
+      EXPECT_EQ(batch[k].peaks[j].radius, expected[k].peaks[j].radius);
+    }
+  }
+  std::vector<Profile> too_few(1);
+  EXPECT_THROW(extract_batch(ex, views, {}, too_few, pool), ConfigError);
+}
+
+TEST(ThreadPool, RethrowsTheFirstError) {
+  ThreadPool pool(2);
+  EXPECT_THROW(pool.parallel_for(100, [](std::size_t i) {
+    if (i == 17) throw FormatError("item 17");
+  }),
+               FormatError);
+  std::atomic<int> sum{0};
+  pool.parallel_for(10, [&](std::size_t i) { sum += static_cast<int>(i); });
+  EXPECT_EQ(sum.load(), 45);
+}
+
+}  // namespace
+}  // namespace omniprof
