@@ -4,6 +4,7 @@ add_library(omniprof_calibration STATIC
   src/mirror_center.cpp
   src/overlay.cpp
   src/param_estimation.cpp
+  src/target_edges.cpp
 )
 add_library(omniprof::calibration ALIAS omniprof_calibration)
 omniprof_target_settings(omniprof_calibration)
