@@ -5,19 +5,27 @@ add_library(omniprof_sdk STATIC
   src/cloud_pcd.cpp
   src/cloud_ply.cpp
   src/cloud_writer.cpp
+  src/color_map.cpp
   src/csv.cpp
   src/dataset_reader.cpp
   src/dataset_writer.cpp
   src/design.cpp
+  src/design_figures.cpp
+  src/design_sweep.cpp
   src/extractor.cpp
   src/extractor_batch.cpp
   src/frame.cpp
   src/frame_source.cpp
   src/image_format.cpp
   src/odometry.cpp
+  src/plot_canvas.cpp
+  src/plot_heat_map.cpp
+  src/plot_line.cpp
+  src/plot_ticks.cpp
   src/pose.cpp
   src/raw_frames.cpp
   src/reconstruction.cpp
+  src/rgb_image.cpp
   src/sensor_config.cpp
   src/sensor_model.cpp
   src/thread_pool.cpp

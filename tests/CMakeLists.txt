@@ -20,6 +20,8 @@ target_link_libraries(test_extractor PRIVATE omniprof_synthetic_frame)
 omniprof_unit_test(test_sensor_config unit/test_sensor_config.cpp)
 omniprof_unit_test(test_sensor_model unit/test_sensor_model.cpp)
 omniprof_unit_test(test_design unit/test_design.cpp)
+omniprof_unit_test(test_design_sweep unit/test_design_sweep.cpp)
+omniprof_unit_test(test_plot unit/test_plot.cpp)
 omniprof_unit_test(test_frame unit/test_frame.cpp)
 omniprof_unit_test(test_pose unit/test_pose.cpp)
 omniprof_unit_test(test_mirror_center unit/test_mirror_center.cpp)
@@ -37,6 +39,9 @@ target_link_libraries(test_target_edges PRIVATE omniprof::calibration ${OpenCV_L
 add_test(NAME cli_design COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_design -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/design.cmake)
 set_tests_properties(cli_design PROPERTIES LABELS cli)
+add_test(NAME cli_design_sweep COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_design_sweep -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/design_sweep.cmake)
+set_tests_properties(cli_design_sweep PROPERTIES LABELS cli)
 
 # A consumer project built against the installed tree with find_package(OmniProf).
 if(NOT OMNIPROF_SANITIZE)

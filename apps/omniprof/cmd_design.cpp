@@ -3,6 +3,7 @@
 
 #include "commands.hpp"
 #include "omniprof/design.hpp"
+#include "omniprof/design_figures.hpp"
 
 namespace omniprof::cli {
 namespace {
@@ -11,6 +12,7 @@ struct DesignOptions {
   DesignSpec spec;
   double frame_rate = 0;
   double depth_of_field = 0;
+  std::string sweep_dir;
   bool json = false;
 };
 
@@ -72,6 +74,8 @@ void register_design(CLI::App& app, Action& action) {
   auto* rate = cmd->add_option("--frame-rate", opts->frame_rate, "Camera frame rate, frames per second");
   auto* dof = cmd->add_option("--depth-of-field", opts->depth_of_field,
                               "Lens depth of field, metres: warn when the mirror is deeper");
+  cmd->add_option("--sweep", opts->sweep_dir,
+                  "Write DIR/error_map.png (paper Figure 5) and DIR/angle_error.png (Figure 6a)");
   cmd->add_flag("--json", opts->json, "Print one JSON object on stdout");
   cmd->callback([&action, opts, rate, dof] {
     action = [opts, rate, dof] {
@@ -80,10 +84,20 @@ void register_design(CLI::App& app, Action& action) {
       if (dof->count() > 0) spec.depth_of_field = opts->depth_of_field;
       const Design design = compute_design(spec);
       for (const auto& w : design.warnings) fmt::print(stderr, "omniprof: warning: {}\n", w);
+      std::optional<DesignFigureFiles> figures;
+      if (!opts->sweep_dir.empty()) figures = write_design_figures(sweep_design(spec), opts->sweep_dir);
       if (opts->json) {
-        print_json(to_json(design));
+        auto doc = to_json(design);
+        if (figures) {
+          doc["figures"] = {{"error_map", figures->error_map.string()},
+                            {"angle_error", figures->angle_error.string()}};
+        }
+        print_json(doc);
       } else {
         print_text(spec, design);
+        if (figures) {
+          fmt::print("\nfigures\n  {}\n  {}\n", figures->error_map.string(), figures->angle_error.string());
+        }
       }
       return 0;
     };
