@@ -30,6 +30,14 @@ add_library(omniprof_sdk STATIC
   src/sensor_model.cpp
   src/thread_pool.cpp
   src/uri.cpp
+  src/sim/frame_renderer.cpp
+  src/sim/laser_profile.cpp
+  src/sim/scene.cpp
+  src/sim/scene_library.cpp
+  src/sim/scene_truth.cpp
+  src/sim/sim_source.cpp
+  src/sim/simulation_config.cpp
+  src/sim/virtual_sensor.cpp
 )
 add_library(omniprof::sdk ALIAS omniprof_sdk)
 omniprof_target_settings(omniprof_sdk)

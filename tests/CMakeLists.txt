@@ -34,6 +34,7 @@ omniprof_unit_test(test_cloud_io unit/test_cloud_io.cpp)
 omniprof_unit_test(test_reconstruction unit/test_reconstruction.cpp)
 omniprof_unit_test(test_target_edges unit/test_target_edges.cpp)
 target_link_libraries(test_target_edges PRIVATE omniprof::calibration ${OpenCV_LIBS})
+omniprof_unit_test(test_virtual_sensor unit/test_virtual_sensor.cpp)
 
 # The CLI as a user runs it.
 add_test(NAME cli_design COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
