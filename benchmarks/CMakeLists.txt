@@ -8,3 +8,11 @@ function(omniprof_benchmark name)
 endfunction()
 
 omniprof_benchmark(bench_io bench_io.cpp)
+
+# Uses the synthetic frames of tests/support for a line of known radius.
+if(OMNIPROF_BUILD_TESTS)
+  add_executable(bench_extract bench_extract.cpp)
+  omniprof_program_settings(bench_extract)
+  target_link_libraries(bench_extract PRIVATE omniprof::sdk omniprof_synthetic_frame benchmark::benchmark
+                                        ${OpenCV_LIBS})
+endif()

@@ -13,6 +13,7 @@ add_library(omniprof_sdk STATIC
   src/design_figures.cpp
   src/design_sweep.cpp
   src/extractor.cpp
+  src/extract_baselines.cpp
   src/extractor_batch.cpp
   src/frame.cpp
   src/frame_source.cpp

@@ -1,6 +1,7 @@
 #include "omniprof/extractor.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -19,6 +20,8 @@ constexpr float kReach = 1.5F;
 constexpr float kNearCentre = 3.0F;
 // Columns per block of the candidate scan.
 constexpr int kBlock = 32;
+// Columns the scan clears with one vectorised max when they are dark, as most are.
+constexpr int kDarkBlock = 8 * kBlock;
 // Worst error of fast_atan2 (about 1e-5 rad) with a wide margin.
 constexpr float kAtanSlack = 1e-3F;
 
@@ -60,16 +63,34 @@ Reach reach_of_run(float dxa, float dxb, float dy, int rays) {
   // A horizontal run that misses the centre spans less than pi without wrapping.
   const float ta = fast_atan2(dy, dxa);
   const float tb = fast_atan2(dy, dxb);
-  const float delta = std::asin(std::min(1.0F, kReach / r_near)) + kAtanSlack;
+  // asin(x) <= x (1 + x^2 / 5) for x <= 1/2, which r_near >= 3 guarantees.
+  const float x = kReach / r_near;
+  const float delta = x * (1.0F + 0.2F * x * x) + kAtanSlack;
   const float scale = static_cast<float>(rays) / (2.0F * std::numbers::pi_v<float>);
   out.j_lo = static_cast<std::int64_t>(std::floor((std::min(ta, tb) - delta) * scale));
   out.j_hi = static_cast<std::int64_t>(std::ceil((std::max(ta, tb) + delta) * scale));
   return out;
 }
 
+// Largest of N pixels; a fixed trip count the compiler turns into packed max instructions.
+template <typename P, int N>
+P block_max(const P* p) {
+  P m = 0;
+  for (int k = 0; k < N; ++k) m = std::max(m, p[k]);
+  return m;
+}
+
+template <typename P>
+P range_max(const P* begin, const P* end) {
+  P m = 0;
+  for (const P* p = begin; p < end; ++p) m = std::max(m, *p);
+  return m;
+}
+
 // Per-thread scratch: grows to the largest configuration seen, then never allocates.
 struct Scratch {
-  std::vector<float> lo;
+  std::vector<std::uint64_t> bins;  // per in-fan ray: radial bins that may exceed the threshold
+  std::vector<float> lo;            // per in-fan ray: the nearest and farthest such sample
   std::vector<float> hi;
   std::vector<float> samples;
 };
@@ -114,6 +135,7 @@ Extractor::Extractor(const SensorConfig& sensor, ExtractorOptions options)
   const double r_top = std::min(ex.r_max, ex.r_min + corner);
   samples_ = r_top >= ex.r_min ? static_cast<int>(std::floor(r_top - ex.r_min)) + 1 : 0;
 
+  bin_samples_ = std::max(1, (samples_ + 63) / 64);
   slot_.assign(static_cast<std::size_t>(rays_total_), -1);
   for (int i = 0; i < rays_total_; ++i) {
     const double phi = model.ray_angle(i);
@@ -261,7 +283,7 @@ class RaySamples {
     a = std::max(a, k_begin_);
     b = std::min(b, k_end_ - 1);
     if (a > b) return;
-    if (lo_ > hi_) {
+    if (lo_ > hi_ || b < lo_ - 1 || a > hi_ + 1) {  // disjoint: start a new range
       fill(a, b);
       lo_ = a;
       hi_ = b;
@@ -311,11 +333,17 @@ bool measure(RaySamples<P>& ray, const Run& run, float threshold, const Extracto
   const double t = threshold;
   const double xl = run.first - 1 + (t - ray[run.first - 1]) / (ray[run.first] - ray[run.first - 1]);
   const double xr = run.last + (ray[run.last] - t) / (ray[run.last] - ray[run.last + 1]);
-  const double p = 0.5 * (run.max_first + run.max_last);
+  // Start from the middle of a flat top, or the parabola through the top three samples.
+  double p = 0.5 * (run.max_first + run.max_last);
+  if (run.max_first == run.max_last) {
+    const double y0 = ray[run.max_first - 1];
+    const double y1 = ray[run.max_first];
+    const double y2 = ray[run.max_first + 1];
+    const double curvature = y0 - 2 * y1 + y2;
+    if (curvature < 0) p += std::clamp(0.5 * (y0 - y2) / curvature, -0.5, 0.5);
+  }
   const double h = std::clamp(std::max(p - xl, xr - p), 1.0, 0.5 * opt.max_width);
   const int nb = opt.background_samples;
-  const int span = static_cast<int>(std::ceil(2 * h)) + nb + 2;
-  ray.ensure(static_cast<int>(p) - span, static_cast<int>(p) + span);
 
   double c = p;
   double s0 = 0;
@@ -326,6 +354,7 @@ bool measure(RaySamples<P>& ray, const Run& run, float threshold, const Extracto
     const double b = c + h;
     const int ka = static_cast<int>(std::ceil(a - 0.5));
     const int kb = static_cast<int>(std::floor(b + 0.5));
+    ray.ensure(ka - nb, kb + nb);
     double left = 0;
     double right = 0;
     int nl = 0;
@@ -363,7 +392,8 @@ bool measure(RaySamples<P>& ray, const Run& run, float threshold, const Extracto
     const double next = std::clamp(m1 / m0, xl, xr);
     s0 = m0;
     spread = m2;
-    const bool converged = std::abs(next - c) < 1e-4;
+    // The iteration contracts by about 5x a step, so 1e-3 leaves < 3e-4 px.
+    const bool converged = std::abs(next - c) < 1e-3;
     c = next;
     if (converged) break;
   }
@@ -383,14 +413,15 @@ void Extractor::extract_typed(const FrameView& frame, Profile& out) const {
   const std::size_t n_fan = rays_.size();
   if (n_fan == 0 || samples_ == 0) return;
   Scratch& tmp = scratch();
-  if (tmp.lo.size() < n_fan) {
+  if (tmp.bins.size() < n_fan) {
+    tmp.bins.resize(n_fan);
     tmp.lo.resize(n_fan);
     tmp.hi.resize(n_fan);
   }
   if (tmp.samples.size() < static_cast<std::size_t>(samples_)) tmp.samples.resize(static_cast<std::size_t>(samples_));
-  constexpr float kNone = std::numeric_limits<float>::infinity();
-  std::fill_n(tmp.lo.begin(), n_fan, kNone);
-  std::fill_n(tmp.hi.begin(), n_fan, -kNone);
+  std::fill_n(tmp.bins.begin(), n_fan, 0);
+  std::fill_n(tmp.lo.begin(), n_fan, static_cast<float>(samples_));
+  std::fill_n(tmp.hi.begin(), n_fan, -1.0F);
 
   const Pixels<P> px{frame.data, frame.stride, frame.width, frame.height};
   const float threshold = static_cast<float>(sensor_.extraction.threshold);
@@ -400,23 +431,33 @@ void Extractor::extract_typed(const FrameView& frame, Profile& out) const {
   const float cx = static_cast<float>(sensor_.center.x());
   const float cy = static_cast<float>(sensor_.center.y());
   const float r_min = static_cast<float>(sensor_.extraction.r_min);
+  const int bin = bin_samples_;
 
-  // 1. Candidate scan: the bright blocks of the annulus tell each ray where its samples
-  //    can exceed the threshold. Everywhere else a ray is known dark without reading it.
+  // 1. Candidate scan: the bright blocks of the annulus tell each ray which of its 64
+  //    radial bins can hold a sample above the threshold; the others are known dark
+  //    without being read.
   const auto mark = [&](const Reach& reach) {
+    const float k_lo = std::max(reach.r_lo - r_min, 0.0F);
+    const float k_hi = reach.r_hi - r_min;
+    if (k_hi < 0.0F || k_lo > static_cast<float>(samples_ - 1)) return;
+    const int b0 = static_cast<int>(k_lo) / bin;
+    const int b1 = std::min(static_cast<int>(k_hi), samples_ - 1) / bin;
+    const std::uint64_t bits = (b1 == 63 ? ~0ULL : (2ULL << b1) - 1) & ~((1ULL << b0) - 1);
+    const auto add = [&](std::size_t s) {
+      tmp.bins[s] |= bits;
+      tmp.lo[s] = std::min(tmp.lo[s], k_lo);
+      tmp.hi[s] = std::max(tmp.hi[s], k_hi);
+    };
     if (reach.all_rays || reach.j_hi - reach.j_lo + 1 >= rays_total_) {
-      for (std::size_t s = 0; s < n_fan; ++s) {
-        tmp.lo[s] = std::min(tmp.lo[s], reach.r_lo);
-        tmp.hi[s] = std::max(tmp.hi[s], reach.r_hi);
-      }
+      for (std::size_t s = 0; s < n_fan; ++s) add(s);
       return;
     }
+    const std::int64_t n = rays_total_;
+    std::int64_t i = ((reach.j_lo % n) + n) % n;
     for (std::int64_t j = reach.j_lo; j <= reach.j_hi; ++j) {
-      const std::int64_t i = ((j % rays_total_) + rays_total_) % rays_total_;
       const std::int32_t s = slot_[static_cast<std::size_t>(i)];
-      if (s < 0) continue;
-      tmp.lo[s] = std::min(tmp.lo[s], reach.r_lo);
-      tmp.hi[s] = std::max(tmp.hi[s], reach.r_hi);
+      if (s >= 0) add(static_cast<std::size_t>(s));
+      if (++i == n) i = 0;
     }
   };
   // A frame bright nearly everywhere is cheaper to sample densely than to map block by block.
@@ -427,13 +468,11 @@ void Extractor::extract_typed(const FrameView& frame, Profile& out) const {
     const float dy = static_cast<float>(span.row) - cy;
     for (int u0 = span.begin; u0 < span.end; u0 += kBlock) {
       const int u1 = std::min(u0 + kBlock, span.end);
-      P m = 0;
-      if (u1 - u0 == kBlock) {
-        for (int k = 0; k < kBlock; ++k) m = std::max(m, row[u0 + k]);
-      } else {
-        for (int u = u0; u < u1; ++u) m = std::max(m, row[u]);
+      if (u1 - u0 == kBlock && u0 + kDarkBlock <= span.end && block_max<P, kDarkBlock>(row + u0) <= level) {
+        u0 += kDarkBlock - kBlock;  // a whole dark stretch at once
+        continue;
       }
-      if (m <= level) continue;
+      if ((u1 - u0 == kBlock ? block_max<P, kBlock>(row + u0) : range_max(row + u0, row + u1)) <= level) continue;
       int first = u0;
       while (row[first] <= level) ++first;
       int last = u1 - 1;
@@ -442,22 +481,20 @@ void Extractor::extract_typed(const FrameView& frame, Profile& out) const {
       if (++bright_blocks > block_budget) break;
     }
     if (bright_blocks > block_budget) {
-      std::fill_n(tmp.lo.begin(), n_fan, -kNone);
-      std::fill_n(tmp.hi.begin(), n_fan, kNone);
+      std::fill_n(tmp.bins.begin(), n_fan, ~0ULL);
+      std::fill_n(tmp.lo.begin(), n_fan, 0.0F);
+      std::fill_n(tmp.hi.begin(), n_fan, static_cast<float>(samples_));
       break;
     }
   }
 
-  // 2. Per ray: sample the candidate interval, find the runs above the threshold, select
+  // 2. Per ray: sample the candidate bins, find the runs above the threshold, select
   //    one and measure its centre of mass.
   for (std::size_t s = 0; s < n_fan; ++s) {
-    if (!(tmp.lo[s] <= tmp.hi[s])) continue;
+    std::uint64_t bins = tmp.bins[s];
+    if (bins == 0) continue;
     const RayGeometry& g = geometry_[s];
-    const int ka = std::max(g.k_begin, static_cast<int>(std::ceil(std::max(tmp.lo[s] - r_min, -1.0F))));
-    const int kb = std::min(g.k_end - 1, static_cast<int>(std::floor(std::min(tmp.hi[s] - r_min, 1e9F))));
-    if (ka > kb) continue;
     RaySamples<P> ray(px, tmp.samples.data(), cx, cy, r_min, g.cos_phi, g.sin_phi, g.k_begin, g.k_end);
-    ray.ensure(ka, kb);
 
     Run best;
     Run current;
@@ -476,27 +513,48 @@ void Extractor::extract_typed(const FrameView& frame, Profile& out) const {
         have_best = true;
       }
     };
-    for (int k = ka; k <= kb; ++k) {
-      const float value = ray[k];
-      if (value > threshold) {
-        if (!open) {
-          current = Run{k, k, value, k, k};
-          open = true;
-        } else {
-          current.last = k;
-          if (value > current.max) {
-            current.max = value;
-            current.max_first = current.max_last = k;
-          } else if (value == current.max && current.max_last == k - 1 - gap && gap == 0) {
-            current.max_last = k;
-          }
+    int next = g.k_begin;  // first sample not yet classified
+    while (bins != 0) {
+      // One group of consecutive candidate bins; everything between groups is dark.
+      const int b0 = std::countr_zero(bins);
+      const int b1 = b0 + std::countr_one(bins >> b0);  // one past the group
+      bins = b1 >= 64 ? 0 : bins & (~0ULL << b1);
+      // The outermost groups are trimmed to the nearest and farthest marked sample.
+      const int ka = std::max({b0 * bin, g.k_begin, static_cast<int>(std::ceil(tmp.lo[s]))});
+      const int kb = std::min({b1 * bin, g.k_end, static_cast<int>(std::floor(tmp.hi[s])) + 1}) - 1;
+      if (ka > kb) continue;
+      if (ka > next && open) {
+        gap += ka - next;
+        if (gap >= options_.min_separation) {
+          close(current);
+          open = false;
+          gap = 0;
         }
-        gap = 0;
-      } else if (open && ++gap >= options_.min_separation) {
-        close(current);
-        open = false;
-        gap = 0;
       }
+      ray.ensure(ka, kb);
+      for (int k = ka; k <= kb; ++k) {
+        const float value = ray[k];
+        if (value > threshold) {
+          if (!open) {
+            current = Run{k, k, value, k, k};
+            open = true;
+          } else {
+            current.last = k;
+            if (value > current.max) {
+              current.max = value;
+              current.max_first = current.max_last = k;
+            } else if (value == current.max && current.max_last == k - 1 && gap == 0) {
+              current.max_last = k;
+            }
+          }
+          gap = 0;
+        } else if (open && ++gap >= options_.min_separation) {
+          close(current);
+          open = false;
+          gap = 0;
+        }
+      }
+      next = kb + 1;
     }
     if (open) close(current);
     if (!have_best) continue;

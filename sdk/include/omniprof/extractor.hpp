@@ -69,6 +69,7 @@ class Extractor {
   ExtractorOptions options_;
   int rays_total_ = 0;
   int samples_ = 0;
+  int bin_samples_ = 1;                  // samples per bit of the per-ray candidate mask
   std::vector<std::int32_t> rays_;       // in-fan ray indices
   std::vector<RayGeometry> geometry_;    // parallel to rays_
   std::vector<std::int32_t> slot_;       // ray index -> position in rays_, or -1

@@ -1,0 +1,145 @@
+// Radial peak extraction on a full camera frame (2320 x 1728 Mono8, a 270-degree line):
+// (a) one plain read pass (the memory floor), (b) the OpenCV way done well, (c) the
+// Extractor on one thread, (d) batches on a thread pool. Prints the ratios at the end.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <numbers>
+#include <opencv2/core.hpp>
+#include <string>
+
+#include "omniprof/extract_baselines.hpp"
+#include "omniprof/extract_batch.hpp"
+#include "omniprof/extractor.hpp"
+#include "synthetic_frame.hpp"
+
+using namespace omniprof;
+
+namespace {
+
+struct Scene {
+  SensorConfig sensor = default_sensor_config(2320, 1728);
+  test::RingLine line = test::wavy_ring(520.0, 2.0);
+  std::vector<Frame> frames;
+
+  Scene() {
+    for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+      test::SyntheticFrameSpec spec;
+      spec.width = sensor.camera.width;
+      spec.height = sensor.camera.height;
+      spec.cx = sensor.center.x();
+      spec.cy = sensor.center.y();
+      spec.seed = seed;
+      spec.lines = {line};
+      spec.spot_radius = 40;  // the lens' self-reflection inside r_min
+      spec.spot_level = 200;
+      frames.push_back(test::render_synthetic(spec));
+    }
+  }
+};
+
+const Scene& scene() {
+  static const Scene s;
+  return s;
+}
+
+double mean_abs_error(const Profile& p) {
+  double sum = 0;
+  for (const Peak& k : p.peaks) sum += std::abs(k.radius - scene().line.radius(2 * std::numbers::pi * k.ray / p.rays_total));
+  return p.peaks.empty() ? 0.0 : sum / p.peaks.size();
+}
+
+void BM_MemoryFloor(benchmark::State& state) {
+  const FrameView view = scene().frames[0].view();
+  for (auto _ : state) benchmark::DoNotOptimize(read_pass(view));
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_OpenCvRemap(benchmark::State& state) {
+  RemapExtractor remap(scene().sensor);
+  Profile out;
+  const FrameView view = scene().frames[0].view();
+  for (auto _ : state) {
+    remap.extract(view, out);
+    benchmark::DoNotOptimize(out.peaks.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["peaks"] = static_cast<double>(out.peaks.size());
+  state.counters["mean_abs_err_px"] = mean_abs_error(out);
+}
+
+void BM_Extractor(benchmark::State& state) {
+  const Extractor ex(scene().sensor);
+  Profile out;
+  const FrameView view = scene().frames[0].view();
+  for (auto _ : state) {
+    ex.extract(view, {}, out);
+    benchmark::DoNotOptimize(out.peaks.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["peaks"] = static_cast<double>(out.peaks.size());
+  state.counters["mean_abs_err_px"] = mean_abs_error(out);
+}
+
+void BM_ExtractBatch(benchmark::State& state) {
+  const Extractor ex(scene().sensor);
+  ThreadPool pool(static_cast<int>(state.range(0)));
+  std::vector<FrameView> views;
+  for (int k = 0; k < 16; ++k) views.push_back(scene().frames[static_cast<std::size_t>(k) % 4].view());
+  std::vector<Profile> out(views.size());
+  for (auto _ : state) {
+    extract_batch(ex, views, {}, out, pool);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(views.size()));
+}
+
+BENCHMARK(BM_MemoryFloor)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OpenCvRemap)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Extractor)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ExtractBatch)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Collects frames per second by benchmark name to print the ratios after the table.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& run : runs) {
+      const auto it = run.counters.find("items_per_second");
+      if (it != run.counters.end() && run.run_type == Run::RT_Iteration) fps_[run.benchmark_name()] = it->second;
+    }
+  }
+  void print_ratios() const {
+    const auto get = [&](const std::string& name) {
+      const auto it = fps_.find(name);
+      return it == fps_.end() ? 0.0 : it->second.value;
+    };
+    const double ours = get("BM_Extractor");
+    if (ours <= 0) return;
+    std::printf("\nframes per second: ours %.0f, OpenCV way %.0f, memory floor %.0f\n", ours, get("BM_OpenCvRemap"),
+                get("BM_MemoryFloor"));
+    if (get("BM_OpenCvRemap") > 0) std::printf("ours / OpenCV way: %.2fx faster\n", ours / get("BM_OpenCvRemap"));
+    if (get("BM_MemoryFloor") > 0) std::printf("ours / memory floor: %.2fx the time of one read pass\n", get("BM_MemoryFloor") / ours);
+    const double t1 = get("BM_ExtractBatch/1/real_time");
+    const double t2 = get("BM_ExtractBatch/2/real_time");
+    if (t1 > 0 && t2 > 0) std::printf("batch: 1 thread %.0f fps, 2 threads %.0f fps (%.2fx)\n", t1, t2, t2 / t1);
+  }
+
+ private:
+  std::map<std::string, benchmark::Counter> fps_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cv::setNumThreads(1);  // single-thread comparison: OpenCV would otherwise parallelise remap
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  reporter.print_ratios();
+  benchmark::Shutdown();
+  return 0;
+}
