@@ -80,3 +80,18 @@ omniprof_unit_test(test_laser_signals unit/test_laser_signals.cpp)
 target_link_libraries(test_laser_signals PRIVATE omniprof_test_support)
 target_compile_definitions(test_laser_signals PRIVATE LASER_SESSION_CHILD="$<TARGET_FILE:laser_session_child>")
 add_dependencies(test_laser_signals laser_session_child)
+
+omniprof_unit_test(test_pose_wire unit/test_pose_wire.cpp)
+target_link_libraries(test_pose_wire PRIVATE omniprof::odometry)
+omniprof_unit_test(test_pose_buffer unit/test_pose_buffer.cpp)
+target_link_libraries(test_pose_buffer PRIVATE omniprof::odometry)
+omniprof_unit_test(test_odometry_sources unit/test_odometry_sources.cpp)
+target_link_libraries(test_odometry_sources PRIVATE omniprof::odometry)
+
+# Socket tests run in a network namespace of their own (support/netns_run.sh),
+# so they are one CTest entry each rather than discovered test by test.
+add_executable(test_odometry_net integration/test_odometry_net.cpp)
+omniprof_program_settings(test_odometry_net)
+target_link_libraries(test_odometry_net PRIVATE omniprof::odometry Boost::headers GTest::gtest_main)
+add_test(NAME odometry_net COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh $<TARGET_FILE:test_odometry_net>)
+set_tests_properties(odometry_net PROPERTIES LABELS integration TIMEOUT 300)

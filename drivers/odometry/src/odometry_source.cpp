@@ -1,0 +1,90 @@
+#include "omniprof/odometry/odometry_source.hpp"
+
+#include <time.h>
+
+namespace omniprof {
+
+std::int64_t host_now_ns() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+OdometrySource::OdometrySource(OdometryConfig config)
+    : config_(config), buffer_(config.buffer), clock_(config.clock) {}
+
+OdometryHealth OdometrySource::health() const {
+  OdometryHealth h;
+  h.buffer = buffer_.counters();
+  const std::lock_guard lock(mutex_);
+  h.connected = connected_;
+  h.decoder = decoder_;
+  h.reconnects = reconnects_;
+  h.clock_offset_ns = config_.clock_mode == ClockMode::Host ? std::optional<std::int64_t>(0) : clock_.offset_ns();
+  h.last_receive_ns = last_receive_ns_;
+  h.last_error = last_error_;
+  return h;
+}
+
+PoseMatch OdometrySource::match_host_time(std::int64_t host_ns) {
+  std::optional<std::int64_t> offset = 0;
+  if (config_.clock_mode == ClockMode::Estimate) {
+    const std::lock_guard lock(mutex_);
+    offset = clock_.offset_ns();
+  }
+  // Without a clock offset no sample can be placed on the frame's time line.
+  if (!offset) return {MatchStatus::NotYet, Eigen::Isometry3d::Identity(), -1, -1};
+  return buffer_.match(host_ns - *offset);
+}
+
+bool OdometrySource::wait_until(const std::function<bool(const OdometryHealth&)>& condition,
+                                std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    // The generation taken before evaluating makes a change during the
+    // evaluation wake the wait below instead of being lost.
+    const std::uint64_t seen = generation_;
+    lock.unlock();
+    if (condition(health())) return true;
+    lock.lock();
+    if (!changed_.wait_until(lock, deadline, [&] { return generation_ != seen; })) {
+      lock.unlock();
+      return condition(health());
+    }
+  }
+}
+
+void OdometrySource::ingest(const PoseSample& sample, std::int64_t host_receive_ns) {
+  buffer_.push(sample);
+  {
+    const std::lock_guard lock(mutex_);
+    if (config_.clock_mode == ClockMode::Estimate) clock_.add(sample.timestamp_ns, host_receive_ns);
+    last_receive_ns_ = host_receive_ns;
+    ++generation_;
+  }
+  changed_.notify_all();
+}
+
+void OdometrySource::set_connected(bool connected, const std::string& error) {
+  {
+    const std::lock_guard lock(mutex_);
+    if (connected && !connected_ && ever_connected_) ++reconnects_;
+    if (connected) ever_connected_ = true;
+    connected_ = connected;
+    if (!error.empty()) last_error_ = error;
+    ++generation_;
+  }
+  changed_.notify_all();
+}
+
+void OdometrySource::set_decoder_counters(const DecoderCounters& counters) {
+  {
+    const std::lock_guard lock(mutex_);
+    decoder_ = counters;
+    ++generation_;
+  }
+  changed_.notify_all();
+}
+
+}  // namespace omniprof

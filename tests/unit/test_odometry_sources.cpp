@@ -1,0 +1,95 @@
+// Odometry sources that need no network: the serial encoder on a
+// pseudo-terminal, odometry.csv, and the URI forms.
+#include <gtest/gtest.h>
+#include <pty.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <array>
+#include <filesystem>
+
+#include "omniprof/errors.hpp"
+#include "omniprof/odometry.hpp"
+#include "omniprof/odometry/open_odometry.hpp"
+#include "omniprof/odometry/serial_encoder_source.hpp"
+
+using namespace omniprof;
+using namespace std::chrono_literals;
+
+TEST(EncoderLine, Parses) {
+  EXPECT_EQ(parse_encoder_line("1234")->ticks, 1234);
+  EXPECT_FALSE(parse_encoder_line("1234")->timestamp_ns.has_value());
+  const auto stamped = parse_encoder_line("99, -5");
+  ASSERT_TRUE(stamped.has_value());
+  EXPECT_EQ(*stamped->timestamp_ns, 99);
+  EXPECT_EQ(stamped->ticks, -5);
+  EXPECT_FALSE(parse_encoder_line("").has_value());
+  EXPECT_FALSE(parse_encoder_line("12a").has_value());
+  EXPECT_FALSE(parse_encoder_line("1,2,3").has_value());
+  EXPECT_FALSE(parse_encoder_line("1.5").has_value());
+}
+
+TEST(SerialEncoderSource, TicksBecomeDistanceAlongTheTrack) {
+  termios raw{};
+  cfmakeraw(&raw);
+  int master = -1;
+  int slave = -1;
+  std::array<char, 128> name{};
+  ASSERT_EQ(::openpty(&master, &slave, name.data(), &raw, nullptr), 0);
+  SerialEncoderConfig encoder;
+  encoder.line.path = name.data();
+  encoder.mm_per_tick = 0.5;
+  encoder.axis = -Eigen::Vector3d::UnitY();
+  OdometryConfig config;
+  config.clock_mode = ClockMode::Host;
+  SerialEncoderSource source(encoder, config);
+  const std::string lines = "1000,0\n2000,400\nbogus\n3000,800\n";
+  ASSERT_EQ(::write(master, lines.data(), lines.size()), static_cast<ssize_t>(lines.size()));
+  ASSERT_TRUE(source.wait_until([](const OdometryHealth& h) { return h.buffer.accepted == 3 && h.decoder.malformed == 1; }, 10s));
+  EXPECT_EQ(*source.latest_ticks(), 800);
+  const PoseMatch m = source.match_host_time(2500);
+  ASSERT_EQ(m.status, MatchStatus::Matched);
+  EXPECT_TRUE(m.pose.translation().isApprox(Eigen::Vector3d(0, -0.3, 0)));  // 600 ticks * 0.5 mm
+  ::close(master);  // the counter is unplugged
+  ASSERT_TRUE(source.wait_until([](const OdometryHealth& h) { return !h.connected && !h.last_error.empty(); }, 10s));
+  ::close(slave);
+}
+
+TEST(SerialEncoderSource, NeedsACalibration) {
+  SerialEncoderConfig encoder;
+  encoder.line.path = "/dev/null";
+  EXPECT_THROW(SerialEncoderSource source(encoder), ConfigError);
+  EXPECT_THROW(open_odometry("serial:/dev/ttyS99?mm_per_tick=0"), ConfigError);
+  EXPECT_THROW(open_odometry("serial:/dev/ttyS99?mm_per_tick=1&axis=w"), ConfigError);
+}
+
+TEST(CsvOdometrySource, ServesTheFile) {
+  const auto path = std::filesystem::temp_directory_path() / ("odometry_source_" + std::to_string(::getpid()) + ".csv");
+  std::vector<PoseSample> samples(3);
+  for (int i = 0; i < 3; ++i) {
+    samples[i].timestamp_ns = i * 10'000'000;
+    samples[i].position.x() = i;
+  }
+  write_odometry_csv(path, samples);
+  auto source = open_odometry("csv:" + path.string() + "?sync_ms=4");
+  EXPECT_EQ(source->health().buffer.accepted, 3u);
+  EXPECT_TRUE(source->health().connected);
+  const PoseMatch on_sample = source->match_host_time(10'000'000);
+  ASSERT_EQ(on_sample.status, MatchStatus::Matched);
+  EXPECT_DOUBLE_EQ(on_sample.pose.translation().x(), 1.0);
+  EXPECT_EQ(source->match_host_time(5'000'000).status, MatchStatus::Unsynchronised);  // 5 ms > T_s = 4 ms
+  EXPECT_EQ(source->match_host_time(25'000'000).status, MatchStatus::NotYet);
+  std::filesystem::remove(path);
+  EXPECT_THROW(open_odometry("csv:" + path.string()), IoError);
+}
+
+TEST(OpenOdometry, RejectsBadUris) {
+  EXPECT_THROW(open_odometry("tcp://127.0.0.1"), ConfigError);
+  EXPECT_THROW(open_odometry("tcp://:5000"), ConfigError);
+  EXPECT_THROW(open_odometry("tcp://127.0.0.1:99999"), ConfigError);
+  EXPECT_THROW(open_odometry("tcp://127.0.0.1:5000?format=xml"), ConfigError);
+  EXPECT_THROW(open_odometry("tcp://127.0.0.1:5000?clock=sundial"), ConfigError);
+  EXPECT_THROW(open_odometry("tcp://127.0.0.1:5000?sync_ms=soon"), ConfigError);
+  EXPECT_THROW(open_odometry("carrier-pigeon:coop"), ConfigError);
+  EXPECT_THROW(open_odometry("odometry"), ConfigError);
+}
