@@ -5,6 +5,7 @@ add_library(omniprof_sdk STATIC
   src/cloud_pcd.cpp
   src/cloud_ply.cpp
   src/cloud_writer.cpp
+  src/cloud_view.cpp
   src/color_map.cpp
   src/csv.cpp
   src/dataset_reader.cpp
