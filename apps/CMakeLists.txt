@@ -3,6 +3,7 @@ find_package(CLI11 REQUIRED)
 add_executable(omniprof
   omniprof/main.cpp
   omniprof/cmd_design.cpp
+  omniprof/cmd_simulate.cpp
 )
 omniprof_target_settings(omniprof)
 target_link_libraries(omniprof PRIVATE omniprof::sdk CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)

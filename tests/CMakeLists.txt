@@ -41,6 +41,9 @@ omniprof_unit_test(test_virtual_sensor unit/test_virtual_sensor.cpp)
 add_test(NAME cli_design COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_design -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/design.cmake)
 set_tests_properties(cli_design PROPERTIES LABELS cli)
+add_test(NAME cli_simulate COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_simulate -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate.cmake)
+set_tests_properties(cli_simulate PROPERTIES LABELS cli)
 add_test(NAME cli_design_sweep COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_design_sweep -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/design_sweep.cmake)
 set_tests_properties(cli_design_sweep PROPERTIES LABELS cli)

@@ -75,6 +75,8 @@ VirtualSensor::VirtualSensor(SimulationConfig config) : impl_(std::make_unique<I
   const double scale = ((1 << c.render.bit_depth) - 1) / 255.0;
   m.nominal.extraction.threshold = c.sensor.extraction.threshold * scale;
   m.truth.extraction.threshold = m.nominal.extraction.threshold;
+  m.nominal.camera.bit_depth = c.render.bit_depth;
+  m.truth.camera.bit_depth = c.render.bit_depth;
   if (m.moving) {
     m.nominal.mount = sim::drive_mount(c.drive);
     m.truth.mount = m.nominal.mount;
