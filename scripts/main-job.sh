@@ -7,4 +7,4 @@ bash "$root/scripts/build.sh" "$root/build"
 out=${OMNIPROF_OUT:-$root/out}
 mkdir -p "$out"
 "$root/build/apps/omniprof" design --max-range 3 --max-error 0.01 --width 2320 --height 1728 \
-  --pixel-size 7e-6 --magnification 0.75 --frame-rate 25
+  --pixel-size 7e-6 --magnification 0.75 --frame-rate 25 --sweep "$out/design"

@@ -57,7 +57,8 @@ Design compute_design(const DesignSpec& s) {
     throw ConfigError("max-error", "no mirror reaches " + std::to_string(e * 1e3) + " mm at " +
                                        std::to_string(d) + " m with this camera and lens: relax --max-error "
                                        "above " + std::to_string(needed * 1e3) +
-                                       " mm, shorten --max-range, or use more pixels or a lower magnification");
+                                       " mm, shorten --max-range, or use a camera with more pixels (the limit is "
+                                       "sqrt(2) d_MAX / min(W, H), whatever the lens)");
   }
   const double a = std::sqrt(numerator / (h * (h + diag) * (h * e + diag * (d + e))));
   // Eq. 14.
@@ -87,7 +88,8 @@ Design compute_design(const DesignSpec& s) {
                            " mm deep, more than the lens depth of field (" +
                            std::to_string(*s.depth_of_field * 1e3) +
                            " mm): the rim or the centre will be out of focus (paper Section 3.1); "
-                           "a lower magnification gives a flatter mirror");
+                           "a higher magnification (a smaller mirror) gives a shallower one, as does a "
+                           "smaller --max-error at the cost of a longer baseline");
   }
   return out;
 }
