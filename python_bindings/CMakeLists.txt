@@ -11,6 +11,9 @@ pybind11_add_module(omniprof_python MODULE NO_EXTRAS
   src/bind_errors.cpp
   src/bind_sensor.cpp
   src/bind_design.cpp
+  src/bind_sources.cpp
+  src/bind_dataset.cpp
+  src/bind_cloud.cpp
 )
 set_target_properties(omniprof_python PROPERTIES OUTPUT_NAME omniprof
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -9,5 +9,8 @@ namespace py = pybind11;
 void bind_errors(py::module_& m);
 void bind_sensor(py::module_& m);
 void bind_design(py::module_& m);
+void bind_sources(py::module_& m);
+void bind_dataset(py::module_& m);
+void bind_cloud(py::module_& m);
 
 }  // namespace omniprof::python

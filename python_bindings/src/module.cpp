@@ -1,4 +1,5 @@
 #include "bindings.hpp"
+#include "omniprof/dataset_reader.hpp"
 
 PYBIND11_MODULE(omniprof, m) {
   m.doc() =
@@ -8,4 +9,8 @@ PYBIND11_MODULE(omniprof, m) {
   omniprof::python::bind_errors(m);
   omniprof::python::bind_sensor(m);
   omniprof::python::bind_design(m);
+  omniprof::python::bind_sources(m);
+  omniprof::python::bind_dataset(m);
+  omniprof::python::bind_cloud(m);
+  omniprof::register_replay_source();
 }

@@ -50,3 +50,54 @@ inline DoubleArray require_rows(const py::object& x, py::ssize_t k, const char* 
 }
 
 }  // namespace omniprof::python
+
+#include "omniprof/frame.hpp"
+
+namespace omniprof::python {
+
+/// A 2-D uint8/uint16 numpy image as a FrameView over the same memory (no copy).
+/// Row strides of any size are fine; an image whose pixels are not adjacent within a
+/// row (a column-strided view) is copied into `scratch` first, since FrameView has no
+/// column stride. Raises TypeError for another dtype, ValueError for another shape.
+inline FrameView image_view(const py::array& image, int bit_depth, py::array& scratch) {
+  const bool u8 = py::isinstance<py::array_t<std::uint8_t>>(image);
+  const bool u16 = py::isinstance<py::array_t<std::uint16_t>>(image);
+  if (!u8 && !u16) {
+    throw py::type_error("image: expected a uint8 or uint16 array, got dtype " +
+                         py::str(image.dtype()).cast<std::string>());
+  }
+  if (image.ndim() != 2) {
+    throw py::value_error("image: expected a 2-D (height, width) array, got " + std::to_string(image.ndim()) +
+                          " dimensions");
+  }
+  py::array source = image;
+  if (image.strides(1) != image.itemsize() || image.strides(0) < image.shape(1) * image.itemsize()) {
+    scratch = py::array(image.dtype(), {image.shape(0), image.shape(1)});
+    scratch[py::slice(0, image.shape(0), 1)] = image;
+    source = scratch;
+  }
+  FrameView v;
+  v.data = static_cast<const std::uint8_t*>(source.data());
+  v.width = static_cast<int>(source.shape(1));
+  v.height = static_cast<int>(source.shape(0));
+  v.stride = source.strides(0);
+  v.format = u8 ? PixelFormat::Mono8 : PixelFormat::Mono16;
+  v.bit_depth = u8 ? 8 : (bit_depth > 8 ? bit_depth : 16);
+  validate(v);
+  return v;
+}
+
+/// A numpy array over `view`'s pixels whose base object `owner` keeps them alive.
+inline py::array view_array(const FrameView& view, const py::object& owner) {
+  const auto h = static_cast<py::ssize_t>(view.height);
+  const auto w = static_cast<py::ssize_t>(view.width);
+  const auto item = static_cast<py::ssize_t>(view.bytes_per_pixel());
+  const py::dtype dtype = view.format == PixelFormat::Mono8 ? py::dtype::of<std::uint8_t>()
+                                                            : py::dtype::of<std::uint16_t>();
+  py::array out(dtype, {h, w}, {static_cast<py::ssize_t>(view.stride), item}, view.data, owner);
+  // Read-only: the pixels belong to a camera or decode buffer.
+  py::detail::array_proxy(out.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return out;
+}
+
+}  // namespace omniprof::python

@@ -1,0 +1,141 @@
+// Profiles, reconstruction and point-cloud files as numpy structured arrays.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include "bindings.hpp"
+#include "numpy_util.hpp"
+#include "omniprof/cloud_reader.hpp"
+#include "omniprof/cloud_writer.hpp"
+#include "omniprof/profile.hpp"
+#include "omniprof/reconstruction.hpp"
+
+namespace omniprof::python {
+
+py::array_t<Peak> peaks_array(const Profile& p) {
+  py::array_t<Peak> out(static_cast<py::ssize_t>(p.peaks.size()));
+  std::copy(p.peaks.begin(), p.peaks.end(), out.mutable_data());
+  return out;
+}
+
+namespace {
+
+py::array_t<CloudPoint> points_array(const std::vector<CloudPoint>& points) {
+  py::array_t<CloudPoint> out(static_cast<py::ssize_t>(points.size()));
+  std::copy(points.begin(), points.end(), out.mutable_data());
+  return out;
+}
+
+// A structured CloudPoint array, or an (N, 3) array of coordinates with the other fields zero.
+std::vector<CloudPoint> points_from(const py::array& a) {
+  if (py::isinstance<py::array_t<CloudPoint>>(a) && a.dtype().is(py::dtype::of<CloudPoint>())) {
+    const auto typed = py::array_t<CloudPoint, py::array::c_style | py::array::forcecast>::ensure(a);
+    return {typed.data(), typed.data() + typed.size()};
+  }
+  const DoubleArray xyz = require_rows(a, 3, "points");
+  std::vector<CloudPoint> out(static_cast<std::size_t>(xyz.shape(0)));
+  auto r = xyz.unchecked<2>();
+  for (py::ssize_t i = 0; i < xyz.shape(0); ++i) {
+    auto& p = out[static_cast<std::size_t>(i)];
+    p.x = static_cast<float>(r(i, 0));
+    p.y = static_cast<float>(r(i, 1));
+    p.z = static_cast<float>(r(i, 2));
+  }
+  return out;
+}
+
+// Lets Python end a writer (commit or discard) before the object is collected.
+struct WriterHandle {
+  std::unique_ptr<CloudWriter> writer;
+  CloudWriter& get() {
+    if (!writer) throw py::value_error("the cloud writer is already committed or discarded");
+    return *writer;
+  }
+};
+
+}  // namespace
+
+void bind_cloud(py::module_& m) {
+  PYBIND11_NUMPY_DTYPE(CloudPoint, x, y, z, intensity, ray, frame, range_sigma);
+  PYBIND11_NUMPY_DTYPE(Peak, ray, radius, intensity, width, sum, sigma, saturated, ambiguous);
+  m.attr("point_dtype") = py::dtype::of<CloudPoint>();
+  m.attr("peak_dtype") = py::dtype::of<Peak>();
+
+  py::class_<Profile>(m, "Profile", R"(One frame's peaks, at most one per ray.
+
+`peaks` is a structured array (ray, radius [px], intensity, width [px], sum, sigma [px],
+saturated, ambiguous).)")
+      .def(py::init<>())
+      .def_property_readonly("peaks", &peaks_array)
+      .def_property_readonly("index", [](const Profile& p) { return p.frame.index; })
+      .def_property_readonly("timestamp_ns", [](const Profile& p) { return p.frame.device_timestamp_ns; })
+      .def_readonly("rays_total", &Profile::rays_total)
+      .def_readonly("rays_in_fan", &Profile::rays_in_fan)
+      .def_readonly("rays_with_peak", &Profile::rays_with_peak)
+      .def_readonly("rays_without_peak", &Profile::rays_without_peak)
+      .def_readonly("saturated", &Profile::saturated)
+      .def_readonly("ambiguous", &Profile::ambiguous)
+      .def("__len__", [](const Profile& p) { return p.peaks.size(); });
+
+  py::class_<Reconstructor>(m, "Reconstructor", R"(Profile -> points (eq. 6, then T_world_base * T_base_sensor).
+
+max_range_sigma (m) drops points whose predicted range uncertainty exceeds it.)")
+      .def(py::init([](const SensorConfig& sensor, double max_range_sigma) {
+             return std::make_unique<Reconstructor>(sensor, ReconstructionOptions{max_range_sigma});
+           }),
+           py::arg("sensor"), py::arg("max_range_sigma") = std::numeric_limits<double>::infinity())
+      .def(
+          "to_sensor",
+          [](const Reconstructor& r, const Profile& p) {
+            std::vector<CloudPoint> out;
+            r.to_sensor(p, out);
+            return points_array(out);
+          },
+          py::arg("profile"), "Sensor-frame points of a profile (structured point_dtype array).")
+      .def(
+          "to_world",
+          [](const Reconstructor& r, const Profile& p, const Eigen::Matrix4d& world_base) {
+            std::vector<CloudPoint> out;
+            Eigen::Isometry3d t;
+            t.matrix() = world_base;
+            r.to_world(p, t, out);
+            return points_array(out);
+          },
+          py::arg("profile"), py::arg("world_base") = Eigen::Matrix4d::Identity(),
+          "World points through T_world_base (4 x 4) and the sensor's mount.");
+
+  py::class_<WriterHandle>(m, "CloudWriter", R"(Streaming OBJ/PLY/PCD writer chosen by extension.
+
+Nothing appears under the requested name until commit() (or a clean exit of the
+`with` block); an exception in the block, or discard(), removes the temporary file.)")
+      .def("write", [](WriterHandle& h, const py::array& points) {
+        const auto pts = points_from(points);
+        CloudWriter& w = h.get();
+        py::gil_scoped_release release;
+        w.write(pts);
+      }, py::arg("points"))
+      .def("commit", [](WriterHandle& h) {
+        h.get().commit();
+        h.writer.reset();
+      })
+      .def("discard", [](WriterHandle& h) { h.writer.reset(); })
+      .def_property_readonly("points", [](WriterHandle& h) { return h.get().points(); })
+      .def("__enter__", [](WriterHandle& h) -> WriterHandle& { return h; }, py::return_value_policy::reference)
+      .def("__exit__", [](WriterHandle& h, const py::object& type, const py::args&) {
+        if (type.is_none() && h.writer) h.writer->commit();
+        h.writer.reset();
+      });
+  m.def("open_cloud_writer", [](const std::filesystem::path& p) { return WriterHandle{open_cloud_writer(p)}; },
+        py::arg("path"));
+  m.def("write_cloud", [](const std::filesystem::path& path, const py::array& points) {
+    const auto pts = points_from(points);
+    auto w = open_cloud_writer(path);
+    w->write(pts);
+    w->commit();
+  }, py::arg("path"), py::arg("points"), "Writes a whole cloud (.obj, .ply, .pcd) atomically.");
+  m.def("read_cloud", [](const std::filesystem::path& p) { return points_array(read_cloud(p)); }, py::arg("path"),
+        "Reads an OBJ/PLY/PCD cloud into a point_dtype structured array.");
+}
+
+}  // namespace omniprof::python

@@ -1,0 +1,132 @@
+// Datasets (CONTRACT section 3), odometry and pose interpolation.
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include "bindings.hpp"
+#include "numpy_util.hpp"
+#include "omniprof/dataset_reader.hpp"
+#include "omniprof/dataset_writer.hpp"
+#include "omniprof/odometry.hpp"
+#include "omniprof/pose.hpp"
+
+namespace omniprof::python {
+namespace {
+
+// (N, 8) rows timestamp_ns, x, y, z, qw, qx, qy, qz <-> samples.
+std::vector<PoseSample> samples_from(const py::object& rows) {
+  const DoubleArray a = require_rows(rows, 8, "odometry");
+  std::vector<PoseSample> out(static_cast<std::size_t>(a.shape(0)));
+  auto r = a.unchecked<2>();
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) {
+    auto& s = out[static_cast<std::size_t>(i)];
+    s.timestamp_ns = static_cast<std::int64_t>(r(i, 0));
+    s.position = {r(i, 1), r(i, 2), r(i, 3)};
+    s.rotation = Eigen::Quaterniond(r(i, 4), r(i, 5), r(i, 6), r(i, 7));
+  }
+  return out;
+}
+
+DoubleArray rows_from(const std::vector<PoseSample>& samples) {
+  DoubleArray out({static_cast<py::ssize_t>(samples.size()), py::ssize_t{8}});
+  auto w = out.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < out.shape(0); ++i) {
+    const auto& s = samples[static_cast<std::size_t>(i)];
+    const double row[8] = {static_cast<double>(s.timestamp_ns), s.position.x(), s.position.y(), s.position.z(),
+                           s.rotation.w(), s.rotation.x(), s.rotation.y(), s.rotation.z()};
+    for (py::ssize_t j = 0; j < 8; ++j) w(i, j) = row[j];
+  }
+  return out;
+}
+
+}  // namespace
+
+void bind_dataset(py::module_& m) {
+  py::class_<DatasetReader, FrameSource>(m, "DatasetReader", R"(A recorded dataset: random access and replay.
+
+len(reader) frames; reader.read(k) decodes frame k into a new numpy array;
+iterating gives zero-copy Frames in order.)")
+      .def(py::init([](const std::filesystem::path& dir, std::optional<std::filesystem::path> sensor) {
+             return std::make_unique<DatasetReader>(dir, DatasetReaderOptions{sensor});
+           }),
+           py::arg("path"), py::arg("sensor") = py::none())
+      .def("__len__", &DatasetReader::size)
+      .def_property_readonly("path", &DatasetReader::path)
+      .def_property_readonly("odometry", [](const DatasetReader& r) { return rows_from(r.odometry()); },
+                             "(N, 8) array: timestamp_ns, x, y, z, qw, qx, qy, qz")
+      .def("timestamp_ns", [](const DatasetReader& r, std::size_t k) {
+        if (k >= r.size()) throw py::index_error("frame index out of range");
+        return r.info(k).device_timestamp_ns;
+      })
+      .def(
+          "read",
+          [](const DatasetReader& r, std::size_t k) {
+            if (k >= r.size()) throw py::index_error("frame index out of range");
+            DecodeBuffer buffer;
+            FrameView view;
+            {
+              py::gil_scoped_release release;
+              view = r.read(k, buffer);
+            }
+            // No base object: numpy copies the pixels out of the scratch buffer.
+            const py::dtype dtype = view.format == PixelFormat::Mono8 ? py::dtype::of<std::uint8_t>()
+                                                                      : py::dtype::of<std::uint16_t>();
+            return py::array(dtype, {view.height, view.width},
+                             {static_cast<py::ssize_t>(view.stride), static_cast<py::ssize_t>(view.bytes_per_pixel())},
+                             view.data);
+          },
+          py::arg("k"), "Decodes frame k (a copy the caller owns).");
+
+  py::class_<DatasetWriter>(m, "DatasetWriter", R"(Writes a dataset folder (CONTRACT section 3).
+
+format: "png", "pgm", "tiff" or "raw" (the fast frames.raw container). Use as a
+context manager or call close(); every file is consistent after each frame.)")
+      .def(py::init([](const std::filesystem::path& dir, const SensorConfig& sensor, const std::string& format,
+                       bool overwrite) {
+             DatasetWriterOptions o;
+             o.format = parse_image_format(format);
+             o.overwrite = overwrite;
+             return std::make_unique<DatasetWriter>(dir, sensor, o);
+           }),
+           py::arg("path"), py::arg("sensor"), py::arg("format") = "png", py::arg("overwrite") = false)
+      .def(
+          "write_frame",
+          [](DatasetWriter& w, const py::array& image, std::uint64_t index, std::int64_t timestamp_ns,
+             int bit_depth) {
+            py::array scratch;
+            const FrameView view = image_view(image, bit_depth ? bit_depth : w.sensor().camera.bit_depth, scratch);
+            FrameInfo info;
+            info.index = index;
+            info.device_timestamp_ns = timestamp_ns;
+            info.host_timestamp_ns = timestamp_ns;
+            py::gil_scoped_release release;
+            w.write_frame(view, info);
+          },
+          py::arg("image"), py::arg("index"), py::arg("timestamp_ns"), py::arg("bit_depth") = 0)
+      .def("write_odometry", [](DatasetWriter& w, const py::object& rows) { w.write_odometry(samples_from(rows)); },
+           py::arg("rows"), "(N, 8) array: timestamp_ns, x, y, z, qw, qx, qy, qz")
+      .def("close", &DatasetWriter::close)
+      .def_property_readonly("frames_written", &DatasetWriter::frames_written)
+      .def("__enter__", [](DatasetWriter& w) -> DatasetWriter& { return w; }, py::return_value_policy::reference)
+      .def("__exit__", [](DatasetWriter& w, const py::object& type, const py::args&) {
+        if (type.is_none()) w.close();  // on an exception the destructor still closes what was written
+      });
+
+  m.def("read_odometry", [](const std::filesystem::path& p) { return rows_from(read_odometry_csv(p)); },
+        py::arg("path"), "odometry.csv -> (N, 8) array; FormatError names file and line.");
+  m.def("write_odometry", [](const std::filesystem::path& p, const py::object& rows) {
+    write_odometry_csv(p, samples_from(rows));
+  }, py::arg("path"), py::arg("rows"));
+  m.def(
+      "pose_at",
+      [](const py::object& rows, std::int64_t t_ns) -> std::optional<Eigen::Matrix4d> {
+        const auto samples = samples_from(rows);
+        const auto pose = omniprof::pose_at(samples, t_ns);
+        if (!pose) return std::nullopt;
+        return pose->matrix();
+      },
+      py::arg("odometry"), py::arg("timestamp_ns"),
+      "T_world_base (4 x 4) at a time, linear in position and slerp in rotation; None outside the span.");
+}
+
+}  // namespace omniprof::python

@@ -1,0 +1,140 @@
+// Frames and FrameSources: the URI-opened sources as iterators and context managers.
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <filesystem>
+
+#include "bindings.hpp"
+#include "numpy_util.hpp"
+#include "omniprof/dataset_reader.hpp"
+#include "omniprof/frame_source.hpp"
+
+namespace omniprof::python {
+namespace {
+
+py::dict info_dict(const FrameInfo& i) {
+  py::dict d;
+  d["index"] = i.index;
+  d["device_timestamp_ns"] = i.device_timestamp_ns;
+  d["host_timestamp_ns"] = i.host_timestamp_ns;
+  d["status"] = i.status == FrameStatus::Ok ? "ok" : "incomplete";
+  return d;
+}
+
+// Waits with the GIL released; Lost becomes DeviceLostError (the source keeps
+// reconnecting, so calling again resumes).
+std::optional<FetchResult> fetch(FrameSource& source, double timeout_s) {
+  FetchResult result;
+  {
+    py::gil_scoped_release release;
+    result = source.next(std::chrono::milliseconds(static_cast<long long>(timeout_s * 1000)));
+  }
+  if (result.status == FetchStatus::Lost) {
+    throw DeviceLostError(source.describe() + ": device lost; the source is reconnecting");
+  }
+  if (result.status != FetchStatus::Frame) return std::nullopt;
+  return result;
+}
+
+}  // namespace
+
+void bind_sources(py::module_& m) {
+  py::class_<Frame, std::unique_ptr<Frame>>(m, "Frame", R"(One camera frame.
+
+`image` is a read-only numpy view of the pixels (no copy); it keeps the frame, and
+the frame keeps its source, alive.)")
+      .def_property_readonly("image", [](py::object self) { return view_array(self.cast<Frame&>().view(), self); })
+      .def_property_readonly("index", [](const Frame& f) { return f.info().index; })
+      .def_property_readonly("device_timestamp_ns", [](const Frame& f) { return f.info().device_timestamp_ns; })
+      .def_property_readonly("host_timestamp_ns", [](const Frame& f) { return f.info().host_timestamp_ns; })
+      .def_property_readonly("bit_depth", [](const Frame& f) { return f.view().bit_depth; })
+      .def_property_readonly("info", [](const Frame& f) { return info_dict(f.info()); })
+      .def("__repr__", [](const Frame& f) {
+        return "<Frame " + std::to_string(f.info().index) + " " + std::to_string(f.view().width) + "x" +
+               std::to_string(f.view().height) + ">";
+      });
+
+  py::class_<FrameSource>(m, "Source", R"(A pull-based frame source opened by URI: `replay:DATASET`,
+`sim:SCENE?...`, `aravis:ADDRESS`.
+
+Iterate it (`for frame in source`) or call next(timeout). As a context manager it
+starts acquisition on entry and stops it on exit. Blocking waits release the GIL.)")
+      .def_property_readonly("sensor", &FrameSource::sensor, "The sensor file of this source.")
+      .def("start", [](FrameSource& s) {
+        py::gil_scoped_release release;
+        s.start();
+      })
+      .def("stop", [](FrameSource& s) {
+        py::gil_scoped_release release;
+        s.stop();
+      })
+      .def(
+          "next",
+          [](FrameSource& s, double timeout) -> std::unique_ptr<Frame> {
+            auto r = fetch(s, timeout);
+            if (!r) return nullptr;
+            return std::make_unique<Frame>(std::move(r->frame));
+          },
+          py::arg("timeout") = 1.0, py::keep_alive<0, 1>(),
+          "The next frame, or None after `timeout` seconds or at the end of a finite source.")
+      .def("counters",
+           [](const FrameSource& s) {
+             const auto c = s.counters();
+             py::dict d;
+             d["completed"] = c.completed;
+             d["incomplete"] = c.incomplete;
+             d["missing_packets"] = c.missing_packets;
+             d["underruns"] = c.underruns;
+             d["dropped"] = c.dropped;
+             d["reconnects"] = c.reconnects;
+             return d;
+           })
+      .def("__repr__", [](const FrameSource& s) { return "<Source " + s.describe() + ">"; })
+      .def("__enter__", [](FrameSource& s) -> FrameSource& {
+        py::gil_scoped_release release;
+        s.start();
+        return s;
+      }, py::return_value_policy::reference)
+      .def("__exit__", [](FrameSource& s, const py::args&) {
+        py::gil_scoped_release release;
+        s.stop();
+      })
+      .def("__iter__", [](FrameSource& s) -> FrameSource& {
+        py::gil_scoped_release release;
+        s.start();
+        return s;
+      }, py::return_value_policy::reference)
+      .def("__next__", [](FrameSource& s) {
+        while (true) {
+          FetchResult result;
+          {
+            py::gil_scoped_release release;
+            result = s.next(std::chrono::milliseconds(200));
+          }
+          if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C while waiting
+          switch (result.status) {
+            case FetchStatus::Frame:
+              return std::make_unique<Frame>(std::move(result.frame));
+            case FetchStatus::EndOfStream:
+              throw py::stop_iteration();
+            case FetchStatus::Lost:
+              throw DeviceLostError(s.describe() + ": device lost; the source is reconnecting");
+            case FetchStatus::Timeout:
+              break;
+          }
+        }
+      }, py::keep_alive<0, 1>());
+
+  m.def(
+      "open",
+      [](const std::string& uri, const std::map<std::string, std::string>& options) {
+        // A bare folder is a dataset to replay.
+        const bool bare_dir = uri.find(':') == std::string::npos && std::filesystem::is_directory(uri);
+        return open_source(bare_dir ? "replay:" + uri : uri, options);
+      },
+      py::arg("uri"), py::arg("options") = std::map<std::string, std::string>{},
+      R"(Opens a frame source: "replay:DATASET" (or just a dataset folder), "sim:SCENE?key=value",
+"aravis:ADDRESS". `options` adds key=value settings like the URI's query.)");
+}
+
+}  // namespace omniprof::python

@@ -1,0 +1,134 @@
+import gc
+
+import numpy as np
+import pytest
+
+import omniprof
+
+
+def small_sensor():
+    s = omniprof.default_sensor(320, 240)
+    return s
+
+
+def write_dataset(path, frames=3, fmt="png", dtype=np.uint8):
+    sensor = small_sensor()
+    rng = np.random.default_rng(1)
+    images = []
+    with omniprof.DatasetWriter(path, sensor, format=fmt) as w:
+        for k in range(frames):
+            img = rng.integers(0, 200, size=(240, 320)).astype(dtype)
+            images.append(img)
+            w.write_frame(img, index=k, timestamp_ns=k * 40_000_000)
+        w.write_odometry(np.array([[0, 0, 0, 0, 1, 0, 0, 0], [200_000_000, 1.0, 0, 0, 1, 0, 0, 0]], dtype=float))
+    return images
+
+
+@pytest.mark.parametrize("fmt", ["png", "pgm", "tiff", "raw"])
+def test_write_then_iterate(tmp_path, fmt):
+    images = write_dataset(tmp_path / "ds", fmt=fmt)
+    frames = list(omniprof.open(str(tmp_path / "ds")))
+    assert len(frames) == 3
+    for k, f in enumerate(frames):
+        assert f.index == k
+        assert f.device_timestamp_ns == k * 40_000_000
+        assert np.array_equal(f.image, images[k])
+        assert not f.image.flags.writeable
+
+
+def test_random_access_and_odometry(tmp_path):
+    images = write_dataset(tmp_path / "ds")
+    r = omniprof.DatasetReader(tmp_path / "ds")
+    assert len(r) == 3
+    assert np.array_equal(r.read(2), images[2])
+    with pytest.raises(IndexError):
+        r.read(3)
+    odo = r.odometry
+    assert odo.shape == (2, 8)
+    mid = omniprof.pose_at(odo, 100_000_000)
+    assert mid[0, 3] == pytest.approx(0.5)
+    assert omniprof.pose_at(odo, 300_000_000) is None
+
+
+def test_view_outlives_source_and_frame(tmp_path):
+    images = write_dataset(tmp_path / "ds")
+    src = omniprof.open("replay:" + str(tmp_path / "ds"))
+    frame = src.next()
+    image = frame.image
+    del frame, src
+    gc.collect()
+    assert np.array_equal(image, images[0])  # the view keeps its frame and source alive
+
+
+def test_context_manager_and_end_of_stream(tmp_path):
+    write_dataset(tmp_path / "ds", frames=2)
+    with omniprof.open(str(tmp_path / "ds")) as src:
+        assert src.next() is not None
+        assert src.next() is not None
+        assert src.next(timeout=0.1) is None
+        assert src.counters()["completed"] == 2
+
+
+def test_strided_image_is_written_correctly(tmp_path):
+    big = np.arange(480 * 640, dtype=np.uint32).reshape(480, 640).astype(np.uint8)
+    view = big[::2, ::2]  # column-strided: copied once; row-strided views are not
+    with omniprof.DatasetWriter(tmp_path / "ds", small_sensor()) as w:
+        w.write_frame(view, index=0, timestamp_ns=0)
+        w.write_frame(big[100:340, 200:520], index=1, timestamp_ns=1)
+    r = omniprof.DatasetReader(tmp_path / "ds")
+    assert np.array_equal(r.read(0), view)
+    assert np.array_equal(r.read(1), big[100:340, 200:520])
+
+
+def test_bad_images_are_clear_errors(tmp_path):
+    with omniprof.DatasetWriter(tmp_path / "ds", small_sensor()) as w:
+        with pytest.raises(TypeError, match="uint8 or uint16"):
+            w.write_frame(np.zeros((240, 320), dtype=np.float32), index=0, timestamp_ns=0)
+        with pytest.raises(ValueError, match="2-D"):
+            w.write_frame(np.zeros((240, 320, 3), dtype=np.uint8), index=0, timestamp_ns=0)
+        with pytest.raises(omniprof.ConfigError):
+            w.write_frame(np.zeros((100, 100), dtype=np.uint8), index=0, timestamp_ns=0)
+
+
+def test_missing_dataset_and_unknown_scheme(tmp_path):
+    with pytest.raises(omniprof.Error):
+        omniprof.open("replay:" + str(tmp_path / "missing"))
+    with pytest.raises(omniprof.ConfigError):
+        omniprof.open("bogus:thing")
+
+
+def test_malformed_odometry_names_line(tmp_path):
+    p = tmp_path / "odometry.csv"
+    p.write_text("timestamp_ns,x,y,z,qw,qx,qy,qz\n0,0,0,0,1,0,0,0\n5,zz,0,0,1,0,0,0\n")
+    with pytest.raises(omniprof.FormatError, match="3"):
+        omniprof.read_odometry(p)
+
+
+@pytest.mark.parametrize("ext", ["ply", "obj", "pcd"])
+def test_cloud_round_trip(tmp_path, ext):
+    pts = np.zeros(100, dtype=omniprof.point_dtype)
+    pts["x"] = np.linspace(0, 1, 100)
+    pts["y"] = 2.0
+    pts["z"] = -0.5
+    pts["intensity"] = 7
+    pts["ray"] = np.arange(100)
+    path = tmp_path / f"c.{ext}"
+    omniprof.write_cloud(path, pts)
+    back = omniprof.read_cloud(path)
+    assert len(back) == 100
+    assert np.allclose(back["x"], pts["x"], atol=1e-6)
+    if ext == "ply":
+        assert np.array_equal(back["ray"], pts["ray"])
+    # (N, 3) coordinates work too
+    omniprof.write_cloud(tmp_path / f"d.{ext}", np.column_stack([pts["x"], pts["y"], pts["z"]]))
+    assert len(omniprof.read_cloud(tmp_path / f"d.{ext}")) == 100
+
+
+def test_cloud_writer_discards_on_exception(tmp_path):
+    path = tmp_path / "c.ply"
+    with pytest.raises(RuntimeError):
+        with omniprof.open_cloud_writer(path) as w:
+            w.write(np.zeros((5, 3)))
+            raise RuntimeError("boom")
+    assert not path.exists()
+    assert list(tmp_path.iterdir()) == []
