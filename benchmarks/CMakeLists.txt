@@ -16,3 +16,4 @@ if(OMNIPROF_BUILD_TESTS)
   target_link_libraries(bench_extract PRIVATE omniprof::sdk omniprof_synthetic_frame benchmark::benchmark
                                         ${OpenCV_LIBS})
 endif()
+omniprof_benchmark(bench_sim bench_sim.cpp)

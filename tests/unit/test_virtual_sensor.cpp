@@ -366,6 +366,8 @@ TEST(VirtualSensor, TruthDocumentRoundTrips) {
     ++checked;
   }
   EXPECT_GT(checked, 1400);
+  EXPECT_EQ(truth.frames()[10].rays_visible, checked);
+  EXPECT_EQ(truth.frames()[10].rays_in_fan, 1537);
 
   SimulationConfig b = default_simulation_config("board");
   VirtualSensor board(b);

@@ -20,6 +20,8 @@ struct FrameTruth {
   Eigen::Isometry3d base_pose = Eigen::Isometry3d::Identity();    ///< T_world_base
   Eigen::Isometry3d sensor_pose = Eigen::Isometry3d::Identity();  ///< T_world_sensor
   std::vector<LineSegment> segments;                              ///< static scenes only
+  int rays_in_fan = 0;   ///< of the sensor's N rays
+  int rays_visible = 0;  ///< in-fan rays with a laser point the camera sees
 };
 
 class SceneTruth {

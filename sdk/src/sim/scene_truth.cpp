@@ -6,6 +6,7 @@
 
 #include "omniprof/atomic_file.hpp"
 #include "omniprof/errors.hpp"
+#include "omniprof/sensor_model.hpp"
 #include "truth_document.hpp"
 
 namespace omniprof {
@@ -114,6 +115,19 @@ std::string truth_document(const VirtualSensor& sensor) {
               {"scene", sensor.scene_index(k)},
               {"base_pose", pose_json(sensor.base_pose(k))},
               {"sensor_pose", pose_json(sensor.sensor_pose(k))}};
+    if (c.scene != "mirror") {
+      // In-fan rays whose laser point the camera sees (objects can hide some from the mirror).
+      const SensorModel model(sensor.true_sensor());
+      int in_fan = 0;
+      int visible = 0;
+      const auto rays = sensor.ray_truth(k);
+      for (std::size_t i = 0; i < rays.size(); ++i) {
+        in_fan += model.in_fan(model.ray_angle(static_cast<int>(i)));
+        visible += rays[i].hit;
+      }
+      f["rays_in_fan"] = in_fan;
+      f["rays_visible"] = visible;
+    }
     if (with_segments) {
       json segs = json::array();
       for (const LineSegment& s : sensor.segments(k)) {
@@ -228,6 +242,10 @@ SceneTruth SceneTruth::parse(const std::string& text, const std::string& source)
     f.scene = static_cast<std::size_t>(scene);
     f.base_pose = read_pose(at(node, "base_pose", where), where + ".base_pose");
     f.sensor_pose = read_pose(at(node, "sensor_pose", where), where + ".sensor_pose");
+    if (node.contains("rays_in_fan")) {
+      f.rays_in_fan = static_cast<int>(number(node["rays_in_fan"], where + ".rays_in_fan"));
+      f.rays_visible = static_cast<int>(number(at(node, "rays_visible", where), where + ".rays_visible"));
+    }
     if (node.contains("segments")) {
       const json& segs = node["segments"];
       for (std::size_t j = 0; j < segs.size(); ++j) {
