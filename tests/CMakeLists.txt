@@ -36,6 +36,7 @@ omniprof_unit_test(test_reconstruction unit/test_reconstruction.cpp)
 omniprof_unit_test(test_target_edges unit/test_target_edges.cpp)
 target_link_libraries(test_target_edges PRIVATE omniprof::calibration ${OpenCV_LIBS})
 omniprof_unit_test(test_virtual_sensor unit/test_virtual_sensor.cpp)
+omniprof_unit_test(test_sim_extraction unit/test_sim_extraction.cpp)
 
 # The CLI as a user runs it.
 add_test(NAME cli_design COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>

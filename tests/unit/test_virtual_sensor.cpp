@@ -92,6 +92,51 @@ TEST(VirtualSensor, BrightestPixelAlongARayIsAtTheModelRadius) {
   }
 }
 
+TEST(VirtualSensor, DefocusWidensTheLineAwayFromFocus) {
+  SimulationConfig c = clean("corridor");
+  c.frames = 1;
+  c.render.focus_radius = 300;
+  c.render.defocus_rate = 0.005;
+  VirtualSensor sensor(c);
+  const Image img = render(sensor, 0);
+  const auto truth = sensor.ray_truth(0);
+  ASSERT_TRUE(truth[0].hit);
+  const double r_line = truth[0].radius;
+  const double expected = std::hypot(c.render.line_sigma, 0.005 * (r_line - 300));
+  // Along the row through the centre (ray 0): the log-profile's curvature gives sigma.
+  const double background = c.render.ambient * 257.0;
+  const int k = static_cast<int>(std::lround(r_line));
+  const auto at = [&](int dk) { return std::log(img.view.at(1160 + k + dk, 864) - background); };
+  const double sigma = 1.0 / std::sqrt(-(at(-1) - 2 * at(0) + at(1)));
+  EXPECT_NEAR(sigma, expected, 0.02 * expected);
+  EXPECT_NEAR(measured_radius(img.view, sensor.true_sensor().center, 1, 0, background), r_line, 0.01);
+}
+
+TEST(VirtualSensor, PipeRangesMatchTheCircle) {
+  SimulationConfig c = default_simulation_config("pipe");
+  c.frames = 50;
+  VirtualSensor sensor(c);
+  const SensorModel model(sensor.true_sensor());
+  const Eigen::Isometry3d pose = sensor.sensor_pose(31);
+  const auto truth = sensor.ray_truth(31);
+  const Eigen::Vector2d axis(c.pipe.axis_offset.x(), c.drive.sensor_height + c.pipe.axis_offset.y());
+  for (int i = 0; i < model.config().extraction.rays; i += 7) {
+    const double phi = model.ray_angle(i);
+    if (!model.in_fan(phi)) continue;
+    ASSERT_TRUE(truth[static_cast<std::size_t>(i)].hit);
+    // The pipe runs along x: solve |(o + t d)_yz - axis| = R in the yz-plane.
+    const Eigen::Vector3d o = pose * Eigen::Vector3d(0, 0, -model.baseline());
+    const Eigen::Vector3d d = pose.linear() * Eigen::Vector3d(std::cos(phi), std::sin(phi), 0);
+    const Eigen::Vector2d oy(o.y() - axis.x(), o.z() - axis.y());
+    const Eigen::Vector2d dy(d.y(), d.z());
+    const double a = dy.squaredNorm();
+    const double b = 2 * oy.dot(dy);
+    const double cc = oy.squaredNorm() - c.pipe.radius * c.pipe.radius;
+    const double t = (-b + std::sqrt(b * b - 4 * a * cc)) / (2 * a);
+    EXPECT_NEAR(truth[static_cast<std::size_t>(i)].range, t, 1e-9) << i;
+  }
+}
+
 TEST(VirtualSensor, TruthRadiusFollowsTheForwardModel) {
   SimulationConfig c = clean("board");
   VirtualSensor sensor(c);
