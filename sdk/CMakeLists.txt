@@ -25,6 +25,7 @@ add_library(omniprof_sdk STATIC
   src/plot_line.cpp
   src/plot_ticks.cpp
   src/pose.cpp
+  src/process.cpp
   src/raw_frames.cpp
   src/reconstruction.cpp
   src/rgb_image.cpp

@@ -38,6 +38,16 @@ target_link_libraries(test_target_edges PRIVATE omniprof::calibration ${OpenCV_L
 omniprof_unit_test(test_virtual_sensor unit/test_virtual_sensor.cpp)
 omniprof_unit_test(test_sim_extraction unit/test_sim_extraction.cpp)
 
+# Ring datasets with known radii for the pipeline and CLI tests.
+add_library(omniprof_ring_dataset STATIC support/ring_dataset.cpp)
+omniprof_program_settings(omniprof_ring_dataset)
+target_link_libraries(omniprof_ring_dataset PUBLIC omniprof_synthetic_frame)
+add_executable(make_test_dataset support/make_test_dataset.cpp)
+omniprof_program_settings(make_test_dataset)
+target_link_libraries(make_test_dataset PRIVATE omniprof_ring_dataset)
+omniprof_unit_test(test_process unit/test_process.cpp)
+target_link_libraries(test_process PRIVATE omniprof_ring_dataset)
+
 # The CLI as a user runs it.
 add_test(NAME cli_design COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_design -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/design.cmake)
@@ -48,6 +58,10 @@ set_tests_properties(cli_simulate PROPERTIES LABELS cli)
 add_test(NAME cli_design_sweep COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_design_sweep -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/design_sweep.cmake)
 set_tests_properties(cli_design_sweep PROPERTIES LABELS cli)
+add_test(NAME cli_process COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
+         -DMAKE_DATASET=$<TARGET_FILE:make_test_dataset>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_process -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/process.cmake)
+set_tests_properties(cli_process PROPERTIES LABELS cli)
 
 # A consumer project built against the installed tree with find_package(OmniProf).
 if(NOT OMNIPROF_SANITIZE)

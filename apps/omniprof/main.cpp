@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   omniprof::cli::Action action;
   omniprof::cli::register_design(app, action);
   omniprof::cli::register_simulate(app, action);
+  omniprof::cli::register_process(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 
 struct DecodeBuffer::Impl {
   std::vector<unsigned char> bytes;  // the encoded file
-  cv::Mat image;                     // decoded pixels (imdecode reuses it at equal size and type)
+  cv::Mat image;                     // decoded pixels
   std::vector<std::uint8_t> raw;     // pixels from frames.raw
 };
 
@@ -176,8 +176,12 @@ FrameView DatasetReader::read(std::size_t k, DecodeBuffer& buffer) const {
     read_file(path, b.bytes);
     if (b.bytes.empty()) throw FormatError(name + ": empty image file");
     const cv::Mat encoded(1, static_cast<int>(b.bytes.size()), CV_8UC1, b.bytes.data());
+    // A fresh matrix each time: imdecode leaves a destination it could not decode
+    // into untouched, so reusing one would pass the previous frame off as this one.
+    // (glibc serves the repeated equal-sized allocation from its heap.)
+    b.image.release();
     try {
-      cv::imdecode(encoded, cv::IMREAD_UNCHANGED, &b.image);
+      b.image = cv::imdecode(encoded, cv::IMREAD_UNCHANGED);
     } catch (const cv::Exception& e) {
       throw FormatError(name + ": cannot decode the image: " + e.what());
     }

@@ -218,6 +218,16 @@ TEST(DatasetReader, CorruptImageIsAFormatErrorNamingTheFile) {
   EXPECT_THAT(error_of([&] { reader.read(0, buffer); }), HasSubstr("00000000.tiff"));
 }
 
+TEST(DatasetReader, CorruptImageAfterAGoodOneIsStillAnError) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Png, 8, 2);
+  write_text(tmp.path() / "frames/00000001.png", "not an image");
+  DatasetReader reader(tmp.path());
+  DecodeBuffer buffer;  // the same buffer: the first frame's pixels must not pass for the second's
+  reader.read(0, buffer);
+  EXPECT_THAT(error_of([&] { reader.read(1, buffer); }), HasSubstr("00000001.png"));
+}
+
 TEST(DatasetReader, ImageSizeMustMatchTheSensorFile) {
   TempDir tmp;
   write_dataset(tmp.path(), ImageFormat::Png, 8, 1);

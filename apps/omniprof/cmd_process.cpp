@@ -1,0 +1,89 @@
+// `omniprof process`: a dataset's frames to a world-frame point cloud.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "commands.hpp"
+#include "omniprof/process.hpp"
+
+namespace omniprof::cli {
+namespace {
+
+struct ProcessArgs {
+  std::string dataset;
+  std::string output;
+  std::string sensor;
+  double max_range_sigma = 0;
+  int threads = 0;
+  bool json = false;
+};
+
+// One line rewritten in place, at most a few times a second.
+class ProgressLine {
+ public:
+  void operator()(const ProcessProgress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    if (p.frames_done < p.frames_total && now - last_ < std::chrono::milliseconds(250)) return;
+    last_ = now;
+    const double fps = p.seconds > 0 ? static_cast<double>(p.frames_done) / p.seconds : 0.0;
+    fmt::print(stderr, "\rframes {}/{}  {:.1f} frames/s  points {}  skipped {}   ", p.frames_done, p.frames_total, fps,
+               p.points, p.skipped_frames);
+    if (p.frames_done == p.frames_total) fmt::print(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_{};
+};
+
+int run(const ProcessArgs& args, bool sigma_given) {
+  ProcessOptions options;
+  options.dataset = args.dataset;
+  options.output = args.output;
+  if (!args.sensor.empty()) options.sensor = args.sensor;
+  if (sigma_given) options.reconstruction.max_range_sigma = args.max_range_sigma;
+  options.threads = args.threads;
+  if (::isatty(STDERR_FILENO) != 0) options.progress = ProgressLine();
+  const ProcessSummary s = process_dataset(options);
+  if (args.json) {
+    print_json({{"frames", s.frames},
+                {"points", s.points},
+                {"skipped_frames", s.skipped_frames},
+                {"processed_frames", s.processed_frames},
+                {"incomplete_frames", s.incomplete_frames},
+                {"filtered_points", s.filtered_points},
+                {"invalid_points", s.invalid_points},
+                {"rays_in_fan", s.rays_in_fan},
+                {"rays_with_peak", s.rays_with_peak},
+                {"ignored_tail", s.ignored_tail},
+                {"threads", s.threads},
+                {"seconds", s.seconds},
+                {"fps", s.fps},
+                {"output", args.output}});
+  } else {
+    fmt::print("{} frames ({} processed, {} outside the odometry span) -> {} points\n", s.frames, s.processed_frames,
+               s.skipped_frames, s.points);
+    if (s.filtered_points > 0) fmt::print("{} points above --max-range-sigma dropped\n", s.filtered_points);
+    fmt::print("{:.2f} s, {:.1f} frames/s on {} threads\nwrote {}\n", s.seconds, s.fps, s.threads, args.output);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void register_process(CLI::App& app, Action& action) {
+  auto args = std::make_shared<ProcessArgs>();
+  auto* cmd = app.add_subcommand("process", "Frames of a dataset to a world-frame point cloud (.obj, .ply, .pcd)");
+  cmd->add_option("DATASET", args->dataset, "Dataset folder (docs/formats.md)")->required();
+  cmd->add_option("--output,-o", args->output, "Point-cloud file; the extension picks the format")->required();
+  cmd->add_option("--sensor", args->sensor, "Sensor file to use instead of DATASET/sensor.json");
+  auto* sigma = cmd->add_option("--max-range-sigma", args->max_range_sigma,
+                                "Drop points whose predicted 1-sigma range error exceeds this, metres");
+  cmd->add_option("--threads", args->threads, "Worker threads (0: one per core)")->capture_default_str();
+  cmd->add_flag("--json", args->json, "Print one JSON object on stdout");
+  cmd->callback([&action, args, sigma] { action = [args, sigma] { return run(*args, sigma->count() > 0); }; });
+}
+
+}  // namespace omniprof::cli
