@@ -268,7 +268,7 @@ TEST(VirtualSensor, CorridorRangesMatchAnIndependentIntersection) {
   }
 }
 
-TEST(VirtualSensor, CorridorHasObjectsAndNearlyEveryRayHits) {
+TEST(VirtualSensor, CorridorHasObjectsAndEveryInFanRayHits) {
   SimulationConfig c = default_simulation_config("corridor");
   VirtualSensor sensor(c);
   ASSERT_EQ(sensor.frame_count(), 400U);
@@ -276,16 +276,12 @@ TEST(VirtualSensor, CorridorHasObjectsAndNearlyEveryRayHits) {
   bool saw_object = false;
   const SensorModel model(sensor.true_sensor());
   for (std::size_t k = 0; k < sensor.frame_count(); k += 7) {
-    int in_fan = 0;
-    int hits = 0;
     const auto truth = sensor.ray_truth(k);
     for (int i = 0; i < model.config().extraction.rays; ++i) {
       if (!model.in_fan(model.ray_angle(i))) continue;
-      ++in_fan;
-      hits += truth[static_cast<std::size_t>(i)].hit;
-      saw_object |= truth[static_cast<std::size_t>(i)].hit && truth[static_cast<std::size_t>(i)].surface >= 4;
+      ASSERT_TRUE(truth[static_cast<std::size_t>(i)].hit) << "frame " << k << " ray " << i;
+      saw_object |= truth[static_cast<std::size_t>(i)].surface >= 4;  // after floor, ceiling, walls
     }
-    EXPECT_GE(hits * 100, in_fan * 97) << "frame " << k;
   }
   EXPECT_TRUE(saw_object);
   const auto odo = sensor.odometry();
@@ -295,6 +291,31 @@ TEST(VirtualSensor, CorridorHasObjectsAndNearlyEveryRayHits) {
   // 5 mm between frames at 0.4 m/s.
   EXPECT_NEAR((sensor.base_pose(1).translation() - sensor.base_pose(0).translation()).x(), 0.005, 1e-9);
   EXPECT_EQ(sensor.frame_info(1).device_timestamp_ns - sensor.frame_info(0).device_timestamp_ns, 12'500'000);
+}
+
+TEST(VirtualSensor, OcclusionHidesPointsTheMirrorCannotSee) {
+  SimulationConfig c = default_simulation_config("corridor");
+  c.render.occlusion = true;
+  VirtualSensor sensor(c);
+  const SensorModel model(sensor.true_sensor());
+  int hidden = 0;
+  for (std::size_t k = 0; k < sensor.frame_count(); k += 4) {
+    const auto truth = sensor.ray_truth(k);
+    const Eigen::Isometry3d pose = sensor.sensor_pose(k);
+    const Eigen::Vector3d focus = pose * Eigen::Vector3d(0, 0, model.focal_length());
+    for (int i = 0; i < model.config().extraction.rays; ++i) {
+      const double phi = model.ray_angle(i);
+      if (!model.in_fan(phi) || truth[static_cast<std::size_t>(i)].hit) continue;
+      // A hidden in-fan ray: the laser does meet a surface, but its sight line is blocked.
+      const Ray ray{pose * Eigen::Vector3d(0, 0, -model.baseline()),
+                    pose.linear() * Eigen::Vector3d(std::cos(phi), std::sin(phi), 0)};
+      const auto hit = sensor.scene(k).intersect(ray);
+      ASSERT_TRUE(hit.has_value());
+      EXPECT_TRUE(sensor.scene(k).blocked(ray.origin + hit->t * ray.direction, focus));
+      ++hidden;
+    }
+  }
+  EXPECT_GT(hidden, 20);
 }
 
 TEST(VirtualSensor, BoardSegmentIsTheBoardSide) {

@@ -26,7 +26,10 @@ struct RenderSettings {
   double edge_blur = 0.7;       ///< 1-sigma blur of the rim and lens edges, pixels
   double focus_radius = 0;      ///< image radius of best focus, pixels (with defocus_rate)
   double defocus_rate = 0;      ///< extra line sigma per pixel of |r - focus_radius| (0: no defocus)
-  bool occlusion = true;        ///< hide laser points whose line of sight to the mirror is blocked
+  /// Hide laser points whose line of sight to the mirror is blocked by another surface.
+  /// Off by default: an object on a wall then hides 2-3 % of the rays of the frames
+  /// just before the laser reaches it.
+  bool occlusion = false;
 };
 
 /// The robot's drive through corridor and pipe: along +x at constant speed with a
