@@ -17,3 +17,6 @@ if(OMNIPROF_BUILD_TESTS)
                                         ${OpenCV_LIBS})
 endif()
 omniprof_benchmark(bench_sim bench_sim.cpp)
+
+omniprof_benchmark(bench_odometry bench_odometry.cpp)
+target_link_libraries(bench_odometry PRIVATE omniprof::odometry)

@@ -64,6 +64,8 @@ TEST(CubeLaser, MalformedReplyIsAClearErrorAndTheLinkRecovers) {
   sim.inject_reply("?P", "P=lots\r\n");
   const std::string message = error_of([&] { laser.status(); });
   EXPECT_NE(message.find("malformed reply 'P=lots'"), std::string::npos) << message;
+  sim.inject_reply("?F", "F=-2\r\n");
+  EXPECT_NE(error_of([&] { laser.status(); }).find("not a fault code"), std::string::npos);
   sim.inject_reply("?L", "#garbage#\r\n");
   EXPECT_NE(error_of([&] { laser.status(); }).find("malformed"), std::string::npos);
   EXPECT_FALSE(laser.status().emission);

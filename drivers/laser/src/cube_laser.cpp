@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "omniprof/errors.hpp"
 #include "reply_number.hpp"
 
@@ -83,7 +85,11 @@ LaserStatus CubeLaser::status_locked() {
   s.emission = number("L") != 0.0;
   s.power_mw = number("P");
   s.setpoint_mw = number("SP");
-  s.fault_code = static_cast<std::uint32_t>(number("F"));
+  const double fault = number("F");
+  if (fault < 0 || fault > 4294967295.0 || fault != std::floor(fault)) {
+    throw DeviceError(fmt::format("{}: malformed reply 'F={}' (not a fault code)", describe(), fault));
+  }
+  s.fault_code = static_cast<std::uint32_t>(fault);
   s.fault = s.fault_code != 0;
   s.interlock_open = number("INT") == 0.0;
   s.temperature_c = number("BT");
