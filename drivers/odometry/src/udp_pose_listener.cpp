@@ -53,6 +53,7 @@ UdpPoseListener::UdpPoseListener(std::string bind_address, std::uint16_t port, O
   impl_->socket.open(endpoint.protocol(), ec);
   if (!ec) impl_->socket.bind(endpoint, ec);
   if (ec) throw DeviceError("odometry: cannot listen on udp://" + address_ + ":" + std::to_string(port) + ": " + ec.message());
+  port_ = impl_->socket.local_endpoint().port();
   set_connected(true);
   impl_->receive();
   impl_->thread = std::thread([this] { impl_->io.run(); });
@@ -62,8 +63,6 @@ UdpPoseListener::~UdpPoseListener() {
   impl_->io.stop();
   impl_->thread.join();
 }
-
-std::uint16_t UdpPoseListener::local_port() const { return impl_->socket.local_endpoint().port(); }
 
 std::string UdpPoseListener::describe() const { return "udp://" + address_ + ":" + std::to_string(local_port()); }
 

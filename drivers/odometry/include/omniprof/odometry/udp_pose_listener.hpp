@@ -17,11 +17,12 @@ class UdpPoseListener final : public OdometrySource {
   ~UdpPoseListener() override;
 
   std::string describe() const override;
-  std::uint16_t local_port() const;
+  std::uint16_t local_port() const { return port_; }
 
  private:
   struct Impl;
   std::string address_;
+  std::uint16_t port_ = 0;  // as bound (the chosen one for port 0)
   std::unique_ptr<Impl> impl_;
 };
 
