@@ -14,6 +14,8 @@ pybind11_add_module(omniprof_python MODULE NO_EXTRAS
   src/bind_sources.cpp
   src/bind_dataset.cpp
   src/bind_cloud.cpp
+  src/bind_extraction.cpp
+  src/bind_simulation.cpp
 )
 set_target_properties(omniprof_python PROPERTIES OUTPUT_NAME omniprof
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

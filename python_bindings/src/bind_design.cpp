@@ -3,6 +3,8 @@
 
 #include "bindings.hpp"
 #include "omniprof/design.hpp"
+#include "omniprof/design_sweep.hpp"
+#include <pybind11/numpy.h>
 
 namespace omniprof::python {
 
@@ -28,6 +30,39 @@ void bind_design(py::module_& m) {
         }
         return out;
       });
+
+  m.def(
+      "design_sweep",
+      [](double max_range, double max_error, int width, int height, double pixel_size, double magnification,
+         int curvature_steps, int baseline_steps) {
+        DesignSpec spec;
+        spec.max_range = max_range;
+        spec.max_error = max_error;
+        spec.width = width;
+        spec.height = height;
+        spec.pixel_size = pixel_size;
+        spec.magnification = magnification;
+        SweepOptions options;
+        options.curvature_steps = curvature_steps;
+        options.baseline_steps = baseline_steps;
+        const DesignSweep sweep = sweep_design(spec, options);
+        py::dict out;
+        out["design"] = sweep.design;
+        out["curvature"] = py::array(py::cast(sweep.curvature));
+        out["baseline"] = py::array(py::cast(sweep.baseline));
+        py::array_t<double> grid({sweep.baseline.size(), sweep.curvature.size()});
+        std::copy(sweep.max_range_error.begin(), sweep.max_range_error.end(), grid.mutable_data());
+        out["max_range_error"] = grid;
+        out["theta_deg"] = py::array(py::cast(sweep.theta_deg));
+        out["angle_error_deg"] = py::array(py::cast(sweep.angle_error_deg));
+        return out;
+      },
+      py::kw_only(), py::arg("max_range") = 3.0, py::arg("max_error") = 0.01, py::arg("width") = 2320,
+      py::arg("height") = 1728, py::arg("pixel_size") = 7e-6, py::arg("magnification") = 0.75,
+      py::arg("curvature_steps") = 361, py::arg("baseline_steps") = 331,
+      R"(The data of the paper's Figures 5 and 6a as arrays: {"design", "curvature" (1/m),
+"baseline" (m), "max_range_error" (m, shape (len(baseline), len(curvature)), NaN where
+the laser at max range misses the mirror), "theta_deg", "angle_error_deg"}.)");
 
   m.def(
       "design",

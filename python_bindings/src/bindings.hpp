@@ -12,5 +12,7 @@ void bind_design(py::module_& m);
 void bind_sources(py::module_& m);
 void bind_dataset(py::module_& m);
 void bind_cloud(py::module_& m);
+void bind_extraction(py::module_& m);
+void bind_simulation(py::module_& m);
 
 }  // namespace omniprof::python

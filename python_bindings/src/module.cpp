@@ -1,5 +1,6 @@
 #include "bindings.hpp"
 #include "omniprof/dataset_reader.hpp"
+#include "omniprof/sim_source.hpp"
 
 PYBIND11_MODULE(omniprof, m) {
   m.doc() =
@@ -12,5 +13,8 @@ PYBIND11_MODULE(omniprof, m) {
   omniprof::python::bind_sources(m);
   omniprof::python::bind_dataset(m);
   omniprof::python::bind_cloud(m);
+  omniprof::python::bind_extraction(m);
+  omniprof::python::bind_simulation(m);
   omniprof::register_replay_source();
+  omniprof::register_sim_source();
 }
