@@ -18,6 +18,7 @@ add_library(omniprof_sdk STATIC
   src/extractor_batch.cpp
   src/frame.cpp
   src/frame_source.cpp
+  src/image_file.cpp
   src/image_format.cpp
   src/odometry.cpp
   src/plot_canvas.cpp

@@ -16,6 +16,13 @@ target_include_directories(omniprof_synthetic_frame PUBLIC ${CMAKE_CURRENT_SOURC
 target_link_libraries(omniprof_synthetic_frame PUBLIC omniprof::sdk)
 omniprof_unit_test(test_extractor unit/test_extractor.cpp)
 target_link_libraries(test_extractor PRIVATE omniprof_synthetic_frame)
+add_executable(make_ring_image support/make_ring_image.cpp)
+omniprof_program_settings(make_ring_image)
+target_link_libraries(make_ring_image PRIVATE omniprof_synthetic_frame ${OpenCV_LIBS})
+add_test(NAME cli_extract COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
+         -DMAKE_IMAGE=$<TARGET_FILE:make_ring_image> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_extract
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/extract.cmake)
+set_tests_properties(cli_extract PROPERTIES LABELS cli)
 
 omniprof_unit_test(test_sensor_config unit/test_sensor_config.cpp)
 omniprof_unit_test(test_sensor_model unit/test_sensor_model.cpp)

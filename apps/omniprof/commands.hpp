@@ -11,6 +11,8 @@ namespace omniprof::cli {
 using Action = std::function<int()>;
 
 void register_design(CLI::App& app, Action& action);
+void register_extract(CLI::App& app, Action& action);
+void register_bench(CLI::App& app, Action& action);
 void register_simulate(CLI::App& app, Action& action);
 void register_process(CLI::App& app, Action& action);
 

@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "omniprof 0.1.0");
   omniprof::cli::Action action;
   omniprof::cli::register_design(app, action);
+  omniprof::cli::register_extract(app, action);
+  omniprof::cli::register_bench(app, action);
   omniprof::cli::register_simulate(app, action);
   omniprof::cli::register_process(app, action);
   try {

@@ -208,6 +208,11 @@ void Extractor::extract(const FrameView& frame, const FrameInfo& info, Profile& 
                                     " pixels but the sensor's camera is " + std::to_string(sensor_.camera.width) +
                                     " x " + std::to_string(sensor_.camera.height));
   }
+  if (sensor_.camera.bit_depth != 0 && frame.bit_depth != sensor_.camera.bit_depth) {
+    throw ConfigError("camera.bit_depth", "frame has " + std::to_string(frame.bit_depth) +
+                                              " significant bits but the sensor's camera has " +
+                                              std::to_string(sensor_.camera.bit_depth));
+  }
   out.frame = info;
   out.rays_total = rays_total_;
   out.rays_in_fan = static_cast<int>(rays_.size());

@@ -37,8 +37,8 @@ class Extractor {
 
   /// Thread-safe: const and without shared mutable state, so many threads may call it
   /// on one Extractor. Reuses `out.peaks`' capacity (no allocation in steady state).
-  /// Throws ConfigError when the frame's size differs from the sensor's camera or the
-  /// view is inconsistent.
+  /// Throws ConfigError when the frame's size (or, when the sensor file states one, its
+  /// bit depth) differs from the sensor's camera or the view is inconsistent.
   void extract(const FrameView& frame, const FrameInfo& info, Profile& out) const;
   Profile extract(const FrameView& frame, const FrameInfo& info = {}) const;
 
