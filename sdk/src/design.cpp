@@ -26,8 +26,11 @@ void check_spec(const DesignSpec& s) {
   if (s.depth_of_field) positive(*s.depth_of_field, "depth-of-field");
 }
 
-// A model for trial parameters, centred in a camera of the specification.
-SensorModel trial_model(const DesignSpec& s, double a, double b) {
+SensorModel trial_model(const DesignSpec& s, double a, double b) { return SensorModel(sensor_config_for(s, a, b)); }
+
+}  // namespace
+
+SensorConfig sensor_config_for(const DesignSpec& s, double a, double b) {
   SensorConfig c;
   c.camera = {s.width, s.height, s.pixel_size};
   c.magnification = s.magnification;
@@ -35,12 +38,10 @@ SensorModel trial_model(const DesignSpec& s, double a, double b) {
   c.baseline = b;
   c.center = {(s.width - 1) / 2.0, (s.height - 1) / 2.0};
   c.extraction.r_min = 0;
-  c.extraction.r_max = s.height / 2.0;
+  c.extraction.r_max = std::min(s.width, s.height) / 2.0;
   c.extraction.rays = s.rays;
-  return SensorModel(c);
+  return c;
 }
-
-}  // namespace
 
 Design compute_design(const DesignSpec& s) {
   check_spec(s);

@@ -50,12 +50,7 @@ DesignSweep sweep_design(const DesignSpec& spec, const SweepOptions& o) {
     }
   }
 
-  SensorConfig c = default_sensor_config(spec.width, spec.height);
-  c.camera.pixel_size = spec.pixel_size;
-  c.magnification = spec.magnification;
-  c.focal_length = s.design.focal_length;
-  c.baseline = b;
-  const SensorModel model(c);
+  const SensorModel model(sensor_config_for(spec, a, b));
   const double r = model.radius_from_range(spec.max_range);
   s.theta_deg = linspace(0.0, 360.0, o.theta_steps);
   s.angle_error_deg.reserve(s.theta_deg.size());

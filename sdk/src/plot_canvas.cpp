@@ -62,7 +62,7 @@ cv::Size text_size(const std::string& text, const TextStyle& style) {
   return s;
 }
 
-void put_text(cv::Mat& img, const std::string& text, cv::Point anchor, const TextStyle& style, cv::Scalar color,
+void put_text(cv::Mat& img, const std::string& text, cv::Point anchor, const TextStyle& style, const cv::Scalar& color,
               HAlign h, VAlign v) {
   const cv::Size s = text_size(text, style);
   cv::Point origin = anchor;
@@ -74,7 +74,7 @@ void put_text(cv::Mat& img, const std::string& text, cv::Point anchor, const Tex
 }
 
 void put_text_vertical(cv::Mat& img, const std::string& text, cv::Point centre, const TextStyle& style,
-                       cv::Scalar color) {
+                       const cv::Scalar& color) {
   int baseline = 0;
   const cv::Size s = cv::getTextSize(text, kFont, font_scale(style), style.thickness, &baseline);
   const int margin = style.thickness + 2;
@@ -102,11 +102,11 @@ void put_text_vertical(cv::Mat& img, const std::string& text, cv::Point centre, 
   }
 }
 
-void draw_line(cv::Mat& img, cv::Point2d a, cv::Point2d b, cv::Scalar color, double width) {
+void draw_line(cv::Mat& img, cv::Point2d a, cv::Point2d b, const cv::Scalar& color, double width) {
   cv::line(img, sub(a), sub(b), color, thick(width), cv::LINE_AA, kShift);
 }
 
-void draw_polyline(cv::Mat& img, const std::vector<cv::Point2d>& pts, cv::Scalar color, double width,
+void draw_polyline(cv::Mat& img, const std::vector<cv::Point2d>& pts, const cv::Scalar& color, double width,
                    LineStyle style) {
   if (style == LineStyle::None || pts.size() < 2) return;
   if (style == LineStyle::Solid) {
@@ -137,7 +137,7 @@ void draw_polyline(cv::Mat& img, const std::vector<cv::Point2d>& pts, cv::Scalar
   }
 }
 
-void draw_marker(cv::Mat& img, cv::Point2d at, Marker marker, double size, cv::Scalar color, double width) {
+void draw_marker(cv::Mat& img, cv::Point2d at, Marker marker, double size, const cv::Scalar& color, double width) {
   const double r = size;
   switch (marker) {
     case Marker::None:
@@ -262,7 +262,9 @@ std::vector<std::string> wrap_text(const std::string& text, const TextStyle& sty
     while (i < end) {
       const std::size_t j = std::min(text.find(' ', i), end);
       const std::string word = text.substr(i, j - i);
-      const std::string longer = line.empty() ? word : line + " " + word;
+      std::string longer = line;
+      if (!longer.empty()) longer += ' ';
+      longer += word;
       if (!line.empty() && text_size(longer, style).width > max_width) {
         lines.push_back(line);
         line = word;

@@ -28,17 +28,17 @@ enum class HAlign { Left, Center, Right };
 enum class VAlign { Top, Middle, Bottom };
 
 cv::Size text_size(const std::string& text, const TextStyle& style);
-void put_text(cv::Mat& img, const std::string& text, cv::Point anchor, const TextStyle& style, cv::Scalar color,
+void put_text(cv::Mat& img, const std::string& text, cv::Point anchor, const TextStyle& style, const cv::Scalar& color,
               HAlign h = HAlign::Left, VAlign v = VAlign::Top);
 /// Text turned 90 degrees counter-clockwise (reads bottom to top), centred on `centre`.
 void put_text_vertical(cv::Mat& img, const std::string& text, cv::Point centre, const TextStyle& style,
-                       cv::Scalar color);
+                       const cv::Scalar& color);
 
 /// Sub-pixel anti-aliased drawing.
-void draw_line(cv::Mat& img, cv::Point2d a, cv::Point2d b, cv::Scalar color, double width);
-void draw_polyline(cv::Mat& img, const std::vector<cv::Point2d>& pts, cv::Scalar color, double width,
+void draw_line(cv::Mat& img, cv::Point2d a, cv::Point2d b, const cv::Scalar& color, double width);
+void draw_polyline(cv::Mat& img, const std::vector<cv::Point2d>& pts, const cv::Scalar& color, double width,
                    LineStyle style);
-void draw_marker(cv::Mat& img, cv::Point2d at, Marker marker, double size, cv::Scalar color, double width);
+void draw_marker(cv::Mat& img, cv::Point2d at, Marker marker, double size, const cv::Scalar& color, double width);
 
 /// Maps data values onto a pixel interval (p0 at lo, p1 at hi; p1 < p0 for a y axis).
 struct ScaleMap {

@@ -123,8 +123,8 @@ RgbImage render_heat_map(const HeatMap& m) {
   ya.min = m.y.min.value_or(ye.front());
   ya.max = m.y.max.value_or(ye.back());
   double xl = 0, xh = 0, yl = 0, yh = 0;
-  resolve_range(xa, xl, xh, "x", xl, xh);
-  resolve_range(ya, yl, yh, "y", yl, yh);
+  resolve_range(xa, xe.front(), xe.back(), "x", xl, xh);
+  resolve_range(ya, ye.front(), ye.back(), "y", yl, yh);
 
   const Fonts fonts = fonts_for(m.figure);
   const Ticks xt = linear_ticks(xl, xh, m.x.tick_step.value_or(0));

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "omniprof/sensor_config.hpp"
+
 namespace omniprof {
 
 struct DesignSpec {
@@ -35,6 +37,10 @@ struct Design {
 
 /// Throws ConfigError naming the specification to relax when there is no solution.
 Design compute_design(const DesignSpec& spec);
+
+/// A sensor file for trial (a, b) with the specification's camera, lens and rays, the
+/// mirror centred in the image and the extraction radii spanning the whole mirror.
+SensorConfig sensor_config_for(const DesignSpec& spec, double curvature, double baseline);
 
 /// Eq. 11 at d_MAX for a trial (a, b); nullopt where the laser at d_MAX falls
 /// outside the mirror (not visible), as in the paper's Figure 5.
