@@ -467,6 +467,7 @@ TEST(SimSource, BuffersComeFromAFixedPool) {
   SimulationConfig c = default_simulation_config("mirror");
   c.frames = 10;
   SimSource source(c, {0.0, 2});
+  EXPECT_EQ(source.next(std::chrono::milliseconds(1)).status, FetchStatus::Timeout);  // not started
   source.start();
   FetchResult a = source.next(std::chrono::milliseconds(100));
   FetchResult b = source.next(std::chrono::milliseconds(100));
@@ -479,6 +480,16 @@ TEST(SimSource, BuffersComeFromAFixedPool) {
   ASSERT_EQ(c3.status, FetchStatus::Frame);
   EXPECT_EQ(c3.frame.view().data, reused);
   EXPECT_EQ(c3.frame.info().index, 2U);
+}
+
+TEST(SimSource, LiveRateHoldsFramesBackUntilTheyAreDue) {
+  // At 0.5 frames/s the second frame is due two seconds after the first.
+  auto source = open_source("sim:mirror?frames=2&rate=0.5");
+  source->start();
+  FetchResult first = source->next(std::chrono::milliseconds(500));
+  ASSERT_EQ(first.status, FetchStatus::Frame);
+  EXPECT_EQ(source->next(std::chrono::milliseconds(20)).status, FetchStatus::Timeout);
+  source->stop();
 }
 
 TEST(SimSource, BadOptionsAreNamed) {

@@ -2,6 +2,7 @@
 // The 3-D world of the virtual sensor: a few analytic surfaces (rectangles, boxes,
 // cylinders) with exact ray intersection and exact point-to-surface distance.
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>

@@ -71,7 +71,10 @@ void SimSource::start() {
   const std::lock_guard lock(mutex_);
   if (started_) return;
   started_ = true;
-  start_time_ = std::chrono::steady_clock::now();
+  // Pacing resumes where it stopped: frame next_ is due now.
+  start_time_ = std::chrono::steady_clock::now() -
+                std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(
+                    options_.rate > 0 ? static_cast<double>(next_) / options_.rate : 0.0));
 }
 
 void SimSource::stop() noexcept {
@@ -88,13 +91,18 @@ void SimSource::release(void* buffer) noexcept {
 }
 
 FetchResult SimSource::next(std::chrono::milliseconds timeout) {
-  start();
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   std::uint8_t* buffer = nullptr;
   std::size_t index = 0;
   {
     std::unique_lock lock(mutex_);
     if (next_ >= sensor_.frame_count()) return {FetchStatus::EndOfStream, {}};
+    if (!started_) {
+      // Like a camera that is not acquiring: nothing arrives.
+      lock.unlock();
+      std::this_thread::sleep_until(deadline);
+      return {FetchStatus::Timeout, {}};
+    }
     if (options_.rate > 0) {
       const auto due = start_time_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                          std::chrono::duration<double>(static_cast<double>(next_) / options_.rate));

@@ -228,28 +228,24 @@ std::vector<LineSegment> VirtualSensor::segments(std::size_t index) const {
   std::vector<LineSegment> out;
   if (!m.has_laser) return out;
   const auto& profile = m.trace(index);
-  const auto end_of = [&](double psi, bool free) {
-    SegmentEnd e;
+  const Scene& scene = m.scenes[m.frame_scene[index]];
+  const auto end_at = [&](const sim::LinePiece& piece, double psi, bool free) {
     const Ray ray = profile.ray(psi);
+    SegmentEnd e;
     e.phi = profile.fan_start() + psi;
     e.free = free;
-    return std::pair{e, ray};
+    e.range = scene.intersect_face(ray, piece.surface, piece.face).value_or(0.0);
+    e.world = ray.origin + e.range * ray.direction;
+    const double r = m.model->pixel_radius_from_range(e.range);
+    e.pixel = m.truth.center + r * Eigen::Vector2d(std::cos(e.phi), std::sin(e.phi));
+    return e;
   };
   for (const auto& piece : profile.pieces()) {
     LineSegment seg;
     seg.surface = piece.surface;
     seg.face = piece.face;
-    auto fill = [&](SegmentEnd& e, double psi, bool free) {
-      auto [end, ray] = end_of(psi, free);
-      const double t = m.scenes[m.frame_scene[index]].intersect_face(ray, piece.surface, piece.face).value_or(0.0);
-      end.range = t;
-      end.world = ray.origin + t * ray.direction;
-      const double r = m.model->pixel_radius_from_range(t);
-      end.pixel = m.truth.center + r * Eigen::Vector2d(std::cos(end.phi), std::sin(end.phi));
-      e = end;
-    };
-    fill(seg.start, piece.psi0, piece.free0);
-    fill(seg.end, piece.psi1, piece.free1);
+    seg.start = end_at(piece, piece.psi0, piece.free0);
+    seg.end = end_at(piece, piece.psi1, piece.free1);
     out.push_back(seg);
   }
   return out;
