@@ -4,7 +4,9 @@ add_executable(omniprof
   omniprof/main.cpp
   omniprof/cmd_design.cpp
   omniprof/cmd_simulate.cpp
+  omniprof/cmd_evaluate.cpp
   omniprof/cmd_process.cpp
+  omniprof/cmd_view.cpp
 )
 omniprof_target_settings(omniprof)
 target_link_libraries(omniprof PRIVATE omniprof::sdk CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)

@@ -1,6 +1,7 @@
 add_library(omniprof_sdk STATIC
   src/atomic_file.cpp
   src/builtin_sources.cpp
+  src/cloud_error.cpp
   src/cloud_obj.cpp
   src/cloud_pcd.cpp
   src/cloud_ply.cpp

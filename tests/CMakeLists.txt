@@ -47,6 +47,7 @@ omniprof_program_settings(make_test_dataset)
 target_link_libraries(make_test_dataset PRIVATE omniprof_ring_dataset)
 omniprof_unit_test(test_process unit/test_process.cpp)
 target_link_libraries(test_process PRIVATE omniprof_ring_dataset)
+omniprof_unit_test(test_corridor unit/test_corridor.cpp)
 
 # The CLI as a user runs it.
 add_test(NAME cli_design COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
@@ -62,6 +63,9 @@ add_test(NAME cli_process COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omni
          -DMAKE_DATASET=$<TARGET_FILE:make_test_dataset>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_process -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/process.cmake)
 set_tests_properties(cli_process PROPERTIES LABELS cli)
+add_test(NAME cli_corridor COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_corridor -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/corridor.cmake)
+set_tests_properties(cli_corridor PROPERTIES LABELS cli)
 
 # A consumer project built against the installed tree with find_package(OmniProf).
 if(NOT OMNIPROF_SANITIZE)

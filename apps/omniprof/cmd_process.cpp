@@ -13,7 +13,7 @@ namespace {
 
 struct ProcessArgs {
   std::string dataset;
-  std::string output;
+  std::vector<std::string> outputs;
   std::string sensor;
   double max_range_sigma = 0;
   int threads = 0;
@@ -41,7 +41,7 @@ class ProgressLine {
 int run(const ProcessArgs& args, bool sigma_given) {
   ProcessOptions options;
   options.dataset = args.dataset;
-  options.output = args.output;
+  options.outputs.assign(args.outputs.begin(), args.outputs.end());
   if (!args.sensor.empty()) options.sensor = args.sensor;
   if (sigma_given) options.reconstruction.max_range_sigma = args.max_range_sigma;
   options.threads = args.threads;
@@ -57,16 +57,18 @@ int run(const ProcessArgs& args, bool sigma_given) {
                 {"invalid_points", s.invalid_points},
                 {"rays_in_fan", s.rays_in_fan},
                 {"rays_with_peak", s.rays_with_peak},
+                {"min_frame_coverage", s.min_frame_coverage},
                 {"ignored_tail", s.ignored_tail},
                 {"threads", s.threads},
                 {"seconds", s.seconds},
                 {"fps", s.fps},
-                {"output", args.output}});
+                {"outputs", args.outputs}});
   } else {
     fmt::print("{} frames ({} processed, {} outside the odometry span) -> {} points\n", s.frames, s.processed_frames,
                s.skipped_frames, s.points);
     if (s.filtered_points > 0) fmt::print("{} points above --max-range-sigma dropped\n", s.filtered_points);
-    fmt::print("{:.2f} s, {:.1f} frames/s on {} threads\nwrote {}\n", s.seconds, s.fps, s.threads, args.output);
+    fmt::print("{:.2f} s, {:.1f} frames/s on {} threads\n", s.seconds, s.fps, s.threads);
+    for (const auto& output : args.outputs) fmt::print("wrote {}\n", output);
   }
   return 0;
 }
@@ -77,7 +79,10 @@ void register_process(CLI::App& app, Action& action) {
   auto args = std::make_shared<ProcessArgs>();
   auto* cmd = app.add_subcommand("process", "Frames of a dataset to a world-frame point cloud (.obj, .ply, .pcd)");
   cmd->add_option("DATASET", args->dataset, "Dataset folder (docs/formats.md)")->required();
-  cmd->add_option("--output,-o", args->output, "Point-cloud file; the extension picks the format")->required();
+  cmd->add_option("--output,-o", args->outputs,
+                  "Point-cloud file; the extension picks the format (repeat for several)")
+      ->required()
+      ->take_all();
   cmd->add_option("--sensor", args->sensor, "Sensor file to use instead of DATASET/sensor.json");
   auto* sigma = cmd->add_option("--max-range-sigma", args->max_range_sigma,
                                 "Drop points whose predicted 1-sigma range error exceeds this, metres");

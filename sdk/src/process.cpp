@@ -1,5 +1,6 @@
 #include "omniprof/process.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -30,10 +31,11 @@ struct Slot {
 
 class Pipeline {
  public:
-  Pipeline(const ProcessOptions& options, const DatasetReader& reader, CloudWriter& writer, int threads)
+  Pipeline(const ProcessOptions& options, const DatasetReader& reader,
+           std::vector<std::unique_ptr<CloudWriter>>& writers, int threads)
       : options_(options),
         reader_(reader),
-        writer_(writer),
+        writers_(writers),
         extractor_(reader.sensor(), options.extraction),
         reconstructor_(reader.sensor(), options.reconstruction),
         threads_(threads),
@@ -45,6 +47,7 @@ class Pipeline {
     workers.reserve(threads_);
     for (int i = 0; i < threads_; ++i) workers.emplace_back([this] { work(); });
     ProcessSummary summary;
+    summary.min_frame_coverage = 1.0;
     try {
       write_in_order(summary, start);
     } catch (...) {
@@ -52,6 +55,7 @@ class Pipeline {
     }
     for (auto& w : workers) w.join();
     if (error_) std::rethrow_exception(error_);
+    if (summary.processed_frames == 0) summary.min_frame_coverage = 0;
     summary.frames = reader_.size();
     summary.ignored_tail = reader_.ignored_tail();
     summary.threads = threads_;
@@ -120,7 +124,7 @@ class Pipeline {
         changed_.wait(lock, [&] { return error_ || slot.ready; });
         if (error_) return;
       }
-      writer_.write(slot.points);
+      for (auto& writer : writers_) writer->write(slot.points);
       if (slot.skipped) {
         ++s.skipped_frames;
       } else {
@@ -131,6 +135,10 @@ class Pipeline {
         s.invalid_points += slot.counts.invalid;
         s.rays_in_fan += static_cast<std::uint64_t>(slot.rays_in_fan);
         s.rays_with_peak += static_cast<std::uint64_t>(slot.rays_with_peak);
+        if (slot.rays_in_fan > 0) {
+          s.min_frame_coverage =
+              std::min(s.min_frame_coverage, static_cast<double>(slot.rays_with_peak) / slot.rays_in_fan);
+        }
       }
       {
         const std::lock_guard lock(mutex_);
@@ -150,7 +158,7 @@ class Pipeline {
 
   const ProcessOptions& options_;
   const DatasetReader& reader_;
-  CloudWriter& writer_;
+  std::vector<std::unique_ptr<CloudWriter>>& writers_;
   const Extractor extractor_;
   const Reconstructor reconstructor_;
   const int threads_;
@@ -166,14 +174,17 @@ class Pipeline {
 
 ProcessSummary process_dataset(const ProcessOptions& options) {
   if (options.threads < 0) throw ConfigError("threads", "must be >= 0 (0: one per core)");
-  cloud_format_for(options.output);  // a wrong extension fails before any work
+  if (options.outputs.empty()) throw ConfigError("output", "no output file given");
+  for (const auto& output : options.outputs) cloud_format_for(output);  // a wrong extension fails before any work
   const DatasetReader reader(options.dataset, {.sensor = options.sensor});
   const int threads = options.threads > 0 ? options.threads
                                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  auto writer = open_cloud_writer(options.output);
-  Pipeline pipeline(options, reader, *writer, threads);
+  std::vector<std::unique_ptr<CloudWriter>> writers;
+  for (const auto& output : options.outputs) writers.push_back(open_cloud_writer(output));
+  Pipeline pipeline(options, reader, writers, threads);
   ProcessSummary summary = pipeline.run();
-  writer->commit();
+  // A failed commit leaves the files committed before it: each is complete in itself.
+  for (auto& writer : writers) writer->commit();
   return summary;
 }
 

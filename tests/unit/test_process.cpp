@@ -38,7 +38,7 @@ class Process : public ::testing::Test {
   ProcessSummary run(const fs::path& data, const std::string& output, int threads = 2) {
     ProcessOptions options;
     options.dataset = data;
-    options.output = dir_ / "out" / output;
+    options.outputs = {dir_ / "out" / output};
     options.threads = threads;
     return process_dataset(options);
   }

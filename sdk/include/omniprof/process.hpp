@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <vector>
 
 #include "omniprof/extractor.hpp"
 #include "omniprof/reconstruction.hpp"
@@ -22,7 +23,8 @@ struct ProcessProgress {
 
 struct ProcessOptions {
   std::filesystem::path dataset;
-  std::filesystem::path output;                 ///< .obj, .ply or .pcd
+  /// One or more clouds (.obj, .ply, .pcd), written together from the same points.
+  std::vector<std::filesystem::path> outputs;
   std::optional<std::filesystem::path> sensor;  ///< instead of DATASET/sensor.json
   ExtractorOptions extraction;
   ReconstructionOptions reconstruction;
@@ -41,15 +43,16 @@ struct ProcessSummary {
   std::uint64_t invalid_points = 0;   ///< peaks outside the model's domain
   std::uint64_t rays_in_fan = 0;      ///< summed over processed frames
   std::uint64_t rays_with_peak = 0;
+  double min_frame_coverage = 0;      ///< lowest rays_with_peak / rays_in_fan of a processed frame
   std::uint64_t ignored_tail = 0;     ///< see DatasetReader::ignored_tail()
   int threads = 0;
   double seconds = 0;
   double fps = 0;                     ///< frames (processed or skipped) per second
 };
 
-/// Runs the whole pipeline and commits the output file. On any error (IoError,
-/// FormatError, ConfigError, with the file named) nothing is left under
-/// `options.output` and the exception propagates.
+/// Runs the whole pipeline and commits the output files. On any error (IoError,
+/// FormatError, ConfigError, with the file named) nothing is left under any of
+/// `options.outputs` and the exception propagates.
 ProcessSummary process_dataset(const ProcessOptions& options);
 
 }  // namespace omniprof
