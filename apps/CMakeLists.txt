@@ -7,7 +7,9 @@ add_executable(omniprof
   omniprof/cmd_bench.cpp
   omniprof/image_input.cpp
   omniprof/cmd_simulate.cpp
+  omniprof/cmd_evaluate.cpp
   omniprof/cmd_process.cpp
+  omniprof/cmd_view.cpp
 )
 omniprof_target_settings(omniprof)
 target_link_libraries(omniprof PRIVATE omniprof::sdk CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
