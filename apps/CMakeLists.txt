@@ -2,10 +2,12 @@ find_package(CLI11 REQUIRED)
 
 add_executable(omniprof
   omniprof/main.cpp
+  omniprof/cmd_calibrate.cpp
   omniprof/cmd_design.cpp
   omniprof/cmd_simulate.cpp
   omniprof/cmd_process.cpp
+  omniprof/cmd_measure.cpp
 )
 omniprof_target_settings(omniprof)
-target_link_libraries(omniprof PRIVATE omniprof::sdk CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(omniprof PRIVATE omniprof::sdk omniprof::calibration CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 install(TARGETS omniprof EXPORT OmniProfTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,10 +1,12 @@
 add_library(omniprof_calibration STATIC
+  src/board_measurement.cpp
   src/ellipse.cpp
   src/image.cpp
   src/mirror_center.cpp
   src/overlay.cpp
   src/param_estimation.cpp
   src/target_edges.cpp
+  src/target_observations.cpp
 )
 add_library(omniprof::calibration ALIAS omniprof_calibration)
 omniprof_target_settings(omniprof_calibration)

@@ -62,6 +62,9 @@ add_test(NAME cli_process COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omni
          -DMAKE_DATASET=$<TARGET_FILE:make_test_dataset>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_process -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/process.cmake)
 set_tests_properties(cli_process PROPERTIES LABELS cli)
+add_test(NAME cli_calibrate_args COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_calibrate_args -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate_args.cmake)
+set_tests_properties(cli_calibrate_args PROPERTIES LABELS cli)
 
 # A consumer project built against the installed tree with find_package(OmniProf).
 if(NOT OMNIPROF_SANITIZE)

@@ -13,6 +13,8 @@ using Action = std::function<int()>;
 void register_design(CLI::App& app, Action& action);
 void register_simulate(CLI::App& app, Action& action);
 void register_process(CLI::App& app, Action& action);
+void register_calibrate(CLI::App& app, Action& action);
+void register_measure(CLI::App& app, Action& action);
 
 /// Prints one JSON object on stdout (CONTRACT section 5).
 inline void print_json(const nlohmann::json& doc) { std::cout << doc.dump(2) << '\n'; }

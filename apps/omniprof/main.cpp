@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   omniprof::cli::register_design(app, action);
   omniprof::cli::register_simulate(app, action);
   omniprof::cli::register_process(app, action);
+  omniprof::cli::register_calibrate(app, action);
+  omniprof::cli::register_measure(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

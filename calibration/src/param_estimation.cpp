@@ -131,6 +131,12 @@ const char* kCaptureAdvice =
 
 }  // namespace
 
+double predicted_length_sigma(const SensorConfig& sensor, const SegmentObservation& segment) {
+  const TriangulationParams<double> m{sensor.focal_length, sensor.baseline, sensor.center,
+                                      sensor.camera.pixel_size / sensor.magnification};
+  return predicted_sigma(m, segment);
+}
+
 double range_error(const SensorConfig& truth, const SensorConfig& other, double rho) {
   const SensorModel t(truth);
   const SensorModel o(other);

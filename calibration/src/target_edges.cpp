@@ -10,6 +10,7 @@
 
 #include "image.hpp"
 #include "omniprof/calibration/ellipse.hpp"
+#include "omniprof/errors.hpp"
 #include "omniprof/sensor_model.hpp"
 
 namespace omniprof {
@@ -304,38 +305,58 @@ bool ellipse_segment(const Component& comp, const Geometry& g, const SensorModel
 
 }  // namespace
 
-TargetFrameResult find_target_segments(const FrameView& frame, const SensorConfig& sensor,
-                                       const EdgeSettings& settings) {
-  const cv::Mat image = detail::as_mat(frame);
-  const SensorModel model(sensor);
-  TargetFrameResult result;
+struct TargetEdgeFinder::Impl {
+  SensorConfig sensor;
+  EdgeSettings settings;
+  SensorModel model;
   Geometry g;
-  g.center = sensor.center;
-  g.r_min = sensor.extraction.r_min;
-  g.r_max = sensor.extraction.r_max > 0 ? sensor.extraction.r_max : frame.height / 2.0;
-  g.bounds = settings.roi.empty() ? PixelRect{0, 0, frame.width, frame.height} : settings.roi;
-  g.bounds.u0 = std::clamp(g.bounds.u0, 0, frame.width);
-  g.bounds.u1 = std::clamp(g.bounds.u1, 0, frame.width);
-  g.bounds.v0 = std::clamp(g.bounds.v0, 0, frame.height);
-  g.bounds.v1 = std::clamp(g.bounds.v1, 0, frame.height);
+  cv::Mat mask;  // ROI and annulus, made once
+  cv::Mat kernel;
+  cv::Mat binary, grown, labels, stats, centroids;
+  std::vector<Component> comps;
 
-  cv::Mat binary;
-  cv::compare(image, settings.threshold, binary, cv::CMP_GT);
-  cv::Mat mask(image.size(), CV_8UC1, cv::Scalar(0));
-  if (!g.bounds.empty()) {
-    mask(cv::Rect(g.bounds.u0, g.bounds.v0, g.bounds.u1 - g.bounds.u0, g.bounds.v1 - g.bounds.v0)).setTo(255);
+  Impl(const SensorConfig& config, const EdgeSettings& s) : sensor(config), settings(s), model(config) {
+    const int w = sensor.camera.width, h = sensor.camera.height;
+    g.center = sensor.center;
+    g.r_min = sensor.extraction.r_min;
+    g.r_max = sensor.extraction.r_max > 0 ? sensor.extraction.r_max : h / 2.0;
+    g.bounds = s.roi.empty() ? PixelRect{0, 0, w, h} : s.roi;
+    g.bounds.u0 = std::clamp(g.bounds.u0, 0, w);
+    g.bounds.u1 = std::clamp(g.bounds.u1, 0, w);
+    g.bounds.v0 = std::clamp(g.bounds.v0, 0, h);
+    g.bounds.v1 = std::clamp(g.bounds.v1, 0, h);
+    if (g.bounds.empty()) throw ConfigError("roi", "the region of interest lies outside the image");
+    mask = cv::Mat(h, w, CV_8UC1, cv::Scalar(0));
+    const cv::Point c16(static_cast<int>(std::lround(g.center.x() * 16)), static_cast<int>(std::lround(g.center.y() * 16)));
+    cv::circle(mask, c16, static_cast<int>(std::lround(g.r_max * 16)), cv::Scalar(255), cv::FILLED, cv::LINE_8, 4);
+    cv::circle(mask, c16, static_cast<int>(std::lround(g.r_min * 16)), cv::Scalar(0), cv::FILLED, cv::LINE_8, 4);
+    cv::Mat roi(h, w, CV_8UC1, cv::Scalar(0));
+    roi(cv::Rect(g.bounds.u0, g.bounds.v0, g.bounds.u1 - g.bounds.u0, g.bounds.v1 - g.bounds.v0)).setTo(255);
+    mask &= roi;
+    const int d = std::max(0, s.dilation);
+    kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * d + 1, 2 * d + 1));
   }
-  cv::Mat annulus(image.size(), CV_8UC1, cv::Scalar(0));
-  const cv::Point c16(static_cast<int>(std::lround(g.center.x() * 16)), static_cast<int>(std::lround(g.center.y() * 16)));
-  cv::circle(annulus, c16, static_cast<int>(std::lround(g.r_max * 16)), cv::Scalar(255), cv::FILLED, cv::LINE_8, 4);
-  cv::circle(annulus, c16, static_cast<int>(std::lround(g.r_min * 16)), cv::Scalar(0), cv::FILLED, cv::LINE_8, 4);
-  binary &= mask & annulus;
+};
 
-  cv::Mat grown;
-  const int d = std::max(0, settings.dilation);
-  cv::dilate(binary, grown, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * d + 1, 2 * d + 1)));
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(grown, labels, stats, centroids, 8, CV_32S);
+TargetEdgeFinder::TargetEdgeFinder(const SensorConfig& sensor, const EdgeSettings& settings)
+    : impl_(std::make_unique<Impl>(sensor, settings)) {}
+TargetEdgeFinder::~TargetEdgeFinder() = default;
+const SensorConfig& TargetEdgeFinder::sensor() const { return impl_->sensor; }
+const EdgeSettings& TargetEdgeFinder::settings() const { return impl_->settings; }
+
+TargetFrameResult TargetEdgeFinder::find(const FrameView& frame) {
+  Impl& m = *impl_;
+  const cv::Mat image = detail::as_mat(frame);
+  if (frame.width != m.sensor.camera.width || frame.height != m.sensor.camera.height) {
+    throw ConfigError("camera", fmt::format("frame is {} x {} but the sensor's camera is {} x {}", frame.width,
+                                            frame.height, m.sensor.camera.width, m.sensor.camera.height));
+  }
+  const EdgeSettings& settings = m.settings;
+  TargetFrameResult result;
+  cv::compare(image, settings.threshold, m.binary, cv::CMP_GT);
+  m.binary &= m.mask;
+  cv::dilate(m.binary, m.grown, m.kernel);
+  const int n = cv::connectedComponentsWithStats(m.grown, m.labels, m.stats, m.centroids, 8, CV_32S);
   if (n <= 1) {
     result.reason = fmt::format(
         "no laser light above the threshold {} on the target: check that the laser is on, the target is inside the "
@@ -343,23 +364,26 @@ TargetFrameResult find_target_segments(const FrameView& frame, const SensorConfi
         settings.threshold);
     return result;
   }
-  std::vector<Component> comps(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) comps[static_cast<std::size_t>(i)].label = i;
-  for (int v = 0; v < binary.rows; ++v) {
-    const auto* b = binary.ptr<std::uint8_t>(v);
-    const auto* l = labels.ptr<int>(v);
-    for (int u = 0; u < binary.cols; ++u) {
-      if (b[u] != 0) comps[static_cast<std::size_t>(l[u])].pixels.emplace_back(u, v);
+  m.comps.resize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    m.comps[static_cast<std::size_t>(i)].label = i;
+    m.comps[static_cast<std::size_t>(i)].pixels.clear();
+  }
+  for (int v = m.g.bounds.v0; v < m.g.bounds.v1; ++v) {
+    const auto* b = m.binary.ptr<std::uint8_t>(v);
+    const auto* l = m.labels.ptr<int>(v);
+    for (int u = m.g.bounds.u0; u < m.g.bounds.u1; ++u) {
+      if (b[u] != 0) m.comps[static_cast<std::size_t>(l[u])].pixels.emplace_back(u, v);
     }
   }
   for (int i = 1; i < n; ++i) {
-    const Component& comp = comps[static_cast<std::size_t>(i)];
+    const Component& comp = m.comps[static_cast<std::size_t>(i)];
     if (comp.pixels.size() < 3) continue;  // isolated hot pixels
     SegmentEnds seg;
     std::string why;
     const bool ok = settings.method == EdgeMethod::PolarProfile
-                        ? polar_segment(image, labels, comp, g, model, settings, seg, why)
-                        : ellipse_segment(comp, g, model, settings, seg, why);
+                        ? polar_segment(image, m.labels, comp, m.g, m.model, settings, seg, why)
+                        : ellipse_segment(comp, m.g, m.model, settings, seg, why);
     if (ok) {
       result.segments.push_back(seg);
     } else {
@@ -374,6 +398,12 @@ TargetFrameResult find_target_segments(const FrameView& frame, const SensorConfi
     result.reason += "; place the whole target inside the fan and the image, away from the fan's limits";
   }
   return result;
+}
+
+TargetFrameResult find_target_segments(const FrameView& frame, const SensorConfig& sensor,
+                                       const EdgeSettings& settings) {
+  TargetEdgeFinder finder(sensor, settings);
+  return finder.find(frame);
 }
 
 }  // namespace omniprof

@@ -57,6 +57,8 @@ class MirrorCalibrator {
   explicit MirrorCalibrator(MirrorFitSettings settings = {}) : settings_(settings) {}
   /// Fits one frame and keeps or rejects it; returns the frame's fit.
   const MirrorFrameFit& add(const FrameView& frame, std::uint64_t index);
+  /// Records a frame that could not be fitted at all (unreadable).
+  void reject(std::uint64_t index, std::string reason) { rejected_.push_back({index, std::move(reason)}); }
   /// Throws CalibrationError (naming the rejection reasons) when no frame was usable.
   MirrorCalibration result() const;
 

@@ -56,6 +56,10 @@ struct ParamEstimate {
 ParamEstimate estimate_parameters(const SensorConfig& initial, std::span<const SegmentObservation> segments,
                                   const ParamEstimationSettings& settings = {});
 
+/// Predicted 1-sigma of the segment's measured length (metres) from its ends' pixel
+/// uncertainties, through the model of `sensor`. 0 when an end cannot be triangulated.
+double predicted_length_sigma(const SensorConfig& sensor, const SegmentObservation& segment);
+
 /// Range error `other` makes at true range `rho` when `truth` is right: the radius
 /// truth images rho at, triangulated by other, minus rho. Throws DomainError when
 /// `other` cannot triangulate that radius.

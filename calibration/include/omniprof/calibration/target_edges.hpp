@@ -2,6 +2,7 @@
 // The two ends of each laser segment on a flat target of known width (the board,
 // the laths), located with subpixel precision (paper Section 3.2, Figures 9-11).
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -52,8 +53,28 @@ struct TargetFrameResult {
   std::string reason;
 };
 
-/// Finds the target segments of one frame. The sensor supplies the mirror centre,
-/// the fan and the r_min/r_max annulus. Throws ConfigError for an invalid view only.
+/// Finds target segments frame after frame, keeping its masks and scratch images
+/// between frames. The sensor supplies the mirror centre, the fan and the
+/// r_min/r_max annulus.
+class TargetEdgeFinder {
+ public:
+  TargetEdgeFinder(const SensorConfig& sensor, const EdgeSettings& settings = {});  ///< throws ConfigError
+  ~TargetEdgeFinder();
+  TargetEdgeFinder(const TargetEdgeFinder&) = delete;
+  TargetEdgeFinder& operator=(const TargetEdgeFinder&) = delete;
+
+  /// Throws ConfigError for an invalid view or one of another size than the sensor's camera.
+  TargetFrameResult find(const FrameView& frame);
+
+  const SensorConfig& sensor() const;
+  const EdgeSettings& settings() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// One frame, without keeping anything.
 TargetFrameResult find_target_segments(const FrameView& frame, const SensorConfig& sensor,
                                        const EdgeSettings& settings = {});
 

@@ -1,0 +1,333 @@
+// `omniprof calibrate mirror|params`: the mirror centre (from a dataset, or live
+// while the operator turns the stages) and F and b from a target of known width.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+#include <optional>
+
+#include "commands.hpp"
+#include "omniprof/calibration/mirror_center.hpp"
+#include "omniprof/calibration/overlay.hpp"
+#include "omniprof/calibration/param_estimation.hpp"
+#include "omniprof/calibration/target_observations.hpp"
+#include "omniprof/dataset_reader.hpp"
+#include "omniprof/errors.hpp"
+#include "omniprof/frame_source.hpp"
+#include "omniprof/sensor_config.hpp"
+#include "target_options.hpp"
+
+namespace omniprof::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool same_file(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
+  return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
+}
+
+// The sensor file a dataset's frames were read with, and the output that must not replace it.
+fs::path input_sensor_path(const fs::path& dataset, const std::optional<fs::path>& sensor) {
+  if (sensor) return *sensor;
+  return fs::exists(dataset / "sensor.yaml") && !fs::exists(dataset / "sensor.json") ? dataset / "sensor.yaml"
+                                                                                      : dataset / "sensor.json";
+}
+
+void refuse_overwrite(const fs::path& output, const fs::path& input) {
+  if (same_file(output, input)) {
+    throw ConfigError("output", fmt::format("{} is the input sensor file: write the calibrated sensor to a new file",
+                                            output.string()));
+  }
+}
+
+nlohmann::json rejections_json(const std::vector<FrameRejection>& rejected) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& r : rejected) list.push_back({{"frame", r.frame}, {"reason", r.reason}});
+  return list;
+}
+
+// --- mirror ---------------------------------------------------------------------
+
+struct MirrorOptions {
+  std::string dataset;
+  std::string live;
+  std::string overlay;
+  std::string output;
+  bool json = false;
+  MirrorFitSettings fit;
+  int frames = 0;
+  double duration = 0;
+  double interval = 0.2;
+};
+
+nlohmann::json ellipse_json(const Ellipse& e) {
+  return {{"center", {e.center.x(), e.center.y()}},
+          {"axes", {e.major, e.minor}},
+          {"angle_deg", e.angle_deg},
+          {"eccentricity", e.eccentricity()}};
+}
+
+int mirror_from_dataset(const MirrorOptions& o) {
+  const DatasetReader reader(o.dataset);
+  MirrorCalibrator calibrator(o.fit);
+  DecodeBuffer buffer;
+  std::optional<std::size_t> first_used;
+  for (std::size_t k = 0; k < reader.size(); ++k) {
+    FrameView view;
+    try {
+      view = reader.read(k, buffer);
+    } catch (const FormatError& e) {
+      calibrator.reject(reader.info(k).index, e.what());
+      continue;
+    }
+    if (calibrator.add(view, reader.info(k).index).status == MirrorFitStatus::Ok && !first_used) first_used = k;
+  }
+  const MirrorCalibration cal = calibrator.result();
+  const SensorConfig& sensor = reader.sensor();
+  const AlignmentAdvice advice = alignment_advice(cal.ellipse, sensor.camera.width, sensor.camera.height);
+  if (!o.overlay.empty()) write_mirror_overlay(reader.read(*first_used, buffer), cal.ellipse, o.overlay);
+  if (!o.output.empty()) {
+    refuse_overwrite(o.output, input_sensor_path(o.dataset, std::nullopt));
+    SensorConfig out = sensor;
+    out.center = cal.ellipse.center;
+    save_sensor_config(out, o.output);
+  }
+  for (const auto& r : cal.rejected) fmt::print(stderr, "omniprof: frame {} rejected: {}\n", r.frame, r.reason);
+  if (o.json) {
+    nlohmann::json j = ellipse_json(cal.ellipse);
+    j["eccentricity"] = cal.eccentricity;
+    j["frames_used"] = cal.frames_used;
+    j["frames_rejected"] = cal.rejected.size();
+    j["rejected"] = rejections_json(cal.rejected);
+    j["spread"] = {{"center", {cal.center_std.x(), cal.center_std.y()}},
+                   {"axes", {cal.major_std, cal.minor_std}},
+                   {"angle_deg", cal.angle_std_deg},
+                   {"eccentricity", cal.eccentricity_std}};
+    j["rms_residual"] = cal.rms_residual;
+    j["offset"] = {advice.offset.x(), advice.offset.y()};
+    j["tilt_deg"] = advice.tilt_deg;
+    j["advice"] = advice.text;
+    if (!o.output.empty()) j["output"] = o.output;
+    print_json(j);
+  } else {
+    fmt::print("Mirror rim from {} frames ({} rejected)\n", cal.frames_used, cal.rejected.size());
+    fmt::print("  centre        ({:.3f}, {:.3f}) px   spread ({:.3f}, {:.3f}) px\n", cal.ellipse.center.x(),
+               cal.ellipse.center.y(), cal.center_std.x(), cal.center_std.y());
+    fmt::print("  axes          {:.3f} x {:.3f} px   spread {:.3f}, {:.3f} px\n", cal.ellipse.major, cal.ellipse.minor,
+               cal.major_std, cal.minor_std);
+    fmt::print("  angle         {:.2f} deg\n", cal.ellipse.angle_deg);
+    fmt::print("  eccentricity  {:.4f}   spread {:.4f}  (tilt {:.2f} deg)\n", cal.eccentricity, cal.eccentricity_std,
+               advice.tilt_deg);
+    fmt::print("  fit residual  {:.3f} px RMS\n", cal.rms_residual);
+    fmt::print("{}\n", advice.text);
+  }
+  return 0;
+}
+
+int mirror_live(const MirrorOptions& o) {
+  if (o.frames <= 0 && o.duration <= 0) {
+    fmt::print(stderr, "omniprof: live alignment until interrupted (Ctrl-C); --frames or --duration stop it\n");
+  }
+  register_replay_source();
+  const auto source = open_source(o.live);
+  const SensorConfig& sensor = source->sensor();
+  source->start();
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  auto last_report = t0 - std::chrono::hours(1);
+  const auto interval = std::chrono::duration<double>(o.interval);
+  int frames = 0;
+  int good = 0;
+  std::optional<MirrorFrameFit> last_good;
+  std::string last_reason;
+  for (;;) {
+    if (o.frames > 0 && frames >= o.frames) break;
+    if (o.duration > 0 && clock::now() - t0 >= std::chrono::duration<double>(o.duration)) break;
+    FetchResult r = source->next(std::chrono::milliseconds(500));
+    if (r.status == FetchStatus::EndOfStream) break;
+    if (r.status == FetchStatus::Lost) {
+      fmt::print(stderr, "omniprof: {} lost, waiting for it to come back\n", source->describe());
+      continue;
+    }
+    if (r.status != FetchStatus::Frame) continue;
+    ++frames;
+    const MirrorFrameFit fit = fit_mirror(r.frame.view(), o.fit);
+    const bool last = o.frames > 0 && frames >= o.frames;
+    const bool due = clock::now() - last_report >= interval || last;
+    if (fit.status == MirrorFitStatus::Ok) {
+      ++good;
+      last_good = fit;
+    } else {
+      last_reason = fit.reason;
+    }
+    if (!due) continue;
+    last_report = clock::now();
+    if (fit.status == MirrorFitStatus::Ok) {
+      const AlignmentAdvice a = alignment_advice(fit.ellipse, r.frame.view().width, r.frame.view().height);
+      fmt::print(stderr, "frame {}: {}\n", r.frame.info().index, a.text);
+      if (!o.overlay.empty()) write_mirror_overlay(r.frame.view(), fit.ellipse, o.overlay);
+    } else {
+      fmt::print(stderr, "frame {}: {}\n", r.frame.info().index, fit.reason);
+    }
+  }
+  source->stop();
+  if (!last_good) {
+    throw CalibrationError(frames == 0 ? "no frame arrived from " + source->describe()
+                                       : "no frame showed the mirror rim: " + last_reason);
+  }
+  const AlignmentAdvice a = alignment_advice(last_good->ellipse, sensor.camera.width, sensor.camera.height);
+  if (o.json) {
+    nlohmann::json j = ellipse_json(last_good->ellipse);
+    j["frames"] = frames;
+    j["frames_used"] = good;
+    j["frames_rejected"] = frames - good;
+    j["offset"] = {a.offset.x(), a.offset.y()};
+    j["tilt_deg"] = a.tilt_deg;
+    j["centred"] = a.centred;
+    j["square"] = a.square;
+    j["advice"] = a.text;
+    print_json(j);
+  } else {
+    fmt::print("{}\n", a.text);
+  }
+  return 0;
+}
+
+void register_mirror(CLI::App* calibrate, Action& action) {
+  auto o = std::make_shared<MirrorOptions>();
+  auto* cmd = calibrate->add_subcommand("mirror", "Mirror centre and rim ellipse from frames of the lit mirror");
+  cmd->add_option("DATASET", o->dataset, "Dataset of mirror frames (CONTRACT section 3)");
+  cmd->add_option("--live", o->live,
+                  "Live alignment from a source URI (aravis:ID, sim:mirror, replay:DATASET): prints the offset, "
+                  "eccentricity and which way to move, several times a second");
+  cmd->add_option("--overlay", o->overlay, "Write the frame with the fitted rim (PNG); live: refreshed");
+  cmd->add_option("--output", o->output, "Write the dataset's sensor file with the new mirror.center here");
+  cmd->add_option("--threshold", o->fit.threshold, "Grey level above which a pixel is lit mirror")->capture_default_str();
+  cmd->add_option("--max-residual", o->fit.max_rms_residual, "Reject frames whose rim fits worse (RMS, pixels)")
+      ->capture_default_str();
+  cmd->add_option("--frames", o->frames, "Live: stop after this many frames");
+  cmd->add_option("--duration", o->duration, "Live: stop after this many seconds");
+  cmd->add_option("--interval", o->interval, "Live: seconds between reports")->capture_default_str();
+  cmd->add_flag("--json", o->json, "Print one JSON object on stdout");
+  cmd->callback([&action, o] {
+    action = [o] {
+      if (o->dataset.empty() == o->live.empty()) {
+        throw ConfigError("DATASET", "give either a DATASET or --live SOURCE_URI");
+      }
+      return o->live.empty() ? mirror_from_dataset(*o) : mirror_live(*o);
+    };
+  });
+}
+
+// --- params ---------------------------------------------------------------------
+
+struct ParamsOptions {
+  std::string dataset;
+  std::string sensor;
+  std::string output;
+  double target_length = 0;
+  bool json = false;
+  TargetOptions target;
+  ParamEstimationSettings estimation;
+};
+
+int params(const ParamsOptions& o) {
+  if (!(o.target_length > 0)) throw ConfigError("target-length", "must be a positive length in metres");
+  const std::optional<fs::path> sensor_file = o.sensor.empty() ? std::nullopt : std::optional<fs::path>(o.sensor);
+  refuse_overwrite(o.output, input_sensor_path(o.dataset, sensor_file));
+  DatasetReaderOptions ropts;
+  ropts.sensor = sensor_file;
+  const DatasetReader reader(o.dataset, ropts);
+  const SensorConfig& start = reader.sensor();
+  TargetEdgeFinder finder(start, edge_settings(o.target, start));
+  const TargetObservations obs = observe_target(reader, finder, o.target_length);
+  if (obs.segments.empty()) {
+    throw CalibrationError(fmt::format(
+        "no target line in any of the {} frames ({}): capture frames in which the laser crosses the whole target, "
+        "inside the fan and the image",
+        obs.frames, obs.rejected.empty() ? "no frames" : obs.rejected.front().reason));
+  }
+  const ParamEstimate est = estimate_parameters(start, obs.segments, o.estimation);
+  save_sensor_config(est.sensor, o.output);
+  std::vector<FrameRejection> rejected = obs.rejected;
+  rejected.insert(rejected.end(), est.rejected.begin(), est.rejected.end());
+  if (est.frames_used < 100) {
+    fmt::print(stderr, "omniprof: warning: only {} frames used; the paper uses more than 100 at many distances and "
+                       "directions\n", est.frames_used);
+  }
+  if (o.json) {
+    nlohmann::json errs = nlohmann::json::array();
+    for (const auto& e : est.old_errors) errs.push_back({{"range", e.range}, {"error", e.error}});
+    nlohmann::json j = {
+        {"focal_length", est.focal_length},
+        {"baseline", est.baseline},
+        {"curvature", 1.0 / (4.0 * est.focal_length)},
+        {"focal_length_sigma", est.focal_length_sigma},
+        {"baseline_sigma", est.baseline_sigma},
+        {"correlation", est.correlation},
+        {"center", {est.center.x(), est.center.y()}},
+        {"residual", est.residual},
+        {"cost", est.cost},
+        {"iterations", est.iterations},
+        {"frames", obs.frames},
+        {"frames_used", est.frames_used},
+        {"segments_used", est.segments_used},
+        {"rejected", rejected.size()},
+        {"rejections", rejections_json(rejected)},
+        {"range_min", est.range_min},
+        {"range_max", est.range_max},
+        {"start", {{"focal_length", start.focal_length}, {"baseline", start.baseline}}},
+        {"old_errors", errs},
+        {"output", o.output},
+    };
+    if (o.estimation.estimate_center) j["center_sigma"] = {est.center_sigma.x(), est.center_sigma.y()};
+    print_json(j);
+  } else {
+    fmt::print("Calibrated from {} segments in {} of {} frames ({} rejected), {:.2f} to {:.2f} m\n",
+               est.segments_used, est.frames_used, obs.frames, rejected.size(), est.range_min, est.range_max);
+    fmt::print("  F  {:10.5f} mm  +- {:.5f}   (start {:.5f}, a = {:.3f} 1/m)\n", est.focal_length * 1e3,
+               est.focal_length_sigma * 1e3, start.focal_length * 1e3, 0.25 / est.focal_length);
+    fmt::print("  b  {:10.3f} mm  +- {:.3f}     (start {:.3f})\n", est.baseline * 1e3, est.baseline_sigma * 1e3,
+               start.baseline * 1e3);
+    if (o.estimation.estimate_center) {
+      fmt::print("  centre ({:.3f}, {:.3f}) px  +- ({:.3f}, {:.3f})\n", est.center.x(), est.center.y(),
+                 est.center_sigma.x(), est.center_sigma.y());
+    }
+    fmt::print("  F-b correlation {:.3f}; length residual {:.3f} mm RMS; {} iterations\n", est.correlation,
+               est.residual * 1e3, est.iterations);
+    fmt::print("Range error of the starting parameters:");
+    for (const auto& e : est.old_errors) fmt::print("  {:.0f} m: {:+.1f} mm", e.range, e.error * 1e3);
+    fmt::print("\nWrote {}\n", o.output);
+  }
+  return 0;
+}
+
+void register_params(CLI::App* calibrate, Action& action) {
+  auto o = std::make_shared<ParamsOptions>();
+  auto* cmd = calibrate->add_subcommand("params", "F and b from frames of a flat target of known width (Ceres)");
+  cmd->add_option("DATASET", o->dataset, "Dataset of target frames; its sensor.json is the start")->required();
+  cmd->add_option("--target-length", o->target_length, "The target's width along the laser line, metres")
+      ->required();
+  cmd->add_option("--output", o->output, "Calibrated sensor file to write (never the input)")->required();
+  cmd->add_option("--sensor", o->sensor, "Start from this sensor file instead of DATASET/sensor.json");
+  cmd->add_flag("--estimate-center", o->estimation.estimate_center,
+                "Also refine the mirror centre (needs segments in many directions)");
+  cmd->add_option("--min-segments", o->estimation.min_segments, "Fewest usable segments")->capture_default_str();
+  cmd->add_option("--loss-scale", o->estimation.loss_scale, "Huber loss knee, predicted sigmas")->capture_default_str();
+  add_target_options(cmd, o->target);
+  cmd->add_flag("--json", o->json, "Print one JSON object on stdout");
+  cmd->callback([&action, o] { action = [o] { return params(*o); }; });
+}
+
+}  // namespace
+
+void register_calibrate(CLI::App& app, Action& action) {
+  auto* calibrate = app.add_subcommand("calibrate", "Calibration: mirror centre, then F and b");
+  calibrate->require_subcommand(1);
+  register_mirror(calibrate, action);
+  register_params(calibrate, action);
+}
+
+}  // namespace omniprof::cli
