@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   omniprof::cli::register_process(app, action);
   omniprof::cli::register_evaluate(app, action);
   omniprof::cli::register_view(app, action);
+  omniprof::cli::register_calibrate(app, action);
+  omniprof::cli::register_measure(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
