@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <vector>
 
 #include "omniprof/cloud_error.hpp"
 #include "omniprof/cloud_reader.hpp"
@@ -50,6 +51,20 @@ TEST(Corridor, WorldErrorAndCoverageMeetTheAcceptance) {
   EXPECT_EQ(e.frames, 12u);
   EXPECT_GE(e.min_coverage, 0.99);
   EXPECT_EQ(e.frames_below_99, 0u);
+
+  // The evaluation itself must notice a cloud that is off: 5 mm across the corridor and up.
+  auto shifted = cloud;
+  for (auto& p : shifted) {
+    p.y += 0.005F;
+    p.z += 0.005F;
+  }
+  EXPECT_GT(evaluate_cloud(shifted, truth).rms, 3e-3);
+  // and one that misses every other frame.
+  std::vector<CloudPoint> half;
+  for (const auto& p : cloud) {
+    if (p.frame % 2 == 0) half.push_back(p);
+  }
+  EXPECT_EQ(evaluate_cloud(half, truth).frames_below_99, 6u);
 }
 
 }  // namespace
