@@ -1,5 +1,7 @@
 import concurrent.futures
+import csv
 import os
+import subprocess
 
 import numpy as np
 import pytest
@@ -91,6 +93,27 @@ def test_reconstruct_to_world_matches_truth(corridor):
     assert t.scene_type == "corridor"
     dist = t.distance(np.column_stack([pts["x"], pts["y"], pts["z"]]).astype(float))
     assert np.sqrt(np.mean(dist**2)) < 0.002
+
+
+def test_parity_with_the_cli(tmp_path, corridor):
+    binary = os.environ.get("OMNIPROF_BIN")
+    if not binary:
+        pytest.skip("OMNIPROF_BIN not set (run through CTest)")
+    vs, frames = corridor
+    ds = tmp_path / "ds"
+    with omniprof.DatasetWriter(ds, vs.sensor) as w:
+        w.write_frame(frames[0], index=0, timestamp_ns=0)
+    image = next((ds / "frames").iterdir())
+    vs.sensor.save(tmp_path / "sensor.json")
+    out = tmp_path / "profile.csv"
+    subprocess.run([binary, "extract", str(image), "--sensor", str(tmp_path / "sensor.json"),
+                    "--output", str(out)], check=True)
+    with open(out) as f:
+        rows = list(csv.DictReader(f))
+    peaks = omniprof.Extractor(vs.sensor).extract(frames[0]).peaks
+    assert len(rows) == len(peaks)
+    assert np.allclose([float(r["radius"]) for r in rows], peaks["radius"], atol=1e-4)
+    assert [int(r["ray"]) for r in rows] == list(peaks["ray"])
 
 
 def test_sim_source_iterates_with_frames(corridor):
