@@ -350,11 +350,12 @@ bool measure(RaySamples<P>& ray, const Run& run, float threshold, const Extracto
   const double h = std::clamp(std::max(p - xl, xr - p), 1.0, 0.5 * opt.max_width);
   const int nb = opt.background_samples;
 
-  double c = p;
+  // One step of the fixed point: the centre of mass over [c - h, c + h], with the sums
+  // that give Peak::sum and Peak::sigma.
   double s0 = 0;
   double spread = 0;
   double background = 0;
-  for (int iter = 0; iter < 6; ++iter) {
+  const auto step = [&](double c, double& next) {
     const double a = c - h;
     const double b = c + h;
     const int ka = static_cast<int>(std::ceil(a - 0.5));
@@ -394,13 +395,30 @@ bool measure(RaySamples<P>& ray, const Run& run, float threshold, const Extracto
       m2 += w * w * (k - c) * (k - c);
     }
     if (!(m0 > 0)) return false;
-    const double next = std::clamp(m1 / m0, xl, xr);
+    next = std::clamp(m1 / m0, xl, xr);
     s0 = m0;
     spread = m2;
-    // The iteration contracts by about 5x a step, so 1e-3 leaves < 3e-4 px.
-    const bool converged = std::abs(next - c) < 1e-3;
-    c = next;
-    if (converged) break;
+    return true;
+  };
+  // The map contracts linearly near its fixed point, so after two steps Aitken's
+  // extrapolation lands on it; further plain steps only where that is not yet within 1e-3 px.
+  double c0 = p;
+  double c1 = 0;
+  double c2 = 0;
+  if (!step(c0, c1) || !step(c1, c2)) return false;
+  double c = c2;
+  for (int iter = 0; iter < 4 && std::abs(c2 - c1) >= 1e-3; ++iter) {
+    const double d1 = c1 - c0;
+    const double d2 = c2 - c1;
+    const double g = d1 != 0 ? d2 / d1 : 0.0;
+    if (g > -0.8 && g < 0.8) {
+      c = std::clamp(c2 + d2 * g / (1 - g), xl, xr);
+      break;
+    }
+    c0 = c1;
+    c1 = c2;
+    if (!step(c1, c2)) return false;
+    c = c2;
   }
   peak.radius = r_min + c;
   peak.intensity = static_cast<float>(run.max - background);
