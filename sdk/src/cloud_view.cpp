@@ -269,12 +269,19 @@ RgbImage render_cloud_view(std::span<const Eigen::Vector3f> points, std::span<co
   cv::rectangle(img, cv::Rect(x_left, base_y - 4, bar_px, 5), ink, cv::FILLED);
   cv::line(img, {x_left, base_y - 10}, {x_left, base_y}, ink, 2);
   cv::line(img, {x_left + bar_px, base_y - 10}, {x_left + bar_px, base_y}, ink, 2);
-  const std::string scale_text =
-      length_text(bar_m) + (cam.perspective ? " (at the centre of the view)" : "");
-  put_text(img, scale_text, {x_left + bar_px + fonts.pad * 2, base_y - 2}, fonts.tick, ink, HAlign::Left,
-           VAlign::Middle);
-  put_text(img, fmt::format("{} points", count), {view.x + view.width - 90, base_y - 2}, fonts.tick, ink,
-           HAlign::Right, VAlign::Middle);
+  // The scale text and the point count share the bottom line; drop detail when it is narrow.
+  const int text_x = x_left + bar_px + fonts.pad * 2;
+  const int count_right = view.x + view.width - 90;
+  const std::string count_text = fmt::format("{} points", count);
+  std::string scale_text = length_text(bar_m) + (cam.perspective ? " (at the centre of the view)" : "");
+  const auto fits = [&](const std::string& a, const std::string& b) {
+    return text_x + text_size(a, fonts.tick).width + fonts.pad * 2 <= count_right - text_size(b, fonts.tick).width;
+  };
+  if (!fits(scale_text, count_text)) scale_text = length_text(bar_m);
+  put_text(img, scale_text, {text_x, base_y - 2}, fonts.tick, ink, HAlign::Left, VAlign::Middle);
+  if (fits(scale_text, count_text)) {
+    put_text(img, count_text, {count_right, base_y - 2}, fonts.tick, ink, HAlign::Right, VAlign::Middle);
+  }
   const cv::Point2d origin(view.x + view.width - 45, base_y - 25);
   const double arm = std::min(35.0, fonts.tick.px * 2.2);
   const std::array<cv::Scalar, 3> axis_colour{cv::Scalar(40, 40, 220), cv::Scalar(40, 160, 40),

@@ -291,8 +291,12 @@ int title_height(const std::string& title, const Fonts& fonts, int figure_width)
 
 void draw_title(cv::Mat& img, const std::string& title, const Fonts& fonts) {
   int y = fonts.pad * 2;
-  for (const auto& line : wrap_text(title, fonts.title, img.cols - 4 * fonts.pad)) {
-    put_text(img, line, {img.cols / 2, y}, fonts.title, kBlack, HAlign::Center, VAlign::Top);
+  const int max_width = img.cols - 4 * fonts.pad;
+  for (const auto& line : wrap_text(title, fonts.title, max_width)) {
+    TextStyle style = fonts.title;  // a single word wider than the figure is shrunk to fit
+    const int width = text_size(line, style).width;
+    if (width > max_width) style.px *= static_cast<double>(max_width) / width;
+    put_text(img, line, {img.cols / 2, y}, style, kBlack, HAlign::Center, VAlign::Top);
     y += title_line_height(fonts);
   }
 }
