@@ -76,6 +76,9 @@ set_tests_properties(cli_corridor PROPERTIES LABELS cli)
 add_test(NAME cli_calibrate_args COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_calibrate_args -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate_args.cmake)
 set_tests_properties(cli_calibrate_args PROPERTIES LABELS cli)
+add_test(NAME cli_calibrate COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_calibrate -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate.cmake)
+set_tests_properties(cli_calibrate PROPERTIES LABELS cli)
 
 # A consumer project built against the installed tree with find_package(OmniProf).
 if(NOT OMNIPROF_SANITIZE)

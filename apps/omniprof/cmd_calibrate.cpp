@@ -130,7 +130,7 @@ int mirror_live(const MirrorOptions& o) {
   if (o.frames <= 0 && o.duration <= 0) {
     fmt::print(stderr, "omniprof: live alignment until interrupted (Ctrl-C); --frames or --duration stop it\n");
   }
-  register_replay_source();
+  register_builtin_sources();
   const auto source = open_source(o.live);
   const SensorConfig& sensor = source->sensor();
   source->start();
@@ -316,6 +316,8 @@ void register_params(CLI::App* calibrate, Action& action) {
                 "Also refine the mirror centre (needs segments in many directions)");
   cmd->add_option("--min-segments", o->estimation.min_segments, "Fewest usable segments")->capture_default_str();
   cmd->add_option("--loss-scale", o->estimation.loss_scale, "Huber loss knee, predicted sigmas")->capture_default_str();
+  cmd->add_option("--max-iterations", o->estimation.max_iterations, "Solver iterations before giving up")
+      ->capture_default_str();
   add_target_options(cmd, o->target);
   cmd->add_flag("--json", o->json, "Print one JSON object on stdout");
   cmd->callback([&action, o] { action = [o] { return params(*o); }; });

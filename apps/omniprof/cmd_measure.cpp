@@ -9,6 +9,8 @@
 #include "omniprof/calibration/target_observations.hpp"
 #include "omniprof/dataset_reader.hpp"
 #include "omniprof/errors.hpp"
+#include "omniprof/plot.hpp"
+#include "omniprof/rgb_image.hpp"
 #include "target_options.hpp"
 
 namespace omniprof::cli {
@@ -24,6 +26,40 @@ struct BoardOptions {
   TargetOptions target;
   double direction_tolerance = BoardMeasurementSettings{}.direction_tolerance;
 };
+
+// Figure 12 in one panel: the measured side against distance, a series per direction.
+void write_plot(const BoardMeasurement& m, const std::string& png) {
+  LinePlot plot;
+  plot.figure.title = fmt::format("Board side against distance (nominal {:.1f} mm): mean {:.3f} mm, std {:.3f} mm",
+                                  m.nominal * 1e3, m.mean * 1e3, m.std * 1e3);
+  plot.x.title = "distance (m)";
+  plot.y.title = "measured side (mm)";
+  double lo = m.samples.front().distance, hi = lo;
+  const Marker markers[] = {Marker::Circle, Marker::Square, Marker::Diamond, Marker::Cross, Marker::Plus};
+  std::size_t k = 0;
+  for (const auto& d : m.directions) {
+    PlotSeries s;
+    s.label = fmt::format("alpha = {:.2f} deg", d.direction_deg);
+    s.marker = markers[k++ % std::size(markers)];
+    for (std::size_t i : d.samples) {
+      s.x.push_back(m.samples[i].distance);
+      s.y.push_back(m.samples[i].side * 1e3);
+      s.y_error.push_back(m.samples[i].sigma * 1e3);
+      lo = std::min(lo, m.samples[i].distance);
+      hi = std::max(hi, m.samples[i].distance);
+    }
+    plot.series.push_back(std::move(s));
+  }
+  PlotSeries nominal;
+  nominal.label = "nominal";
+  nominal.x = {lo, hi};
+  nominal.y = {m.nominal * 1e3, m.nominal * 1e3};
+  nominal.line = LineStyle::Dashed;
+  nominal.color = Rgb{0, 0, 0};
+  plot.series.push_back(std::move(nominal));
+  plot.legend = LegendPosition::Below;
+  write_png(png, render_line_plot(plot));
+}
 
 int board(const BoardOptions& o) {
   if (!(o.side > 0)) throw ConfigError("side", "must be a positive length in metres");
@@ -44,6 +80,7 @@ int board(const BoardOptions& o) {
   const BoardMeasurement m = measure_board(sensor, obs.segments, ms);
   std::vector<FrameRejection> rejected = obs.rejected;
   rejected.insert(rejected.end(), m.rejected.begin(), m.rejected.end());
+  if (!o.plot.empty()) write_plot(m, o.plot);
   if (o.json) {
     nlohmann::json dirs = nlohmann::json::array();
     for (const auto& d : m.directions) {
@@ -116,6 +153,7 @@ void register_measure(CLI::App& app, Action& action) {
                   "Degrees within which measurements form one direction")
       ->capture_default_str();
   cmd->add_flag("--samples", o->samples, "Also list every measurement");
+  cmd->add_option("--plot", o->plot, "Write the side against distance per direction (PNG, like the paper's Figure 12)");
   add_target_options(cmd, o->target);
   cmd->add_flag("--json", o->json, "Print one JSON object on stdout");
   cmd->callback([&action, o] { action = [o] { return board(*o); }; });

@@ -140,6 +140,15 @@ MirrorFrameFit fit_mirror(const FrameView& frame, const MirrorFitSettings& setti
         ef.rms_residual, settings.max_rms_residual);
     return fit;
   }
+  const double min_axis = settings.min_axis_fraction * std::min(frame.width, frame.height);
+  if (ef.ellipse.major < min_axis) {
+    fit.status = MirrorFitStatus::TooSmall;
+    fit.reason = fmt::format(
+        "the largest bright outline is only {:.0f} px across (< {:.0f} px), not the mirror rim (the lens "
+        "reflection?): light the whole mirror",
+        ef.ellipse.major, min_axis);
+    return fit;
+  }
   fit.status = MirrorFitStatus::Ok;
   return fit;
 }

@@ -109,6 +109,12 @@ bool polar_segment(const cv::Mat& image, const cv::Mat& labels, const Component&
                       out.length_px);
     return false;
   }
+  if (const double width = static_cast<double>(comp.pixels.size()) / out.length_px; width > s.max_width) {
+    why = fmt::format("a lit region at {:.1f} deg is {:.0f} px wide, not a laser line (ambient light? lower the "
+                      "exposure or raise the threshold)",
+                      phi0 * 180 / std::numbers::pi, width);
+    return false;
+  }
   const double dphi = s.step / r_mean;
   const double margin = (s.half_width + 2.0 * s.dilation + 6.0) / r_mean;
   const double a0 = lo - margin;
@@ -280,6 +286,12 @@ bool ellipse_segment(const Component& comp, const Geometry& g, const SensorModel
   out.length_px = 2.0 * ra;
   if (out.length_px < s.min_length) {
     why = fmt::format("a lit region spans only {:.1f} px", out.length_px);
+    return false;
+  }
+  if (const double width = n / out.length_px; width > s.max_width) {
+    why = fmt::format("a lit region is {:.0f} px wide, not a laser line (ambient light? lower the exposure or raise "
+                      "the threshold)",
+                      width);
     return false;
   }
   const Eigen::Vector2d dir(std::cos(th), std::sin(th));

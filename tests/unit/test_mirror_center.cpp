@@ -160,6 +160,12 @@ TEST(MirrorCenter, RejectsFramesSayingWhy) {
   cv::circle(small, {300, 200}, 10, cv::Scalar(200), cv::FILLED);
   EXPECT_EQ(fit_mirror(view_of(small)).status, MirrorFitStatus::BoundaryTooShort);
 
+  cv::Mat lens(480, 640, CV_8UC1, cv::Scalar(0));
+  cv::circle(lens, {320, 240}, 40, cv::Scalar(30), cv::FILLED, cv::LINE_AA);
+  const MirrorFrameFit tiny = fit_mirror(view_of(lens));
+  EXPECT_EQ(tiny.status, MirrorFitStatus::TooSmall) << tiny.reason;
+  EXPECT_NE(tiny.reason.find("light the whole mirror"), std::string::npos);
+
   cv::Mat occluded = draw_mirror(640, 480, {{320, 240}, 400, 400, 0});
   cv::rectangle(occluded, cv::Rect(300, 20, 60, 120), cv::Scalar(0), cv::FILLED);
   const MirrorFrameFit poor = fit_mirror(view_of(occluded));

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <random>
 
 #include "omniprof/calibration/target_edges.hpp"
@@ -161,6 +162,13 @@ TEST(TargetEdges, RejectsWhatIsNotACompleteSegment) {
   const TargetFrameResult none = find_target_segments(view_of(dark), config);
   EXPECT_TRUE(none.segments.empty());
   EXPECT_NE(none.reason.find("no laser light"), std::string::npos);
+
+  // Ambient light over the whole mirror is no laser line.
+  cv::Mat lit(config.camera.height, config.camera.width, CV_8UC1, cv::Scalar(0));
+  cv::circle(lit, {580, 432}, 420, cv::Scalar(120), cv::FILLED);
+  const TargetFrameResult ambient = find_target_segments(view_of(lit), config);
+  EXPECT_TRUE(ambient.segments.empty());
+  EXPECT_NE(ambient.reason.find("not a laser line"), std::string::npos) << ambient.reason;
 
   // A wall lit across the fan's limit: its end there is the fan's, not the target's.
   const SensorModel model(config);

@@ -14,13 +14,16 @@ namespace omniprof {
 struct MirrorFitSettings {
   double threshold = 20;             ///< grey levels (image's own bit depth): the lit mirror is brighter
   std::size_t min_boundary = 200;    ///< a longest boundary shorter than this (pixels) is not the rim
+  /// The rim fills most of the frame: a fitted major axis shorter than this fraction of
+  /// the frame's shorter side is something else (the lens reflection, a laser line).
+  double min_axis_fraction = 0.3;
   double max_rms_residual = 0.5;     ///< pixels: a rim that fits worse is not an ellipse (occluded, dirty)
   int border_margin = 2;             ///< pixels: a rim this close to the image edge is cut off
   bool subpixel = true;              ///< refine boundary points to the 50 % grey-level crossing
   double edge_window = 3.0;          ///< pixels either side of the boundary sampled for the refinement
 };
 
-enum class MirrorFitStatus : std::uint8_t { Ok, NoMirror, BoundaryTooShort, TouchesBorder, PoorFit };
+enum class MirrorFitStatus : std::uint8_t { Ok, NoMirror, BoundaryTooShort, TouchesBorder, PoorFit, TooSmall };
 
 /// One frame's result; `reason` says why a frame was rejected and what to change.
 struct MirrorFrameFit {

@@ -32,6 +32,7 @@ struct EdgeSettings {
   PixelRect roi;                 ///< crop away secondary reflections; default: whole image
   int dilation = 2;              ///< pixels: joins a line broken by speckle before region growing
   double min_length = 25;        ///< pixels along the line: shorter regions are not target segments
+  double max_width = 20;         ///< pixels across (area / length): wider regions are not a laser line
   double step = 0.25;            ///< pixels along the line between profile samples
   double half_width = 5;         ///< pixels either side of the line summed across it
   double fan_margin_deg = 0.3;   ///< an end this close to the fan's limit may be cut by the fan
