@@ -128,3 +128,18 @@ omniprof_program_settings(test_odometry_net)
 target_link_libraries(test_odometry_net PRIVATE omniprof::odometry Boost::headers GTest::gtest_main)
 add_test(NAME odometry_net COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh $<TARGET_FILE:test_odometry_net>)
 set_tests_properties(odometry_net PROPERTIES LABELS integration TIMEOUT 300)
+
+# The Aravis driver: pure parts as unit tests, the rest against Aravis's GigE fake camera,
+# every test process in its own network namespace (the fake listens on 127.0.0.1:3956).
+omniprof_unit_test(test_pixel_unpack unit/test_pixel_unpack.cpp)
+target_link_libraries(test_pixel_unpack PRIVATE omniprof::aravis)
+omniprof_unit_test(test_aravis_config unit/test_aravis_config.cpp)
+target_link_libraries(test_aravis_config PRIVATE omniprof::aravis)
+
+add_executable(test_aravis_fake integration/test_aravis_fake.cpp)
+omniprof_program_settings(test_aravis_fake)
+target_link_libraries(test_aravis_fake PRIVATE omniprof::aravis PkgConfig::ARAVIS GTest::gtest_main)
+target_compile_definitions(test_aravis_fake PRIVATE OMNIPROF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+set_target_properties(test_aravis_fake PROPERTIES
+  CROSSCOMPILING_EMULATOR "sh;${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh")
+gtest_discover_tests(test_aravis_fake DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 120)

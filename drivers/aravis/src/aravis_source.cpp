@@ -1,0 +1,482 @@
+#include "omniprof/aravis_source.hpp"
+
+#include <arv.h>
+#include <fmt/format.h>
+#include <time.h>
+
+#include <algorithm>
+#include <thread>
+
+#include "genicam.hpp"
+#include "omniprof/errors.hpp"
+#include "omniprof/pixel_unpack.hpp"
+
+namespace omniprof {
+namespace {
+
+// PFNC codes Aravis 0.8 has no names for.
+constexpr ArvPixelFormat kMono10p = 0x010A0046u;
+constexpr ArvPixelFormat kMono12p = 0x010C0047u;
+
+std::int64_t realtime_now_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+std::optional<PackedLayout> packed_layout(ArvPixelFormat f) {
+  if (f == ARV_PIXEL_FORMAT_MONO_10_PACKED) return PackedLayout::Mono10Packed;
+  if (f == ARV_PIXEL_FORMAT_MONO_12_PACKED) return PackedLayout::Mono12Packed;
+  if (f == kMono10p) return PackedLayout::Mono10p;
+  if (f == kMono12p) return PackedLayout::Mono12p;
+  return std::nullopt;
+}
+
+/// Significant bits of an unpacked grey format, 0 when it is not one we take.
+int unpacked_depth(ArvPixelFormat f) {
+  if (f == ARV_PIXEL_FORMAT_MONO_8) return 8;
+  if (f == ARV_PIXEL_FORMAT_MONO_10) return 10;
+  if (f == ARV_PIXEL_FORMAT_MONO_12) return 12;
+  if (f == ARV_PIXEL_FORMAT_MONO_14) return 14;
+  if (f == ARV_PIXEL_FORMAT_MONO_16) return 16;
+  return 0;
+}
+
+void* tag(std::uint64_t generation) { return reinterpret_cast<void*>(static_cast<std::uintptr_t>(generation)); }
+
+}  // namespace
+
+struct AravisSource::Device {
+  ArvCamera* camera = nullptr;
+  ArvStream* stream = nullptr;
+  ArvDevice* device = nullptr;  // owned by camera
+  gulong lost_handler = 0;
+  std::size_t payload = 0;
+  ArvPixelFormat pixel_format = 0;
+
+  Device() = default;
+  Device(const Device&) = delete;
+  Device& operator=(const Device&) = delete;
+  ~Device() {
+    if (lost_handler != 0 && device != nullptr) g_signal_handler_disconnect(device, lost_handler);
+    if (stream != nullptr) g_object_unref(stream);
+    if (camera != nullptr) g_object_unref(camera);
+  }
+};
+
+/// Mono16 buffers for frames unpacked from a packed format, reused frame after frame.
+class AravisSource::UnpackPool final : public FrameBufferOwner {
+ public:
+  UnpackPool(std::size_t count, std::size_t pixels) : buffers_(count, std::vector<std::uint16_t>(pixels)) {
+    for (std::size_t i = 0; i < count; ++i) free_.push_back(i);
+  }
+  std::size_t pixels() const { return buffers_.front().size(); }
+  /// A free buffer's slot, or nullopt when every one is held by a frame.
+  std::optional<std::size_t> acquire() {
+    const std::lock_guard lock(mutex_);
+    if (free_.empty()) return std::nullopt;
+    const std::size_t slot = free_.back();
+    free_.pop_back();
+    return slot;
+  }
+  std::uint16_t* data(std::size_t slot) { return buffers_[slot].data(); }
+  void release(void* buffer) noexcept override {
+    const std::lock_guard lock(mutex_);
+    free_.push_back(reinterpret_cast<std::uintptr_t>(buffer));
+  }
+  bool all_free() const {
+    const std::lock_guard lock(mutex_);
+    return free_.size() == buffers_.size();
+  }
+
+ private:
+  std::vector<std::vector<std::uint16_t>> buffers_;
+  std::vector<std::size_t> free_;
+  mutable std::mutex mutex_;
+};
+
+AravisSource::AravisSource(AravisConfig config) : requested_(std::move(config)) {
+  connect();
+  if (requested_.sensor_file) {
+    sensor_ = load_sensor_config(*requested_.sensor_file);
+    if (sensor_.camera.width != applied_.width || sensor_.camera.height != applied_.height) {
+      throw ConfigError("camera.width",
+                        fmt::format("the sensor file {} describes {} x {} images but the camera delivers {} x {}",
+                                    requested_.sensor_file->string(), sensor_.camera.width, sensor_.camera.height,
+                                    applied_.width, applied_.height));
+    }
+  } else {
+    sensor_ = default_sensor_config(applied_.width, applied_.height);
+  }
+}
+
+AravisSource::~AravisSource() {
+  stop();
+  disconnect();
+}
+
+void AravisSource::connect() {
+  const AravisConfig& r = requested_;
+  auto dev = std::make_unique<Device>();
+  genicam::ErrorSlot err;
+  dev->camera = arv_camera_new(r.device.c_str(), err.out());
+  if (dev->camera == nullptr || err.failed()) {
+    throw DeviceError(fmt::format("cannot open camera '{}': {}", r.device,
+                                  err.failed() ? err.message() : "no such device"));
+  }
+  dev->device = arv_camera_get_device(dev->camera);
+  ArvCamera* cam = dev->camera;
+  AravisConfig a = r;
+
+  // Trigger first: some cameras lock ROI and format while a trigger mode is being changed.
+  if (genicam::available(cam, "TriggerSelector")) genicam::set_enum(cam, "TriggerSelector", "FrameStart");
+  if (r.trigger == TriggerMode::FreeRun) {
+    if (genicam::available(cam, "TriggerMode")) genicam::set_enum(cam, "TriggerMode", "Off");
+  } else {
+    genicam::set_enum(cam, "TriggerMode", "On");
+    if (r.trigger == TriggerMode::Software) {
+      a.trigger_source = genicam::set_enum(cam, "TriggerSource", "Software");
+      genicam::require(cam, "TriggerSoftware");
+    } else {
+      a.trigger_source = genicam::set_enum(cam, "TriggerSource", r.trigger_source);
+      a.trigger_activation = genicam::set_enum(cam, "TriggerActivation", r.trigger_activation);
+    }
+  }
+
+  a.pixel_format = genicam::set_enum(cam, "PixelFormat", r.pixel_format);
+  // Offsets to zero first so that any width up to the sensor's is accepted, then the ROI.
+  if (genicam::available(cam, "OffsetX")) {
+    if (genicam::get_int(cam, "OffsetX") != 0) genicam::set_int(cam, "OffsetX", 0);
+    if (genicam::get_int(cam, "OffsetY") != 0) genicam::set_int(cam, "OffsetY", 0);
+  } else if (r.offset_x.value_or(0) != 0 || r.offset_y.value_or(0) != 0) {
+    genicam::require(cam, "OffsetX");
+  }
+  a.width = static_cast<int>(r.width > 0 ? genicam::set_int(cam, "Width", r.width) : genicam::get_int(cam, "Width"));
+  a.height =
+      static_cast<int>(r.height > 0 ? genicam::set_int(cam, "Height", r.height) : genicam::get_int(cam, "Height"));
+  if (r.offset_x) a.offset_x = static_cast<int>(genicam::set_int(cam, "OffsetX", *r.offset_x));
+  if (r.offset_y) a.offset_y = static_cast<int>(genicam::set_int(cam, "OffsetY", *r.offset_y));
+
+  if (r.exposure_us) {
+    if (genicam::available(cam, "ExposureAuto")) genicam::set_enum(cam, "ExposureAuto", "Off");
+    const std::string name = genicam::first_available(cam, {"ExposureTime", "ExposureTimeAbs"});
+    if (name.empty()) genicam::require(cam, "ExposureTime");
+    a.exposure_us = genicam::set_float(cam, name, *r.exposure_us);
+  }
+  if (r.gain) {
+    if (genicam::available(cam, "GainAuto")) genicam::set_enum(cam, "GainAuto", "Off");
+    if (genicam::available(cam, "Gain")) {
+      a.gain = genicam::set_float(cam, "Gain", *r.gain);
+    } else if (genicam::available(cam, "GainRaw")) {
+      a.gain = static_cast<double>(genicam::set_int(cam, "GainRaw", std::llround(*r.gain)));
+    } else {
+      genicam::require(cam, "Gain");
+    }
+  }
+  if (r.frame_rate && r.trigger == TriggerMode::FreeRun) {
+    if (genicam::available(cam, "AcquisitionFrameRateEnable")) genicam::set_bool(cam, "AcquisitionFrameRateEnable", true);
+    const std::string name = genicam::first_available(cam, {"AcquisitionFrameRate", "AcquisitionFrameRateAbs"});
+    if (name.empty()) genicam::require(cam, "AcquisitionFrameRate");
+    a.frame_rate = genicam::set_float(cam, name, *r.frame_rate);
+  }
+  if (!r.strobe_line.empty()) {
+    genicam::set_enum(cam, "LineSelector", r.strobe_line);
+    genicam::set_enum(cam, "LineMode", "Output");
+    genicam::set_enum(cam, "LineSource", "ExposureActive");
+  }
+  if (genicam::available(cam, "AcquisitionMode")) genicam::set_enum(cam, "AcquisitionMode", "Continuous");
+
+  if (arv_camera_is_gv_device(cam) != FALSE) {
+    if (!r.packet_socket) arv_camera_gv_set_stream_options(cam, ARV_GV_STREAM_OPTION_PACKET_SOCKET_DISABLED);
+    if (r.packet_size > 0) {
+      arv_camera_gv_set_packet_size(cam, r.packet_size, err.out());
+      err.throw_if_failed("GevSCPSPacketSize");
+    } else {
+      arv_camera_gv_auto_packet_size(cam, err.out());
+      err.throw_if_failed("GevSCPSPacketSize");
+    }
+    // The size is settled here; stop Aravis from renegotiating behind our back at stream creation.
+    arv_camera_gv_set_packet_size_adjustment(cam, ARV_GV_PACKET_SIZE_ADJUSTMENT_NEVER);
+    a.packet_size = static_cast<int>(arv_camera_gv_get_packet_size(cam, err.out()));
+    err.throw_if_failed("GevSCPSPacketSize");
+    if (r.packet_size > 0 && a.packet_size != r.packet_size) {
+      throw ConfigError("GevSCPSPacketSize",
+                        fmt::format("set to {} but the camera reports {}", r.packet_size, a.packet_size));
+    }
+  }
+
+  dev->payload = arv_camera_get_payload(cam, err.out());
+  err.throw_if_failed("PayloadSize");
+  dev->stream = arv_camera_create_stream(cam, nullptr, nullptr, err.out());
+  if (dev->stream == nullptr || err.failed()) {
+    throw DeviceError(fmt::format("cannot open a stream from camera '{}': {}", r.device, err.message()));
+  }
+  if (ARV_IS_GV_STREAM(dev->stream)) {
+    g_object_set(dev->stream, "packet-resend",
+                 r.packet_resend ? ARV_GV_STREAM_PACKET_RESEND_ALWAYS : ARV_GV_STREAM_PACKET_RESEND_NEVER, nullptr);
+    if (r.socket_buffer > 0) {
+      g_object_set(dev->stream, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_FIXED, "socket-buffer-size",
+                   r.socket_buffer, nullptr);
+    } else {
+      g_object_set(dev->stream, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_AUTO, nullptr);
+    }
+  }
+
+  const ArvPixelFormat format = arv_camera_get_pixel_format(cam, err.out());
+  err.throw_if_failed("PixelFormat");
+  dev->pixel_format = format;
+  if (unpacked_depth(format) == 0 && !packed_layout(format)) {
+    throw ConfigError("PixelFormat", fmt::format("'{}' is not a grey format OmniProf reads", a.pixel_format));
+  }
+  const std::size_t pixels = static_cast<std::size_t>(a.width) * static_cast<std::size_t>(a.height);
+  if (packed_layout(format) && (!unpack_ || unpack_->pixels() != pixels)) {
+    // Frames still holding the old pool keep it alive only if it is not replaced: keep it then.
+    if (!unpack_ || unpack_->all_free()) {
+      unpack_ = std::make_unique<UnpackPool>(static_cast<std::size_t>(r.buffer_count), pixels);
+    }
+  }
+
+  {
+    const std::lock_guard lock(mutex_);
+    ++generation_;
+    for (int i = 0; i < r.buffer_count; ++i) {
+      arv_stream_push_buffer(dev->stream, arv_buffer_new_full(dev->payload, nullptr, tag(generation_), nullptr));
+    }
+    dev->lost_handler = g_signal_connect(dev->device, "control-lost", G_CALLBACK(+[](ArvDevice*, gpointer self) {
+                                           static_cast<AravisSource*>(self)->lost_.store(true);
+                                         }),
+                                         this);
+    device_ = std::move(dev);
+  }
+  applied_ = a;
+  lost_.store(false);
+  first_after_connect_ = true;
+}
+
+void AravisSource::disconnect() noexcept {
+  std::unique_ptr<Device> old;
+  {
+    const std::lock_guard lock(mutex_);
+    old = std::move(device_);
+  }
+  if (!old) return;
+  if (!lost_.load()) arv_camera_stop_acquisition(old->camera, nullptr);
+  guint64 completed = 0;
+  guint64 failures = 0;
+  guint64 underruns = 0;
+  arv_stream_get_statistics(old->stream, &completed, &failures, &underruns);
+  closed_.underruns += underruns;
+  if (ARV_IS_GV_STREAM(old->stream)) {
+    guint64 resent = 0;
+    guint64 missing = 0;
+    arv_gv_stream_get_statistics(ARV_GV_STREAM(old->stream), &resent, &missing);
+    closed_.missing_packets += missing;
+  }
+}
+
+void AravisSource::start() {
+  if (started_ || !device_) return;
+  genicam::ErrorSlot err;
+  arv_camera_start_acquisition(device_->camera, err.out());
+  err.throw_if_failed("AcquisitionStart");
+  started_ = true;
+  next_trigger_ns_ = monotonic_now_ns();
+}
+
+void AravisSource::stop() noexcept {
+  if (!started_) return;
+  started_ = false;
+  if (device_ && !lost_.load()) arv_camera_stop_acquisition(device_->camera, nullptr);
+}
+
+void AravisSource::software_trigger() {
+  if (!device_) throw DeviceLostError(fmt::format("camera '{}' is not connected", requested_.device));
+  genicam::execute(device_->camera, "TriggerSoftware");
+}
+
+void AravisSource::release(void* buffer) noexcept {
+  auto* b = static_cast<ArvBuffer*>(buffer);
+  const std::lock_guard lock(mutex_);
+  const auto gen = static_cast<std::uint64_t>(reinterpret_cast<std::uintptr_t>(arv_buffer_get_user_data(b)));
+  if (device_ && gen == generation_) {
+    arv_stream_push_buffer(device_->stream, b);
+  } else {
+    g_object_unref(b);  // a buffer of a connection that no longer exists
+  }
+}
+
+FetchResult AravisSource::handle_loss(std::chrono::milliseconds timeout) {
+  const std::int64_t now = monotonic_now_ns();
+  if (device_) {
+    gaps_.push_back(SourceGap{now, 0, last_index_, 0});
+    disconnect();
+    backoff_ = requested_.reconnect_min;
+    next_reconnect_ns_ = now + std::chrono::nanoseconds(backoff_).count();
+    return {FetchStatus::Lost, {}};
+  }
+  if (now < next_reconnect_ns_) {
+    const auto wait = std::min<std::int64_t>(next_reconnect_ns_ - now, std::chrono::nanoseconds(timeout).count());
+    std::this_thread::sleep_for(std::chrono::nanoseconds(wait));
+    return {FetchStatus::Lost, {}};
+  }
+  try {
+    connect();
+    if (started_) {
+      started_ = false;
+      start();
+    }
+    ++counters_.reconnects;
+  } catch (const Error&) {
+    disconnect();
+    backoff_ = std::min(backoff_ * 2, requested_.reconnect_max);
+    next_reconnect_ns_ = monotonic_now_ns() + std::chrono::nanoseconds(backoff_).count();
+    return {FetchStatus::Lost, {}};
+  }
+  return {FetchStatus::Timeout, {}};
+}
+
+FetchResult AravisSource::next(std::chrono::milliseconds timeout) {
+  if (lost_.load() || !device_) return handle_loss(timeout);
+  const std::int64_t deadline = monotonic_now_ns() + std::chrono::nanoseconds(timeout).count();
+  const bool self_trigger = requested_.trigger == TriggerMode::Software && requested_.frame_rate && started_;
+  const auto period = self_trigger ? static_cast<std::int64_t>(1e9 / *requested_.frame_rate) : 0;
+  for (;;) {
+    std::int64_t now = monotonic_now_ns();
+    if (self_trigger && now >= next_trigger_ns_) {
+      try {
+        software_trigger();
+      } catch (const DeviceError&) {
+        lost_.store(true);
+        return handle_loss(timeout);
+      }
+      next_trigger_ns_ += period;
+      if (next_trigger_ns_ < now) next_trigger_ns_ = now + period;  // fell behind: do not burst
+    }
+    std::int64_t until = deadline;
+    if (self_trigger) until = std::min(until, next_trigger_ns_);
+    const auto wait_us = static_cast<guint64>(std::max<std::int64_t>(0, (until - now) / 1000));
+    ArvBuffer* b = arv_stream_timeout_pop_buffer(device_->stream, wait_us);
+    if (b != nullptr) {
+      FetchResult r = deliver(b);
+      if (r.status == FetchStatus::Frame) return r;
+    }
+    if (lost_.load()) return handle_loss(timeout);
+    now = monotonic_now_ns();
+    if (now >= deadline) return {FetchStatus::Timeout, {}};
+  }
+}
+
+FetchResult AravisSource::deliver(void* arv_buffer) {
+  auto* b = static_cast<ArvBuffer*>(arv_buffer);
+  const std::int64_t mono = monotonic_now_ns();
+  const std::int64_t real = realtime_now_ns();
+
+  // Index: the device's frame id, unwrapped (GigE Vision 1 ids are 16 bits and skip 0),
+  // continuing the previous connection's numbering after a reconnect.
+  const std::uint64_t id = arv_buffer_get_frame_id(b);
+  std::uint64_t index = 0;
+  if (first_after_connect_) {
+    index = have_frame_ ? last_index_ + 1 : id;
+    if (!gaps_.empty() && gaps_.back().resumed_host_ns == 0) {
+      gaps_.back().resumed_host_ns = mono;
+      gaps_.back().next_index = index;
+    }
+    first_after_connect_ = false;
+  } else {
+    std::uint64_t step = 1;
+    if (id > last_frame_id_) {
+      step = id - last_frame_id_;
+    } else if (last_frame_id_ > 0xF000 && id < 0x1000) {
+      step = 0xFFFF - last_frame_id_ + id;
+    }
+    counters_.dropped += step - 1;
+    index = last_index_ + step;
+  }
+  last_frame_id_ = id;
+  last_index_ = index;
+  have_frame_ = true;
+
+  FrameInfo info;
+  info.index = index;
+  info.device_timestamp_ns = static_cast<std::int64_t>(arv_buffer_get_timestamp(b));
+  // Aravis stamps arrival with the wall clock; move that instant onto CLOCK_MONOTONIC.
+  const auto sys = static_cast<std::int64_t>(arv_buffer_get_system_timestamp(b));
+  info.host_timestamp_ns = sys > 0 && sys <= real ? mono - (real - sys) : mono;
+  info.status = arv_buffer_get_status(b) == ARV_BUFFER_STATUS_SUCCESS ? FrameStatus::Ok : FrameStatus::Incomplete;
+
+  // Aravis gives the geometry of complete frames only; an incomplete one (perhaps without
+  // its leader packet) has the connection's, which is fixed while it streams.
+  const bool has_image = info.status == FrameStatus::Ok &&
+                         arv_buffer_get_payload_type(b) == ARV_BUFFER_PAYLOAD_TYPE_IMAGE &&
+                         arv_buffer_get_n_parts(b) > 0 &&
+                         arv_buffer_get_part_data_type(b, 0) == ARV_BUFFER_PART_DATA_TYPE_2D_IMAGE;
+  const ArvPixelFormat format = has_image ? arv_buffer_get_image_pixel_format(b) : device_->pixel_format;
+  const int width = has_image ? arv_buffer_get_image_width(b) : applied_.width;
+  const int height = has_image ? arv_buffer_get_image_height(b) : applied_.height;
+  if (!has_image) info.status = FrameStatus::Incomplete;
+  // The received size of an incomplete frame is short; the buffer itself always holds a full payload.
+  const auto* data = static_cast<const std::uint8_t*>(arv_buffer_get_data(b, nullptr));
+  const std::size_t pixels = static_cast<std::size_t>(std::max(width, 0)) * static_cast<std::size_t>(std::max(height, 0));
+  const auto layout = packed_layout(format);
+  const int depth = unpacked_depth(format);
+  const std::size_t need = layout ? packed_size(*layout, pixels) : pixels * (depth > 8 ? 2 : 1);
+  if (data == nullptr || pixels == 0 || (depth == 0 && !layout) || need > device_->payload) {
+    ++counters_.dropped;
+    release(b);
+    return {FetchStatus::Timeout, {}};
+  }
+  (info.status == FrameStatus::Ok ? counters_.completed : counters_.incomplete) += 1;
+
+  if (layout) {
+    const auto slot = unpack_ ? unpack_->acquire() : std::nullopt;
+    if (!slot || unpack_->pixels() != pixels) {
+      ++counters_.underruns;
+      if (slot) unpack_->release(reinterpret_cast<void*>(*slot));
+      release(b);
+      return {FetchStatus::Timeout, {}};
+    }
+    std::uint16_t* out = unpack_->data(*slot);
+    unpack_mono(*layout, data, pixels, out);
+    release(b);
+    const FrameView view{reinterpret_cast<const std::uint8_t*>(out), width, height,
+                         static_cast<std::ptrdiff_t>(width) * 2, PixelFormat::Mono16, packed_bit_depth(*layout)};
+    return {FetchStatus::Frame, Frame(view, info, unpack_.get(), reinterpret_cast<void*>(*slot))};
+  }
+  const FrameView view{data, width, height, static_cast<std::ptrdiff_t>(width) * (depth > 8 ? 2 : 1),
+                       depth > 8 ? PixelFormat::Mono16 : PixelFormat::Mono8, depth};
+  return {FetchStatus::Frame, Frame(view, info, this, b)};
+}
+
+SourceCounters AravisSource::counters() const {
+  SourceCounters c = counters_;
+  c.underruns += closed_.underruns;
+  c.missing_packets += closed_.missing_packets;
+  const std::lock_guard lock(mutex_);
+  if (device_) {
+    guint64 completed = 0;
+    guint64 failures = 0;
+    guint64 underruns = 0;
+    arv_stream_get_statistics(device_->stream, &completed, &failures, &underruns);
+    c.underruns += underruns;
+    if (ARV_IS_GV_STREAM(device_->stream)) {
+      guint64 resent = 0;
+      guint64 missing = 0;
+      arv_gv_stream_get_statistics(ARV_GV_STREAM(device_->stream), &resent, &missing);
+      c.missing_packets += missing;
+    }
+  }
+  return c;
+}
+
+std::vector<SourceGap> AravisSource::gaps() const { return gaps_; }
+
+std::string AravisSource::describe() const { return "aravis:" + requested_.device; }
+
+void register_aravis_source() {
+  static const bool registered = register_source_scheme("aravis", [](const std::string& rest, const SourceOptions& o) {
+    return std::unique_ptr<FrameSource>(new AravisSource(aravis_config_from_options(rest, o)));
+  });
+  (void)registered;
+}
+
+}  // namespace omniprof

@@ -1,0 +1,118 @@
+#include "genicam.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "omniprof/errors.hpp"
+
+namespace omniprof::genicam {
+
+void ErrorSlot::throw_if_failed(const std::string& what) {
+  if (error_ == nullptr) return;
+  const std::string text = what + ": " + error_->message;
+  clear();
+  throw DeviceError(text);
+}
+
+bool available(ArvCamera* camera, const std::string& feature) {
+  ErrorSlot err;
+  const bool ok = arv_camera_is_feature_available(camera, feature.c_str(), err.out()) != FALSE;
+  return ok && !err.failed();
+}
+
+std::string first_available(ArvCamera* camera, std::initializer_list<const char*> names) {
+  for (const char* name : names) {
+    if (available(camera, name)) return name;
+  }
+  return {};
+}
+
+void require(ArvCamera* camera, const std::string& feature) {
+  if (!available(camera, feature)) throw ConfigError(feature, "the camera does not offer this GenICam feature");
+}
+
+std::string set_enum(ArvCamera* camera, const std::string& feature, const std::string& value) {
+  require(camera, feature);
+  ErrorSlot err;
+  guint n = 0;
+  const char** entries = arv_camera_dup_available_enumerations_as_strings(camera, feature.c_str(), &n, err.out());
+  err.throw_if_failed(feature);
+  bool offered = false;
+  std::string list;
+  for (guint i = 0; i < n; ++i) {
+    offered = offered || value == entries[i];
+    list += (i == 0 ? "" : ", ") + std::string(entries[i]);
+  }
+  g_free(static_cast<void*>(entries));
+  if (!offered) throw ConfigError(feature, fmt::format("the camera does not offer '{}' (it offers: {})", value, list));
+  arv_camera_set_string(camera, feature.c_str(), value.c_str(), err.out());
+  err.throw_if_failed(feature);
+  const char* back = arv_camera_get_string(camera, feature.c_str(), err.out());
+  err.throw_if_failed(feature);
+  const std::string accepted = back != nullptr ? back : "";
+  if (accepted != value) throw ConfigError(feature, fmt::format("set to '{}' but the camera reports '{}'", value, accepted));
+  return accepted;
+}
+
+std::int64_t set_int(ArvCamera* camera, const std::string& feature, std::int64_t value) {
+  require(camera, feature);
+  ErrorSlot err;
+  gint64 lo = 0;
+  gint64 hi = 0;
+  arv_camera_get_integer_bounds(camera, feature.c_str(), &lo, &hi, err.out());
+  err.throw_if_failed(feature);
+  if (value < lo || value > hi) {
+    throw ConfigError(feature, fmt::format("{} is outside the camera's range [{}, {}]", value, lo, hi));
+  }
+  const gint64 inc = arv_camera_get_integer_increment(camera, feature.c_str(), nullptr);
+  if (inc > 1 && (value - lo) % inc != 0) {
+    throw ConfigError(feature, fmt::format("{} is not {} plus a multiple of the increment {}", value, lo, inc));
+  }
+  arv_camera_set_integer(camera, feature.c_str(), value, err.out());
+  err.throw_if_failed(feature);
+  const gint64 back = arv_camera_get_integer(camera, feature.c_str(), err.out());
+  err.throw_if_failed(feature);
+  if (back != value) throw ConfigError(feature, fmt::format("set to {} but the camera reports {}", value, back));
+  return back;
+}
+
+double set_float(ArvCamera* camera, const std::string& feature, double value) {
+  require(camera, feature);
+  ErrorSlot err;
+  double lo = 0;
+  double hi = 0;
+  arv_camera_get_float_bounds(camera, feature.c_str(), &lo, &hi, err.out());
+  err.throw_if_failed(feature);
+  if (value < lo || value > hi) {
+    throw ConfigError(feature, fmt::format("{} is outside the camera's range [{}, {}]", value, lo, hi));
+  }
+  arv_camera_set_float(camera, feature.c_str(), value, err.out());
+  err.throw_if_failed(feature);
+  // Cameras quantise floats (exposure in line periods, gain steps): the read-back is the truth.
+  const double back = arv_camera_get_float(camera, feature.c_str(), err.out());
+  err.throw_if_failed(feature);
+  return back;
+}
+
+void set_bool(ArvCamera* camera, const std::string& feature, bool value) {
+  require(camera, feature);
+  ErrorSlot err;
+  arv_camera_set_boolean(camera, feature.c_str(), value ? TRUE : FALSE, err.out());
+  err.throw_if_failed(feature);
+}
+
+void execute(ArvCamera* camera, const std::string& feature) {
+  ErrorSlot err;
+  arv_camera_execute_command(camera, feature.c_str(), err.out());
+  err.throw_if_failed(feature);
+}
+
+std::int64_t get_int(ArvCamera* camera, const std::string& feature) {
+  ErrorSlot err;
+  const gint64 v = arv_camera_get_integer(camera, feature.c_str(), err.out());
+  err.throw_if_failed(feature);
+  return v;
+}
+
+}  // namespace omniprof::genicam
