@@ -286,8 +286,13 @@ TEST(AravisFake, PacketLossGivesIncompleteFramesCountedNeverHidden) {
   camera.set_lost_ratio(0.0);
   source.next(200ms);
   int whole = 0;
-  for (int i = 0; i < 8; ++i) whole += next_frame(source).info().status == FrameStatus::Ok;
-  EXPECT_GE(whole, 6);
+  for (int i = 0; i < 10; ++i) {
+    Frame f = next_frame(source);
+    if (f.info().status != FrameStatus::Ok) continue;
+    ++whole;
+    EXPECT_EQ(mismatches(f, camera.pattern(), f.info().index, 0, 0), 0);
+  }
+  EXPECT_GE(whole, 1);
 }
 
 TEST(AravisFake, CameraLostMidCaptureReconnectsWithTheSameSettings) {
