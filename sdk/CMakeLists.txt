@@ -1,5 +1,6 @@
 add_library(omniprof_sdk STATIC
   src/atomic_file.cpp
+  src/capture_session.cpp
   src/builtin_sources.cpp
   src/cloud_error.cpp
   src/cloud_obj.cpp

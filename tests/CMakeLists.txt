@@ -143,3 +143,27 @@ target_compile_definitions(test_aravis_fake PRIVATE OMNIPROF_TEST_DATA="${CMAKE_
 set_target_properties(test_aravis_fake PROPERTIES
   CROSSCOMPILING_EMULATOR "sh;${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh")
 gtest_discover_tests(test_aravis_fake DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 120)
+
+# Capture end to end: virtual-sensor frames through the GigE fake camera, and the CLI.
+add_executable(test_capture_fake integration/test_capture_fake.cpp)
+omniprof_program_settings(test_capture_fake)
+target_link_libraries(test_capture_fake PRIVATE omniprof::aravis PkgConfig::ARAVIS GTest::gtest_main)
+target_compile_definitions(test_capture_fake PRIVATE OMNIPROF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+set_target_properties(test_capture_fake PROPERTIES
+  CROSSCOMPILING_EMULATOR "sh;${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh")
+gtest_discover_tests(test_capture_fake DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 180)
+
+add_executable(omniprof_fake_camera support/fake_camera_main.cpp)
+omniprof_program_settings(omniprof_fake_camera)
+target_link_libraries(omniprof_fake_camera PRIVATE omniprof::sdk PkgConfig::ARAVIS)
+
+foreach(case sim sigint diskfull)
+  add_test(NAME cli_capture_${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/capture.sh ${case}
+           $<TARGET_FILE:omniprof> ${CMAKE_CURRENT_BINARY_DIR}/cli_capture_${case})
+  set_tests_properties(cli_capture_${case} PROPERTIES LABELS cli TIMEOUT 300)
+endforeach()
+add_test(NAME cli_capture_fake COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh
+         bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/capture.sh fake $<TARGET_FILE:omniprof>
+         ${CMAKE_CURRENT_BINARY_DIR}/cli_capture_fake $<TARGET_FILE:omniprof_fake_camera>
+         ${CMAKE_CURRENT_SOURCE_DIR}/data/omniprof-fake-camera.xml)
+set_tests_properties(cli_capture_fake PROPERTIES LABELS "cli;integration" TIMEOUT 300)

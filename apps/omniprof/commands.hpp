@@ -13,6 +13,7 @@ using Action = std::function<int()>;
 void register_design(CLI::App& app, Action& action);
 void register_extract(CLI::App& app, Action& action);
 void register_bench(CLI::App& app, Action& action);
+void register_capture(CLI::App& app, Action& action);
 void register_simulate(CLI::App& app, Action& action);
 void register_process(CLI::App& app, Action& action);
 void register_evaluate(CLI::App& app, Action& action);

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   omniprof::cli::register_design(app, action);
   omniprof::cli::register_extract(app, action);
   omniprof::cli::register_bench(app, action);
+  omniprof::cli::register_capture(app, action);
   omniprof::cli::register_simulate(app, action);
   omniprof::cli::register_process(app, action);
   omniprof::cli::register_evaluate(app, action);

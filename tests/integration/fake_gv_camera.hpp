@@ -94,6 +94,8 @@ struct FakeCameraSetup {
   int sensor_height = 2048;
   double lost_ratio = 0.0;  ///< probability each GVSP packet is not sent
   double trigger_frequency = 25.0;  ///< how often the fake polls its software trigger, Hz
+  /// Full-sensor Mono8 images shown in turn instead of the ring (virtual-sensor frames).
+  std::vector<std::vector<std::uint8_t>> images;
 };
 
 class FakeGvCamera {
@@ -148,6 +150,14 @@ class FakeGvCamera {
     const int h = arv_buffer_get_image_height(buffer);
     const int x0 = arv_buffer_get_image_x(buffer);
     const int y0 = arv_buffer_get_image_y(buffer);
+    const std::size_t payload = static_cast<std::size_t>(w) * h * ARV_PIXEL_FORMAT_BIT_PER_PIXEL(format) / 8;
+    auto* out = static_cast<std::uint8_t*>(const_cast<void*>(arv_buffer_get_data(buffer, nullptr)));
+    if (!setup_.images.empty()) {
+      const bool fits = format == ARV_PIXEL_FORMAT_MONO_8 && w == setup_.sensor_width && h == setup_.sensor_height;
+      if (fits) std::memcpy(out, setup_.images[arv_buffer_get_frame_id(buffer) % setup_.images.size()].data(), payload);
+      if (!fits) std::memset(out, 0, payload);
+      return;
+    }
     const std::uint64_t k = arv_buffer_get_frame_id(buffer) % RingPattern::kPeriod;
     const Key key{w, h, x0, y0, format, k};
     const std::lock_guard lock(mutex_);
@@ -163,8 +173,7 @@ class FakeGvCamera {
       encode(format, values, bytes.data());
       it = cache_.emplace(key, std::move(bytes)).first;
     }
-    const std::size_t payload = static_cast<std::size_t>(w) * h * ARV_PIXEL_FORMAT_BIT_PER_PIXEL(format) / 8;
-    std::memcpy(const_cast<void*>(arv_buffer_get_data(buffer, nullptr)), it->second.data(), payload);
+    std::memcpy(out, it->second.data(), payload);
   }
 
   FakeCameraSetup setup_;

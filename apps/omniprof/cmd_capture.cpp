@@ -1,0 +1,214 @@
+// `omniprof capture SOURCE --output DATASET`: live acquisition into a dataset with
+// extraction (and optionally the cloud) while recording. docs/capture.md.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "omniprof/aravis_source.hpp"
+#include "omniprof/capture_session.hpp"
+#include "omniprof/errors.hpp"
+#include "omniprof/sim_source.hpp"
+
+namespace omniprof::cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_stop_signal(int) { g_stop.store(true); }
+
+struct CaptureArgs {
+  std::string source;
+  std::string output;
+  std::uint64_t frames = 0;
+  double duration = 0;
+  std::string config;
+  std::string mode;
+  double rate = 0;
+  std::string format = "raw";
+  std::string cloud;
+  std::vector<std::string> sets;
+  bool no_extract = false;
+  bool overwrite = false;
+  bool quiet = false;
+  bool json = false;
+};
+
+std::string scalar_text(const nlohmann::json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  if (v.is_number()) return v.dump();
+  throw ConfigError("acquisition", "values must be strings, numbers or booleans, not " + v.dump());
+}
+
+/// The "acquisition" object of a config file as source options.
+SourceOptions acquisition_options(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw IoError("cannot read config file " + path);
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw FormatError(path + ": " + e.what());
+  }
+  SourceOptions o;
+  if (const auto it = doc.find("acquisition"); it != doc.end()) {
+    if (!it->is_object()) throw ConfigError("acquisition", path + ": must be an object of source options");
+    for (const auto& [key, value] : it->items()) o[key] = scalar_text(value);
+  }
+  return o;
+}
+
+/// Splits the URI's scheme; open_source() merges the options after '?' over `options`.
+std::string scheme_of(const std::string& uri) { return uri.substr(0, uri.find(':')); }
+
+std::string progress_line(const CaptureStats& s, const CaptureStats& last, double dt) {
+  const double fps = dt > 0 ? static_cast<double>(s.frames - last.frames) / dt : 0;
+  const double mbps = dt > 0 ? static_cast<double>(s.bytes - last.bytes) / dt / 1e6 : 0;
+  return fmt::format("{:.1f} fps  {} frames  {} profiles  {} points  dropped {}  incomplete {}  disk {:.1f} MB/s{}",
+                     fps, s.frames, s.profiles, s.points, s.source.dropped, s.incomplete, mbps,
+                     s.gaps.empty() || s.gaps.back().resumed_host_ns != 0 ? "" : "  CAMERA LOST, reconnecting");
+}
+
+int run(const CaptureArgs& a) {
+  // Stop cleanly on SIGINT/SIGTERM (installed first: opening a source can take a while); a
+  // file-size limit must fail the write, not kill the process.
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  std::signal(SIGXFSZ, SIG_IGN);
+  register_aravis_source();
+  const std::string scheme = scheme_of(a.source);
+  SourceOptions options;
+  if (!a.config.empty()) {
+    options = acquisition_options(a.config);
+    if (scheme == "aravis") options["sensor"] = a.config;  // the sensor keys live in the same file
+  }
+  for (const std::string& kv : a.sets) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw ConfigError("--set", "'" + kv + "' is not KEY=VALUE");
+    options[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  if (scheme == "aravis") {
+    if (!a.mode.empty()) options["trigger"] = a.mode;
+    if (a.rate > 0) options["frame_rate"] = fmt::format("{}", a.rate);
+  } else {
+    if (!a.mode.empty() && a.mode != "free-run") {
+      throw ConfigError("--mode", "only aravis: sources have trigger modes");
+    }
+    if (a.rate > 0) {
+      if (scheme != "sim") throw ConfigError("--rate", "replay: plays back as fast as it is read");
+      options["rate"] = fmt::format("{}", a.rate);
+    }
+  }
+
+  CaptureOptions co;
+  co.output = a.output;
+  co.format = parse_image_format(a.format);
+  co.overwrite = a.overwrite;
+  co.max_frames = a.frames;
+  co.max_duration_s = a.duration;
+  co.extract = !a.no_extract;
+  if (!a.cloud.empty()) {
+    if (a.no_extract) throw ConfigError("--cloud", "needs extraction (drop --no-extract)");
+    co.cloud = a.cloud;
+  }
+  co.stop = &g_stop;
+
+  std::unique_ptr<FrameSource> source = open_source(a.source, options);
+  if (const auto* sim = dynamic_cast<const SimSource*>(source.get())) co.odometry = sim->virtual_sensor().odometry();
+
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  CaptureStats last;
+  if (!a.quiet) {
+    co.progress = [&](const CaptureStats& s) {
+      const std::string line = progress_line(s, last, s.elapsed_s - last.elapsed_s);
+      if (tty) {
+        fmt::print(stderr, "\r{:<110}", line);
+      } else {
+        fmt::print(stderr, "{}\n", line);
+      }
+      std::fflush(stderr);
+      last = s;
+    };
+  }
+  const CaptureStats s = run_capture(*source, co);
+  if (!a.quiet && tty) fmt::print(stderr, "\n");
+
+  const double fps = s.elapsed_s > 0 && s.frames > 1 ? static_cast<double>(s.frames - 1) / s.elapsed_s : 0;
+  if (a.json) {
+    nlohmann::json gaps = nlohmann::json::array();
+    for (const CaptureGap& g : s.gaps) {
+      gaps.push_back({{"lost_host_ns", g.lost_host_ns}, {"resumed_host_ns", g.resumed_host_ns},
+                      {"last_index", g.last_index}, {"next_index", g.next_index}});
+    }
+    nlohmann::json doc = {{"frames", s.frames},
+                          {"dropped", s.source.dropped},
+                          {"incomplete", s.incomplete},
+                          {"profiles", s.profiles},
+                          {"points", s.points},
+                          {"fps", fps},
+                          {"elapsed_s", s.elapsed_s},
+                          {"bytes", s.bytes},
+                          {"completed", s.source.completed},
+                          {"missing_packets", s.source.missing_packets},
+                          {"underruns", s.source.underruns},
+                          {"reconnects", s.source.reconnects},
+                          {"gaps", gaps},
+                          {"stopped", s.stopped},
+                          {"source", source->describe()},
+                          {"output", a.output}};
+    if (!s.error.empty()) doc["error"] = s.error;
+    print_json(doc);
+  } else if (!a.quiet) {
+    fmt::print(stderr, "{} frames ({} incomplete, {} dropped) in {:.1f} s, {:.1f} fps, {} profiles, {} points -> {}\n",
+               s.frames, s.incomplete, s.source.dropped, s.elapsed_s, fps, s.profiles, s.points, a.output);
+  }
+  if (!s.error.empty()) {
+    std::cerr << "omniprof: error: recording stopped: " << s.error << "; the " << s.frames
+              << " frames recorded before it are intact in " << a.output << '\n';
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void register_capture(CLI::App& app, Action& action) {
+  auto a = std::make_shared<CaptureArgs>();
+  auto* cmd = app.add_subcommand("capture", "Record a camera, the virtual sensor or a dataset into a dataset, "
+                                            "extracting profiles live");
+  cmd->add_option("SOURCE", a->source,
+                  "aravis:<device id, serial or IP>, sim:<scene>, replay:<dataset>; options after '?' "
+                  "(aravis:192.168.10.2?exposure_us=500&pixel_format=Mono12Packed)")
+      ->required();
+  cmd->add_option("--output,-o", a->output, "Dataset folder to create")->required();
+  cmd->add_option("--frames", a->frames, "Stop after N frames");
+  cmd->add_option("--duration", a->duration, "Stop after S seconds");
+  cmd->add_option("--config", a->config,
+                  "JSON file: the sensor file keys plus an \"acquisition\" object of source options");
+  cmd->add_option("--mode", a->mode, "Trigger mode (aravis): free-run, software or hardware (encoder on Line1)")
+      ->check(CLI::IsMember({"free-run", "software", "hardware"}));
+  cmd->add_option("--rate", a->rate, "Profiles per second: free-run frame rate, software trigger rate, sim pacing")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--format", a->format, "Frame storage: raw (frames.raw, fastest), png, pgm or tiff")
+      ->capture_default_str();
+  cmd->add_option("--cloud", a->cloud, "Also write the point cloud (.obj, .ply or .pcd)");
+  cmd->add_option("--set", a->sets, "Source option KEY=VALUE (repeatable), overriding the config file");
+  cmd->add_flag("--no-extract", a->no_extract, "Record only, no live extraction");
+  cmd->add_flag("--overwrite", a->overwrite, "Replace the frames of an existing dataset in the folder");
+  cmd->add_flag("--quiet", a->quiet, "No progress line on stderr");
+  cmd->add_flag("--json", a->json, "Print one JSON object on stdout");
+  cmd->callback([&action, a] { action = [a] { return run(*a); }; });
+}
+
+}  // namespace omniprof::cli

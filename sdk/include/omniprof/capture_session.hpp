@@ -1,0 +1,59 @@
+#pragma once
+// Live acquisition: frames from any FrameSource recorded into a dataset, extracted and
+// reconstructed as they arrive, until a frame count, a duration or a stop request.
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "omniprof/frame_source.hpp"
+#include "omniprof/image_format.hpp"
+#include "omniprof/pose.hpp"
+
+namespace omniprof {
+
+/// A stretch without frames because the source lost its device (FetchStatus::Lost).
+struct CaptureGap {
+  std::int64_t lost_host_ns = 0;
+  std::int64_t resumed_host_ns = 0;  ///< 0: the capture ended while still lost
+  std::uint64_t last_index = 0;      ///< last frame recorded before
+  std::uint64_t next_index = 0;      ///< first frame recorded after
+};
+
+struct CaptureStats {
+  std::uint64_t frames = 0;       ///< recorded in the dataset
+  std::uint64_t incomplete = 0;   ///< of those, with missing data
+  std::uint64_t profiles = 0;     ///< frames extracted
+  std::uint64_t points = 0;       ///< points reconstructed
+  std::uint64_t bytes = 0;        ///< pixel bytes recorded
+  double elapsed_s = 0;           ///< from the first frame
+  SourceCounters source;          ///< the source's own counters
+  std::vector<CaptureGap> gaps;
+  bool stopped = false;           ///< ended by a stop request
+  std::string error;              ///< why recording stopped early (disk full...), empty otherwise
+};
+
+struct CaptureOptions {
+  std::filesystem::path output;           ///< dataset folder
+  ImageFormat format = ImageFormat::Raw;  ///< raw container keeps up with the camera
+  bool overwrite = false;
+  std::uint64_t max_frames = 0;           ///< 0: no limit
+  double max_duration_s = 0;              ///< 0: no limit
+  bool extract = true;                    ///< live peak extraction
+  std::optional<std::filesystem::path> cloud;  ///< point cloud to write (needs extraction)
+  /// T_world_base samples for the cloud and odometry.csv; empty: identity (sensor frame + mount).
+  std::vector<PoseSample> odometry;
+  const std::atomic<bool>* stop = nullptr;  ///< set (by a signal handler) to end cleanly
+  double progress_interval_s = 1.0;
+  std::function<void(const CaptureStats&)> progress;  ///< called every progress_interval_s
+};
+
+/// Runs a capture. Control-path problems before recording starts (bad output folder,
+/// sensor mismatch) throw; a write failure during recording (disk full) ends the capture
+/// with `error` set and every frame written before it intact and readable.
+CaptureStats run_capture(FrameSource& source, const CaptureOptions& options);
+
+}  // namespace omniprof

@@ -1,0 +1,74 @@
+#!/bin/bash
+# `omniprof capture` as a user runs it: capture.sh CASE OMNIPROF WORK [FAKE_CAMERA GENICAM_XML]
+#   sim       a simulated capture with cloud; replayed back frame for frame
+#   sigint    SIGINT mid-capture leaves a complete, readable dataset and exits 0
+#   diskfull  a file-size limit (RLIMIT_FSIZE) mid-capture: clear error, what was written stays valid
+#   fake      the GigE fake camera showing virtual-sensor frames (run inside netns_run.sh)
+set -u
+case_name=$1 omniprof=$2 work=$3
+fail() { echo "FAIL [$case_name]: $*" >&2; exit 1; }
+json_get() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])" "$1" "$2"; }
+rows() { echo $(( $(wc -l < "$1/frames.csv") - 1 )); }
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+
+case $case_name in
+sim)
+  "$omniprof" capture "sim:board?frames=12" --output d --cloud d/cloud.ply --json --quiet > out.json || fail "capture failed"
+  [ "$(json_get out.json frames)" = 12 ] || fail "frames: $(cat out.json)"
+  [ "$(json_get out.json profiles)" = 12 ] || fail "profiles"
+  [ "$(json_get out.json dropped)" = 0 ] || fail "dropped"
+  [ "$(json_get out.json incomplete)" = 0 ] || fail "incomplete"
+  [ "$(json_get out.json points)" -gt 100 ] || fail "points"
+  [ -s d/frames.raw ] && [ -s d/cloud.ply ] && [ -s d/sensor.json ] || fail "dataset files missing"
+  [ "$(rows d)" = 12 ] || fail "frames.csv rows"
+  "$omniprof" capture "replay:d" --output r --format pgm --json --quiet > replay.json || fail "replay failed"
+  [ "$(json_get replay.json frames)" = 12 ] || fail "replayed frames"
+  [ "$(ls r/frames | wc -l)" = 12 ] || fail "replayed images"
+  "$omniprof" capture "sim:board" --output bad --mode hardware 2>err.txt && fail "hardware mode on sim accepted"
+  grep -q -- "--mode" err.txt || fail "error does not name --mode: $(cat err.txt)"
+  ;;
+sigint)
+  "$omniprof" capture "sim:corridor?frames=100000&rate=20" --output d --json > out.json 2> progress.txt &
+  pid=$!
+  # Interrupt once recording is under way (progress lines come every second).
+  for _ in $(seq 600); do [ "$(grep -c fps progress.txt 2>/dev/null)" -ge 3 ] && break; sleep 0.1; done
+  kill -INT $pid
+  wait $pid || fail "exit status $? after SIGINT"
+  [ "$(json_get out.json stopped)" = True ] || fail "not reported as stopped: $(cat out.json)"
+  n=$(json_get out.json frames)
+  [ "$n" -gt 0 ] || fail "no frames before SIGINT"
+  [ "$(rows d)" = "$n" ] || fail "frames.csv has $(rows d) rows, capture reported $n"
+  grep -q "fps" progress.txt || fail "no progress line on stderr"
+  "$omniprof" capture "replay:d" --output r --json --quiet > replay.json || fail "the stopped dataset does not replay"
+  [ "$(json_get replay.json frames)" = "$n" ] || fail "replayed $(json_get replay.json frames) of $n"
+  ;;
+diskfull)
+  # 6 MB per file: frames.raw reaches it after about 1.5 corridor frames of 2320 x 1728.
+  prlimit --fsize=6000000 "$omniprof" capture "sim:corridor?frames=50" --output d --json --quiet > out.json 2> err.txt
+  rc=$?
+  [ $rc -ne 0 ] || fail "capture succeeded past the file-size limit"
+  grep -qi "error" err.txt || fail "no error message: $(cat err.txt)"
+  grep -q "intact" err.txt || fail "the message does not say what was kept: $(cat err.txt)"
+  n=$(json_get out.json frames)
+  [ "$n" -ge 1 ] && [ "$n" -lt 50 ] || fail "frames $n"
+  [ "$(rows d)" = "$n" ] || fail "frames.csv has $(rows d) rows, capture reported $n"
+  "$omniprof" capture "replay:d" --output r --format pgm --json --quiet > replay.json || fail "what was written does not replay"
+  [ "$(json_get replay.json frames)" = "$n" ] || fail "replayed $(json_get replay.json frames) of $n"
+  ;;
+fake)
+  fake=$4 xml=$5
+  "$fake" board --frames 1 --xml "$xml" > fake.txt &
+  fpid=$!
+  for _ in $(seq 100); do grep -q ready fake.txt 2>/dev/null && break; sleep 0.1; done
+  read -r _ w h < fake.txt || fail "the fake camera did not start"
+  "$omniprof" capture "aravis:127.0.0.1?packet_socket=false&packet_size=8192&width=$w&height=$h" --rate 5 \
+      --frames 6 --output d --cloud d/cloud.ply --json --quiet > out.json || { kill $fpid; fail "capture failed"; }
+  kill $fpid; wait $fpid
+  [ "$(json_get out.json frames)" = 6 ] || fail "frames: $(cat out.json)"
+  [ "$(json_get out.json profiles)" = 6 ] || fail "profiles"
+  [ "$(rows d)" = 6 ] || fail "frames.csv rows"
+  [ "$(json_get out.json source)" = "aravis:127.0.0.1" ] || fail "source"
+  ;;
+*) fail "unknown case" ;;
+esac
+echo "ok [$case_name]"
