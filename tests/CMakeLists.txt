@@ -91,7 +91,8 @@ endif()
 # The Python module, through Debian's interpreter and pytest.
 if(OMNIPROF_BUILD_PYTHON)
   add_test(NAME python_tests
-           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
+                   --ignore=${CMAKE_CURRENT_SOURCE_DIR}/python/test_aravis.py)
   set_tests_properties(python_tests PROPERTIES LABELS python
     ENVIRONMENT "OMNIPROF_PYTHONPATH=${CMAKE_BINARY_DIR}/python_bindings;OMNIPROF_BIN=$<TARGET_FILE:omniprof>")
 endif()
@@ -159,6 +160,14 @@ gtest_discover_tests(test_capture_fake DISCOVERY_TIMEOUT 60 PROPERTIES LABELS in
 add_executable(omniprof_fake_camera support/fake_camera_main.cpp)
 omniprof_program_settings(omniprof_fake_camera)
 target_link_libraries(omniprof_fake_camera PRIVATE omniprof::sdk PkgConfig::ARAVIS)
+
+# aravis: sources from Python, against the fake camera started by the test, in a namespace of its own.
+if(OMNIPROF_BUILD_PYTHON)
+  add_test(NAME python_aravis COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh
+           ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_aravis.py)
+  set_tests_properties(python_aravis PROPERTIES LABELS "python;integration" TIMEOUT 300
+    ENVIRONMENT "OMNIPROF_PYTHONPATH=${CMAKE_BINARY_DIR}/python_bindings;OMNIPROF_FAKE_CAMERA=$<TARGET_FILE:omniprof_fake_camera>;OMNIPROF_FAKE_CAMERA_XML=${CMAKE_CURRENT_SOURCE_DIR}/data/omniprof-fake-camera.xml")
+endif()
 
 foreach(case sim sigint diskfull)
   add_test(NAME cli_capture_${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/capture.sh ${case}

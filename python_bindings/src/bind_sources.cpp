@@ -134,7 +134,12 @@ starts acquisition on entry and stops it on exit. Blocking waits release the GIL
       },
       py::arg("uri"), py::arg("options") = std::map<std::string, std::string>{},
       R"(Opens a frame source: "replay:DATASET" (or just a dataset folder), "sim:SCENE?key=value",
-"aravis:ADDRESS". `options` adds key=value settings like the URI's query.)");
+"aravis:ADDRESS?key=value" (a GigE Vision or USB3 Vision camera; keys as for `omniprof capture`,
+docs/capture.md). `options` adds key=value settings like the URI's query. Settings the camera
+refuses raise ConfigError whose `key` names the GenICam feature; a camera that cannot be opened
+raises DeviceError.)");
+  // The C++ name, for scripts ported from an integration.
+  m.attr("open_source") = m.attr("open");
 }
 
 }  // namespace omniprof::python

@@ -1,4 +1,5 @@
 #include "bindings.hpp"
+#include "omniprof/aravis_source.hpp"
 #include "omniprof/dataset_reader.hpp"
 #include "omniprof/sim_source.hpp"
 
@@ -15,6 +16,7 @@ PYBIND11_MODULE(omniprof, m) {
   omniprof::python::bind_cloud(m);
   omniprof::python::bind_extraction(m);
   omniprof::python::bind_simulation(m);
+  omniprof::register_aravis_source();
   omniprof::register_replay_source();
   omniprof::register_sim_source();
 }

@@ -2,7 +2,8 @@
 // frames, for CLI tests and speed measurements. Run it only inside a private network namespace
 // (support/netns_run.sh). Prints "ready WIDTH HEIGHT" once it listens; SIGTERM/SIGINT end it.
 //
-//   omniprof_fake_camera SCENE [--frames N] [--xml GENICAM] [--lost-ratio R] [--truth FILE]
+//   omniprof_fake_camera SCENE [--frames N] [--config SIMULATION_JSON] [--xml GENICAM] [--lost-ratio R]
+//                        [--truth FILE]
 #include <arv.h>
 
 #include <atomic>
@@ -49,7 +50,7 @@ void fill(ArvBuffer* buffer, void* data, guint32, guint32, ArvPixelFormat format
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s SCENE [--frames N] [--xml GENICAM] [--lost-ratio R] [--truth FILE]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s SCENE [--frames N] [--config JSON] [--xml GENICAM] [--lost-ratio R] [--truth FILE]\n", argv[0]);
     return 2;
   }
   std::string scene = argv[1];
@@ -60,6 +61,7 @@ int main(int argc, char** argv) {
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     if (key == "--frames") options["frames"] = argv[i + 1];
+    else if (key == "--config") options["config"] = argv[i + 1];
     else if (key == "--xml") xml = argv[i + 1];
     else if (key == "--lost-ratio") lost = std::stod(argv[i + 1]);
     else if (key == "--truth") truth = argv[i + 1];

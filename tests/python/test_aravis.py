@@ -1,0 +1,208 @@
+"""aravis: sources against Aravis's GigE Vision fake camera (omniprof_fake_camera) on 127.0.0.1.
+
+Run by the `python_aravis` CTest test inside a network namespace of its own
+(tests/support/netns_run.sh), which also says where the fake camera program is.
+"""
+import json
+import os
+import signal
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import omniprof
+
+FAKE = os.environ.get("OMNIPROF_FAKE_CAMERA")
+XML = os.environ.get("OMNIPROF_FAKE_CAMERA_XML")
+pytestmark = pytest.mark.skipif(not FAKE, reason="needs the fake camera in a network namespace (ctest -R python_aravis)")
+
+FRAMES = 3
+
+
+def small_config():
+    """The corridor seen by a 320 x 240 camera with pixels scaled to keep the full field of view."""
+    sensor = omniprof.default_sensor(320, 240)
+    sensor.camera.pixel_size = 7e-6 * 2320 / 320
+    return {"sensor": json.loads(sensor.to_json())}
+
+
+class FakeCamera:
+    """One omniprof_fake_camera process; it binds 127.0.0.1:3956, so one at a time."""
+
+    def __init__(self, workdir, xml=XML):
+        self.workdir = workdir
+        self.xml = xml
+        self.proc = None
+
+    def start(self):
+        config = self.workdir / "sim.json"
+        config.write_text(json.dumps(small_config()))
+        args = [FAKE, "corridor", "--frames", str(FRAMES), "--config", str(config)]
+        if self.xml:
+            args += ["--xml", self.xml]
+        self.proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        line = self.proc.stdout.readline().split()
+        assert line[:1] == ["ready"], self.proc.stderr.read()
+        return int(line[1]), int(line[2])
+
+    def kill(self):
+        if self.proc and self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGKILL)
+            self.proc.wait()
+        self.proc = None
+
+
+@pytest.fixture
+def camera(tmp_path):
+    cam = FakeCamera(tmp_path)
+    cam.start()
+    yield cam
+    cam.kill()
+
+
+@pytest.fixture(scope="module")
+def truth_frames():
+    vs = omniprof.VirtualSensor("corridor", frames=FRAMES, config=small_config())
+    return vs, [vs.render(k) for k in range(FRAMES)]
+
+
+def uri(tmp_path, sensor=None, **options):
+    query = {"packet_socket": "false", "width": 320, "height": 240, "frame_rate": 30, "buffer_count": 8}
+    if sensor is not None:
+        sensor.save(tmp_path / "sensor.json")
+        query["sensor"] = tmp_path / "sensor.json"
+    query.update(options)
+    return "aravis:127.0.0.1?" + "&".join(f"{k}={v}" for k, v in query.items())
+
+
+def first_frame(source, tries=20):
+    for _ in range(tries):
+        f = source.next(timeout=0.5)
+        if f is not None:
+            return f
+    pytest.fail("no frame from the fake camera")
+
+
+def test_frames_are_numpy_images_of_the_virtual_sensor(camera, truth_frames, tmp_path):
+    vs, expected = truth_frames
+    with omniprof.open(uri(tmp_path, vs.sensor)) as src:
+        assert repr(src) == "<Source aravis:127.0.0.1>"
+        assert src.sensor.camera.width == 320
+        frames = [first_frame(src) for _ in range(4)]
+    for f in frames:
+        img = f.image
+        assert img.shape == (240, 320) and img.dtype == np.uint8
+        assert not img.flags.writeable
+        assert f.info["status"] == "ok" and f.bit_depth == 8
+        # The fake shows the rendered frames in turn, by its frame id (the index).
+        assert np.array_equal(img, expected[f.index % FRAMES])
+    assert [b.index - a.index for a, b in zip(frames, frames[1:])] == [1, 1, 1]
+    # The frames extract like the rendered images.
+    profile = omniprof.Extractor(vs.sensor).extract_frame(frames[0])
+    assert len(profile) > 1000 and profile.index == frames[0].index
+
+
+def test_iteration_in_a_with_block_stops_acquisition_on_exit(camera, tmp_path):
+    with omniprof.open(uri(tmp_path)) as src:
+        seen = []
+        for f in src:
+            seen.append(f.index)
+            if len(seen) == 5:
+                break
+    assert len(seen) == 5
+    # Frames already in flight at the stop drain; then nothing more arrives.
+    for _ in range(10):
+        if src.next(timeout=0.3) is None:
+            break
+    assert src.next(timeout=0.5) is None
+    # Iterating again starts acquisition again.
+    assert next(iter(src)).index > seen[-1]
+    src.stop()
+
+
+def test_blocking_next_releases_the_gil(camera, tmp_path):
+    src = omniprof.open(uri(tmp_path))  # not started: next() waits its whole timeout
+    ticks = []
+    waiting = threading.Event()
+    done = threading.Event()
+
+    def tick():
+        waiting.wait()
+        while not done.is_set():
+            ticks.append(1)
+            time.sleep(0.005)
+
+    t = threading.Thread(target=tick)
+    t.start()
+    before = len(ticks)
+    waiting.set()
+    assert src.next(timeout=1.0) is None
+    during = len(ticks) - before
+    done.set()
+    t.join()
+    # Holding the GIL over the wait would let the other thread run not at all.
+    assert during > 20
+
+
+def test_counters(camera, tmp_path):
+    with omniprof.open_source(uri(tmp_path)) as src:  # the C++ name works too
+        for _ in range(3):
+            first_frame(src)
+        c = src.counters()
+    assert set(c) == {"completed", "incomplete", "missing_packets", "underruns", "dropped", "reconnects"}
+    assert c["completed"] >= 3 and c["incomplete"] == 0 and c["reconnects"] == 0
+
+
+def test_vanished_camera_is_device_lost_then_resumes(camera, tmp_path):
+    src = omniprof.open(uri(tmp_path, reconnect_min_ms=100, reconnect_max_ms=300))
+    src.start()
+    last = first_frame(src).index
+    camera.kill()
+    with pytest.raises(omniprof.DeviceLostError, match="aravis:127.0.0.1"):
+        for _ in range(100):
+            f = src.next(timeout=0.2)
+            if f is not None:
+                last = f.index  # still in flight when the camera went
+    # The iterator raises it too while the camera stays away; DeviceLostError is a DeviceError.
+    with pytest.raises(omniprof.DeviceError):
+        next(iter(src))
+    camera.start()
+    for _ in range(100):
+        try:
+            f = src.next(timeout=0.2)
+        except omniprof.DeviceLostError:
+            continue
+        if f is not None:
+            break
+    assert f is not None, "capture did not resume"
+    assert f.index == last + 1 and f.image.shape == (240, 320)
+    assert src.counters()["reconnects"] == 1
+    src.stop()
+
+
+def test_refused_and_unknown_settings_are_config_errors(tmp_path):
+    cam = FakeCamera(tmp_path, xml=None)  # the fake camera's own, smaller feature set
+    cam.start()
+    try:
+        with pytest.raises(omniprof.ConfigError) as info:
+            omniprof.open(uri(tmp_path, strobe_line="Line2"))
+        assert info.value.key == "LineSelector" and "LineSelector" in str(info.value)
+        with pytest.raises(omniprof.ConfigError) as info:
+            omniprof.open(uri(tmp_path, width=5000))
+        assert info.value.key == "Width"
+        with pytest.raises(omniprof.ConfigError) as info:
+            omniprof.open(uri(tmp_path, exposure=3))
+        assert info.value.key == "exposure"
+        with pytest.raises(omniprof.ConfigError) as info:
+            omniprof.open("aravis:127.0.0.1", {"packet_socket": "false", "gain": "loud"})
+        assert info.value.key == "gain"
+    finally:
+        cam.kill()
+
+
+def test_unknown_device_is_a_device_error():
+    with pytest.raises(omniprof.DeviceError, match="127.0.0.2"):
+        omniprof.open("aravis:127.0.0.2?packet_socket=false")
