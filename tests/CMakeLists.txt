@@ -149,6 +149,14 @@ set_target_properties(test_aravis_fake PROPERTIES
 gtest_discover_tests(test_aravis_fake DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 120)
 
 # Capture end to end: virtual-sensor frames through the GigE fake camera, and the CLI.
+add_executable(test_camera_line_laser integration/test_camera_line_laser.cpp)
+omniprof_program_settings(test_camera_line_laser)
+target_link_libraries(test_camera_line_laser PRIVATE omniprof::aravis omniprof::laser PkgConfig::ARAVIS GTest::gtest_main)
+target_compile_definitions(test_camera_line_laser PRIVATE OMNIPROF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+set_target_properties(test_camera_line_laser PROPERTIES
+  CROSSCOMPILING_EMULATOR "sh;${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh")
+gtest_discover_tests(test_camera_line_laser DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 120)
+
 add_executable(test_capture_fake integration/test_capture_fake.cpp)
 omniprof_program_settings(test_capture_fake)
 target_link_libraries(test_capture_fake PRIVATE omniprof::aravis PkgConfig::ARAVIS GTest::gtest_main)

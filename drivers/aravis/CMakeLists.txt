@@ -4,6 +4,7 @@ pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET GLOBAL aravis-0.8)
 add_library(omniprof_aravis STATIC
   src/aravis_config.cpp
   src/aravis_source.cpp
+  src/camera_line_laser.cpp
   src/genicam.cpp
   src/pixel_unpack.cpp
 )
@@ -14,7 +15,7 @@ target_include_directories(omniprof_aravis PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(omniprof_aravis
-  PUBLIC omniprof::sdk
+  PUBLIC omniprof::sdk omniprof::laser
   PRIVATE PkgConfig::ARAVIS fmt::fmt Threads::Threads)
 
 install(TARGETS omniprof_aravis EXPORT OmniProfTargets

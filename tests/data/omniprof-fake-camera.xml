@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="utf-8"?>
 <!-- OmniProf test camera: the register map of Aravis's fake GigE Vision camera described
      with the SFNC features of a profilometer camera (Mono10/12 packed and unpacked,
-     ExposureTime, Gain, Line1 trigger, laser strobe lines). -->
+     ExposureTime, Gain, Line1 trigger, laser strobe lines, user outputs). -->
 <RegisterDescription ModelName="OmniProfFake" VendorName="OmniProf" StandardNameSpace="None"
     SchemaMajorVersion="1" SchemaMinorVersion="0" SchemaSubMinorVersion="1"
     MajorVersion="1" MinorVersion="0" SubMinorVersion="0" ToolTip="OmniProf test camera"
@@ -32,6 +32,8 @@
     <pFeature>LineSelector</pFeature>
     <pFeature>LineMode</pFeature>
     <pFeature>LineSource</pFeature>
+    <pFeature>UserOutputSelector</pFeature>
+    <pFeature>UserOutputValue</pFeature>
   </Category>
   <StringReg Name="DeviceVendorName" NameSpace="Standard">
     <Address>0x48</Address>
@@ -332,11 +334,35 @@
   <Enumeration Name="LineSource" NameSpace="Standard">
     <EnumEntry Name="Off" NameSpace="Standard"><Value>0</Value></EnumEntry>
     <EnumEntry Name="ExposureActive" NameSpace="Standard"><Value>1</Value></EnumEntry>
+    <EnumEntry Name="UserOutput0" NameSpace="Standard"><Value>2</Value></EnumEntry>
+    <EnumEntry Name="UserOutput1" NameSpace="Standard"><Value>3</Value></EnumEntry>
     <pValue>LineSourceReg</pValue>
   </Enumeration>
   <IntReg Name="LineSourceReg">
     <Address>0x420</Address>
     <pIndex Offset="0x4">LineSelectorValue</pIndex>
+    <Length>4</Length>
+    <AccessMode>RW</AccessMode>
+    <pPort>Device</pPort>
+    <Sign>Unsigned</Sign>
+    <Endianess>BigEndian</Endianess>
+  </IntReg>
+  <Enumeration Name="UserOutputSelector" NameSpace="Standard">
+    <EnumEntry Name="UserOutput0" NameSpace="Standard"><Value>0</Value></EnumEntry>
+    <EnumEntry Name="UserOutput1" NameSpace="Standard"><Value>1</Value></EnumEntry>
+    <pValue>UserOutputSelectorValue</pValue>
+  </Enumeration>
+  <Integer Name="UserOutputSelectorValue">
+    <Value>0</Value>
+  </Integer>
+  <Boolean Name="UserOutputValue" NameSpace="Standard">
+    <pValue>UserOutputValueReg</pValue>
+    <OnValue>1</OnValue>
+    <OffValue>0</OffValue>
+  </Boolean>
+  <IntReg Name="UserOutputValueReg">
+    <Address>0x440</Address>
+    <pIndex Offset="0x4">UserOutputSelectorValue</pIndex>
     <Length>4</Length>
     <AccessMode>RW</AccessMode>
     <pPort>Device</pPort>

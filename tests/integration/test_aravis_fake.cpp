@@ -308,6 +308,7 @@ TEST(AravisFake, CameraLostMidCaptureReconnectsWithTheSameSettings) {
 
   std::vector<Frame> before;
   for (int i = 0; i < 6; ++i) before.push_back(next_frame(source));
+  source.drive_output_line({"Line2", "ExposureActive", "", false});
 
   camera.stop();
   bool lost = false;
@@ -320,6 +321,8 @@ TEST(AravisFake, CameraLostMidCaptureReconnectsWithTheSameSettings) {
   ASSERT_TRUE(lost) << "the loss of the camera was never reported";
   // A few attempts fail while it is away; then it comes back with power-on defaults.
   for (int i = 0; i < 3; ++i) EXPECT_EQ(source.next(300ms).status, FetchStatus::Lost);
+  // A line driven while the camera is away takes effect when it is back.
+  EXPECT_THROW(source.drive_output_line({"Line2", "UserOutput1", "UserOutput1", true}), DeviceLostError);
   camera.start();
   EXPECT_EQ(camera.read_register(ARV_FAKE_CAMERA_REGISTER_WIDTH), 512u);
 
@@ -333,6 +336,8 @@ TEST(AravisFake, CameraLostMidCaptureReconnectsWithTheSameSettings) {
   EXPECT_EQ(after.view().width, 320);
   EXPECT_EQ(after.view().bit_depth, 12);
   EXPECT_EQ(camera.read_register(ARV_FAKE_CAMERA_REGISTER_EXPOSURE_TIME_US), 700u);
+  EXPECT_EQ(camera.read_register(0x420 + 2 * 4), 3u);  // LineSource[Line2] = UserOutput1
+  EXPECT_EQ(camera.read_register(0x440 + 1 * 4), 1u);  // UserOutputValue[UserOutput1]
   EXPECT_EQ(after.info().index, last + 1);
   Frame again = next_frame(source);
   EXPECT_EQ(again.info().index, last + 2);

@@ -44,6 +44,27 @@ int unpacked_depth(ArvPixelFormat f) {
 
 void* tag(std::uint64_t generation) { return reinterpret_cast<void*>(static_cast<std::uintptr_t>(generation)); }
 
+// The user output's value goes first, so the line never shows a stale level when its
+// source switches over to it.
+void apply_line_drive(ArvCamera* cam, const OutputLineDrive& d) {
+  genicam::set_enum(cam, "LineSelector", d.line);
+  // Dedicated output lines often report LineMode=Output read-only: write it only when it differs.
+  if (genicam::available(cam, "LineMode") && genicam::get_string(cam, "LineMode") != "Output") {
+    genicam::set_enum(cam, "LineMode", "Output");
+  }
+  if (!d.user_output.empty()) {
+    genicam::set_enum(cam, "UserOutputSelector", d.user_output);
+    genicam::set_bool(cam, "UserOutputValue", d.user_value);
+  }
+  genicam::set_enum(cam, "LineSource", d.source);
+}
+
+std::string feature_text(ArvCamera* cam, const char* (*get)(ArvCamera*, GError**)) {
+  genicam::ErrorSlot err;
+  const char* v = get(cam, err.out());
+  return v != nullptr && !err.failed() ? v : "";
+}
+
 }  // namespace
 
 struct AravisSource::Device {
@@ -236,6 +257,10 @@ void AravisSource::connect() {
     }
   }
 
+  // The remembered line drives are reapplied and the connection published in one step, so a
+  // drive from another thread lands either before (and is reapplied) or on the new connection.
+  const std::lock_guard control(control_mutex_);
+  for (const OutputLineDrive& d : line_drives_) apply_line_drive(cam, d);
   {
     const std::lock_guard lock(mutex_);
     ++generation_;
@@ -256,6 +281,7 @@ void AravisSource::connect() {
 void AravisSource::disconnect() noexcept {
   std::unique_ptr<Device> old;
   {
+    const std::lock_guard control(control_mutex_);
     const std::lock_guard lock(mutex_);
     old = std::move(device_);
   }
@@ -275,6 +301,7 @@ void AravisSource::disconnect() noexcept {
 }
 
 void AravisSource::start() {
+  const std::lock_guard control(control_mutex_);
   if (started_ || !device_) return;
   genicam::ErrorSlot err;
   arv_camera_start_acquisition(device_->camera, err.out());
@@ -284,12 +311,14 @@ void AravisSource::start() {
 }
 
 void AravisSource::stop() noexcept {
+  const std::lock_guard control(control_mutex_);
   if (!started_) return;
   started_ = false;
   if (device_ && !lost_.load()) arv_camera_stop_acquisition(device_->camera, nullptr);
 }
 
 void AravisSource::software_trigger() {
+  const std::lock_guard control(control_mutex_);
   if (!device_) throw DeviceLostError(fmt::format("camera '{}' is not connected", requested_.device));
   genicam::execute(device_->camera, "TriggerSoftware");
 }
@@ -303,6 +332,53 @@ void AravisSource::release(void* buffer) noexcept {
   } else {
     g_object_unref(b);  // a buffer of a connection that no longer exists
   }
+}
+
+void AravisSource::drive_output_line(const OutputLineDrive& drive) {
+  const std::lock_guard control(control_mutex_);
+  const auto it = std::find_if(line_drives_.begin(), line_drives_.end(),
+                               [&](const OutputLineDrive& d) { return d.line == drive.line; });
+  if (it != line_drives_.end()) {
+    *it = drive;
+  } else {
+    line_drives_.push_back(drive);
+  }
+  if (!device_) throw DeviceLostError(fmt::format("camera '{}' is not connected", requested_.device));
+  apply_line_drive(device_->camera, drive);
+}
+
+OutputLineDrive AravisSource::read_output_line(const std::string& line, const std::string& user_output) {
+  const std::lock_guard control(control_mutex_);
+  if (!device_) throw DeviceLostError(fmt::format("camera '{}' is not connected", requested_.device));
+  ArvCamera* cam = device_->camera;
+  OutputLineDrive d;
+  d.line = genicam::set_enum(cam, "LineSelector", line);
+  d.source = genicam::get_string(cam, "LineSource");
+  if (!user_output.empty()) {
+    d.user_output = genicam::set_enum(cam, "UserOutputSelector", user_output);
+    d.user_value = genicam::get_bool(cam, "UserOutputValue");
+  }
+  return d;
+}
+
+std::vector<std::string> AravisSource::line_sources(const std::string& line) {
+  const std::lock_guard control(control_mutex_);
+  if (!device_) throw DeviceLostError(fmt::format("camera '{}' is not connected", requested_.device));
+  genicam::set_enum(device_->camera, "LineSelector", line);
+  return genicam::enum_entries(device_->camera, "LineSource");
+}
+
+CameraIdentity AravisSource::identity() {
+  const std::lock_guard control(control_mutex_);
+  if (!device_) throw DeviceLostError(fmt::format("camera '{}' is not connected", requested_.device));
+  ArvCamera* cam = device_->camera;
+  CameraIdentity id;
+  id.vendor = feature_text(cam, arv_camera_get_vendor_name);
+  id.model = feature_text(cam, arv_camera_get_model_name);
+  id.serial = feature_text(cam, arv_camera_get_device_serial_number);
+  if (id.serial.empty()) id.serial = feature_text(cam, arv_camera_get_device_id);
+  if (genicam::available(cam, "DeviceFirmwareVersion")) id.firmware = genicam::get_string(cam, "DeviceFirmwareVersion");
+  return id;
 }
 
 FetchResult AravisSource::handle_loss(std::chrono::milliseconds timeout) {

@@ -32,25 +32,30 @@ void require(ArvCamera* camera, const std::string& feature) {
   if (!available(camera, feature)) throw ConfigError(feature, "the camera does not offer this GenICam feature");
 }
 
-std::string set_enum(ArvCamera* camera, const std::string& feature, const std::string& value) {
+std::vector<std::string> enum_entries(ArvCamera* camera, const std::string& feature) {
   require(camera, feature);
   ErrorSlot err;
   guint n = 0;
   const char** entries = arv_camera_dup_available_enumerations_as_strings(camera, feature.c_str(), &n, err.out());
   err.throw_if_failed(feature);
+  std::vector<std::string> names(entries, entries + n);
+  g_free(static_cast<void*>(entries));
+  return names;
+}
+
+std::string set_enum(ArvCamera* camera, const std::string& feature, const std::string& value) {
+  const std::vector<std::string> entries = enum_entries(camera, feature);
   bool offered = false;
   std::string list;
-  for (guint i = 0; i < n; ++i) {
-    offered = offered || value == entries[i];
-    list += (i == 0 ? "" : ", ") + std::string(entries[i]);
+  for (const std::string& e : entries) {
+    offered = offered || value == e;
+    list += (list.empty() ? "" : ", ") + e;
   }
-  g_free(static_cast<void*>(entries));
   if (!offered) throw ConfigError(feature, fmt::format("the camera does not offer '{}' (it offers: {})", value, list));
+  ErrorSlot err;
   arv_camera_set_string(camera, feature.c_str(), value.c_str(), err.out());
   err.throw_if_failed(feature);
-  const char* back = arv_camera_get_string(camera, feature.c_str(), err.out());
-  err.throw_if_failed(feature);
-  const std::string accepted = back != nullptr ? back : "";
+  const std::string accepted = get_string(camera, feature);
   if (accepted != value) throw ConfigError(feature, fmt::format("set to '{}' but the camera reports '{}'", value, accepted));
   return accepted;
 }
@@ -100,6 +105,23 @@ void set_bool(ArvCamera* camera, const std::string& feature, bool value) {
   ErrorSlot err;
   arv_camera_set_boolean(camera, feature.c_str(), value ? TRUE : FALSE, err.out());
   err.throw_if_failed(feature);
+  if (get_bool(camera, feature) != value) {
+    throw ConfigError(feature, fmt::format("set to {} but the camera reports {}", value, !value));
+  }
+}
+
+bool get_bool(ArvCamera* camera, const std::string& feature) {
+  ErrorSlot err;
+  const gboolean v = arv_camera_get_boolean(camera, feature.c_str(), err.out());
+  err.throw_if_failed(feature);
+  return v != FALSE;
+}
+
+std::string get_string(ArvCamera* camera, const std::string& feature) {
+  ErrorSlot err;
+  const char* v = arv_camera_get_string(camera, feature.c_str(), err.out());
+  err.throw_if_failed(feature);
+  return v != nullptr ? v : "";
 }
 
 void execute(ArvCamera* camera, const std::string& feature) {

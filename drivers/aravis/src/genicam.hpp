@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <string>
+#include <vector>
 
 namespace omniprof::genicam {
 
@@ -43,8 +44,14 @@ void require(ArvCamera* camera, const std::string& feature);
 std::string set_enum(ArvCamera* camera, const std::string& feature, const std::string& value);
 std::int64_t set_int(ArvCamera* camera, const std::string& feature, std::int64_t value);
 double set_float(ArvCamera* camera, const std::string& feature, double value);
+/// Sets a boolean and checks the read-back.
 void set_bool(ArvCamera* camera, const std::string& feature, bool value);
 void execute(ArvCamera* camera, const std::string& feature);
 std::int64_t get_int(ArvCamera* camera, const std::string& feature);
+bool get_bool(ArvCamera* camera, const std::string& feature);
+/// String or enumeration entry name.
+std::string get_string(ArvCamera* camera, const std::string& feature);
+/// The entries an enumeration offers now (its selector's current value applies).
+std::vector<std::string> enum_entries(ArvCamera* camera, const std::string& feature);
 
 }  // namespace omniprof::genicam

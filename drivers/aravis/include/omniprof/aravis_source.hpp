@@ -21,6 +21,23 @@ struct SourceGap {
   std::uint64_t next_index = 0;      ///< index of the first frame after it
 };
 
+/// How one output line of the camera is driven (GenICam SFNC digital IO control).
+struct OutputLineDrive {
+  std::string line;         ///< LineSelector entry, "Line2"
+  std::string source;       ///< LineSource entry: "ExposureActive", "Off", "UserOutput1"...
+  std::string user_output;  ///< UserOutputSelector entry to set with UserOutputValue; empty: none
+  bool user_value = false;  ///< UserOutputValue of `user_output`
+  bool operator==(const OutputLineDrive&) const = default;
+};
+
+/// What the camera says it is (DeviceModelName, DeviceSerialNumber or DeviceID, DeviceFirmwareVersion).
+struct CameraIdentity {
+  std::string vendor;
+  std::string model;
+  std::string serial;
+  std::string firmware;
+};
+
 class AravisSource final : public FrameSource, private FrameBufferOwner {
  public:
   /// Opens the camera and applies `config`; throws DeviceError when it cannot be opened and
@@ -46,6 +63,17 @@ class AravisSource final : public FrameSource, private FrameBufferOwner {
   /// Fires TriggerSoftware once (software trigger mode); throws DeviceError on failure.
   void software_trigger();
 
+  /// Drives an output line (LineMode=Output, LineSource, and the user output's value), reads
+  /// every feature back (ConfigError keyed by the feature when refused) and remembers the
+  /// drive: a reconnection after a loss reapplies it. Safe from any thread; DeviceLostError
+  /// while the camera is away (the drive still takes effect on reconnection).
+  void drive_output_line(const OutputLineDrive& drive);
+  /// The line's LineSource (and `user_output`'s value) as the camera reports them now.
+  OutputLineDrive read_output_line(const std::string& line, const std::string& user_output);
+  /// The LineSource entries the camera offers for `line` (ConfigError when it has no such line).
+  std::vector<std::string> line_sources(const std::string& line);
+  CameraIdentity identity();
+
   struct Device;  ///< Aravis camera, stream and buffers of one connection
 
  private:
@@ -60,6 +88,11 @@ class AravisSource final : public FrameSource, private FrameBufferOwner {
   SensorConfig sensor_;
   std::unique_ptr<Device> device_;
   mutable std::mutex mutex_;          // guards device_ against release() from other threads
+  // Serialises GenICam control between the acquisition thread (trigger, start/stop,
+  // reconnection) and output-line drives from any thread (a laser switched off by a
+  // signal watcher); taken before mutex_.
+  std::mutex control_mutex_;
+  std::vector<OutputLineDrive> line_drives_;  // reapplied after every reconnection
   std::atomic<bool> lost_{false};
   bool started_ = false;
   std::uint64_t generation_ = 0;      // connection number; buffers of an older one are freed, not requeued
