@@ -1,4 +1,5 @@
 add_library(omniprof_sdk STATIC
+  src/acquisition_options.cpp
   src/atomic_file.cpp
   src/capture_session.cpp
   src/builtin_sources.cpp
@@ -9,6 +10,7 @@ add_library(omniprof_sdk STATIC
   src/cloud_writer.cpp
   src/cloud_view.cpp
   src/color_map.cpp
+  src/config_document.cpp
   src/csv.cpp
   src/dataset_reader.cpp
   src/dataset_writer.cpp
@@ -19,6 +21,7 @@ add_library(omniprof_sdk STATIC
   src/extract_baselines.cpp
   src/extractor_batch.cpp
   src/frame.cpp
+  src/frame_queue.cpp
   src/frame_source.cpp
   src/image_file.cpp
   src/image_format.cpp

@@ -55,6 +55,8 @@ target_link_libraries(make_test_dataset PRIVATE omniprof_ring_dataset)
 omniprof_unit_test(test_process unit/test_process.cpp)
 target_link_libraries(test_process PRIVATE omniprof_ring_dataset)
 omniprof_unit_test(test_corridor unit/test_corridor.cpp)
+omniprof_unit_test(test_capture_session unit/test_capture_session.cpp)
+omniprof_unit_test(test_acquisition_options unit/test_acquisition_options.cpp)
 
 # The CLI as a user runs it.
 add_test(NAME cli_design COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>

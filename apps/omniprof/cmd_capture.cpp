@@ -5,13 +5,13 @@
 
 #include <atomic>
 #include <csignal>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
+#include "omniprof/acquisition_options.hpp"
 #include "omniprof/aravis_source.hpp"
 #include "omniprof/capture_session.hpp"
 #include "omniprof/errors.hpp"
@@ -41,39 +41,15 @@ struct CaptureArgs {
   bool json = false;
 };
 
-std::string scalar_text(const nlohmann::json& v) {
-  if (v.is_string()) return v.get<std::string>();
-  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
-  if (v.is_number()) return v.dump();
-  throw ConfigError("acquisition", "values must be strings, numbers or booleans, not " + v.dump());
-}
-
-/// The "acquisition" object of a config file as source options.
-SourceOptions acquisition_options(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw IoError("cannot read config file " + path);
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw FormatError(path + ": " + e.what());
-  }
-  SourceOptions o;
-  if (const auto it = doc.find("acquisition"); it != doc.end()) {
-    if (!it->is_object()) throw ConfigError("acquisition", path + ": must be an object of source options");
-    for (const auto& [key, value] : it->items()) o[key] = scalar_text(value);
-  }
-  return o;
-}
-
 /// Splits the URI's scheme; open_source() merges the options after '?' over `options`.
 std::string scheme_of(const std::string& uri) { return uri.substr(0, uri.find(':')); }
 
 std::string progress_line(const CaptureStats& s, const CaptureStats& last, double dt) {
   const double fps = dt > 0 ? static_cast<double>(s.frames - last.frames) / dt : 0;
   const double mbps = dt > 0 ? static_cast<double>(s.bytes - last.bytes) / dt / 1e6 : 0;
-  return fmt::format("{:.1f} fps  {} frames  {} profiles  {} points  dropped {}  incomplete {}  disk {:.1f} MB/s{}",
-                     fps, s.frames, s.profiles, s.points, s.source.dropped, s.incomplete, mbps,
+  return fmt::format("{:.1f} fps  {} frames  {} profiles  {} points  dropped {}  incomplete {}  underruns {}  "
+                     "disk {:.1f} MB/s{}",
+                     fps, s.frames, s.profiles, s.points, s.source.dropped, s.incomplete, s.source.underruns, mbps,
                      s.gaps.empty() || s.gaps.back().resumed_host_ns != 0 ? "" : "  CAMERA LOST, reconnecting");
 }
 
@@ -90,7 +66,7 @@ int run(const CaptureArgs& a) {
   const std::string scheme = scheme_of(a.source);
   SourceOptions options;
   if (!a.config.empty()) {
-    options = acquisition_options(a.config);
+    options = load_acquisition_options(a.config);
     if (scheme == "aravis") options["sensor"] = a.config;  // the sensor keys live in the same file
   }
   for (const std::string& kv : a.sets) {
@@ -163,6 +139,8 @@ int run(const CaptureArgs& a) {
                           {"missing_packets", s.source.missing_packets},
                           {"underruns", s.source.underruns},
                           {"reconnects", s.source.reconnects},
+                          {"unposed", s.unposed},
+                          {"queue_high_water", s.queue_high_water},
                           {"gaps", gaps},
                           {"stopped", s.stopped},
                           {"source", source->describe()},
@@ -195,7 +173,7 @@ void register_capture(CLI::App& app, Action& action) {
   cmd->add_option("--frames", a->frames, "Stop after N frames");
   cmd->add_option("--duration", a->duration, "Stop after S seconds");
   cmd->add_option("--config", a->config,
-                  "JSON file: the sensor file keys plus an \"acquisition\" object of source options");
+                  "Sensor file (JSON or YAML) plus an \"acquisition\" object of source options");
   cmd->add_option("--mode", a->mode, "Trigger mode (aravis): free-run, software or hardware (encoder on Line1)")
       ->check(CLI::IsMember({"free-run", "software", "hardware"}));
   cmd->add_option("--rate", a->rate, "Profiles per second: free-run frame rate, software trigger rate, sim pacing")

@@ -1,11 +1,10 @@
 #include "omniprof/sensor_config.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "config_document.hpp"
 #include "omniprof/atomic_file.hpp"
 #include "omniprof/errors.hpp"
 
@@ -84,49 +83,6 @@ class Reader {
   const json& root_;
 };
 
-json yaml_to_json(const YAML::Node& node) {
-  switch (node.Type()) {
-    case YAML::NodeType::Map: {
-      json out = json::object();
-      for (const auto& item : node) out[item.first.as<std::string>()] = yaml_to_json(item.second);
-      return out;
-    }
-    case YAML::NodeType::Sequence: {
-      json out = json::array();
-      for (const auto& item : node) out.push_back(yaml_to_json(item));
-      return out;
-    }
-    case YAML::NodeType::Scalar: {
-      const auto& text = node.Scalar();
-      if (node.Tag() != "!") {  // unquoted: try number and bool
-        if (text == "true" || text == "false") return text == "true";
-        try {
-          std::size_t used = 0;
-          const double value = std::stod(text, &used);
-          if (used == text.size()) {
-            if (text.find_first_of(".eEnN") == std::string::npos) return static_cast<long long>(value);
-            return value;
-          }
-        } catch (const std::exception&) {
-        }
-      }
-      return text;
-    }
-    default:
-      return nullptr;
-  }
-}
-
-bool looks_like_yaml(const std::string& text, const std::string& source) {
-  const auto ends_with = [&](const char* ext) {
-    const std::string e(ext);
-    return source.size() >= e.size() && source.compare(source.size() - e.size(), e.size(), e) == 0;
-  };
-  if (ends_with(".yaml") || ends_with(".yml")) return true;
-  const auto first = text.find_first_not_of(" \t\r\n");
-  return first != std::string::npos && text[first] != '{';
-}
-
 }  // namespace
 
 void validate(const SensorConfig& c) {
@@ -169,17 +125,7 @@ void validate(const SensorConfig& c) {
 }
 
 SensorConfig parse_sensor_config(const std::string& text, const std::string& source) {
-  json doc;
-  try {
-    if (looks_like_yaml(text, source)) {
-      doc = yaml_to_json(YAML::Load(text));
-    } else {
-      doc = json::parse(text);
-    }
-  } catch (const std::exception& e) {
-    throw FormatError(source + ": not a valid sensor file: " + e.what());
-  }
-  if (!doc.is_object()) throw FormatError(source + ": a sensor file must be a JSON/YAML object");
+  const json doc = parse_config_document(text, source, "sensor file");
 
   try {
     const Reader r(doc);

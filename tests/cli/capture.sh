@@ -26,6 +26,14 @@ sim)
   [ "$(ls r/frames | wc -l)" = 12 ] || fail "replayed images"
   "$omniprof" capture "sim:board" --output bad --mode hardware 2>err.txt && fail "hardware mode on sim accepted"
   grep -q -- "--mode" err.txt || fail "error does not name --mode: $(cat err.txt)"
+  # A YAML capture config: its acquisition options reach the source, a --set overrides one.
+  printf 'acquisition:\n  frames: 3\n  rate: 50\n' > capture.yaml
+  "$omniprof" capture "sim:board" --config capture.yaml --set frames=4 --output y --json --quiet > yaml.json \
+      || fail "capture with a YAML config failed"
+  [ "$(json_get yaml.json frames)" = 4 ] || fail "YAML acquisition options or --set not applied: $(cat yaml.json)"
+  printf 'acquisition: [1, 2]\n' > bad.yaml
+  "$omniprof" capture "sim:board" --config bad.yaml --output b 2>err.txt && fail "a list as acquisition accepted"
+  grep -q "acquisition" err.txt || fail "the error does not name acquisition: $(cat err.txt)"
   ;;
 sigint)
   "$omniprof" capture "sim:corridor?frames=100000&rate=20" --output d --json > out.json 2> progress.txt &

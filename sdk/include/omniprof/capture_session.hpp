@@ -2,6 +2,7 @@
 // Live acquisition: frames from any FrameSource recorded into a dataset, extracted and
 // reconstructed as they arrive, until a frame count, a duration or a stop request.
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -28,6 +29,8 @@ struct CaptureStats {
   std::uint64_t incomplete = 0;   ///< of those, with missing data
   std::uint64_t profiles = 0;     ///< frames extracted
   std::uint64_t points = 0;       ///< points reconstructed
+  std::uint64_t unposed = 0;      ///< extracted frames left out of the cloud: no odometry at their time
+  std::size_t queue_high_water = 0;  ///< most recorded frames ever waiting for extraction
   std::uint64_t bytes = 0;        ///< pixel bytes recorded
   double elapsed_s = 0;           ///< from the first frame
   SourceCounters source;          ///< the source's own counters
@@ -47,11 +50,15 @@ struct CaptureOptions {
   /// T_world_base samples for the cloud and odometry.csv; empty: identity (sensor frame + mount).
   std::vector<PoseSample> odometry;
   const std::atomic<bool>* stop = nullptr;  ///< set (by a signal handler) to end cleanly
+  /// Recorded frames that may wait for extraction (each holds a source buffer, so keep it
+  /// below the source's buffer count); when full, taking frames waits.
+  std::size_t queue_depth = 3;
   double progress_interval_s = 1.0;
   std::function<void(const CaptureStats&)> progress;  ///< called every progress_interval_s
 };
 
-/// Runs a capture. Control-path problems before recording starts (bad output folder,
+/// Runs a capture: this thread takes frames from the source and records them, a second one
+/// extracts and reconstructs them in order. Control-path problems before recording starts (bad output folder,
 /// sensor mismatch) throw; a write failure during recording (disk full) ends the capture
 /// with `error` set and every frame written before it intact and readable.
 CaptureStats run_capture(FrameSource& source, const CaptureOptions& options);

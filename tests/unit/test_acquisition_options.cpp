@@ -1,0 +1,70 @@
+// The capture config file's "acquisition" object, in JSON and in YAML.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "omniprof/acquisition_options.hpp"
+#include "omniprof/errors.hpp"
+#include "omniprof/sensor_config.hpp"
+
+namespace omniprof {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path write_file(const std::string& name, const std::string& text) {
+  const fs::path path = fs::temp_directory_path() / (std::to_string(::getpid()) + "_" + name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(AcquisitionOptions, JsonValuesBecomeSourceOptionText) {
+  const auto path = write_file("acq.json", R"({"format": "omniprof-sensor/1",
+      "acquisition": {"exposure_us": 500, "gain_db": 2.5, "packet_socket": false, "pixel_format": "Mono12Packed"}})");
+  const SourceOptions o = load_acquisition_options(path);
+  EXPECT_EQ(o.at("exposure_us"), "500");
+  EXPECT_EQ(o.at("gain_db"), "2.5");
+  EXPECT_EQ(o.at("packet_socket"), "false");
+  EXPECT_EQ(o.at("pixel_format"), "Mono12Packed");
+  fs::remove(path);
+}
+
+TEST(AcquisitionOptions, YamlGivesTheSameOptionsAndStaysASensorFile) {
+  const std::string sensor = to_json(default_sensor_config());
+  const auto json_path = write_file("acq2.json", sensor.substr(0, sensor.rfind('}')) +
+                                                     R"(, "acquisition": {"exposure_us": 500, "trigger": "software"}})");
+  const auto yaml_path = write_file("acq.yaml",
+                                    "format: omniprof-sensor/1\n"
+                                    "camera: {width: 2320, height: 1728, pixel_size: 7.0e-6}\n"
+                                    "acquisition:\n  exposure_us: 500\n  trigger: software\n");
+  EXPECT_EQ(load_acquisition_options(json_path), load_acquisition_options(yaml_path));
+  EXPECT_NO_THROW(load_sensor_config(json_path));  // the extra object does not disturb the sensor keys
+  fs::remove(json_path);
+  fs::remove(yaml_path);
+}
+
+TEST(AcquisitionOptions, NoAcquisitionObjectMeansNoOptions) {
+  const auto path = write_file("plain.json", to_json(default_sensor_config()));
+  EXPECT_TRUE(load_acquisition_options(path).empty());
+  fs::remove(path);
+}
+
+TEST(AcquisitionOptions, BadFilesAreErrorsThatNameTheProblem) {
+  EXPECT_THROW(load_acquisition_options("/nonexistent/omniprof.yaml"), IoError);
+  const auto broken = write_file("broken.json", R"({"acquisition": {"exposure_us": )");
+  EXPECT_THROW(load_acquisition_options(broken), FormatError);
+  const auto nested = write_file("nested.yaml", "acquisition:\n  roi: [1, 2]\n");
+  try {
+    load_acquisition_options(nested);
+    FAIL() << "a list value was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "acquisition.roi");
+  }
+  const auto scalar = write_file("scalar.json", R"({"acquisition": 3})");
+  EXPECT_THROW(load_acquisition_options(scalar), ConfigError);
+  for (const auto& p : {broken, nested, scalar}) fs::remove(p);
+}
+
+}  // namespace
+}  // namespace omniprof
