@@ -16,11 +16,12 @@ pybind11_add_module(omniprof_python MODULE NO_EXTRAS
   src/bind_cloud.cpp
   src/bind_extraction.cpp
   src/bind_simulation.cpp
+  src/bind_calibration.cpp
 )
 set_target_properties(omniprof_python PROPERTIES OUTPUT_NAME omniprof
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_features(omniprof_python PRIVATE cxx_std_20)
-target_link_libraries(omniprof_python PRIVATE omniprof::sdk omniprof::aravis)
+target_link_libraries(omniprof_python PRIVATE omniprof::sdk omniprof::calibration omniprof::aravis)
 if(OMNIPROF_SANITIZE)
   message(FATAL_ERROR "the Python module is not built with sanitizers: pass -DOMNIPROF_BUILD_PYTHON=OFF")
 endif()

@@ -1,5 +1,5 @@
 """Type stubs for the omniprof extension module (SI units unless a name says pixels)."""
-from typing import Any, Optional, overload
+from typing import Any, Iterable, Optional, overload
 import os
 import numpy as np
 import numpy.typing as npt
@@ -221,3 +221,199 @@ class SceneTruth:
     sensor: SensorConfig
     nominal_sensor: SensorConfig
     def distance(self, points: npt.ArrayLike, frame: Optional[int] = None) -> npt.NDArray[np.float64]: ...
+
+# --- calibration (docs/calibration.md) -------------------------------------------------
+
+class Ellipse:
+    """An ellipse in pixels: centre (u, v), full axes, major-axis angle in degrees."""
+    center: npt.NDArray[np.float64]
+    major: float
+    minor: float
+    angle_deg: float
+    def __init__(self, center: npt.ArrayLike = ..., major: float = 0.0, minor: float = 0.0,
+                 angle_deg: float = 0.0) -> None: ...
+    @property
+    def eccentricity(self) -> float: ...
+    def point_at(self, t: float) -> npt.NDArray[np.float64]: ...
+    def major_axis_ends(self) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+    def distance(self, p: npt.ArrayLike) -> float: ...
+    def to_dict(self) -> dict[str, Any]: ...
+
+class EllipseFit:
+    ellipse: Ellipse
+    rms_residual: float
+
+def fit_ellipse(points: npt.ArrayLike) -> EllipseFit: ...
+
+class MirrorFitSettings:
+    threshold: float
+    min_boundary: int
+    min_axis_fraction: float
+    max_rms_residual: float
+    border_margin: int
+    subpixel: bool
+    edge_window: float
+    def __init__(self, **fields: Any) -> None: ...
+
+class MirrorFrameFit:
+    status: str
+    ok: bool
+    reason: str
+    ellipse: Ellipse
+    rms_residual: float
+    boundary_points: int
+
+def fit_mirror(image: npt.NDArray[Any], settings: Optional[MirrorFitSettings] = None,
+               bit_depth: int = 0) -> MirrorFrameFit: ...
+
+class MirrorCalibration:
+    ellipse: Ellipse
+    eccentricity: float
+    center_std: npt.NDArray[np.float64]
+    major_std: float
+    minor_std: float
+    angle_std_deg: float
+    eccentricity_std: float
+    rms_residual: float
+    frames_used: int
+    rejected: list[dict[str, Any]]
+
+class MirrorCalibrator:
+    def __init__(self, settings: Optional[MirrorFitSettings] = None) -> None: ...
+    def add(self, image: npt.NDArray[Any], index: int, bit_depth: int = 0) -> MirrorFrameFit: ...
+    def reject(self, index: int, reason: str) -> None: ...
+    def result(self) -> MirrorCalibration: ...
+
+class AlignmentAdvice:
+    offset: npt.NDArray[np.float64]
+    eccentricity: float
+    tilt_deg: float
+    tilt_axis_deg: float
+    centred: bool
+    square: bool
+    text: str
+
+def alignment_advice(ellipse: Ellipse, width: int, height: int, center_px: float = 0.5,
+                     eccentricity: float = 0.02) -> AlignmentAdvice: ...
+
+class EdgeSettings:
+    method: str
+    threshold: float
+    roi: tuple[int, int, int, int]
+    dilation: int
+    min_length: float
+    max_width: float
+    step: float
+    half_width: float
+    fan_margin_deg: float
+    border_margin: int
+    def __init__(self, **fields: Any) -> None: ...
+
+class SegmentObservation:
+    frame: int
+    ends: npt.NDArray[np.float64]
+    sigma: tuple[float, float]
+    length: float
+    def __init__(self, frame: int, ends: npt.ArrayLike, length: float,
+                 sigma: tuple[float, float] = (0.1, 0.1)) -> None: ...
+
+class SegmentEnds:
+    ends: npt.NDArray[np.float64]
+    sigma: tuple[float, float]
+    phi: tuple[float, float]
+    plateau: float
+    length_px: float
+    def observation(self, frame: int, length: float) -> SegmentObservation: ...
+
+class TargetFrameResult:
+    segments: list[SegmentEnds]
+    rejected: list[str]
+    reason: str
+    def __len__(self) -> int: ...
+
+class TargetEdgeFinder:
+    def __init__(self, sensor: SensorConfig, settings: Optional[EdgeSettings] = None) -> None: ...
+    sensor: SensorConfig
+    settings: EdgeSettings
+    def find(self, image: npt.NDArray[Any], bit_depth: int = 0) -> TargetFrameResult: ...
+
+def find_target_segments(image: npt.NDArray[Any], sensor: SensorConfig, settings: Optional[EdgeSettings] = None,
+                         bit_depth: int = 0) -> TargetFrameResult: ...
+
+class TargetObservations:
+    segments: list[SegmentObservation]
+    rejected: list[dict[str, Any]]
+    frames: int
+    def __len__(self) -> int: ...
+
+@overload
+def observe_target(reader: DatasetReader, finder: TargetEdgeFinder, length: float) -> TargetObservations: ...
+@overload
+def observe_target(dataset: str | os.PathLike[str], finder: TargetEdgeFinder, length: float) -> TargetObservations: ...
+
+class ParamEstimationSettings:
+    estimate_center: bool
+    loss_scale: float
+    outlier_sigma: float
+    min_segments: int
+    min_range_ratio: float
+    max_relative_sigma: float
+    max_iterations: int
+    def __init__(self, **fields: Any) -> None: ...
+
+class ParamEstimate:
+    """The fields of `omniprof calibrate params --json`; SI units."""
+    sensor: SensorConfig
+    focal_length: float
+    baseline: float
+    curvature: float
+    focal_length_sigma: float
+    baseline_sigma: float
+    correlation: float
+    center: npt.NDArray[np.float64]
+    center_sigma: npt.NDArray[np.float64]
+    residual: float
+    cost: float
+    iterations: int
+    frames: int
+    frames_used: int
+    segments_used: int
+    rejected: int
+    rejections: list[dict[str, Any]]
+    range_min: float
+    range_max: float
+    start: dict[str, float]
+    old_errors: list[dict[str, float]]
+    def to_dict(self) -> dict[str, Any]: ...
+
+@overload
+def estimate_parameters(initial: SensorConfig, observations: TargetObservations,
+                        settings: Optional[ParamEstimationSettings] = None) -> ParamEstimate: ...
+@overload
+def estimate_parameters(initial: SensorConfig, segments: Iterable[SegmentObservation],
+                        settings: Optional[ParamEstimationSettings] = None) -> ParamEstimate: ...
+def predicted_length_sigma(sensor: SensorConfig, segment: SegmentObservation) -> float: ...
+def range_error(truth: SensorConfig, other: SensorConfig, rho: float) -> float: ...
+
+board_sample_dtype: np.dtype[Any]
+"""frame (uint64), side, sigma, distance (m), direction_deg."""
+
+class BoardMeasurement:
+    """The fields of `omniprof measure board --json`; SI units."""
+    nominal: float
+    frames: int
+    measured: int
+    mean: float
+    std: float
+    mean_error: float
+    samples: npt.NDArray[Any]
+    directions: list[dict[str, Any]]
+    rejected: int
+    rejections: list[dict[str, Any]]
+
+@overload
+def measure_board(sensor: SensorConfig, observations: TargetObservations, nominal: float = 0.31,
+                  direction_tolerance: float = 3.0) -> BoardMeasurement: ...
+@overload
+def measure_board(sensor: SensorConfig, segments: Iterable[SegmentObservation], nominal: float = 0.31,
+                  direction_tolerance: float = 3.0) -> BoardMeasurement: ...

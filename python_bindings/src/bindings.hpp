@@ -14,5 +14,6 @@ void bind_dataset(py::module_& m);
 void bind_cloud(py::module_& m);
 void bind_extraction(py::module_& m);
 void bind_simulation(py::module_& m);
+void bind_calibration(py::module_& m);
 
 }  // namespace omniprof::python

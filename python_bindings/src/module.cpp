@@ -16,6 +16,7 @@ PYBIND11_MODULE(omniprof, m) {
   omniprof::python::bind_cloud(m);
   omniprof::python::bind_extraction(m);
   omniprof::python::bind_simulation(m);
+  omniprof::python::bind_calibration(m);
   omniprof::register_aravis_source();
   omniprof::register_replay_source();
   omniprof::register_sim_source();
