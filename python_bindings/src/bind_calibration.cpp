@@ -304,10 +304,11 @@ was usable. Set the sensor file's mirror.center to result().ellipse.center.)")
             py::gil_scoped_release release;
             return c.add(view, index);
           },
-          py::arg("image"), py::arg("index"), py::arg("bit_depth") = 0)
+          py::arg("image"), py::arg("index"), py::arg("bit_depth") = 0,
+          "Fits frame `index` and keeps or rejects it; returns its MirrorFrameFit.")
       .def("reject", &MirrorCalibrator::reject, py::arg("index"), py::arg("reason"),
            "Records a frame that could not be read at all.")
-      .def("result", &MirrorCalibrator::result);
+      .def("result", &MirrorCalibrator::result, "The mean rim over the kept frames; CalibrationError if none.");
 
   py::class_<AlignmentAdvice>(m, "AlignmentAdvice", "What to do with the micrometric stages, in image terms.")
       .def_readonly("offset", &AlignmentAdvice::offset, "mirror centre minus image centre, pixels")
@@ -399,8 +400,8 @@ SegmentObservation for estimate_parameters().)")
              return std::make_unique<TargetEdgeFinder>(sensor, edge_settings_for(sensor, settings));
            }),
            py::arg("sensor"), py::arg("settings") = py::none())
-      .def_property_readonly("sensor", &TargetEdgeFinder::sensor)
-      .def_property_readonly("settings", &TargetEdgeFinder::settings)
+      .def_property_readonly("sensor", [](const TargetEdgeFinder& f) { return f.sensor(); }, "a copy")
+      .def_property_readonly("settings", [](const TargetEdgeFinder& f) { return f.settings(); }, "a copy")
       .def(
           "find",
           [](TargetEdgeFinder& f, const py::array& image, int bit_depth) {
@@ -409,7 +410,8 @@ SegmentObservation for estimate_parameters().)")
             py::gil_scoped_release release;
             return f.find(view);
           },
-          py::arg("image"), py::arg("bit_depth") = 0);
+          py::arg("image"), py::arg("bit_depth") = 0,
+          "The complete segments of one image; bit_depth of a uint16 image defaults to the sensor's.");
 
   m.def(
       "find_target_segments",
@@ -525,7 +527,7 @@ baseline}), old_errors ([{range, error}] in m: the starting values' range error 
         return py::dict(py::arg("focal_length") = c.start.focal_length, py::arg("baseline") = c.start.baseline);
       })
       .def_property_readonly("old_errors", [](const Calibration& c) { return old_errors_list(c.estimate); })
-      .def("to_dict", &calibration_dict)
+      .def("to_dict", &calibration_dict, "The `omniprof calibrate params --json` object, without \"output\".")
       .def("__repr__", [](const Calibration& c) {
         return py::str("<ParamEstimate F={:.5f} mm b={:.3f} mm from {} segments in {} frames>")
             .format(c.estimate.focal_length * 1e3, c.estimate.baseline * 1e3, c.estimate.segments_used,

@@ -70,12 +70,12 @@ saturated, ambiguous).)")
       .def_property_readonly("peaks", &peaks_array)
       .def_property_readonly("index", [](const Profile& p) { return p.frame.index; })
       .def_property_readonly("timestamp_ns", [](const Profile& p) { return p.frame.device_timestamp_ns; })
-      .def_readonly("rays_total", &Profile::rays_total)
-      .def_readonly("rays_in_fan", &Profile::rays_in_fan)
-      .def_readonly("rays_with_peak", &Profile::rays_with_peak)
-      .def_readonly("rays_without_peak", &Profile::rays_without_peak)
-      .def_readonly("saturated", &Profile::saturated)
-      .def_readonly("ambiguous", &Profile::ambiguous)
+      .def_readonly("rays_total", &Profile::rays_total, "rays over 360 degrees (the sensor's extraction.rays)")
+      .def_readonly("rays_in_fan", &Profile::rays_in_fan, "rays inside the laser fan")
+      .def_readonly("rays_with_peak", &Profile::rays_with_peak, "in-fan rays that found a peak (len(profile))")
+      .def_readonly("rays_without_peak", &Profile::rays_without_peak, "in-fan rays without one")
+      .def_readonly("saturated", &Profile::saturated, "peaks with a saturated pixel")
+      .def_readonly("ambiguous", &Profile::ambiguous, "rays with more than one peak (one reported, by selection)")
       .def("__len__", [](const Profile& p) { return p.peaks.size(); });
 
   py::class_<Reconstructor>(m, "Reconstructor", R"(Profile -> points (eq. 6, then T_world_base * T_base_sensor).
@@ -114,20 +114,20 @@ Nothing appears under the requested name until commit() (or a clean exit of the
         CloudWriter& w = h.get();
         py::gil_scoped_release release;
         w.write(pts);
-      }, py::arg("points"))
+      }, py::arg("points"), "Appends a point_dtype structured array or (N, 3) coordinates (m); GIL released.")
       .def("commit", [](WriterHandle& h) {
         h.get().commit();
         h.writer.reset();
-      })
-      .def("discard", [](WriterHandle& h) { h.writer.reset(); })
-      .def_property_readonly("points", [](WriterHandle& h) { return h.get().points(); })
+      }, "Finishes the file and gives it its name (atomic rename); the writer is then closed.")
+      .def("discard", [](WriterHandle& h) { h.writer.reset(); }, "Removes the temporary file; nothing is written.")
+      .def_property_readonly("points", [](WriterHandle& h) { return h.get().points(); }, "points written so far")
       .def("__enter__", [](WriterHandle& h) -> WriterHandle& { return h; }, py::return_value_policy::reference)
       .def("__exit__", [](WriterHandle& h, const py::object& type, const py::args&) {
         if (type.is_none() && h.writer) h.writer->commit();
         h.writer.reset();
       });
   m.def("open_cloud_writer", [](const std::filesystem::path& p) { return WriterHandle{open_cloud_writer(p)}; },
-        py::arg("path"));
+        py::arg("path"), "A streaming CloudWriter for path; .obj, .ply (binary) or .pcd by extension.");
   m.def("write_cloud", [](const std::filesystem::path& path, const py::array& points) {
     const auto pts = points_from(points);
     auto w = open_cloud_writer(path);

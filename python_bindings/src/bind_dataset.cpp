@@ -51,13 +51,13 @@ iterating gives zero-copy Frames in order.)")
            }),
            py::arg("path"), py::arg("sensor") = py::none())
       .def("__len__", &DatasetReader::size)
-      .def_property_readonly("path", &DatasetReader::path)
+      .def_property_readonly("path", &DatasetReader::path, "the dataset folder")
       .def_property_readonly("odometry", [](const DatasetReader& r) { return rows_from(r.odometry()); },
                              "(N, 8) array: timestamp_ns, x, y, z, qw, qx, qy, qz")
       .def("timestamp_ns", [](const DatasetReader& r, std::size_t k) {
         if (k >= r.size()) throw py::index_error("frame index out of range");
         return r.info(k).device_timestamp_ns;
-      })
+      }, py::arg("k"), "Device timestamp of frame k, nanoseconds.")
       .def(
           "read",
           [](const DatasetReader& r, std::size_t k) {
@@ -102,11 +102,13 @@ context manager or call close(); every file is consistent after each frame.)")
             py::gil_scoped_release release;
             w.write_frame(view, info);
           },
-          py::arg("image"), py::arg("index"), py::arg("timestamp_ns"), py::arg("bit_depth") = 0)
+          py::arg("image"), py::arg("index"), py::arg("timestamp_ns"), py::arg("bit_depth") = 0,
+          "Appends a 2-D uint8/uint16 image (any row stride) with its index and timestamp (ns); bit_depth "
+          "defaults to the sensor's camera.bit_depth. The GIL is released while encoding.")
       .def("write_odometry", [](DatasetWriter& w, const py::object& rows) { w.write_odometry(samples_from(rows)); },
            py::arg("rows"), "(N, 8) array: timestamp_ns, x, y, z, qw, qx, qy, qz")
-      .def("close", &DatasetWriter::close)
-      .def_property_readonly("frames_written", &DatasetWriter::frames_written)
+      .def("close", &DatasetWriter::close, "Flushes and closes every file; further writes are errors.")
+      .def_property_readonly("frames_written", &DatasetWriter::frames_written, "frames appended so far")
       .def("__enter__", [](DatasetWriter& w) -> DatasetWriter& { return w; }, py::return_value_policy::reference)
       .def("__exit__", [](DatasetWriter& w, const py::object& type, const py::args&) {
         if (type.is_none()) w.close();  // on an exception the destructor still closes what was written
@@ -116,7 +118,7 @@ context manager or call close(); every file is consistent after each frame.)")
         py::arg("path"), "odometry.csv -> (N, 8) array; FormatError names file and line.");
   m.def("write_odometry", [](const std::filesystem::path& p, const py::object& rows) {
     write_odometry_csv(p, samples_from(rows));
-  }, py::arg("path"), py::arg("rows"));
+  }, py::arg("path"), py::arg("rows"), "Writes odometry.csv atomically from (N, 8) rows (timestamp_ns, x, y, z in m, qw..qz).");
   m.def(
       "pose_at",
       [](const py::object& rows, std::int64_t t_ns) -> std::optional<Eigen::Matrix4d> {

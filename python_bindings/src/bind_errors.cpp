@@ -17,6 +17,12 @@ void bind_errors(py::module_& m) {
   static py::exception<DeviceError> device(m, "DeviceError", base.ptr());
   static py::exception<DeviceLostError> lost(m, "DeviceLostError", device.ptr());
   static py::exception<CalibrationError> calibration(m, "CalibrationError", base.ptr());
+  base.attr("__doc__") = "Base of every OmniProf error; the message is the C++ one.";
+  format.attr("__doc__") = "A malformed file: the message names the file and the line.";
+  domain.attr("__doc__") = "A value outside the model's domain (2 a r >= 1: past the mirror's singular radius).";
+  device.attr("__doc__") = "A device that cannot be opened or driven (camera, laser, odometry).";
+  lost.attr("__doc__") = "A device lost mid-acquisition; the source keeps reconnecting, so calling again resumes.";
+  calibration.attr("__doc__") = "Calibration data that cannot determine the result; the message says what to capture.";
   m.attr("ConfigError") = config;
   m.attr("IoError") = io;
 

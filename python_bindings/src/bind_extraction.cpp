@@ -46,7 +46,7 @@ while extracting, so threads sharing one Extractor run in parallel.)")
              return std::make_unique<Extractor>(sensor, options.value_or(ExtractorOptions{}));
            }),
            py::arg("sensor"), py::arg("options") = py::none())
-      .def_property_readonly("sensor", &Extractor::sensor)
+      .def_property_readonly("sensor", [](const Extractor& e) { return e.sensor(); }, "a copy of the sensor file")
       .def_property_readonly("fan_rays", [](const Extractor& e) { return py::array(py::cast(e.fan_rays())); },
                              "Indices of the rays inside the laser fan.")
       .def(
@@ -66,7 +66,9 @@ while extracting, so threads sharing one Extractor run in parallel.)")
             }
             return profile;
           },
-          py::arg("image"), py::arg("index") = 0, py::arg("timestamp_ns") = 0, py::arg("bit_depth") = 0)
+          py::arg("image"), py::arg("index") = 0, py::arg("timestamp_ns") = 0, py::arg("bit_depth") = 0,
+          "The Profile of one image (see the class help for the peaks' fields and units); index and "
+          "timestamp_ns (ns) label it.")
       .def(
           "extract_frame",
           [](const Extractor& e, const Frame& frame) {

@@ -26,21 +26,23 @@ void bind_sensor(py::module_& m) {
   py::class_<SensorConfig>(m, "SensorConfig",
                            "Every parameter of one instrument: the sensor file (CONTRACT section 2).")
       .def(py::init<>())
-      .def_readwrite("camera", &SensorConfig::camera)
+      .def_readwrite("camera", &SensorConfig::camera, "width, height (pixels), pixel_size (m)")
       .def_readwrite("magnification", &SensorConfig::magnification, "telecentric lens magnification M")
       .def_readwrite("focal_length", &SensorConfig::focal_length, "mirror focus F, metres")
       .def_readwrite("center", &SensorConfig::center, "mirror centre (cx, cy), pixels")
       .def_readwrite("baseline", &SensorConfig::baseline, "mirror vertex to laser plane b, metres")
-      .def_readwrite("fan_start_deg", &SensorConfig::fan_start_deg)
-      .def_readwrite("fan_end_deg", &SensorConfig::fan_end_deg)
-      .def_readwrite("extraction", &SensorConfig::extraction)
+      .def_readwrite("fan_start_deg", &SensorConfig::fan_start_deg, "laser fan start, degrees of phi")
+      .def_readwrite("fan_end_deg", &SensorConfig::fan_end_deg, "laser fan end, degrees of phi")
+      .def_readwrite("extraction", &SensorConfig::extraction, "rays, threshold (grey levels), r_min, r_max (pixels)")
       .def_property(
           "mount", [](const SensorConfig& c) -> Eigen::Matrix4d { return c.mount.matrix(); },
           [](SensorConfig& c, const Eigen::Matrix4d& t) { c.mount.matrix() = t; },
           "T_base_sensor as a 4 x 4 matrix")
       .def_property_readonly("curvature", &SensorConfig::curvature, "a = 1 / 4F, 1/m")
       .def("validate", [](const SensorConfig& c) { validate(c); }, "Raises ConfigError naming the first bad key.")
-      .def("to_json", [](const SensorConfig& c) { return to_json(c); })
+      .def("to_json", [](const SensorConfig& c) { return to_json(c); }, "The sensor file as JSON text.")
+      .def("__copy__", [](const SensorConfig& c) { return c; })
+      .def("__deepcopy__", [](const SensorConfig& c, const py::dict&) { return c; }, py::arg("memo"))
       .def("save", [](const SensorConfig& c, const std::filesystem::path& p) { save_sensor_config(c, p); },
            py::arg("path"), "Writes the sensor file atomically.")
       .def("__repr__", [](const SensorConfig& c) {
@@ -60,10 +62,10 @@ Radii named `r` are metres on the mirror (pixels * p / M); `r_px` are pixels.
 Scalars in give floats out and raise DomainError outside 2ar < 1; arrays in
 give arrays of the same shape with NaN where a value is outside the domain.)")
       .def(py::init<const SensorConfig&>(), py::arg("config"))
-      .def_property_readonly("config", &SensorModel::config)
-      .def_property_readonly("curvature", &SensorModel::curvature)
-      .def_property_readonly("focal_length", &SensorModel::focal_length)
-      .def_property_readonly("baseline", &SensorModel::baseline)
+      .def_property_readonly("config", [](const SensorModel& s) { return s.config(); }, "a copy of the sensor file")
+      .def_property_readonly("curvature", &SensorModel::curvature, "a, 1/m")
+      .def_property_readonly("focal_length", &SensorModel::focal_length, "F, m")
+      .def_property_readonly("baseline", &SensorModel::baseline, "b, m")
       .def_property_readonly("effective_pixel", &SensorModel::effective_pixel, "p' = p / M, metres")
       .def_property_readonly("singular_radius", &SensorModel::singular_radius, "1 / 2a, metres")
       .def("range_from_radius",

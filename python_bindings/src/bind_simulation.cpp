@@ -72,14 +72,20 @@ frame k as a numpy array; ray_truth(k) gives the true hit/range/radius of every 
            py::arg("scene") = "corridor", py::arg("frames") = 0, py::arg("seed") = 1,
            py::arg("config") = py::none())
       .def("__len__", &VirtualSensor::frame_count)
-      .def_property_readonly("sensor", &VirtualSensor::sensor, "The nominal sensor file (sensor.json).")
-      .def_property_readonly("true_sensor", &VirtualSensor::true_sensor, "The sensor used for rendering.")
-      .def_property_readonly("bit_depth", &VirtualSensor::bit_depth)
-      .def("render", &render, py::arg("k"))
-      .def("timestamp_ns", [](const VirtualSensor& v, std::size_t k) { return v.frame_info(k).device_timestamp_ns; })
+      .def_property_readonly("sensor", [](const VirtualSensor& v) { return v.sensor(); },
+                             "A copy of the nominal sensor file (sensor.json).")
+      .def_property_readonly("true_sensor", [](const VirtualSensor& v) { return v.true_sensor(); },
+                             "A copy of the sensor used for rendering.")
+      .def_property_readonly("bit_depth", &VirtualSensor::bit_depth, "8 (uint8 frames) or 10-16 (uint16)")
+      .def("render", &render, py::arg("k"), "Frame k as a new (height, width) array; GIL released.")
+      .def("timestamp_ns", [](const VirtualSensor& v, std::size_t k) {
+        if (k >= v.frame_count()) throw py::index_error("frame index out of range");
+        return v.frame_info(k).device_timestamp_ns;
+      }, py::arg("k"), "Device timestamp of frame k, nanoseconds.")
       .def("base_pose", [](const VirtualSensor& v, std::size_t k) -> Eigen::Matrix4d { return v.base_pose(k).matrix(); },
            py::arg("k"), "True T_world_base of frame k (4 x 4).")
-      .def("ray_truth", &ray_truth_arrays, py::arg("k"))
+      .def("ray_truth", &ray_truth_arrays, py::arg("k"),
+           "{hit: bool, range: m, radius: pixels} arrays over every ray of frame k (NaN where no hit).")
       .def("odometry",
            [](const VirtualSensor& v) {
              const auto samples = v.odometry();
@@ -123,9 +129,10 @@ frame k as a numpy array; ray_truth(k) gives the true hit/range/radius of every 
   py::class_<SceneTruth>(m, "SceneTruth", "Ground truth of a simulated dataset (truth.json).")
       .def_static("load", &SceneTruth::load, py::arg("path"))
       .def_static("parse", &SceneTruth::parse, py::arg("text"), py::arg("source") = "<string>")
-      .def_property_readonly("scene_type", &SceneTruth::scene_type)
-      .def_property_readonly("sensor", &SceneTruth::sensor, "The true sensor.")
-      .def_property_readonly("nominal_sensor", &SceneTruth::nominal_sensor)
+      .def_property_readonly("scene_type", &SceneTruth::scene_type, "the scene's name (one of omniprof.scenes)")
+      .def_property_readonly("sensor", [](const SceneTruth& t) { return t.sensor(); }, "A copy of the true sensor.")
+      .def_property_readonly("nominal_sensor", [](const SceneTruth& t) { return t.nominal_sensor(); },
+                             "A copy of the dataset's sensor file.")
       .def(
           "distance",
           [](const SceneTruth& t, const py::object& points, std::optional<std::size_t> frame) {

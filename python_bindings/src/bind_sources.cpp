@@ -43,12 +43,17 @@ void bind_sources(py::module_& m) {
 
 `image` is a read-only numpy view of the pixels (no copy); it keeps the frame, and
 the frame keeps its source, alive.)")
-      .def_property_readonly("image", [](py::object self) { return view_array(self.cast<Frame&>().view(), self); })
-      .def_property_readonly("index", [](const Frame& f) { return f.info().index; })
-      .def_property_readonly("device_timestamp_ns", [](const Frame& f) { return f.info().device_timestamp_ns; })
-      .def_property_readonly("host_timestamp_ns", [](const Frame& f) { return f.info().host_timestamp_ns; })
-      .def_property_readonly("bit_depth", [](const Frame& f) { return f.view().bit_depth; })
-      .def_property_readonly("info", [](const Frame& f) { return info_dict(f.info()); })
+      .def_property_readonly("image", [](py::object self) { return view_array(self.cast<Frame&>().view(), self); },
+                             "(height, width) uint8, or uint16 for deeper formats; read-only, no copy")
+      .def_property_readonly("index", [](const Frame& f) { return f.info().index; }, "frame index of the source")
+      .def_property_readonly("device_timestamp_ns", [](const Frame& f) { return f.info().device_timestamp_ns; },
+                             "the camera's timestamp, nanoseconds")
+      .def_property_readonly("host_timestamp_ns", [](const Frame& f) { return f.info().host_timestamp_ns; },
+                             "host CLOCK_MONOTONIC at arrival, nanoseconds")
+      .def_property_readonly("bit_depth", [](const Frame& f) { return f.view().bit_depth; },
+                             "significant bits of a pixel")
+      .def_property_readonly("info", [](const Frame& f) { return info_dict(f.info()); },
+                             "{index, device_timestamp_ns, host_timestamp_ns, status: 'ok' or 'incomplete'}")
       .def("__repr__", [](const Frame& f) {
         return "<Frame " + std::to_string(f.info().index) + " " + std::to_string(f.view().width) + "x" +
                std::to_string(f.view().height) + ">";
@@ -59,15 +64,16 @@ the frame keeps its source, alive.)")
 
 Iterate it (`for frame in source`) or call next(timeout). As a context manager it
 starts acquisition on entry and stops it on exit. Blocking waits release the GIL.)")
-      .def_property_readonly("sensor", &FrameSource::sensor, "The sensor file of this source.")
+      .def_property_readonly("sensor", [](const FrameSource& s) { return s.sensor(); },
+                             "A copy of the sensor file of this source.")
       .def("start", [](FrameSource& s) {
         py::gil_scoped_release release;
         s.start();
-      })
+      }, "Starts acquisition (a camera's AcquisitionStart).")
       .def("stop", [](FrameSource& s) {
         py::gil_scoped_release release;
         s.stop();
-      })
+      }, "Stops acquisition; frames already received can still be fetched.")
       .def(
           "next",
           [](FrameSource& s, double timeout) -> std::unique_ptr<Frame> {
@@ -88,7 +94,7 @@ starts acquisition on entry and stops it on exit. Blocking waits release the GIL
              d["dropped"] = c.dropped;
              d["reconnects"] = c.reconnects;
              return d;
-           })
+           }, "{completed, incomplete, missing_packets, underruns, dropped, reconnects} since opening.")
       .def("__repr__", [](const FrameSource& s) { return "<Source " + s.describe() + ">"; })
       .def("__enter__", [](FrameSource& s) -> FrameSource& {
         py::gil_scoped_release release;

@@ -132,3 +132,78 @@ def test_cloud_writer_discards_on_exception(tmp_path):
             raise RuntimeError("boom")
     assert not path.exists()
     assert list(tmp_path.iterdir()) == []
+
+
+def test_writer_counts_closes_and_refuses_to_overwrite(tmp_path):
+    sensor = small_sensor()
+    img = np.zeros((240, 320), np.uint8)
+    w = omniprof.DatasetWriter(tmp_path / "ds", sensor, format="pgm")
+    w.write_frame(img, index=0, timestamp_ns=0)
+    w.write_frame(img, index=1, timestamp_ns=5)
+    assert w.frames_written == 2
+    w.close()
+    with pytest.raises(omniprof.IoError, match="closed"):
+        w.write_frame(img, index=2, timestamp_ns=9)
+    with pytest.raises(omniprof.IoError, match="already holds a dataset"):
+        omniprof.DatasetWriter(tmp_path / "ds", sensor)
+    with omniprof.DatasetWriter(tmp_path / "ds", sensor, overwrite=True) as again:
+        again.write_frame(img, index=0, timestamp_ns=0)
+    r = omniprof.DatasetReader(tmp_path / "ds")
+    assert len(r) == 1 and r.timestamp_ns(0) == 0 and str(r.path).endswith("ds")
+    # Another sensor file than the dataset's.
+    other = small_sensor()
+    other.baseline = 0.5
+    other.save(tmp_path / "other.json")
+    assert omniprof.DatasetReader(tmp_path / "ds", sensor=tmp_path / "other.json").sensor.baseline == 0.5
+
+
+def test_odometry_round_trip_and_slerp(tmp_path):
+    half = np.sqrt(0.5)
+    rows = np.array([[0, 0, 0, 0, 1, 0, 0, 0],
+                     [1_000_000_000, 2.0, 0, 1.0, half, 0, 0, half]])  # 90 degrees about z
+    omniprof.write_odometry(tmp_path / "odometry.csv", rows)
+    back = omniprof.read_odometry(tmp_path / "odometry.csv")
+    assert np.allclose(back, rows)
+    mid = omniprof.pose_at(back, 500_000_000)
+    assert np.allclose(mid[:3, 3], [1.0, 0, 0.5])
+    angle = np.degrees(np.arctan2(mid[1, 0], mid[0, 0]))
+    assert angle == pytest.approx(45.0)
+    assert np.allclose(mid[:3, :3] @ mid[:3, :3].T, np.eye(3))
+    assert omniprof.pose_at(back, -1) is None
+    with pytest.raises(ValueError, match=r"\(N, 8\)"):
+        omniprof.pose_at(np.zeros((2, 7)), 0)
+
+
+def test_cloud_writer_points_commit_and_discard(tmp_path):
+    path = tmp_path / "c.pcd"
+    w = omniprof.open_cloud_writer(path)
+    w.write(np.zeros((4, 3)))
+    w.write(np.ones((3, 3)))
+    assert w.points == 7
+    assert not path.exists()  # nothing under the name before commit
+    w.commit()
+    assert len(omniprof.read_cloud(path)) == 7
+    with pytest.raises(ValueError, match="already committed"):
+        w.write(np.zeros((1, 3)))
+    d = omniprof.open_cloud_writer(tmp_path / "d.obj")
+    d.write(np.zeros((2, 3)))
+    d.discard()
+    assert not (tmp_path / "d.obj").exists() and sorted(p.name for p in tmp_path.iterdir()) == ["c.pcd"]
+    with pytest.raises(omniprof.Error):
+        omniprof.open_cloud_writer(tmp_path / "e.xyz")
+
+
+def test_reconstruction_in_the_sensor_frame_and_the_sigma_filter():
+    vs = omniprof.VirtualSensor("corridor", frames=1, seed=3)
+    profile = omniprof.Extractor(vs.sensor).extract(vs.render(0))
+    pts = omniprof.Reconstructor(vs.sensor).to_sensor(profile)
+    assert pts.dtype == omniprof.point_dtype and len(pts) == len(profile)
+    assert np.allclose(pts["z"], -vs.sensor.baseline)
+    model = omniprof.SensorModel(vs.sensor)
+    peaks = profile.peaks
+    assert np.allclose(np.hypot(pts["x"], pts["y"]), model.range_from_pixel_radius(peaks["radius"]), rtol=1e-5)
+    assert np.array_equal(pts["ray"], peaks["ray"])
+    sigma = pts["range_sigma"]
+    cut = float(np.median(sigma))
+    kept = omniprof.Reconstructor(vs.sensor, max_range_sigma=cut).to_sensor(profile)
+    assert 0 < len(kept) < len(pts) and np.all(kept["range_sigma"] <= cut)

@@ -1,4 +1,5 @@
 import concurrent.futures
+import json
 import csv
 import os
 import subprocess
@@ -129,3 +130,92 @@ def test_simulate_returns_frames_and_truth():
     assert out["frames"][0].dtype == np.uint8
     assert isinstance(out["truth"], dict)
     assert isinstance(out["sensor"], omniprof.SensorConfig)
+
+
+def test_profile_counters_and_peak_dtype(corridor):
+    vs, frames = corridor
+    p = omniprof.Extractor(vs.sensor).extract(frames[0], index=5, timestamp_ns=123)
+    assert (p.index, p.timestamp_ns) == (5, 123)
+    assert p.rays_total == vs.sensor.extraction.rays
+    assert p.rays_in_fan == p.rays_with_peak + p.rays_without_peak
+    assert p.saturated == int(p.peaks["saturated"].sum()) and p.ambiguous >= int(p.peaks["ambiguous"].sum())
+    assert p.peaks.dtype == omniprof.peak_dtype
+    assert len(omniprof.Profile()) == 0
+
+
+def test_extractor_options_change_the_result(corridor):
+    vs, frames = corridor
+    base = omniprof.Extractor(vs.sensor).extract(frames[0]).peaks
+    o = omniprof.ExtractorOptions()
+    o.noise_sigma *= 2
+    e = omniprof.Extractor(vs.sensor, o)
+    # The predicted sigma scales with the noise.
+    assert np.median(e.extract(frames[0]).peaks["sigma"]) == pytest.approx(2 * np.median(base["sigma"]), rel=1e-3)
+    assert e.sensor.camera.width == vs.sensor.camera.width
+    o = omniprof.ExtractorOptions()
+    o.max_width, o.min_separation, o.background_samples = 3, 2, 4
+    assert (o.max_width, o.min_separation, o.background_samples) == (3, 2, 4)
+    assert np.all(omniprof.Extractor(vs.sensor, o).extract(frames[0]).peaks["width"] <= 3)
+
+
+def test_source_frames_and_counters():
+    with omniprof.open("sim:board", {"frames": "2", "rate": "50"}) as src:
+        f = src.next(timeout=2.0)
+        assert f is not None and f.host_timestamp_ns > 0 and f.bit_depth == 8
+        assert repr(f) == "<Frame 0 2320x1728>"
+        assert f.info == {"index": 0, "device_timestamp_ns": f.device_timestamp_ns,
+                          "host_timestamp_ns": f.host_timestamp_ns, "status": "ok"}
+        assert repr(src).startswith("<Source sim:")
+        list(src)
+        c = src.counters()
+    assert c["completed"] == 2 and c["dropped"] == 0
+    with pytest.raises(omniprof.ConfigError) as info:
+        omniprof.open("sim:board?loudness=3")
+    assert info.value.key == "loudness"
+
+
+def test_virtual_sensor_truth_and_motion(tmp_path):
+    vs = omniprof.VirtualSensor("corridor", frames=3, seed=2)
+    assert len(vs) == 3 and vs.bit_depth == 8
+    odo = vs.odometry()
+    assert odo.shape[1] == 8 and len(odo) >= 2
+    # The base pose of a frame is the odometry at its timestamp.
+    k = 2
+    assert np.allclose(vs.base_pose(k), omniprof.pose_at(odo, vs.timestamp_ns(k)), atol=1e-9)
+    with pytest.raises(IndexError):
+        vs.timestamp_ns(3)
+    with pytest.raises(IndexError):
+        vs.render(3)
+    rt = vs.ray_truth(0)
+    assert rt["hit"].shape == (vs.sensor.extraction.rays,) and np.isnan(rt["range"][~rt["hit"]]).all()
+    assert omniprof.VirtualSensor("board", frames=2).odometry().shape == (0, 8)  # static base
+    # truth.json, written and read back.
+    (tmp_path / "truth.json").write_text(json.dumps(vs.truth()))
+    t = omniprof.SceneTruth.load(tmp_path / "truth.json")
+    assert t.scene_type == "corridor"
+    assert t.nominal_sensor.baseline == vs.sensor.baseline and t.sensor.baseline == vs.true_sensor.baseline
+    again = omniprof.SceneTruth.parse(json.dumps(vs.truth()), "mine.json")
+    wall = np.array([[0.0, 1.0, 1.0]])  # the corridor's left wall is 1 m to the side
+    assert t.distance(wall) == pytest.approx(again.distance(wall))
+    with pytest.raises(omniprof.FormatError, match="mine.json"):
+        omniprof.SceneTruth.parse("{", "mine.json")
+
+
+def test_moving_targets_have_per_frame_truth():
+    vs = omniprof.VirtualSensor("board", frames=2, config={"board": {"distances": [0.8, 2.0], "alphas_deg": [0.0]}})
+    t = vs.scene_truth()
+    e = omniprof.Extractor(vs.sensor)
+    r = omniprof.Reconstructor(vs.true_sensor)
+    for k in range(2):
+        pts = r.to_world(e.extract(vs.render(k)), vs.base_pose(k))
+        xyz = np.column_stack([pts["x"], pts["y"], pts["z"]]).astype(float)
+        assert np.median(t.distance(xyz, frame=k)) < 0.002
+        assert np.median(t.distance(xyz, frame=1 - k)) > 0.5  # the board was elsewhere then
+
+
+def test_simulate_timestamps():
+    out = omniprof.simulate("corridor", frames=3, seed=4)
+    assert len(out["timestamps_ns"]) == 3 and out["timestamps_ns"] == sorted(out["timestamps_ns"])
+    vs = omniprof.VirtualSensor("corridor", frames=3, seed=4)
+    assert out["timestamps_ns"] == [vs.timestamp_ns(k) for k in range(3)]
+    assert np.array_equal(out["frames"][1], vs.render(1))

@@ -87,3 +87,86 @@ def test_design_reproduces_table_4():
     with pytest.raises(omniprof.ConfigError) as info:
         omniprof.design(max_error=1e-5)
     assert info.value.key == "max-error"
+
+
+def test_geometry_and_extraction_settings_are_editable_in_place():
+    c = omniprof.default_sensor(640, 480)
+    assert (c.camera.width, c.camera.height, c.camera.pixel_size) == (640, 480, 7e-6)
+    c.camera.pixel_size = 5e-6
+    c.extraction.rays = 1024
+    c.extraction.threshold = 30
+    c.extraction.r_min, c.extraction.r_max = 20.0, 200.0
+    c.fan_start_deg, c.fan_end_deg = -30.0, 210.0
+    c.validate()
+    back = json.loads(c.to_json())
+    assert back["camera"]["pixel_size"] == 5e-6 and back["extraction"]["rays"] == 1024
+    assert back["extraction"]["r_min"] == 20.0 and back["laser"]["fan"] == [-30.0, 210.0]
+    geometry = omniprof.CameraGeometry()
+    geometry.width, geometry.height, geometry.pixel_size = 320, 240, 1e-5
+    c.camera = geometry
+    settings = omniprof.ExtractionSettings()
+    settings.rays, settings.threshold, settings.r_min, settings.r_max = 512, 20.0, 10.0, 110.0
+    c.extraction = settings
+    c.center = (159.5, 119.5)
+    c.validate()
+    c.extraction.r_max = 5.0  # below r_min
+    with pytest.raises(omniprof.ConfigError) as info:
+        c.validate()
+    assert "r_max" in info.value.key or "r_min" in info.value.key
+
+
+def test_returned_sensors_are_copies():
+    vs = omniprof.VirtualSensor("board", frames=1)
+    s = vs.sensor
+    s.baseline = 1.0
+    assert vs.sensor.baseline != 1.0  # the virtual sensor's own file is untouched
+    model = omniprof.SensorModel(vs.sensor)
+    cfg = model.config
+    cfg.focal_length = 1.0
+    assert model.config.focal_length == vs.sensor.focal_length
+    import copy
+    c = omniprof.default_sensor()
+    d = copy.deepcopy(c)
+    d.baseline = 2.0
+    assert copy.copy(c).baseline == c.baseline != d.baseline
+
+
+def test_the_rest_of_the_model():
+    m = omniprof.SensorModel(omniprof.default_sensor())
+    assert m.config.camera.width == 2320 and m.focal_length == pytest.approx(1 / (4 * m.curvature))
+    assert m.baseline == pytest.approx(0.7569)
+    r = np.array([1e-4, 5e-4, 1e-3, 2e-3])
+    rho = m.range_from_radius(r)
+    assert np.allclose(m.radius_from_range(rho), r, rtol=1e-12)
+    h = 1e-9
+    numeric = (m.range_from_radius(r + h) - m.range_from_radius(r - h)) / (2 * h)
+    assert np.allclose(m.range_derivative(r), numeric, rtol=1e-5)
+    # Eq. 11 is half a pixel diagonal's worth of range, to first order.
+    q = m.quantization_range_error(r)
+    assert np.allclose(q, m.range_derivative(r) * m.effective_pixel * np.sqrt(2) / 2, rtol=0.01)
+    assert m.quantization_angle_error(1e-3, 0.3) > 0
+    assert m.ray_angle(512) == pytest.approx(np.pi / 2)
+    assert m.in_fan(0.0) and not m.in_fan(np.radians(260))
+    # (N, 2) input as a strided view gives the same points as a contiguous copy.
+    uv = np.array([[1459.5, 863.5, 0], [1159.5, 1363.5, 0], [900.0, 700.0, 0]])[:, :2]
+    assert not uv.flags.c_contiguous
+    assert np.array_equal(m.pixels_to_points(uv), m.pixels_to_points(np.ascontiguousarray(uv)))
+
+
+def test_design_fields_and_sweep_arrays():
+    d = omniprof.design(frame_rate=25, depth_of_field=0.002)
+    assert d.focal_length == pytest.approx(1 / (4 * d.curvature))
+    assert d.mirror_diameter > 0 and 0 < d.mirror_depth < d.mirror_diameter
+    assert d.max_range_error == pytest.approx(0.01, rel=0.01)
+    assert 0 < d.max_angle_error_deg < 1
+    assert d.samples_per_profile == 1536 and d.profiles_per_second == 25
+    assert d.samples_per_second == 25 * 1536
+    assert isinstance(d.warnings, list) and all(isinstance(w, str) for w in d.warnings)
+    assert set(d.to_dict()) >= {"curvature", "baseline", "mirror_diameter", "warnings"}
+    sw = omniprof.design_sweep(curvature_steps=41, baseline_steps=31)
+    assert sw["curvature"].shape == (41,) and sw["baseline"].shape == (31,)
+    grid = sw["max_range_error"]
+    assert grid.shape == (31, 41) and np.isnan(grid).any() and np.isfinite(grid).any()
+    assert np.nanmin(grid) < 0.01 < np.nanmax(grid)
+    assert sw["theta_deg"].shape == sw["angle_error_deg"].shape
+    assert isinstance(sw["design"], omniprof.Design)
