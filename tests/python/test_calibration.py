@@ -4,6 +4,7 @@ The data are the virtual sensor's `mirror` and `board` scenes (the same as the C
 test tests/cli/calibrate.cmake) and synthetic board ends made like those of
 tests/unit/test_param_estimation.cpp.
 """
+import concurrent.futures
 import json
 import os
 import subprocess
@@ -141,6 +142,16 @@ def test_board_ends_triangulate_to_the_board_side(board):
     # The paper's region ellipse puts the ends well beyond the true ones.
     paper = omniprof.find_target_segments(frames[0], vs.sensor, omniprof.EdgeSettings(method="ellipse"))
     assert side_from_ends(vs.true_sensor, paper.segments[0].ends) - SIDE > 0.01
+
+
+def test_four_threads_find_the_same_ends(board):
+    vs, frames = board
+    work = frames[::7]
+    find = lambda img: omniprof.find_target_segments(img, vs.sensor).segments[0].ends  # noqa: E731
+    single = [find(img) for img in work]
+    with concurrent.futures.ThreadPoolExecutor(4) as pool:
+        multi = list(pool.map(find, work))
+    assert all(np.array_equal(a, b) for a, b in zip(single, multi))
 
 
 def test_frames_without_a_target_line_say_why(board):

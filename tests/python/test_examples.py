@@ -65,3 +65,26 @@ def test_compare_to_truth(tmp_path, corridor_dataset):
     rms_mm = float(out.split("RMS ")[1].split()[0])
     assert rms_mm < 0.5
     assert (tmp_path / "h.png").exists()
+
+
+def write_dataset(directory, vs):
+    with omniprof.DatasetWriter(directory, vs.sensor, format="raw") as w:
+        for k in range(len(vs)):
+            w.write_frame(vs.render(k), index=k, timestamp_ns=vs.timestamp_ns(k))
+    return directory
+
+
+def test_calibrate_sensor(tmp_path):
+    # One instrument: the rim centred on the board scene's true mirror centre.
+    mirror = write_dataset(tmp_path / "mirror",
+                           omniprof.VirtualSensor("mirror", frames=2, config={"mirror": {"center_offset": [0, 0]}}))
+    vs = omniprof.VirtualSensor("board", config={"board": {"distances": [0.8, 1.2, 1.6, 2.0, 2.4],
+                                                           "alphas_deg": [25.96, 15.92, 6.98, -5.44]}})
+    board = write_dataset(tmp_path / "board", vs)
+    out = run("calibrate_sensor.py", mirror, board, tmp_path / "calibrated.json", "--plot", tmp_path / "side.png")
+    assert "mirror centre (1159.50" in out and out.count("direction") == 4
+    calibrated = omniprof.load_sensor(tmp_path / "calibrated.json")
+    assert calibrated.focal_length == pytest.approx(vs.true_sensor.focal_length, rel=5e-4)
+    assert calibrated.baseline == pytest.approx(vs.true_sensor.baseline, rel=1e-3)
+    assert np.allclose(calibrated.center, vs.true_sensor.center, atol=0.01)
+    assert (tmp_path / "side.png").stat().st_size > 10_000
