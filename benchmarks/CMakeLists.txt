@@ -20,3 +20,10 @@ omniprof_benchmark(bench_sim bench_sim.cpp)
 
 omniprof_benchmark(bench_odometry bench_odometry.cpp)
 target_link_libraries(bench_odometry PRIVATE omniprof::odometry)
+
+# The bare Aravis grab loop that capture_speed.sh compares `omniprof capture` with.
+if(TARGET omniprof::aravis)
+  add_executable(aravis_grab aravis_grab.cpp)
+  omniprof_program_settings(aravis_grab)
+  target_link_libraries(aravis_grab PRIVATE PkgConfig::ARAVIS fmt::fmt)
+endif()
