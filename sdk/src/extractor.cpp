@@ -1,6 +1,7 @@
 #include "omniprof/extractor.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -275,7 +276,14 @@ class RaySamples {
  public:
   RaySamples(const Pixels<P>& px, float* buffer, float cx, float cy, float r_min, float c, float s, int k_begin,
              int k_end)
-      : px_(px), buf_(buffer), cx_(cx), cy_(cy), r_min_(r_min), c_(c), s_(s), k_begin_(k_begin), k_end_(k_end) {}
+      : px_(px), buf_(buffer), cx_(cx), cy_(cy), r_min_(r_min), c_(c), s_(s), k_begin_(k_begin), k_end_(k_end) {
+    // u(k) and v(k) are monotonic in k, so the ray's ends bound every sample.
+    const auto inside = [&](int k) {
+      return u(k) >= 0.0F && v(k) >= 0.0F && u(k) < static_cast<float>(px.width - 1) &&
+             v(k) < static_cast<float>(px.height - 1);
+    };
+    interior_ = k_begin < k_end && inside(k_begin) && inside(k_end - 1) && px.stride % sizeof(P) == 0;
+  }
 
   int begin() const { return k_begin_; }
   int end() const { return k_end_; }
@@ -308,13 +316,48 @@ class RaySamples {
 
  private:
   void fill(int a, int b) {
-    for (int k = a; k <= b; ++k) buf_[k] = px_.bilinear(u(k), v(k));
+    if (!interior_ || b - a < 16) {  // short stretches (the usual laser line) gain nothing
+      for (int k = a; k <= b; ++k) buf_[k] = px_.bilinear(u(k), v(k));
+      return;
+    }
+    // Away from the image's last row and column the four pixels are always there: the
+    // positions and weights of a chunk are computed in one vectorisable pass, the pixels
+    // read in a second. Same arithmetic as Pixels::bilinear, so the same values.
+    constexpr int kChunk = 64;
+    const std::ptrdiff_t row = px_.stride / static_cast<std::ptrdiff_t>(sizeof(P));
+    const P* base = px_.row(0);
+    std::array<std::ptrdiff_t, kChunk> at;  // written before read: no zeroing per call
+    std::array<float, kChunk> fx;
+    std::array<float, kChunk> fy;
+    for (int k0 = a; k0 <= b; k0 += kChunk) {
+      const int n = std::min(kChunk, b - k0 + 1);
+      for (int i = 0; i < n; ++i) {
+        const float uk = u(k0 + i);
+        const float vk = v(k0 + i);
+        const int x0 = static_cast<int>(uk);
+        const int y0 = static_cast<int>(vk);
+        fx[i] = uk - static_cast<float>(x0);
+        fy[i] = vk - static_cast<float>(y0);
+        at[i] = y0 * row + x0;
+      }
+      for (int i = 0; i < n; ++i) {
+        const P* p = base + at[i];
+        const float p00 = p[0];
+        const float p01 = p[1];
+        const float p10 = p[row];
+        const float p11 = p[row + 1];
+        const float top = p00 + fx[i] * (p01 - p00);
+        const float bottom = p10 + fx[i] * (p11 - p10);
+        buf_[k0 + i] = top + fy[i] * (bottom - top);
+      }
+    }
   }
 
   const Pixels<P>& px_;
   float* buf_;
   float cx_, cy_, r_min_, c_, s_;
   int k_begin_, k_end_;
+  bool interior_ = false;  // every sample's four pixels exist
   int lo_ = 0;
   int hi_ = -1;
 };

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <thread>
+#include <vector>
 
 #include "synthetic_frame.hpp"
 #include "omniprof/errors.hpp"
@@ -139,6 +140,40 @@ TEST(Extractor, AmbientGradientDoesNotShiftTheLine) {
   const Frame frame = render_synthetic(spec);
   const Profile p = Extractor(sensor_for(spec, 40, 235, 45)).extract(frame.view());
   expect_accurate(p, spec.lines[0], 0.035, 0.015);
+}
+
+TEST(Extractor, FrameBrightAlmostEverywhereGivesTheSamePeaksAsADarkOne) {
+  // Bright texture everywhere but an annulus around the line: too many bright blocks to map,
+  // so every ray is sampled whole. The line's peaks must come out exactly as on a dark frame.
+  SyntheticFrameSpec spec;
+  spec.width = 2320;
+  spec.height = 1728;
+  spec.cx = 1159.5;
+  spec.cy = 863.5;
+  spec.lines = {test::wavy_ring(600.0, 2.0)};
+  const Frame dark = render_synthetic(spec);
+  const FrameView& d = dark.view();
+  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(d.width) * d.height);
+  for (int v = 0; v < d.height; ++v) {
+    for (int u = 0; u < d.width; ++u) {
+      const double r = std::hypot(u - spec.cx, v - spec.cy);
+      const auto i = static_cast<std::size_t>(v) * d.width + u;
+      pixels[i] = r > 540 && r < 660 ? d.row8(v)[u] : static_cast<std::uint8_t>(100 + (7 * u + 3 * v) % 50);
+    }
+  }
+  FrameView layout = d;
+  layout.stride = d.width;
+  const Frame bright(std::move(pixels), layout, {});
+  const Extractor extractor(sensor_for(spec, 60, 860));
+  const Profile a = extractor.extract(dark.view());
+  const Profile b = extractor.extract(bright.view());
+  ASSERT_GT(a.peaks.size(), static_cast<std::size_t>(a.rays_in_fan * 95 / 100));
+  ASSERT_EQ(a.peaks.size(), b.peaks.size());
+  for (std::size_t i = 0; i < a.peaks.size(); ++i) {
+    EXPECT_EQ(a.peaks[i].ray, b.peaks[i].ray);
+    EXPECT_EQ(a.peaks[i].radius, b.peaks[i].radius);
+    EXPECT_EQ(a.peaks[i].intensity, b.peaks[i].intensity);
+  }
 }
 
 TEST(Extractor, CentralSelfReflectionIsIgnored) {
