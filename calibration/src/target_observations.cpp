@@ -4,6 +4,17 @@
 
 namespace omniprof {
 
+SegmentObservation observation_of(const SegmentEnds& ends, std::uint64_t frame, double length) {
+  SegmentObservation o;
+  o.frame = frame;
+  for (int e = 0; e < 2; ++e) {
+    o.ends[e] = ends.ends[e];
+    o.sigma[e] = ends.sigma[e];
+  }
+  o.length = length;
+  return o;
+}
+
 TargetObservations observe_target(const DatasetReader& reader, TargetEdgeFinder& finder, double length) {
   TargetObservations out;
   DecodeBuffer buffer;
@@ -22,16 +33,7 @@ TargetObservations observe_target(const DatasetReader& reader, TargetEdgeFinder&
       out.rejected.push_back({index, found.reason});
       continue;
     }
-    for (const SegmentEnds& s : found.segments) {
-      SegmentObservation o;
-      o.frame = index;
-      for (int e = 0; e < 2; ++e) {
-        o.ends[e] = s.ends[e];
-        o.sigma[e] = s.sigma[e];
-      }
-      o.length = length;
-      out.segments.push_back(o);
-    }
+    for (const SegmentEnds& s : found.segments) out.segments.push_back(observation_of(s, index, length));
   }
   return out;
 }

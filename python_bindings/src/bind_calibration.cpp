@@ -364,19 +364,8 @@ the whole image. Lengths are pixels, threshold grey levels.)")
                              "ray angle of each end, radians")
       .def_readonly("plateau", &SegmentEnds::plateau, "intensity integrated across the line, mid-segment")
       .def_readonly("length_px", &SegmentEnds::length_px, "along the line, pixels")
-      .def(
-          "observation",
-          [](const SegmentEnds& s, std::uint64_t frame, double length) {
-            SegmentObservation o;
-            o.frame = frame;
-            for (int e = 0; e < 2; ++e) {
-              o.ends[e] = s.ends[e];
-              o.sigma[e] = s.sigma[e];
-            }
-            o.length = length;
-            return o;
-          },
-          py::arg("frame"), py::arg("length"), "This segment as a SegmentObservation of a target `length` metres wide.");
+      .def("observation", &observation_of, py::arg("frame"), py::arg("length"),
+           "This segment as a SegmentObservation of a target `length` metres wide.");
 
   py::class_<TargetFrameResult>(m, "TargetFrameResult", R"(The segments of one frame.
 

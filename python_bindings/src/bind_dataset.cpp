@@ -13,7 +13,7 @@
 namespace omniprof::python {
 namespace {
 
-// (N, 8) rows timestamp_ns, x, y, z, qw, qx, qy, qz <-> samples.
+// (N, 8) rows timestamp_ns, x, y, z, qw, qx, qy, qz -> samples (odometry_rows() goes back).
 std::vector<PoseSample> samples_from(const py::object& rows) {
   const DoubleArray a = require_rows(rows, 8, "odometry");
   std::vector<PoseSample> out(static_cast<std::size_t>(a.shape(0)));
@@ -23,18 +23,6 @@ std::vector<PoseSample> samples_from(const py::object& rows) {
     s.timestamp_ns = static_cast<std::int64_t>(r(i, 0));
     s.position = {r(i, 1), r(i, 2), r(i, 3)};
     s.rotation = Eigen::Quaterniond(r(i, 4), r(i, 5), r(i, 6), r(i, 7));
-  }
-  return out;
-}
-
-DoubleArray rows_from(const std::vector<PoseSample>& samples) {
-  DoubleArray out({static_cast<py::ssize_t>(samples.size()), py::ssize_t{8}});
-  auto w = out.mutable_unchecked<2>();
-  for (py::ssize_t i = 0; i < out.shape(0); ++i) {
-    const auto& s = samples[static_cast<std::size_t>(i)];
-    const double row[8] = {static_cast<double>(s.timestamp_ns), s.position.x(), s.position.y(), s.position.z(),
-                           s.rotation.w(), s.rotation.x(), s.rotation.y(), s.rotation.z()};
-    for (py::ssize_t j = 0; j < 8; ++j) w(i, j) = row[j];
   }
   return out;
 }
@@ -52,7 +40,7 @@ iterating gives zero-copy Frames in order.)")
            py::arg("path"), py::arg("sensor") = py::none())
       .def("__len__", &DatasetReader::size)
       .def_property_readonly("path", &DatasetReader::path, "the dataset folder")
-      .def_property_readonly("odometry", [](const DatasetReader& r) { return rows_from(r.odometry()); },
+      .def_property_readonly("odometry", [](const DatasetReader& r) { return odometry_rows(r.odometry()); },
                              "(N, 8) array: timestamp_ns, x, y, z, qw, qx, qy, qz")
       .def("timestamp_ns", [](const DatasetReader& r, std::size_t k) {
         if (k >= r.size()) throw py::index_error("frame index out of range");
@@ -114,7 +102,7 @@ context manager or call close(); every file is consistent after each frame.)")
         if (type.is_none()) w.close();  // on an exception the destructor still closes what was written
       });
 
-  m.def("read_odometry", [](const std::filesystem::path& p) { return rows_from(read_odometry_csv(p)); },
+  m.def("read_odometry", [](const std::filesystem::path& p) { return odometry_rows(read_odometry_csv(p)); },
         py::arg("path"), "odometry.csv -> (N, 8) array; FormatError names file and line.");
   m.def("write_odometry", [](const std::filesystem::path& p, const py::object& rows) {
     write_odometry_csv(p, samples_from(rows));

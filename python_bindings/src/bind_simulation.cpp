@@ -86,19 +86,7 @@ frame k as a numpy array; ray_truth(k) gives the true hit/range/radius of every 
            py::arg("k"), "True T_world_base of frame k (4 x 4).")
       .def("ray_truth", &ray_truth_arrays, py::arg("k"),
            "{hit: bool, range: m, radius: pixels} arrays over every ray of frame k (NaN where no hit).")
-      .def("odometry",
-           [](const VirtualSensor& v) {
-             const auto samples = v.odometry();
-             DoubleArray out({static_cast<py::ssize_t>(samples.size()), py::ssize_t{8}});
-             auto w = out.mutable_unchecked<2>();
-             for (py::ssize_t i = 0; i < out.shape(0); ++i) {
-               const auto& s = samples[static_cast<std::size_t>(i)];
-               const double row[8] = {static_cast<double>(s.timestamp_ns), s.position.x(), s.position.y(),
-                                      s.position.z(), s.rotation.w(), s.rotation.x(), s.rotation.y(), s.rotation.z()};
-               for (py::ssize_t j = 0; j < 8; ++j) w(i, j) = row[j];
-             }
-             return out;
-           },
+      .def("odometry", [](const VirtualSensor& v) { return odometry_rows(v.odometry()); },
            "(N, 8) odometry rows timestamp_ns, x, y, z, qw, qx, qy, qz (empty for static scenes).")
       .def("truth", [](const VirtualSensor& v) { return py::module_::import("json").attr("loads")(v.truth_json()); },
            "The truth.json document as a dict.")

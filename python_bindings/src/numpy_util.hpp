@@ -52,8 +52,22 @@ inline DoubleArray require_rows(const py::object& x, py::ssize_t k, const char* 
 }  // namespace omniprof::python
 
 #include "omniprof/frame.hpp"
+#include "omniprof/pose.hpp"
 
 namespace omniprof::python {
+
+/// Odometry samples as (N, 8) rows: timestamp_ns, x, y, z (m), qw, qx, qy, qz.
+inline DoubleArray odometry_rows(const std::vector<PoseSample>& samples) {
+  DoubleArray out({static_cast<py::ssize_t>(samples.size()), py::ssize_t{8}});
+  auto w = out.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < out.shape(0); ++i) {
+    const auto& s = samples[static_cast<std::size_t>(i)];
+    const double row[8] = {static_cast<double>(s.timestamp_ns), s.position.x(), s.position.y(), s.position.z(),
+                           s.rotation.w(), s.rotation.x(), s.rotation.y(), s.rotation.z()};
+    for (py::ssize_t j = 0; j < 8; ++j) w(i, j) = row[j];
+  }
+  return out;
+}
 
 /// A 2-D uint8/uint16 numpy image as a FrameView over the same memory (no copy).
 /// Row strides of any size are fine; an image whose pixels are not adjacent within a

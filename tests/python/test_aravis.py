@@ -32,9 +32,10 @@ def small_config():
 class FakeCamera:
     """One omniprof_fake_camera process; it binds 127.0.0.1:3956, so one at a time."""
 
-    def __init__(self, workdir, xml=XML):
+    def __init__(self, workdir, xml=XML, lost_ratio=0.0):
         self.workdir = workdir
         self.xml = xml
+        self.lost_ratio = lost_ratio
         self.proc = None
 
     def start(self):
@@ -43,6 +44,8 @@ class FakeCamera:
         args = [FAKE, "corridor", "--frames", str(FRAMES), "--config", str(config)]
         if self.xml:
             args += ["--xml", self.xml]
+        if self.lost_ratio:
+            args += ["--lost-ratio", str(self.lost_ratio)]
         self.proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         line = self.proc.stdout.readline().split()
         assert line[:1] == ["ready"], self.proc.stderr.read()
@@ -154,6 +157,22 @@ def test_counters(camera, tmp_path):
         c = src.counters()
     assert set(c) == {"completed", "incomplete", "missing_packets", "underruns", "dropped", "reconnects"}
     assert c["completed"] >= 3 and c["incomplete"] == 0 and c["reconnects"] == 0
+
+
+def test_lost_packets_give_incomplete_frames_counted(tmp_path):
+    cam = FakeCamera(tmp_path, lost_ratio=0.05)
+    cam.start()
+    try:
+        # ~60 packets a frame without resends: nearly every frame misses some.
+        with omniprof.open(uri(tmp_path, packet_size=1400, packet_resend="false")) as src:
+            statuses = [first_frame(src).info["status"] for _ in range(8)]
+            c = src.counters()
+        del src  # closed while the camera is there: closing after it went waits for control timeouts
+    finally:
+        cam.kill()
+    assert "incomplete" in statuses
+    assert c["incomplete"] == statuses.count("incomplete") and c["completed"] == statuses.count("ok")
+    assert c["missing_packets"] > 0
 
 
 def test_vanished_camera_is_device_lost_then_resumes(camera, tmp_path):

@@ -14,6 +14,9 @@ struct TargetObservations {
   std::size_t frames = 0;                    ///< frames read
 };
 
+/// `ends` found in frame `frame` as an observation of a target `length` metres wide.
+SegmentObservation observation_of(const SegmentEnds& ends, std::uint64_t frame, double length);
+
 /// Reads every frame of `reader` and finds its segments with `finder`; each gets
 /// `length` (metres) as its true length. A corrupt frame is a rejection, not an
 /// error: the others still count.
