@@ -53,5 +53,8 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/OmniProfConfigVersi
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/OmniProfConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/OmniProfConfigVersion.cmake
         DESTINATION ${OMNIPROF_CMAKE_DIR})
+# Like the CMake package, the .pc file finds its prefix from where it is installed.
+file(RELATIVE_PATH OMNIPROF_PC_TO_PREFIX /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+string(REGEX REPLACE "/$" "" OMNIPROF_PC_TO_PREFIX "${OMNIPROF_PC_TO_PREFIX}")
 configure_file(cmake/omniprof.pc.in ${CMAKE_CURRENT_BINARY_DIR}/omniprof.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/omniprof.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -1,4 +1,4 @@
-add_library(omniprof_sdk STATIC
+omniprof_add_library(NAME omniprof_sdk EXPORT_NAME sdk SOURCES
   src/acquisition_options.cpp
   src/atomic_file.cpp
   src/capture_session.cpp
@@ -48,16 +48,6 @@ add_library(omniprof_sdk STATIC
   src/sim/simulation_config.cpp
   src/sim/virtual_sensor.cpp
 )
-add_library(omniprof::sdk ALIAS omniprof_sdk)
-omniprof_target_settings(omniprof_sdk)
-set_target_properties(omniprof_sdk PROPERTIES EXPORT_NAME sdk)
-target_include_directories(omniprof_sdk PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(omniprof_sdk
   PUBLIC Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json yaml-cpp fmt::fmt ${OpenCV_LIBS} Threads::Threads)
-
-install(TARGETS omniprof_sdk EXPORT OmniProfTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/omniprof DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -82,10 +82,13 @@ add_test(NAME cli_calibrate COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:om
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_calibrate -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate.cmake)
 set_tests_properties(cli_calibrate PROPERTIES LABELS cli)
 
-# A consumer project built against the installed tree with find_package(OmniProf).
+# A consumer project built against the installed tree with find_package(OmniProf),
+# and its main.cpp again with the flags of the installed omniprof.pc.
+find_package(PkgConfig REQUIRED)
 if(NOT OMNIPROF_SANITIZE)
   add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND}
            -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+           -DPKG_CONFIG=${PKG_CONFIG_EXECUTABLE} -DCXX=${CMAKE_CXX_COMPILER}
            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_work -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
   set_tests_properties(install_consumer PROPERTIES LABELS install)
 endif()
@@ -142,30 +145,22 @@ target_link_libraries(test_pixel_unpack PRIVATE omniprof::aravis)
 omniprof_unit_test(test_aravis_config unit/test_aravis_config.cpp)
 target_link_libraries(test_aravis_config PRIVATE omniprof::aravis)
 
-add_executable(test_aravis_fake integration/test_aravis_fake.cpp)
-omniprof_program_settings(test_aravis_fake)
-target_link_libraries(test_aravis_fake PRIVATE omniprof::aravis PkgConfig::ARAVIS GTest::gtest_main)
-target_compile_definitions(test_aravis_fake PRIVATE OMNIPROF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-set_target_properties(test_aravis_fake PROPERTIES
-  CROSSCOMPILING_EMULATOR "sh;${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh")
-gtest_discover_tests(test_aravis_fake DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 120)
+# A gtest program against the GigE fake camera; every test process runs in its own network
+# namespace (support/netns_run.sh as the "emulator" of the discovered tests).
+function(omniprof_fake_camera_test name timeout)
+  add_executable(${name} integration/${name}.cpp)
+  omniprof_program_settings(${name})
+  target_link_libraries(${name} PRIVATE omniprof::aravis PkgConfig::ARAVIS GTest::gtest_main ${ARGN})
+  target_compile_definitions(${name} PRIVATE OMNIPROF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  set_target_properties(${name} PROPERTIES
+    CROSSCOMPILING_EMULATOR "sh;${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT ${timeout})
+endfunction()
 
+omniprof_fake_camera_test(test_aravis_fake 120)
 # Capture end to end: virtual-sensor frames through the GigE fake camera, and the CLI.
-add_executable(test_camera_line_laser integration/test_camera_line_laser.cpp)
-omniprof_program_settings(test_camera_line_laser)
-target_link_libraries(test_camera_line_laser PRIVATE omniprof::aravis omniprof::laser PkgConfig::ARAVIS GTest::gtest_main)
-target_compile_definitions(test_camera_line_laser PRIVATE OMNIPROF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-set_target_properties(test_camera_line_laser PROPERTIES
-  CROSSCOMPILING_EMULATOR "sh;${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh")
-gtest_discover_tests(test_camera_line_laser DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 120)
-
-add_executable(test_capture_fake integration/test_capture_fake.cpp)
-omniprof_program_settings(test_capture_fake)
-target_link_libraries(test_capture_fake PRIVATE omniprof::aravis PkgConfig::ARAVIS GTest::gtest_main)
-target_compile_definitions(test_capture_fake PRIVATE OMNIPROF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-set_target_properties(test_capture_fake PROPERTIES
-  CROSSCOMPILING_EMULATOR "sh;${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh")
-gtest_discover_tests(test_capture_fake DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 180)
+omniprof_fake_camera_test(test_camera_line_laser 120 omniprof::laser)
+omniprof_fake_camera_test(test_capture_fake 180)
 
 add_executable(omniprof_fake_camera support/fake_camera_main.cpp)
 omniprof_program_settings(omniprof_fake_camera)

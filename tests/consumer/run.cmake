@@ -1,5 +1,7 @@
 # Installs the build tree into a scratch prefix, then configures, builds and runs
-# the consumer project against it.
+# the consumer project against it, once through find_package(OmniProf) and once through
+# the pkg-config file.
+cmake_minimum_required(VERSION 3.25)
 file(REMOVE_RECURSE ${WORK})
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK}/prefix
                 RESULT_VARIABLE rc OUTPUT_QUIET)
@@ -19,6 +21,36 @@ execute_process(COMMAND ${WORK}/build/consumer RESULT_VARIABLE rc)
 if(rc)
   message(FATAL_ERROR "consumer failed: ${rc}")
 endif()
-if(NOT EXISTS ${WORK}/prefix/lib/pkgconfig/omniprof.pc AND NOT EXISTS ${WORK}/prefix/lib/x86_64-linux-gnu/pkgconfig/omniprof.pc)
+
+file(GLOB pc_file ${WORK}/prefix/lib/pkgconfig/omniprof.pc ${WORK}/prefix/lib/*/pkgconfig/omniprof.pc)
+if(NOT pc_file)
   message(FATAL_ERROR "pkg-config file not installed")
+endif()
+get_filename_component(pc_dir ${pc_file} DIRECTORY)
+execute_process(COMMAND ${CMAKE_COMMAND} -E env PKG_CONFIG_PATH=${pc_dir}
+                        ${PKG_CONFIG} --cflags --libs omniprof
+                OUTPUT_VARIABLE pc_flags OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE rc)
+if(rc)
+  message(FATAL_ERROR "pkg-config omniprof failed: ${rc}")
+endif()
+separate_arguments(pc_flags UNIX_COMMAND "${pc_flags}")
+get_filename_component(lib_dir ${pc_dir} DIRECTORY)
+file(GLOB installed_libs RELATIVE ${lib_dir} ${lib_dir}/libomniprof_*.a)
+if(NOT installed_libs)
+  message(FATAL_ERROR "no libomniprof_*.a installed in ${lib_dir}")
+endif()
+foreach(lib IN LISTS installed_libs)
+  string(REGEX REPLACE "^lib(.*)\\.a$" "-l\\1" flag ${lib})
+  if(NOT flag IN_LIST pc_flags)
+    message(FATAL_ERROR "omniprof.pc does not link ${lib}: ${pc_flags}")
+  endif()
+endforeach()
+execute_process(COMMAND ${CXX} ${SOURCE_DIR}/main.cpp -o ${WORK}/consumer_pc ${pc_flags}
+                RESULT_VARIABLE rc)
+if(rc)
+  message(FATAL_ERROR "build with the pkg-config flags failed: ${rc}")
+endif()
+execute_process(COMMAND ${WORK}/consumer_pc RESULT_VARIABLE rc)
+if(rc)
+  message(FATAL_ERROR "consumer built with the pkg-config flags failed: ${rc}")
 endif()
