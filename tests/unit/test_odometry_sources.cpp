@@ -7,6 +7,7 @@
 
 #include <array>
 #include <filesystem>
+#include <thread>
 
 #include "omniprof/errors.hpp"
 #include "omniprof/odometry.hpp"
@@ -50,8 +51,46 @@ TEST(SerialEncoderSource, TicksBecomeDistanceAlongTheTrack) {
   const PoseMatch m = source.match_host_time(2500);
   ASSERT_EQ(m.status, MatchStatus::Matched);
   EXPECT_TRUE(m.pose.translation().isApprox(Eigen::Vector3d(0, -0.3, 0)));  // 600 ticks * 0.5 mm
+  EXPECT_NEAR(source.ticks_at(m.pose.translation()), 600.0, 1e-9);  // the frame's encoder count
   ::close(master);  // the counter is unplugged
   ASSERT_TRUE(source.wait_until([](const OdometryHealth& h) { return !h.connected && !h.last_error.empty(); }, 10s));
+  ::close(slave);
+}
+
+// A frame newer than the newest sample waits (bounded) for the sample after it, which is
+// usually still in flight, and is counted once, however long it waited.
+TEST(SerialEncoderSource, MatchingWaitsForTheSampleAfterTheFrame) {
+  termios raw{};
+  cfmakeraw(&raw);
+  int master = -1;
+  int slave = -1;
+  std::array<char, 128> name{};
+  ASSERT_EQ(::openpty(&master, &slave, name.data(), &raw, nullptr), 0);
+  SerialEncoderConfig encoder;
+  encoder.line.path = name.data();
+  encoder.mm_per_tick = 1.0;
+  OdometryConfig config;
+  config.clock_mode = ClockMode::Host;
+  config.buffer.sync_threshold_ns = 2000;
+  SerialEncoderSource source(encoder, config);
+  const std::string first = "1000,0\n2000,100\n";
+  ASSERT_EQ(::write(master, first.data(), first.size()), static_cast<ssize_t>(first.size()));
+  ASSERT_TRUE(source.wait_until([](const OdometryHealth& h) { return h.buffer.accepted == 2; }, 10s));
+  EXPECT_EQ(source.match_host_time(2500).status, MatchStatus::NotYet);
+  std::thread late([&] {
+    std::this_thread::sleep_for(100ms);
+    const std::string next = "3000,200\n";
+    EXPECT_EQ(::write(master, next.data(), next.size()), static_cast<ssize_t>(next.size()));
+  });
+  const PoseMatch m = source.match_host_time(2500, 10s);
+  late.join();
+  ASSERT_EQ(m.status, MatchStatus::Matched);
+  EXPECT_NEAR(m.pose.translation().x(), 0.15, 1e-12);
+  EXPECT_EQ(source.match_host_time(9000, 20ms).status, MatchStatus::NotYet);  // nothing more comes
+  const PoseBufferCounters c = source.health().buffer;
+  EXPECT_EQ(c.matched, 1u);
+  EXPECT_EQ(c.unmatched, 2u);
+  ::close(master);
   ::close(slave);
 }
 

@@ -105,6 +105,12 @@ TEST(PoseBuffer, FramesOutsideTsAreFlaggedNeverMerged) {
   EXPECT_EQ(buffer.match(-1).status, MatchStatus::TooOld);
   const PoseBufferCounters c = buffer.counters();
   EXPECT_EQ(c.matched + c.unmatched, 8u);
+  // peek() answers the same without counting; count() books a final answer once.
+  EXPECT_EQ(buffer.peek(25 * kMs).status, MatchStatus::Unsynchronised);
+  EXPECT_EQ(buffer.peek(10 * kMs).status, MatchStatus::Matched);
+  EXPECT_EQ(buffer.counters().matched + buffer.counters().unmatched, 8u);
+  buffer.count(MatchStatus::Matched);
+  EXPECT_EQ(buffer.counters().matched, c.matched + 1);
 }
 
 TEST(PoseBuffer, ProducerAndConsumerThreads) {

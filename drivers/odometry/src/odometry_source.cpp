@@ -27,14 +27,25 @@ OdometryHealth OdometrySource::health() const {
 }
 
 PoseMatch OdometrySource::match_host_time(std::int64_t host_ns) {
-  std::optional<std::int64_t> offset = 0;
-  if (config_.clock_mode == ClockMode::Estimate) {
-    const std::lock_guard lock(mutex_);
-    offset = clock_.offset_ns();
+  return match_host_time(host_ns, std::chrono::milliseconds(0));
+}
+
+PoseMatch OdometrySource::match_host_time(std::int64_t host_ns, std::chrono::milliseconds wait) {
+  const auto deadline = std::chrono::steady_clock::now() + wait;
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    const std::uint64_t seen = generation_;
+    const std::optional<std::int64_t> offset =
+        config_.clock_mode == ClockMode::Host ? std::optional<std::int64_t>(0) : clock_.offset_ns();
+    // Without a clock offset no sample can be placed on the frame's time line.
+    const PoseMatch m =
+        offset ? buffer_.peek(host_ns - *offset) : PoseMatch{MatchStatus::NotYet, Eigen::Isometry3d::Identity(), -1, -1};
+    if (m.status != MatchStatus::NotYet || std::chrono::steady_clock::now() >= deadline) {
+      buffer_.count(m.status);
+      return m;
+    }
+    changed_.wait_until(lock, deadline, [&] { return generation_ != seen; });
   }
-  // Without a clock offset no sample can be placed on the frame's time line.
-  if (!offset) return {MatchStatus::NotYet, Eigen::Isometry3d::Identity(), -1, -1};
-  return buffer_.match(host_ns - *offset);
 }
 
 bool OdometrySource::wait_until(const std::function<bool(const OdometryHealth&)>& condition,

@@ -56,6 +56,18 @@ PushResult PoseBuffer::push(const PoseSample& s) {
 }
 
 PoseMatch PoseBuffer::match(std::int64_t t) {
+  const PoseMatch m = peek(t);
+  count(m.status);
+  return m;
+}
+
+void PoseBuffer::count(MatchStatus status) {
+  const std::lock_guard lock(mutex_);
+  if (status == MatchStatus::Matched) ++counters_.matched;
+  else ++counters_.unmatched;
+}
+
+PoseMatch PoseBuffer::peek(std::int64_t t) const {
   const std::lock_guard lock(mutex_);
   PoseMatch m;
   if (size_ == 0 || t < at(0).timestamp_ns) {
@@ -94,8 +106,6 @@ PoseMatch PoseBuffer::match(std::int64_t t) {
       m.status = MatchStatus::Unsynchronised;
     }
   }
-  if (m.status == MatchStatus::Matched) ++counters_.matched;
-  else ++counters_.unmatched;
   return m;
 }
 

@@ -62,6 +62,10 @@ PoseSample SerialEncoderSource::pose_for(std::int64_t ticks, std::int64_t timest
   return s;
 }
 
+double SerialEncoderSource::ticks_at(const Eigen::Vector3d& position) const {
+  return encoder_.axis.dot(position - encoder_.origin) / encoder_.axis.squaredNorm() / (encoder_.mm_per_tick * 1e-3);
+}
+
 void SerialEncoderSource::run() {
   std::chrono::milliseconds backoff = config().backoff_min;
   const auto poll = std::chrono::milliseconds(100);  // how often stop_ is looked at

@@ -58,6 +58,9 @@ class OdometrySource {
   /// The pose at host monotonic time `host_ns`, via the current clock offset and
   /// the T_s rule; NotYet while the offset is still unknown.
   PoseMatch match_host_time(std::int64_t host_ns);
+  /// The same, but while the frame is newer than the newest sample (the sample after it is
+  /// usually still in flight) it waits up to `wait` for more odometry; counted once.
+  PoseMatch match_host_time(std::int64_t host_ns, std::chrono::milliseconds wait);
   /// Blocks until `condition(health())` holds or the timeout; returns whether it held.
   bool wait_until(const std::function<bool(const OdometryHealth&)>& condition, std::chrono::milliseconds timeout);
   PoseBuffer& buffer() { return buffer_; }

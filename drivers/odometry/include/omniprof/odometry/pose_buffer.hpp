@@ -56,7 +56,12 @@ class PoseBuffer {
 
   PushResult push(const PoseSample& sample);
   /// The pose at `t_ns` (the samples' clock) under the T_s rule; never extrapolates.
+  /// Counted in matched/unmatched.
   PoseMatch match(std::int64_t t_ns);
+  /// The same, uncounted: for a caller that asks again once more samples arrived.
+  PoseMatch peek(std::int64_t t_ns) const;
+  /// Counts the final result of peek() calls.
+  void count(MatchStatus status);
   PoseBufferCounters counters() const;
   std::size_t size() const;
   std::optional<std::int64_t> newest_timestamp() const;

@@ -42,6 +42,9 @@ class SerialEncoderSource final : public OdometrySource {
   std::optional<std::int64_t> latest_ticks() const;
   /// The pose for a count.
   PoseSample pose_for(std::int64_t ticks, std::int64_t timestamp_ns) const;
+  /// The (fractional) count at a position on the track: the inverse of pose_for(), for an
+  /// interpolated pose (the count of a frame between two readings).
+  double ticks_at(const Eigen::Vector3d& position) const;
 
  private:
   void run();
