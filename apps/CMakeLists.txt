@@ -8,6 +8,8 @@ add_executable(omniprof
   omniprof/cmd_bench.cpp
   omniprof/image_input.cpp
   omniprof/cmd_capture.cpp
+  omniprof/capture_lasers.cpp
+  omniprof/capture_odometry.cpp
   omniprof/cmd_simulate.cpp
   omniprof/cmd_evaluate.cpp
   omniprof/cmd_process.cpp
@@ -15,6 +17,6 @@ add_executable(omniprof
   omniprof/cmd_measure.cpp
 )
 omniprof_target_settings(omniprof)
-target_link_libraries(omniprof PRIVATE omniprof::sdk omniprof::calibration omniprof::aravis CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(omniprof PRIVATE omniprof::sdk omniprof::calibration omniprof::aravis omniprof::laser omniprof::odometry CLI11::CLI11 nlohmann_json::nlohmann_json
                                        fmt::fmt ${OpenCV_LIBS})
 install(TARGETS omniprof EXPORT OmniProfTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

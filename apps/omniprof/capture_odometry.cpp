@@ -33,6 +33,11 @@ CaptureOdometry::CaptureOdometry(const std::string& uri, std::chrono::millisecon
 
 CaptureOdometry::~CaptureOdometry() = default;
 
+bool CaptureOdometry::wait_ready(std::chrono::milliseconds timeout) {
+  return source_->wait_until(
+      [](const OdometryHealth& h) { return h.buffer.accepted > 0 && h.clock_offset_ns.has_value(); }, timeout);
+}
+
 std::optional<Eigen::Isometry3d> CaptureOdometry::pose_for(const FrameInfo& info) {
   // Wait at most until the frame's time + T_s + latency: by then the sample after it has
   // arrived or will not be within T_s of it anyway.

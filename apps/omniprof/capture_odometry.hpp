@@ -32,6 +32,9 @@ class CaptureOdometry {
   CaptureOdometry(const CaptureOdometry&) = delete;
   CaptureOdometry& operator=(const CaptureOdometry&) = delete;
 
+  /// Blocks until samples arrive and the clock offset is known, at most `timeout`; false
+  /// when the link is not ready by then (frames are flagged until it is).
+  bool wait_ready(std::chrono::milliseconds timeout);
   /// T_world_base of a frame, or nullopt (flagged). Frames come in order from one thread.
   std::optional<Eigen::Isometry3d> pose_for(const FrameInfo& info);
 

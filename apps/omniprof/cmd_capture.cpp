@@ -10,19 +10,19 @@
 #include <string>
 #include <vector>
 
+#include "capture_lasers.hpp"
+#include "capture_odometry.hpp"
 #include "commands.hpp"
 #include "omniprof/acquisition_options.hpp"
 #include "omniprof/aravis_source.hpp"
+#include "omniprof/camera_line_laser.hpp"
 #include "omniprof/capture_session.hpp"
 #include "omniprof/errors.hpp"
+#include "omniprof/laser/shutdown_signals.hpp"
 #include "omniprof/sim_source.hpp"
 
 namespace omniprof::cli {
 namespace {
-
-std::atomic<bool> g_stop{false};
-
-extern "C" void on_stop_signal(int) { g_stop.store(true); }
 
 struct CaptureArgs {
   std::string source;
@@ -39,6 +39,10 @@ struct CaptureArgs {
   bool overwrite = false;
   bool quiet = false;
   bool json = false;
+  std::vector<std::string> lasers;
+  std::string odometry;
+  int odometry_latency_ms = 100;
+  double lost_timeout = 30;
 };
 
 /// Splits the URI's scheme; open_source() merges the options after '?' over `options`.
@@ -54,15 +58,26 @@ std::string progress_line(const CaptureStats& s, const CaptureStats& last, doubl
 }
 
 int run(const CaptureArgs& a) {
-  // Stop cleanly on SIGINT/SIGTERM (installed first: opening a source can take a while); a
-  // file-size limit must fail the write, not kill the process.
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  // A file-size limit must fail the write, not kill the process.
   std::signal(SIGXFSZ, SIG_IGN);
+  if (!a.odometry.empty() && a.no_extract) {
+    throw ConfigError("--odometry", "frames are matched to odometry as they are extracted (drop --no-extract)");
+  }
+  // Declared before the signal watcher, so that they outlive it: the watcher's action may be
+  // switching the lasers off when the watcher is torn down.
+  std::unique_ptr<FrameSource> source;
+  std::optional<CaptureLasers> lasers;
+  std::optional<CaptureOdometry> odometry;
+  std::atomic<CaptureLasers*> lasers_to_stop{nullptr};
+  std::atomic<bool> stop{false};
+  // SIGINT/SIGTERM: lasers off at once (on the watcher thread), then an orderly stop.
+  // Installed first: opening a source can take a while.
+  ShutdownSignals signals([&](int signal) {
+    if (CaptureLasers* l = lasers_to_stop.load()) l->emergency_off(signal == SIGINT ? "SIGINT" : "SIGTERM");
+    stop.store(true);
+  });
   register_aravis_source();
+  register_camera_line_laser();
   const std::string scheme = scheme_of(a.source);
   SourceOptions options;
   if (!a.config.empty()) {
@@ -98,18 +113,38 @@ int run(const CaptureArgs& a) {
     if (a.no_extract) throw ConfigError("--cloud", "needs extraction (drop --no-extract)");
     co.cloud = a.cloud;
   }
-  co.stop = &g_stop;
+  co.stop = &stop;
+  co.max_lost_s = a.lost_timeout;
 
-  std::unique_ptr<FrameSource> source = open_source(a.source, options);
+  source = open_source(a.source, options);
   if (const auto* sim = dynamic_cast<const SimSource*>(source.get())) co.odometry = sim->virtual_sensor().odometry();
+  if (!a.lasers.empty()) {
+    lasers.emplace(a.lasers, source.get());
+    lasers_to_stop.store(&*lasers);
+    co.acquisition_started = [&] {
+      if (!stop.load()) lasers->start();  // a signal while opening: the capture ends at once, lasers off
+    };
+    co.acquisition_stopped = [&] { lasers->stop(); };
+  }
+  if (!a.odometry.empty()) {
+    odometry.emplace(a.odometry, std::chrono::milliseconds(a.odometry_latency_ms));
+    // Frames before the link is synchronised could only be flagged: give it a moment.
+    if (!odometry->wait_ready(std::chrono::seconds(3)) && !a.quiet) {
+      fmt::print(stderr, "omniprof: warning: no synchronised odometry from {} yet ({}); frames are flagged "
+                         "until it comes\n", odometry->source().describe(), odometry->progress_text());
+    }
+    co.pose_for_frame = [&](const FrameInfo& info) { return odometry->pose_for(info); };
+  }
 
   const bool tty = isatty(STDERR_FILENO) != 0;
   CaptureStats last;
   if (!a.quiet) {
     co.progress = [&](const CaptureStats& s) {
-      const std::string line = progress_line(s, last, s.elapsed_s - last.elapsed_s);
+      std::string line = progress_line(s, last, s.elapsed_s - last.elapsed_s);
+      if (lasers) line += "  " + lasers->progress_text();
+      if (odometry) line += "  " + odometry->progress_text();
       if (tty) {
-        fmt::print(stderr, "\r{:<110}", line);
+        fmt::print(stderr, "\r{:<180}", line);
       } else {
         fmt::print(stderr, "{}\n", line);
       }
@@ -117,8 +152,27 @@ int run(const CaptureArgs& a) {
       last = s;
     };
   }
-  const CaptureStats s = run_capture(*source, co);
+  CaptureStats s = run_capture(*source, co);
   if (!a.quiet && tty) fmt::print(stderr, "\n");
+  // What the devices did goes into the dataset too, whatever ended the capture.
+  const auto keep_error = [&s](const std::string& message) {
+    if (s.error.empty()) s.error = message;
+  };
+  if (lasers) {
+    if (!lasers->error().empty()) keep_error(lasers->error());
+    try {
+      lasers->write(a.output);
+    } catch (const Error& e) {
+      keep_error(e.what());
+    }
+  }
+  if (odometry) {
+    try {
+      odometry->write(a.output);
+    } catch (const Error& e) {
+      keep_error(e.what());
+    }
+  }
 
   const double fps = s.elapsed_s > 0 && s.frames > 1 ? static_cast<double>(s.frames - 1) / s.elapsed_s : 0;
   if (a.json) {
@@ -145,6 +199,8 @@ int run(const CaptureArgs& a) {
                           {"stopped", s.stopped},
                           {"source", source->describe()},
                           {"output", a.output}};
+    if (lasers) doc["laser"] = lasers->json();
+    if (odometry) doc["odometry"] = odometry->json();
     if (!s.error.empty()) doc["error"] = s.error;
     print_json(doc);
   } else if (!a.quiet) {
@@ -182,6 +238,20 @@ void register_capture(CLI::App& app, Action& action) {
       ->capture_default_str();
   cmd->add_option("--cloud", a->cloud, "Also write the point cloud (.obj, .ply or .pcd)");
   cmd->add_option("--set", a->sets, "Source option KEY=VALUE (repeatable), overriding the config file");
+  cmd->add_option("--laser", a->lasers,
+                  "Laser switched on only while acquiring (repeatable: several act as one group): "
+                  "serial:/dev/ttyUSB0?protocol=cube|obis, usb:VID:PID[?line=N], camera-line:Line2[?mode=level]");
+  cmd->add_option("--odometry", a->odometry,
+                  "Live odometry the frames are matched to: tcp://HOST:PORT, udp://[ADDR]:PORT, "
+                  "serial:DEV?mm_per_tick=M (encoder), csv:FILE; options sync_ms (T_s), clock, format");
+  cmd->add_option("--odometry-latency", a->odometry_latency_ms,
+                  "How long past a frame's time plus T_s it may wait for odometry in flight, ms")
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
+  cmd->add_option("--lost-timeout", a->lost_timeout,
+                  "Give up (error, lasers off) when the camera stays lost this long, s; 0 = never")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_flag("--no-extract", a->no_extract, "Record only, no live extraction");
   cmd->add_flag("--overwrite", a->overwrite, "Replace the frames of an existing dataset in the folder");
   cmd->add_flag("--quiet", a->quiet, "No progress line on stderr");

@@ -91,9 +91,18 @@ class Processing {
   void process(const Frame& f, Profile& profile, std::vector<CloudPoint>& points) {
     extractor_.extract(f.view(), f.info(), profile);
     profiles_.fetch_add(1);
-    if (!cloud_) return;
     Eigen::Isometry3d world_base = Eigen::Isometry3d::Identity();
-    if (!options_.odometry.empty()) {
+    if (options_.pose_for_frame) {
+      // Asked for every extracted frame, cloud or not: the caller records each frame's match.
+      const auto pose = options_.pose_for_frame(f.info());
+      if (!pose) {
+        unposed_.fetch_add(1);
+        return;
+      }
+      world_base = *pose;
+    }
+    if (!cloud_) return;
+    if (!options_.pose_for_frame && !options_.odometry.empty()) {
       const auto pose = pose_at(options_.odometry, f.info().device_timestamp_ns);
       if (!pose) {  // outside the odometry's time span: never extrapolated
         unposed_.fetch_add(1);
@@ -158,6 +167,7 @@ CaptureStats run_capture(FrameSource& source, const CaptureOptions& o) {
     return first ? std::chrono::duration<double>(Clock::now() - *first).count() : 0.0;
   };
 
+  if (o.acquisition_started) o.acquisition_started();
   source.start();
   for (;;) {
     if (o.stop != nullptr && o.stop->load()) {
@@ -179,6 +189,10 @@ CaptureStats run_capture(FrameSource& source, const CaptureOptions& o) {
     if (r.status == FetchStatus::Lost) {
       if (!in_gap) s.gaps.push_back({monotonic_now_ns(), 0, last_index, 0});
       in_gap = true;
+      if (o.max_lost_s > 0 && static_cast<double>(monotonic_now_ns() - s.gaps.back().lost_host_ns) * 1e-9 >= o.max_lost_s) {
+        s.error = fmt::format("the source has been lost for {:.1f} s, giving up on reconnecting", o.max_lost_s);
+        break;
+      }
       continue;
     }
     if (r.status != FetchStatus::Frame) continue;
@@ -208,6 +222,7 @@ CaptureStats run_capture(FrameSource& source, const CaptureOptions& o) {
     processing->read_counts(s);
   }
   source.stop();
+  if (o.acquisition_stopped) o.acquisition_stopped();
   s.elapsed_s = elapsed();
   s.source = source.counters();
   try {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -96,6 +97,8 @@ struct FakeCameraSetup {
   double trigger_frequency = 25.0;  ///< how often the fake polls its software trigger, Hz
   /// Full-sensor Mono8 images shown in turn instead of the ring (virtual-sensor frames).
   std::vector<std::vector<std::uint8_t>> images;
+  /// Called as each frame is painted, just before it is sent (the instant of "exposure").
+  std::function<void(std::uint64_t frame_id)> on_paint;
 };
 
 class FakeGvCamera {
@@ -152,6 +155,7 @@ class FakeGvCamera {
     const int y0 = arv_buffer_get_image_y(buffer);
     const std::size_t payload = static_cast<std::size_t>(w) * h * ARV_PIXEL_FORMAT_BIT_PER_PIXEL(format) / 8;
     auto* out = static_cast<std::uint8_t*>(const_cast<void*>(arv_buffer_get_data(buffer, nullptr)));
+    if (setup_.on_paint) setup_.on_paint(arv_buffer_get_frame_id(buffer));
     if (!setup_.images.empty()) {
       const bool fits = format == ARV_PIXEL_FORMAT_MONO_8 && w == setup_.sensor_width && h == setup_.sensor_height;
       if (fits) std::memcpy(out, setup_.images[arv_buffer_get_frame_id(buffer) % setup_.images.size()].data(), payload);

@@ -4,7 +4,11 @@
 
 #include <atomic>
 #include <filesystem>
+#include <mutex>
+#include <set>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "omniprof/capture_session.hpp"
 #include "omniprof/cloud_reader.hpp"
@@ -12,6 +16,7 @@
 #include "omniprof/errors.hpp"
 #include "omniprof/frame_queue.hpp"
 #include "omniprof/frame_source.hpp"
+#include "omniprof/sensor_config.hpp"
 
 namespace omniprof {
 namespace {
@@ -154,6 +159,74 @@ TEST(RunCapture, ACloudOfUnknownFormatFailsBeforeAnyFrame) {
   o.output = dir / "d";
   o.cloud = dir / "cloud.xyz";
   EXPECT_THROW(run_capture(*source, o), Error);
+  fs::remove_all(dir);
+}
+
+// The hooks the device layer uses (apps/omniprof/capture_*.cpp): live poses decide what
+// enters the cloud, and the lasers' switches bracket the source's acquisition.
+TEST(RunCapture, LivePosesDecideWhatEntersTheCloudAndHooksBracketAcquisition) {
+  const fs::path dir = fresh_dir("hooks");
+  auto source = open_source("sim:corridor?frames=6&buffers=2");
+  std::mutex mutex;
+  std::vector<std::string> events;
+  const auto log = [&](const std::string& e) {
+    const std::lock_guard lock(mutex);
+    events.push_back(e);
+  };
+  CaptureOptions o;
+  o.output = dir / "d";
+  o.cloud = dir / "cloud.ply";
+  o.acquisition_started = [&] { log("started"); };
+  o.acquisition_stopped = [&] { log("stopped"); };
+  o.pose_for_frame = [&](const FrameInfo& info) -> std::optional<Eigen::Isometry3d> {
+    log("pose " + std::to_string(info.index));
+    if (info.index % 2 == 1) return std::nullopt;  // flagged: no synchronised odometry
+    return Eigen::Isometry3d(Eigen::Translation3d(0.1 * static_cast<double>(info.index), 0, 0));
+  };
+  const CaptureStats s = run_capture(*source, o);
+  EXPECT_TRUE(s.error.empty()) << s.error;
+  EXPECT_EQ(s.profiles, 6U);
+  EXPECT_EQ(s.unposed, 3U);
+  const std::vector<std::string> expected = {"started", "pose 0", "pose 1", "pose 2", "pose 3", "pose 4", "pose 5",
+                                             "stopped"};
+  EXPECT_EQ(events, expected);
+  std::set<std::uint32_t> frames;
+  for (const CloudPoint& p : read_cloud(*o.cloud)) frames.insert(p.frame);
+  EXPECT_EQ(frames, (std::set<std::uint32_t>{0, 2, 4}));
+  fs::remove_all(dir);
+}
+
+/// A camera that is gone and never comes back.
+class LostSource final : public FrameSource {
+ public:
+  const SensorConfig& sensor() const override { return sensor_; }
+  void start() override {}
+  void stop() noexcept override {}
+  FetchResult next(std::chrono::milliseconds) override {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    return {FetchStatus::Lost, {}};
+  }
+  SourceCounters counters() const override { return {}; }
+  std::string describe() const override { return "lost:"; }
+
+ private:
+  SensorConfig sensor_ = default_sensor_config(64, 48);
+};
+
+TEST(RunCapture, ASourceLostBeyondTheLimitEndsWithAnErrorAndTheStopHook) {
+  const fs::path dir = fresh_dir("lost");
+  LostSource source;
+  bool stopped = false;
+  CaptureOptions o;
+  o.output = dir / "d";
+  o.max_lost_s = 0.05;
+  o.acquisition_stopped = [&] { stopped = true; };
+  const CaptureStats s = run_capture(source, o);
+  EXPECT_NE(s.error.find("lost"), std::string::npos) << s.error;
+  ASSERT_EQ(s.gaps.size(), 1U);
+  EXPECT_EQ(s.gaps[0].resumed_host_ns, 0);
+  EXPECT_TRUE(stopped);
+  EXPECT_TRUE(fs::exists(dir / "d" / "gaps.csv"));
   fs::remove_all(dir);
 }
 

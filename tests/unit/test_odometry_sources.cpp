@@ -17,6 +17,35 @@
 using namespace omniprof;
 using namespace std::chrono_literals;
 
+namespace {
+
+/// A raw pseudo-terminal pair: the encoder counter's end is `master`.
+struct Pty {
+  int master = -1;
+  int slave = -1;
+  std::string name;
+};
+
+Pty open_pty() {
+  termios raw{};
+  cfmakeraw(&raw);
+  Pty p;
+  std::array<char, 128> name{};
+  if (::openpty(&p.master, &p.slave, name.data(), &raw, nullptr) != 0) return {};
+  p.name = name.data();
+  return p;
+}
+
+/// An encoder counter on the pty's slave end, stamping on the host's clock.
+SerialEncoderConfig encoder_on(const Pty& pty, double mm_per_tick) {
+  SerialEncoderConfig encoder;
+  encoder.line.path = pty.name;
+  encoder.mm_per_tick = mm_per_tick;
+  return encoder;
+}
+
+}  // namespace
+
 TEST(EncoderLine, Parses) {
   EXPECT_EQ(parse_encoder_line("1234")->ticks, 1234);
   EXPECT_FALSE(parse_encoder_line("1234")->timestamp_ns.has_value());
@@ -31,15 +60,10 @@ TEST(EncoderLine, Parses) {
 }
 
 TEST(SerialEncoderSource, TicksBecomeDistanceAlongTheTrack) {
-  termios raw{};
-  cfmakeraw(&raw);
-  int master = -1;
-  int slave = -1;
-  std::array<char, 128> name{};
-  ASSERT_EQ(::openpty(&master, &slave, name.data(), &raw, nullptr), 0);
-  SerialEncoderConfig encoder;
-  encoder.line.path = name.data();
-  encoder.mm_per_tick = 0.5;
+  const Pty pty = open_pty();
+  ASSERT_GE(pty.master, 0);
+  const int master = pty.master;
+  SerialEncoderConfig encoder = encoder_on(pty, 0.5);
   encoder.axis = -Eigen::Vector3d::UnitY();
   OdometryConfig config;
   config.clock_mode = ClockMode::Host;
@@ -54,25 +78,19 @@ TEST(SerialEncoderSource, TicksBecomeDistanceAlongTheTrack) {
   EXPECT_NEAR(source.ticks_at(m.pose.translation()), 600.0, 1e-9);  // the frame's encoder count
   ::close(master);  // the counter is unplugged
   ASSERT_TRUE(source.wait_until([](const OdometryHealth& h) { return !h.connected && !h.last_error.empty(); }, 10s));
-  ::close(slave);
+  ::close(pty.slave);
 }
 
 // A frame newer than the newest sample waits (bounded) for the sample after it, which is
 // usually still in flight, and is counted once, however long it waited.
 TEST(SerialEncoderSource, MatchingWaitsForTheSampleAfterTheFrame) {
-  termios raw{};
-  cfmakeraw(&raw);
-  int master = -1;
-  int slave = -1;
-  std::array<char, 128> name{};
-  ASSERT_EQ(::openpty(&master, &slave, name.data(), &raw, nullptr), 0);
-  SerialEncoderConfig encoder;
-  encoder.line.path = name.data();
-  encoder.mm_per_tick = 1.0;
+  const Pty pty = open_pty();
+  ASSERT_GE(pty.master, 0);
   OdometryConfig config;
   config.clock_mode = ClockMode::Host;
   config.buffer.sync_threshold_ns = 2000;
-  SerialEncoderSource source(encoder, config);
+  SerialEncoderSource source(encoder_on(pty, 1.0), config);
+  const int master = pty.master;
   const std::string first = "1000,0\n2000,100\n";
   ASSERT_EQ(::write(master, first.data(), first.size()), static_cast<ssize_t>(first.size()));
   ASSERT_TRUE(source.wait_until([](const OdometryHealth& h) { return h.buffer.accepted == 2; }, 10s));
@@ -91,7 +109,7 @@ TEST(SerialEncoderSource, MatchingWaitsForTheSampleAfterTheFrame) {
   EXPECT_EQ(c.matched, 1u);
   EXPECT_EQ(c.unmatched, 2u);
   ::close(master);
-  ::close(slave);
+  ::close(pty.slave);
 }
 
 TEST(SerialEncoderSource, NeedsACalibration) {

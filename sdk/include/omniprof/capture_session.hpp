@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "omniprof/frame_source.hpp"
 #include "omniprof/image_format.hpp"
 #include "omniprof/pose.hpp"
@@ -49,6 +51,17 @@ struct CaptureOptions {
   std::optional<std::filesystem::path> cloud;  ///< point cloud to write (needs extraction)
   /// T_world_base samples for the cloud and odometry.csv; empty: identity (sensor frame + mount).
   std::vector<PoseSample> odometry;
+  /// Live odometry: T_world_base of a frame, or nullopt to flag it and keep it out of the
+  /// cloud (counted in `unposed`). Called on the processing thread in frame order (so only
+  /// with extraction); it may block briefly for odometry still in flight. Replaces `odometry`.
+  std::function<std::optional<Eigen::Isometry3d>(const FrameInfo&)> pose_for_frame;
+  /// Called just before the source starts (an exception from it ends the capture before
+  /// the source starts) and just after it stops: lasers on only while acquiring.
+  std::function<void()> acquisition_started;
+  std::function<void()> acquisition_stopped;
+  /// A source lost (FetchStatus::Lost) for longer than this ends the capture with `error`
+  /// set; 0: keep trying to reconnect until another limit ends the capture.
+  double max_lost_s = 0;
   const std::atomic<bool>* stop = nullptr;  ///< set (by a signal handler) to end cleanly
   /// Recorded frames that may wait for extraction (each holds a source buffer, so keep it
   /// below the source's buffer count); when full, taking frames waits.

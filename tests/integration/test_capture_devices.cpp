@@ -1,0 +1,373 @@
+// The instrument end to end (issue: lasers and live odometry in the capture app):
+// `omniprof capture` as a child process records the virtual sensor's corridor drive shown by
+// Aravis's GigE fake camera, with a CUBE laser simulated on a pseudo-terminal and the robot's
+// odometry streamed over TCP, all on 127.0.0.1 in this test's own network namespace
+// (support/netns_run.sh). The registered cloud must meet the corridor acceptance, and the
+// laser must be off at the end of every way the capture can end.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "fake_gv_camera.hpp"
+#include "laser_simulator.hpp"
+#include "omniprof/cloud_error.hpp"
+#include "omniprof/cloud_reader.hpp"
+#include "omniprof/dataset_reader.hpp"
+#include "omniprof/odometry.hpp"
+#include "omniprof/scene_truth.hpp"
+#include "omniprof/sim_source.hpp"
+#include "omniprof/virtual_sensor.hpp"
+
+extern char** environ;
+
+using namespace omniprof;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kSceneFrames = 8;
+
+std::int64_t now_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+/// The robot's controller: a TCP server sending T_world_base lines (docs/odometry.md) at
+/// 50 Hz and at once whenever the pose changes, each stamped with this host's clock when
+/// it was taken, so the stream is in strictly increasing time.
+class OdometryServer {
+ public:
+  OdometryServer() {
+    listener_ = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::bind(listener_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::listen(listener_, 2) != 0) {
+      throw std::runtime_error("cannot listen on 127.0.0.1");
+    }
+    socklen_t len = sizeof a;
+    ::getsockname(listener_, reinterpret_cast<sockaddr*>(&a), &len);
+    port_ = ntohs(a.sin_port);
+    thread_ = std::thread([this] { run(); });
+  }
+  ~OdometryServer() {
+    {
+      const std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    changed_.notify_all();
+    thread_.join();
+    ::close(listener_);
+  }
+  int port() const { return port_; }
+  /// The robot is at `pose` from now on (stop-and-go: it holds still between frames).
+  void set_pose(const Eigen::Isometry3d& pose) {
+    {
+      const std::lock_guard lock(mutex_);
+      pose_ = pose;
+      queue_.push_back(line(now_ns()));
+    }
+    changed_.notify_all();
+  }
+
+ private:
+  std::string line(std::int64_t t) const {  // under mutex_
+    const Eigen::Vector3d p = pose_.translation();
+    const Eigen::Quaterniond q(pose_.rotation());
+    char text[256];
+    std::snprintf(text, sizeof text, "%lld,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n", static_cast<long long>(t),
+                  p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z());
+    return text;
+  }
+  void run() {
+    for (;;) {
+      {
+        const std::lock_guard lock(mutex_);
+        if (stop_) return;
+      }
+      pollfd pfd{listener_, POLLIN, 0};
+      if (::poll(&pfd, 1, 100) <= 0) continue;
+      const int client = ::accept(listener_, nullptr, nullptr);
+      if (client < 0) continue;
+      bool up = true;
+      while (up) {
+        std::deque<std::string> out;
+        {
+          std::unique_lock lock(mutex_);
+          changed_.wait_for(lock, 20ms, [&] { return stop_ || !queue_.empty(); });
+          if (stop_) break;
+          if (queue_.empty()) queue_.push_back(line(now_ns()));
+          out.swap(queue_);
+        }
+        for (const std::string& l : out) {
+          if (::send(client, l.data(), l.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(l.size())) up = false;
+        }
+      }
+      ::close(client);
+    }
+  }
+
+  int listener_ = -1;
+  int port_ = 0;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  Eigen::Isometry3d pose_ = Eigen::Isometry3d::Identity();
+  std::deque<std::string> queue_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+struct Child {
+  pid_t pid = -1;
+};
+
+Child spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<std::string> copy = args;
+  std::vector<char*> argv;
+  for (std::string& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  Child c;
+  EXPECT_EQ(posix_spawnp(&c.pid, argv[0], &actions, nullptr, argv.data(), environ), 0) << argv[0];
+  posix_spawn_file_actions_destroy(&actions);
+  return c;
+}
+
+/// Exit status (or 128 + signal); -1 and the child killed when it outlives `limit`.
+int wait_exit(const Child& c, std::chrono::seconds limit = 90s) {
+  const auto until = std::chrono::steady_clock::now() + limit;
+  int status = 0;
+  while (::waitpid(c.pid, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > until) {
+      ::kill(c.pid, SIGKILL);
+      ::waitpid(c.pid, &status, 0);
+      return -1;
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::size_t frame_rows(const fs::path& dataset) {
+  std::ifstream in(dataset / "frames.csv");
+  std::size_t n = 0;
+  for (std::string l; std::getline(in, l);) ++n;
+  return n > 0 ? n - 1 : 0;
+}
+
+class CaptureDevices : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("omniprof_capture_devices_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    sim_.emplace(simulation_config_from_options("corridor", {{"frames", std::to_string(kSceneFrames)}}));
+    const SensorConfig& sensor = sim_->true_sensor();
+    test::FakeCameraSetup setup{OMNIPROF_TEST_DATA "/omniprof-fake-camera.xml", sensor.camera.width,
+                                sensor.camera.height};
+    for (std::size_t k = 0; k < sim_->frame_count(); ++k) {
+      setup.images.emplace_back(sim_->frame_bytes());
+      sim_->render(k, setup.images.back().data(), sensor.camera.width);
+    }
+    // The fake shows image (id % n) for frame id; the robot is at that frame's pose then.
+    setup.on_paint = [this](std::uint64_t id) { odometry_.set_pose(sim_->base_pose(id % kSceneFrames)); };
+    odometry_.set_pose(sim_->base_pose(1));  // the fresh camera's first frame id is 1
+    std::ofstream(dir_ / "truth.json") << sim_->truth_json();
+    save_sensor_config(sensor, dir_ / "sensor.json");  // the sensor the frames were rendered with
+    camera_.emplace(setup);
+  }
+  void TearDown() override {
+    camera_.reset();
+    fs::remove_all(dir_);
+  }
+
+  std::vector<std::string> capture_args(const std::vector<std::string>& extra) const {
+    const SensorConfig& s = sim_->true_sensor();
+    std::vector<std::string> a = {
+        OMNIPROF_CLI, "capture",
+        "aravis:127.0.0.1?packet_socket=false&packet_size=8192&width=" + std::to_string(s.camera.width) +
+            "&height=" + std::to_string(s.camera.height) +
+            "&reconnect_min_ms=5000&reconnect_max_ms=5000",  // a lost camera: no reconnection before --lost-timeout
+        "--config", (dir_ / "sensor.json").string(), "--mode", "software", "--rate", "5", "--output",
+        (dir_ / "d").string(), "--laser", "serial:" + laser_.slave_path() + "?protocol=cube", "--odometry",
+        "tcp://127.0.0.1:" + std::to_string(odometry_.port()) + "?sync_ms=60", "--lost-timeout", "1", "--json"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  }
+
+  Child start(const std::vector<std::string>& args) { return spawn(args, dir_ / "out.json", dir_ / "err.txt"); }
+
+  /// Blocks until the child recorded `frames` frames with the laser on.
+  void wait_recording(std::size_t frames) {
+    const auto until = std::chrono::steady_clock::now() + 60s;
+    while (std::chrono::steady_clock::now() < until && !(laser_.emission() && frame_rows(dir_ / "d") >= frames)) {
+      std::this_thread::sleep_for(20ms);
+    }
+    ASSERT_TRUE(laser_.emission()) << "the laser never came on: " << read_text(dir_ / "err.txt");
+    ASSERT_GE(frame_rows(dir_ / "d"), frames) << read_text(dir_ / "err.txt");
+  }
+
+  nlohmann::json output() const {
+    const std::string text = read_text(dir_ / "out.json");
+    EXPECT_FALSE(text.empty()) << "no JSON on stdout; stderr: " << read_text(dir_ / "err.txt");
+    return text.empty() ? nlohmann::json::object() : nlohmann::json::parse(text);
+  }
+
+  /// The laser is off now, it was switched on, and the last emission command was off.
+  void expect_laser_off(const char* path) {
+    SCOPED_TRACE(path);
+    EXPECT_FALSE(laser_.emission());
+    const std::vector<std::string> c = laser_.commands();
+    EXPECT_NE(std::find(c.begin(), c.end(), "L=1"), c.end()) << "never switched on";
+    const auto last = std::find_if(c.rbegin(), c.rend(), [](const std::string& s) { return s.starts_with("L="); });
+    ASSERT_NE(last, c.rend());
+    EXPECT_EQ(*last, "L=0");
+    // The dataset says so too (lasers.json: the identity, and the last event off and confirmed).
+    const nlohmann::json lasers = nlohmann::json::parse(read_text(dir_ / "d" / "lasers.json"));
+    ASSERT_EQ(lasers["lasers"].size(), 1u);
+    EXPECT_FALSE(lasers["lasers"][0]["serial"].get<std::string>().empty());
+    ASSERT_FALSE(lasers["events"].empty());
+    EXPECT_EQ(lasers["events"].front()["state"], "on");
+    EXPECT_EQ(lasers["events"].back()["state"], "off");
+    EXPECT_TRUE(lasers["events"].back()["confirmed"].get<bool>());
+  }
+
+  /// Mid-recording `signal`: exit 0, stopped, the laser switched off by the signal watcher.
+  void stops_cleanly_on(int signal, const std::string& name) {
+    const Child c = start(capture_args({"--duration", "60"}));
+    wait_recording(2);
+    ::kill(c.pid, signal);
+    ASSERT_EQ(wait_exit(c), 0) << read_text(dir_ / "err.txt");
+    EXPECT_TRUE(output()["stopped"].get<bool>());
+    expect_laser_off(name.c_str());
+    const nlohmann::json lasers = nlohmann::json::parse(read_text(dir_ / "d/lasers.json"));
+    bool by_signal = false;
+    for (const auto& ev : lasers["events"]) by_signal = by_signal || ev["cause"] == name;
+    EXPECT_TRUE(by_signal) << "the signal watcher did not switch the laser off";
+  }
+
+  fs::path dir_;
+  std::optional<VirtualSensor> sim_;
+  omniprof::testing::LaserSimulator laser_{omniprof::testing::LaserDialect::Cube};
+  OdometryServer odometry_;
+  std::optional<test::FakeGvCamera> camera_;
+};
+
+}  // namespace
+
+TEST_F(CaptureDevices, RegisteredCloudMeetsTheCorridorAcceptanceAndTheLaserEndsOff) {
+  const Child c = start(capture_args({"--frames", std::to_string(kSceneFrames), "--cloud", (dir_ / "d/cloud.ply").string()}));
+  ASSERT_EQ(wait_exit(c), 0) << read_text(dir_ / "err.txt");
+  const nlohmann::json out = output();
+  EXPECT_EQ(out["frames"], kSceneFrames);
+  EXPECT_EQ(out["profiles"], kSceneFrames);
+  EXPECT_EQ(out["unposed"], 0) << "frames not matched to odometry";
+  EXPECT_EQ(out["odometry"]["matched"], kSceneFrames);
+  EXPECT_EQ(out["odometry"]["unmatched"], 0);
+  EXPECT_GT(out["odometry"]["samples"].get<int>(), kSceneFrames);
+  EXPECT_FALSE(out["laser"]["on"].get<bool>());
+  EXPECT_TRUE(out["laser"]["off_confirmed"].get<bool>());
+  EXPECT_NE(read_text(dir_ / "err.txt").find("laser ON 1/1"), std::string::npos) << "no laser state in the progress line";
+  expect_laser_off("normal end");
+
+  // Frame ids 1..n show images 1..n-1, 0: each frame of the drive once, at its true pose.
+  DatasetReader recorded(dir_ / "d");
+  ASSERT_EQ(recorded.size(), static_cast<std::size_t>(kSceneFrames));
+  std::vector<bool> complete(kSceneFrames, false);
+  for (std::size_t k = 0; k < recorded.size(); ++k) {
+    complete[recorded.info(k).index % kSceneFrames] = recorded.info(k).status == FrameStatus::Ok;
+  }
+  std::vector<CloudPoint> points;
+  std::vector<std::size_t> per_frame(kSceneFrames, 0);
+  for (CloudPoint p : read_cloud(dir_ / "d/cloud.ply")) {
+    p.frame %= kSceneFrames;
+    if (!complete[p.frame]) continue;  // loopback may lose packets of a 4 MB frame
+    ++per_frame[p.frame];
+    points.push_back(p);
+  }
+  ASSERT_GE(std::count(complete.begin(), complete.end(), true), kSceneFrames / 2);
+  const SceneTruth truth = SceneTruth::load(dir_ / "truth.json");
+  const CloudError e = evaluate_cloud(points, truth);
+  EXPECT_LE(e.rms, 0.2e-3);
+  EXPECT_LE(e.p99, 1e-3);
+  for (int k = 0; k < kSceneFrames; ++k) {
+    if (!complete[k]) continue;
+    EXPECT_GE(static_cast<double>(per_frame[k]), 0.99 * truth.frames()[k].rays_visible) << "coverage of frame " << k;
+  }
+
+  // The odometry used: odometry.csv (one pose per matched frame, at its timestamp_ns) and
+  // every frame's match in frame_poses.csv.
+  const std::vector<PoseSample> used = read_odometry_csv(dir_ / "d/odometry.csv");
+  ASSERT_EQ(used.size(), static_cast<std::size_t>(kSceneFrames));
+  for (std::size_t k = 0; k < recorded.size(); ++k) {
+    EXPECT_EQ(used[k].timestamp_ns, recorded.info(k).device_timestamp_ns);
+    const Eigen::Isometry3d expected = sim_->base_pose(recorded.info(k).index % kSceneFrames);
+    EXPECT_LT((used[k].position - expected.translation()).norm(), 1e-9) << "frame " << k;
+  }
+  const std::string table = read_text(dir_ / "d/frame_poses.csv");
+  EXPECT_EQ(table.rfind("index,timestamp_ns,host_timestamp_ns,odometry,", 0), 0u);
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), kSceneFrames + 1);
+  EXPECT_EQ(table.find("unsynchronised"), std::string::npos);
+}
+
+TEST_F(CaptureDevices, SigintStopsCleanlyWithTheLaserOff) { stops_cleanly_on(SIGINT, "SIGINT"); }
+
+TEST_F(CaptureDevices, SigtermStopsCleanlyWithTheLaserOff) { stops_cleanly_on(SIGTERM, "SIGTERM"); }
+
+// RLIMIT_FSIZE stands in for a full disk: frames.raw (4 MB a frame) reaches 6 MB on the
+// second frame; the small files that say what happened still fit.
+TEST_F(CaptureDevices, DiskFullEndsWithAnErrorAndTheLaserOff) {
+  std::vector<std::string> args = capture_args({"--duration", "60"});
+  args.insert(args.begin(), {"prlimit", "--fsize=6000000"});
+  const Child c = start(args);
+  EXPECT_EQ(wait_exit(c), 1) << read_text(dir_ / "err.txt");
+  const nlohmann::json out = output();
+  ASSERT_TRUE(out.contains("error"));
+  EXPECT_GE(out["frames"].get<int>(), 1);
+  EXPECT_NE(read_text(dir_ / "err.txt").find("intact"), std::string::npos);
+  expect_laser_off("disk full");
+}
+
+// The camera powered off mid-capture and never back: the capture gives up after
+// --lost-timeout, with an error, and the laser off.
+TEST_F(CaptureDevices, CameraLostForGoodEndsWithAnErrorAndTheLaserOff) {
+  const Child c = start(capture_args({"--duration", "60"}));
+  wait_recording(2);
+  camera_->stop();
+  EXPECT_EQ(wait_exit(c), 1) << read_text(dir_ / "err.txt");
+  const nlohmann::json out = output();
+  ASSERT_TRUE(out.contains("error"));
+  EXPECT_NE(out["error"].get<std::string>().find("lost"), std::string::npos) << out.dump();
+  EXPECT_GE(out["gaps"].size(), 1u);
+  expect_laser_off("camera lost");
+}
