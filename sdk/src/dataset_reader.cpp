@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <unordered_set>
 #include <fmt/format.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -151,6 +152,30 @@ DatasetReader::DatasetReader(fs::path dir, DatasetReaderOptions options) : dir_(
   if (infos_.empty()) {
     throw FormatError("dataset " + dir_.string() + " holds no frames (no images in frames/, no frames.raw)");
   }
+  if (fs::exists(dir_ / "frame_poses.csv")) read_frame_poses();
+}
+
+// frame_poses.csv of a capture with live odometry: only the frames matched then are posed.
+void DatasetReader::read_frame_poses() {
+  detail::CsvReader csv(dir_ / "frame_poses.csv");
+  std::vector<std::string_view> f;
+  if (!csv.next(f) || f.size() < 4 || f[0] != "index" || f[3] != "odometry") {
+    csv.fail("header must start with index,timestamp_ns,host_timestamp_ns,odometry");
+  }
+  const std::size_t columns = f.size();
+  std::unordered_set<std::uint64_t> matched;
+  while (csv.next(f)) {
+    if (f.size() != columns) csv.fail(fmt::format("expected {} fields like the header, got {}", columns, f.size()));
+    const auto index = csv.integer(f[0], "index");
+    if (index < 0) csv.fail("index must not be negative");
+    if (f[3] == "matched") {
+      matched.insert(static_cast<std::uint64_t>(index));
+    } else if (f[3] != "unsynchronised" && f[3] != "not_yet" && f[3] != "too_old") {
+      csv.fail("odometry '" + std::string(f[3]) + "' is not matched, unsynchronised, not_yet or too_old");
+    }
+  }
+  pose_flagged_.resize(infos_.size());
+  for (std::size_t k = 0; k < infos_.size(); ++k) pose_flagged_[k] = matched.count(infos_[k].index) == 0;
 }
 
 DatasetReader::~DatasetReader() = default;

@@ -93,7 +93,9 @@ class Pipeline {
         slot->skipped = false;
         slot->incomplete = info.status != FrameStatus::Ok;
         Eigen::Isometry3d world_base = Eigen::Isometry3d::Identity();
-        if (!odometry.empty()) {
+        if (reader_.pose_flagged(k)) {
+          slot->skipped = true;  // the live odometry had no synchronised pose for it
+        } else if (!odometry.empty()) {
           const auto pose = pose_at(odometry, info.device_timestamp_ns);
           slot->skipped = !pose.has_value();
           if (pose) world_base = *pose;

@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -82,6 +83,11 @@ class OdometryServer {
     ::close(listener_);
   }
   int port() const { return port_; }
+  /// A stalled link: nothing is sent (and what would have been is lost) while paused.
+  void pause(bool paused) {
+    const std::lock_guard lock(mutex_);
+    paused_ = paused;
+  }
   /// The robot is at `pose` from now on (stop-and-go: it holds still between frames).
   void set_pose(const Eigen::Isometry3d& pose) {
     {
@@ -120,6 +126,7 @@ class OdometryServer {
           if (stop_) break;
           if (queue_.empty()) queue_.push_back(line(now_ns()));
           out.swap(queue_);
+          if (paused_) out.clear();
         }
         for (const std::string& l : out) {
           if (::send(client, l.data(), l.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(l.size())) up = false;
@@ -136,6 +143,7 @@ class OdometryServer {
   Eigen::Isometry3d pose_ = Eigen::Isometry3d::Identity();
   std::deque<std::string> queue_;
   bool stop_ = false;
+  bool paused_ = false;
   std::thread thread_;
 };
 
@@ -338,6 +346,45 @@ TEST_F(CaptureDevices, RegisteredCloudMeetsTheCorridorAcceptanceAndTheLaserEndsO
   EXPECT_EQ(table.rfind("index,timestamp_ns,host_timestamp_ns,odometry,", 0), 0u);
   EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), kSceneFrames + 1);
   EXPECT_EQ(table.find("unsynchronised"), std::string::npos);
+
+  // Processed again afterwards, the dataset gives the live cloud: same poses, no frame skipped.
+  const Child again = spawn({OMNIPROF_CLI, "process", (dir_ / "d").string(), "--output", (dir_ / "again.ply").string(),
+                             "--json"},
+                            dir_ / "process.json", dir_ / "process.txt");
+  ASSERT_EQ(wait_exit(again), 0) << read_text(dir_ / "process.txt");
+  const nlohmann::json processed = nlohmann::json::parse(read_text(dir_ / "process.json"));
+  EXPECT_EQ(processed["skipped_frames"], 0);
+  EXPECT_EQ(processed["points"], out["points"]);
+}
+
+// The odometry link stalls for a second mid-capture: the frames taken meanwhile are flagged
+// (frame_poses.csv), counted and kept out of the cloud; the others are matched as before.
+TEST_F(CaptureDevices, FramesDuringAnOdometryStallAreFlaggedNotMerged) {
+  const Child c = start(capture_args({"--frames", "10", "--cloud", (dir_ / "d/cloud.ply").string()}));
+  wait_recording(2);
+  odometry_.pause(true);
+  std::this_thread::sleep_for(1s);
+  odometry_.pause(false);
+  ASSERT_EQ(wait_exit(c), 0) << read_text(dir_ / "err.txt");
+  const nlohmann::json out = output();
+  EXPECT_GE(out["unposed"].get<int>(), 2) << out.dump();
+  EXPECT_EQ(out["odometry"]["unmatched"], out["unposed"]);
+  EXPECT_GE(out["odometry"]["gaps"].get<int>(), 1);
+  EXPECT_GE(out["odometry"]["matched"].get<int>(), 4);
+
+  std::set<std::uint64_t> flagged;
+  std::ifstream table(dir_ / "d/frame_poses.csv");
+  std::string row;
+  std::getline(table, row);
+  while (std::getline(table, row)) {
+    const auto comma = row.find(',');
+    if (row.find(",matched,") == std::string::npos) flagged.insert(std::stoull(row.substr(0, comma)));
+  }
+  EXPECT_EQ(flagged.size(), out["unposed"].get<std::size_t>());
+  for (const CloudPoint& p : read_cloud(dir_ / "d/cloud.ply")) {
+    ASSERT_EQ(flagged.count(p.frame), 0u) << "frame " << p.frame << " was flagged but is in the cloud";
+  }
+  expect_laser_off("normal end after a stall");
 }
 
 TEST_F(CaptureDevices, SigintStopsCleanlyWithTheLaserOff) { stops_cleanly_on(SIGINT, "SIGINT"); }

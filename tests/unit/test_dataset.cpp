@@ -183,6 +183,27 @@ TEST(DatasetReader, MalformedFramesCsvRowNamesFileAndLine) {
   EXPECT_THAT(error_of([&] { DatasetReader r(tmp.path()); }), HasSubstr("frames.csv:2: expected 2 fields"));
 }
 
+// frame_poses.csv of a live-odometry capture: frames not matched then have no pose.
+TEST(DatasetReader, FramesTheLiveOdometryFlaggedHaveNoPose) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Png, 8, 3);  // indices 10, 12, 14
+  {
+    DatasetReader plain(tmp.path());
+    EXPECT_FALSE(plain.pose_flagged(0));
+  }
+  const std::string header = "index,timestamp_ns,host_timestamp_ns,odometry,before_ns,after_ns,x,y,z,qw,qx,qy,qz,encoder_ticks\n";
+  write_text(tmp.path() / "frame_poses.csv", header + "10,1000000,5000000,matched,1,2,0,0,0,1,0,0,0,\n"
+                                                      "12,2000000,10000000,unsynchronised,90,2,,,,,,,,\n");
+  DatasetReader reader(tmp.path());
+  EXPECT_FALSE(reader.pose_flagged(0));
+  EXPECT_TRUE(reader.pose_flagged(1));
+  EXPECT_TRUE(reader.pose_flagged(2));  // no row: never matched
+  write_text(tmp.path() / "frame_poses.csv", header + "10,1000000,5000000,maybe,1,2,,,,,,,,\n");
+  EXPECT_THAT(error_of([&] { DatasetReader r(tmp.path()); }), HasSubstr("frame_poses.csv:2: odometry 'maybe'"));
+  write_text(tmp.path() / "frame_poses.csv", "index,odometry\n");
+  EXPECT_THAT(error_of([&] { DatasetReader r(tmp.path()); }), HasSubstr("frame_poses.csv:1: header"));
+}
+
 TEST(DatasetReader, TruncatedImageIsAFormatErrorNamingTheFile) {
   TempDir tmp;
   write_dataset(tmp.path(), ImageFormat::Png, 8, 2);

@@ -52,6 +52,9 @@ class DatasetReader final : public FrameSource, private FrameBufferOwner {
   /// T_world_base samples from odometry.csv; empty when the dataset has none.
   const std::vector<PoseSample>& odometry() const { return odometry_; }
   bool raw_container() const { return raw_ != nullptr; }
+  /// True for a frame the live odometry did not match during capture (frame_poses.csv,
+  /// docs/formats.md): it has no pose, whatever odometry.csv interpolates around it.
+  bool pose_flagged(std::size_t k) const { return !pose_flagged_.empty() && pose_flagged_[k]; }
   /// Images in frames/ beyond the last frames.csv row (a recording cut between
   /// an image and its row), or the damaged tail of frames.raw in bytes.
   std::uint64_t ignored_tail() const { return ignored_tail_; }
@@ -71,6 +74,7 @@ class DatasetReader final : public FrameSource, private FrameBufferOwner {
 
  private:
   void release(void* buffer) noexcept override;
+  void read_frame_poses();
 
   std::filesystem::path dir_;
   SensorConfig sensor_;
@@ -79,6 +83,7 @@ class DatasetReader final : public FrameSource, private FrameBufferOwner {
   std::vector<std::filesystem::path> images_;  // empty for the raw layout
   std::unique_ptr<RawFrameReader> raw_;
   std::vector<PoseSample> odometry_;
+  std::vector<bool> pose_flagged_;  // empty without frame_poses.csv
   std::uint64_t ignored_tail_ = 0;
 
   std::size_t cursor_ = 0;
