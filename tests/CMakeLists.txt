@@ -162,16 +162,10 @@ omniprof_fake_camera_test(test_aravis_fake 120)
 omniprof_fake_camera_test(test_camera_line_laser 120 omniprof::laser)
 omniprof_fake_camera_test(test_capture_fake 180)
 
-add_executable(test_capture_devices integration/test_capture_devices.cpp)
-omniprof_program_settings(test_capture_devices)
-target_link_libraries(test_capture_devices PRIVATE omniprof::sdk omniprof_test_support PkgConfig::ARAVIS
-                      nlohmann_json::nlohmann_json GTest::gtest_main)
-target_compile_definitions(test_capture_devices PRIVATE OMNIPROF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-                           OMNIPROF_CLI="$<TARGET_FILE:omniprof>")
+# The whole instrument: `omniprof capture` with the fake camera, a pty laser and TCP odometry.
+omniprof_fake_camera_test(test_capture_devices 240 omniprof_test_support nlohmann_json::nlohmann_json)
+target_compile_definitions(test_capture_devices PRIVATE OMNIPROF_CLI="$<TARGET_FILE:omniprof>")
 add_dependencies(test_capture_devices omniprof)
-set_target_properties(test_capture_devices PROPERTIES
-  CROSSCOMPILING_EMULATOR "sh;${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh")
-gtest_discover_tests(test_capture_devices DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cli;integration" TIMEOUT 240)
 
 add_executable(omniprof_fake_camera support/fake_camera_main.cpp)
 omniprof_program_settings(omniprof_fake_camera)
