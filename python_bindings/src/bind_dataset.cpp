@@ -30,12 +30,12 @@ std::vector<PoseSample> samples_from(const py::object& rows) {
 }  // namespace
 
 void bind_dataset(py::module_& m) {
-  py::class_<DatasetReader, FrameSource>(m, "DatasetReader", R"(A recorded dataset: random access and replay.
+  py::class_<DatasetReader, FrameSource, SourceHolder<DatasetReader>>(m, "DatasetReader", R"(A recorded dataset: random access and replay.
 
 len(reader) frames; reader.read(k) decodes frame k into a new numpy array;
 iterating gives zero-copy Frames in order.)")
       .def(py::init([](const std::filesystem::path& dir, std::optional<std::filesystem::path> sensor) {
-             return std::make_unique<DatasetReader>(dir, DatasetReaderOptions{sensor});
+             return SourceHolder<DatasetReader>(new DatasetReader(dir, DatasetReaderOptions{sensor}));
            }),
            py::arg("path"), py::arg("sensor") = py::none())
       .def("__len__", &DatasetReader::size)

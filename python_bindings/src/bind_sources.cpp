@@ -38,6 +38,15 @@ std::optional<FetchResult> fetch(FrameSource& source, double timeout_s) {
 
 }  // namespace
 
+void ReleaseGilDelete::operator()(FrameSource* source) const noexcept {
+  if (PyGILState_Check() == 0) {
+    delete source;
+    return;
+  }
+  py::gil_scoped_release release;
+  delete source;
+}
+
 void bind_sources(py::module_& m) {
   py::class_<Frame, std::unique_ptr<Frame>>(m, "Frame", R"(One camera frame.
 
@@ -59,7 +68,7 @@ the frame keeps its source, alive.)")
                std::to_string(f.view().height) + ">";
       });
 
-  py::class_<FrameSource>(m, "Source", R"(A pull-based frame source opened by URI: `replay:DATASET`,
+  py::class_<FrameSource, SourceHolder<FrameSource>>(m, "Source", R"(A pull-based frame source opened by URI: `replay:DATASET`,
 `sim:SCENE?...`, `aravis:ADDRESS`.
 
 Iterate it (`for frame in source`) or call next(timeout). As a context manager it
@@ -136,7 +145,7 @@ starts acquisition on entry and stops it on exit. Blocking waits release the GIL
       [](const std::string& uri, const std::map<std::string, std::string>& options) {
         // A bare folder is a dataset to replay.
         const bool bare_dir = uri.find(':') == std::string::npos && std::filesystem::is_directory(uri);
-        return open_source(bare_dir ? "replay:" + uri : uri, options);
+        return SourceHolder<FrameSource>(open_source(bare_dir ? "replay:" + uri : uri, options).release());
       },
       py::arg("uri"), py::arg("options") = std::map<std::string, std::string>{},
       R"(Opens a frame source: "replay:DATASET" (or just a dataset folder), "sim:SCENE?key=value",

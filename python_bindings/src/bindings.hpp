@@ -2,9 +2,24 @@
 // One bind function per area; module.cpp calls them in order.
 #include <pybind11/pybind11.h>
 
+#include <memory>
+
+namespace omniprof {
+class FrameSource;
+}
+
 namespace omniprof::python {
 
 namespace py = pybind11;
+
+/// Deletes a source with the GIL released: closing a camera that has vanished waits
+/// out its control timeouts (seconds), which must not stop every Python thread.
+struct ReleaseGilDelete {
+  void operator()(FrameSource* source) const noexcept;
+};
+/// The holder of every Source class.
+template <typename T>
+using SourceHolder = std::unique_ptr<T, ReleaseGilDelete>;
 
 void bind_errors(py::module_& m);
 void bind_sensor(py::module_& m);

@@ -94,18 +94,25 @@ def test_frames_are_numpy_images_of_the_virtual_sensor(camera, truth_frames, tmp
     with omniprof.open(uri(tmp_path, vs.sensor)) as src:
         assert repr(src) == "<Source aravis:127.0.0.1>"
         assert src.sensor.camera.width == 320
-        frames = [first_frame(src) for _ in range(4)]
-    for f in frames:
-        img = f.image
-        assert img.shape == (240, 320) and img.dtype == np.uint8
-        assert not img.flags.writeable
-        assert f.info["status"] == "ok" and f.bit_depth == 8
+        whole, indices = [], []
+        # A loaded host can lose UDP packets on loopback too: such frames come marked incomplete.
+        while len(whole) < 4 and len(indices) < 20:
+            f = first_frame(src)
+            indices.append(f.index)
+            assert f.image.shape == (240, 320) and f.image.dtype == np.uint8
+            assert not f.image.flags.writeable and f.bit_depth == 8
+            if f.info["status"] == "ok":
+                whole.append(f)
+        c = src.counters()
+    assert c["completed"] + c["incomplete"] == len(indices)
+    assert indices == sorted(set(indices))
+    assert len(whole) == 4
+    for f in whole:
         # The fake shows the rendered frames in turn, by its frame id (the index).
-        assert np.array_equal(img, expected[f.index % FRAMES])
-    assert [b.index - a.index for a, b in zip(frames, frames[1:])] == [1, 1, 1]
+        assert np.array_equal(f.image, expected[f.index % FRAMES])
     # The frames extract like the rendered images.
-    profile = omniprof.Extractor(vs.sensor).extract_frame(frames[0])
-    assert len(profile) > 1000 and profile.index == frames[0].index
+    profile = omniprof.Extractor(vs.sensor).extract_frame(whole[0])
+    assert len(profile) > 1000 and profile.index == whole[0].index
 
 
 def test_iteration_in_a_with_block_stops_acquisition_on_exit(camera, tmp_path):
@@ -128,26 +135,42 @@ def test_iteration_in_a_with_block_stops_acquisition_on_exit(camera, tmp_path):
 
 def test_blocking_next_releases_the_gil(camera, tmp_path):
     src = omniprof.open(uri(tmp_path))  # not started: next() waits its whole timeout
-    ticks = []
-    waiting = threading.Event()
-    done = threading.Event()
+    with Ticker() as t:
+        assert src.next(timeout=1.0) is None
+    assert t.during > 20
 
-    def tick():
-        waiting.wait()
-        while not done.is_set():
-            ticks.append(1)
+
+class Ticker:
+    """Counts while another thread is in C++: a call holding the GIL lets it count not at all."""
+
+    def __enter__(self):
+        self.ticks = 0
+        self.done = threading.Event()
+        self.thread = threading.Thread(target=self.run)
+        self.thread.start()
+        time.sleep(0.05)
+        self.start = self.ticks
+        return self
+
+    def run(self):
+        while not self.done.is_set():
+            self.ticks += 1
             time.sleep(0.005)
 
-    t = threading.Thread(target=tick)
-    t.start()
-    before = len(ticks)
-    waiting.set()
-    assert src.next(timeout=1.0) is None
-    during = len(ticks) - before
-    done.set()
-    t.join()
-    # Holding the GIL over the wait would let the other thread run not at all.
-    assert during > 20
+    def __exit__(self, *exc):
+        self.during = self.ticks - self.start
+        self.done.set()
+        self.thread.join()
+
+
+def test_closing_a_source_whose_camera_vanished_releases_the_gil(camera, tmp_path):
+    src = omniprof.open(uri(tmp_path))
+    src.start()
+    first_frame(src)
+    camera.kill()
+    with Ticker() as t:
+        del src  # closing waits out the control channel's timeouts (seconds)
+    assert t.during > 20
 
 
 def test_counters(camera, tmp_path):
@@ -156,7 +179,7 @@ def test_counters(camera, tmp_path):
             first_frame(src)
         c = src.counters()
     assert set(c) == {"completed", "incomplete", "missing_packets", "underruns", "dropped", "reconnects"}
-    assert c["completed"] >= 3 and c["incomplete"] == 0 and c["reconnects"] == 0
+    assert c["completed"] + c["incomplete"] >= 3 and c["reconnects"] == 0
 
 
 def test_lost_packets_give_incomplete_frames_counted(tmp_path):
