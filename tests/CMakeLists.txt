@@ -72,6 +72,10 @@ add_test(NAME cli_process COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omni
          -DMAKE_DATASET=$<TARGET_FILE:make_test_dataset>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_process -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/process.cmake)
 set_tests_properties(cli_process PROPERTIES LABELS cli)
+add_test(NAME cli_arg_order COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
+         -DMAKE_DATASET=$<TARGET_FILE:make_test_dataset>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_arg_order -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/arg_order.cmake)
+set_tests_properties(cli_arg_order PROPERTIES LABELS cli)
 add_test(NAME cli_corridor COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_corridor -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/corridor.cmake)
 set_tests_properties(cli_corridor PROPERTIES LABELS cli)

@@ -237,10 +237,13 @@ void register_capture(CLI::App& app, Action& action) {
   cmd->add_option("--format", a->format, "Frame storage: raw (frames.raw, fastest), png, pgm or tiff")
       ->capture_default_str();
   cmd->add_option("--cloud", a->cloud, "Also write the point cloud (.obj, .ply or .pcd)");
-  cmd->add_option("--set", a->sets, "Source option KEY=VALUE (repeatable), overriding the config file");
+  // Repeatable options take one value per occurrence, so a SOURCE after them stays SOURCE.
+  cmd->add_option("--set", a->sets, "Source option KEY=VALUE (repeatable), overriding the config file")
+      ->allow_extra_args(false);
   cmd->add_option("--laser", a->lasers,
                   "Laser switched on only while acquiring (repeatable: several act as one group): "
-                  "serial:/dev/ttyUSB0?protocol=cube|obis, usb:VID:PID[?line=N], camera-line:Line2[?mode=level]");
+                  "serial:/dev/ttyUSB0?protocol=cube|obis, usb:VID:PID[?line=N], camera-line:Line2[?mode=level]")
+      ->allow_extra_args(false);
   cmd->add_option("--odometry", a->odometry,
                   "Live odometry the frames are matched to: tcp://HOST:PORT, udp://[ADDR]:PORT, "
                   "serial:DEV?mm_per_tick=M (encoder), csv:FILE; options sync_ms (T_s), clock, format");

@@ -82,7 +82,8 @@ void register_process(CLI::App& app, Action& action) {
   cmd->add_option("--output,-o", args->outputs,
                   "Point-cloud file; the extension picks the format (repeat for several)")
       ->required()
-      ->take_all();
+      ->take_all()
+      ->allow_extra_args(false);  // one file per --output, so a DATASET after it stays DATASET
   cmd->add_option("--sensor", args->sensor, "Sensor file to use instead of DATASET/sensor.json");
   auto* sigma = cmd->add_option("--max-range-sigma", args->max_range_sigma,
                                 "Drop points whose predicted 1-sigma range error exceeds this, metres");
