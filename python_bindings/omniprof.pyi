@@ -293,6 +293,8 @@ class AlignmentAdvice:
     square: bool
     text: str
 
+def write_mirror_overlay(image: npt.NDArray[Any], rim: Ellipse, png: str | os.PathLike[str],
+                         bit_depth: int = 0) -> None: ...
 def alignment_advice(ellipse: Ellipse, width: int, height: int, center_px: float = 0.5,
                      eccentricity: float = 0.02) -> AlignmentAdvice: ...
 

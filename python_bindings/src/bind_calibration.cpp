@@ -11,6 +11,7 @@
 #include "omniprof/calibration/board_measurement.hpp"
 #include "omniprof/calibration/ellipse.hpp"
 #include "omniprof/calibration/mirror_center.hpp"
+#include "omniprof/calibration/overlay.hpp"
 #include "omniprof/calibration/param_estimation.hpp"
 #include "omniprof/calibration/target_edges.hpp"
 #include "omniprof/calibration/target_observations.hpp"
@@ -327,6 +328,18 @@ was usable. Set the sensor file's mirror.center to result().ellipse.center.)")
       py::arg("eccentricity") = 0.02,
       "Offset from the image centre ((width-1)/2, (height-1)/2), tilt and the advice line; centred within "
       "center_px pixels, square below `eccentricity`.");
+
+  m.def(
+      "write_mirror_overlay",
+      [](const py::array& image, const Ellipse& rim, const std::filesystem::path& png, int bit_depth) {
+        py::array scratch;
+        const FrameView view = image_view(image, bit_depth, scratch);
+        py::gil_scoped_release release;
+        write_mirror_overlay(view, rim, png);
+      },
+      py::arg("image"), py::arg("rim"), py::arg("png"), py::arg("bit_depth") = 0,
+      "Writes the image with the fitted rim (green), its centre (red cross) and the image centre (blue cross) "
+      "as a PNG, atomically; IoError when it cannot.");
 
   // --- target segment ends --------------------------------------------------------
   py::class_<EdgeSettings>(m, "EdgeSettings", R"(How the target's segment ends are found (docs/calibration.md).

@@ -73,6 +73,17 @@ def test_mirror_centre_over_frames_matches_truth(mirror):
     assert omniprof.alignment_advice(r.ellipse, 2320, 1728, center_px=5, eccentricity=0.03).centred
 
 
+def test_mirror_overlay_png(mirror, tmp_path):
+    _, frames = mirror
+    rim = omniprof.fit_mirror(frames[0]).ellipse
+    omniprof.write_mirror_overlay(frames[0], rim, tmp_path / "rim.png")
+    data = (tmp_path / "rim.png").read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
+    assert [p.name for p in tmp_path.iterdir()] == ["rim.png"]  # written atomically, nothing left over
+    with pytest.raises(omniprof.IoError):
+        omniprof.write_mirror_overlay(frames[0], rim, tmp_path / "missing" / "rim.png")
+
+
 def test_fit_mirror_reads_strided_views_and_16_bit_images(mirror):
     _, frames = mirror
     img = frames[0]
