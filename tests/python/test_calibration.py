@@ -58,6 +58,7 @@ def test_mirror_centre_over_frames_matches_truth(mirror):
         assert fit.boundary_points > 1000 and fit.rms_residual < 0.1
     r = cal.result()
     assert r.frames_used == len(frames) and r.rejected == []
+    assert 0 <= r.minor_std < 0.05 and 0 <= r.eccentricity_std < 1e-3 and 0 <= r.angle_std_deg < 1
     assert np.allclose(r.ellipse.center, truth["center"], atol=0.01)
     assert r.ellipse.major == pytest.approx(truth["axes"][0], abs=0.1)
     assert r.eccentricity == pytest.approx(truth["eccentricity"], abs=1e-3)
@@ -70,6 +71,7 @@ def test_mirror_centre_over_frames_matches_truth(mirror):
     assert np.allclose(a.offset, [3.70, -2.30], atol=0.01)
     assert "move the mirror image left" in a.text
     assert not a.centred and not a.square and a.tilt_deg == pytest.approx(1.5, abs=0.05)
+    assert a.eccentricity == pytest.approx(r.ellipse.eccentricity) and 0 <= a.tilt_axis_deg < 180
     assert omniprof.alignment_advice(r.ellipse, 2320, 1728, center_px=5, eccentricity=0.03).centred
 
 
@@ -149,6 +151,8 @@ def test_board_ends_triangulate_to_the_board_side(board):
         assert s.ends.shape == (2, 2) and all(0 < x < 0.5 for x in s.sigma)
         assert s.length_px > 25 and s.plateau > 0 and s.phi[0] != s.phi[1]
         errors.append(side_from_ends(vs.true_sensor, s.ends) - SIDE)
+        o = s.observation(9, SIDE)
+        assert o.frame == 9 and o.length == SIDE and np.array_equal(o.ends, s.ends) and o.sigma == s.sigma
     assert np.max(np.abs(errors)) < 0.001
     # The paper's region ellipse puts the ends well beyond the true ones.
     paper = omniprof.find_target_segments(frames[0], vs.sensor, omniprof.EdgeSettings(method="ellipse"))
@@ -199,6 +203,12 @@ def test_f_and_b_from_a_board_dataset_match_truth_and_the_cli(board_dataset, tmp
     assert 0.07 < est.old_errors[2]["error"] < 0.25 and est.old_errors[2]["range"] == 3.0
     assert est.sensor.focal_length == est.focal_length and est.sensor.baseline == est.baseline
     assert "F=5.16" in repr(est)
+    # Every field of the JSON object is an attribute with the same value.
+    for key, value in est.to_dict().items():
+        got = getattr(est, key)
+        assert (list(got) if key == "center" else got) == (list(value) if key == "center" else value), key
+    assert est.range_min < 1.0 < 2.5 < est.range_max and 0 < est.iterations and est.cost > 0
+    assert -1 <= est.correlation <= 1
 
     binary = os.environ.get("OMNIPROF_BIN")
     if not binary:
@@ -315,10 +325,23 @@ def test_measure_board_per_direction(board_dataset):
         assert d["count"] == len(d["samples"]) and d["distance_min"] < d["distance_max"]
     assert m.samples.dtype == omniprof.board_sample_dtype and len(m.samples) == m.measured
     assert np.all(np.abs(m.samples["side"] - SIDE) < 1e-3)
+    assert m.mean == pytest.approx(SIDE, abs=2e-4) and 0 < m.std < 1e-3
+    assert m.mean_error == pytest.approx(m.mean - SIDE)
     # The design values measure the board far too long.
     assert omniprof.measure_board(reader.sensor, obs.segments).mean_error > 0.01
     with pytest.raises(omniprof.CalibrationError):
         omniprof.measure_board(calibrated, [])
+
+
+@pytest.mark.parametrize("cls", [omniprof.MirrorFitSettings, omniprof.EdgeSettings, omniprof.ParamEstimationSettings])
+def test_every_setting_round_trips(cls):
+    default = cls()
+    for name in (n for n in dir(default) if not n.startswith("_")):
+        value = getattr(default, name)
+        new = {bool: lambda v: not v, int: lambda v: v + 1, float: lambda v: v + 0.5, tuple: lambda v: (1, 2, 3, 4),
+               str: lambda v: "ellipse" if v == "polar" else "polar"}[type(value)](value)
+        assert getattr(cls(**{name: new}), name) == new, name
+        assert getattr(cls(), name) == value  # defaults are per instance
 
 
 def test_settings_take_keywords_and_document_units():
