@@ -8,13 +8,16 @@
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <pty.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -387,6 +390,57 @@ TEST_F(CaptureDevices, FramesDuringAnOdometryStallAreFlaggedNotMerged) {
     ASSERT_EQ(flagged.count(p.frame), 0u) << "frame " << p.frame << " was flagged but is in the cloud";
   }
   expect_laser_off("normal end after a stall");
+}
+
+// A robot with only a track encoder: its counter on a serial line (here a pseudo-terminal
+// fed by the test, host-stamped), each frame associated with its encoder count.
+TEST_F(CaptureDevices, EncoderCountsAreRecordedPerFrame) {
+  termios raw{};
+  cfmakeraw(&raw);
+  int master = -1;
+  int slave = -1;
+  std::array<char, 128> name{};
+  ASSERT_EQ(::openpty(&master, &slave, name.data(), &raw, nullptr), 0);
+  std::atomic<bool> done{false};
+  std::thread counter([&] {  // 1000 ticks a second, a reading every 10 ms
+    for (long ticks = 0; !done.load(); ticks += 10) {
+      const std::string line = std::to_string(ticks) + "\n";
+      if (::write(master, line.data(), line.size()) < 0) return;
+      std::this_thread::sleep_for(10ms);
+    }
+  });
+  const Child c = start({OMNIPROF_CLI, "capture", "sim:corridor?frames=6&rate=10", "--output", (dir_ / "d").string(),
+                         "--odometry", std::string("serial:") + name.data() + "?mm_per_tick=0.5&clock=host",
+                         "--json", "--quiet"});
+  const int status = wait_exit(c);
+  done.store(true);
+  counter.join();
+  ::close(master);
+  ::close(slave);
+  ASSERT_EQ(status, 0) << read_text(dir_ / "err.txt");
+  EXPECT_EQ(output()["odometry"]["matched"], 6);
+  std::ifstream table(dir_ / "d/frame_poses.csv");
+  std::string row;
+  std::getline(table, row);
+  ASSERT_EQ(row.substr(row.rfind(',') + 1), "encoder_ticks");
+  double previous = -1;
+  int rows = 0;
+  while (std::getline(table, row)) {
+    ++rows;
+    const std::string ticks = row.substr(row.rfind(',') + 1);
+    ASSERT_FALSE(ticks.empty()) << row;
+    const double t = std::stod(ticks);
+    EXPECT_GT(t, previous) << "the robot only moves forward";
+    previous = t;
+    // The pose is the count's distance along x: 0.5 mm a tick.
+    const auto x_at = [&] {
+      std::size_t p = 0;
+      for (int i = 0; i < 6; ++i) p = row.find(',', p) + 1;
+      return std::stod(row.substr(p));
+    };
+    EXPECT_NEAR(x_at(), t * 0.5e-3, 3e-6) << row;  // ticks are written to 0.01
+  }
+  EXPECT_EQ(rows, 6);
 }
 
 TEST_F(CaptureDevices, SigintStopsCleanlyWithTheLaserOff) { stops_cleanly_on(SIGINT, "SIGINT"); }
