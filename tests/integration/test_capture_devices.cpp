@@ -51,6 +51,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr int kSceneFrames = 8;
+constexpr std::uint32_t kLine2Source = 0x420 + 2 * 4;  // LineSource[Line2] in omniprof-fake-camera.xml
 
 std::int64_t now_ns() {
   timespec ts{};
@@ -255,7 +256,7 @@ class CaptureDevices : public ::testing::Test {
   }
 
   /// The laser is off now, it was switched on, and the last emission command was off.
-  void expect_laser_off(const char* path) {
+  void expect_laser_off(const char* path, std::size_t lasers_in_group = 1) {
     SCOPED_TRACE(path);
     EXPECT_FALSE(laser_.emission());
     const std::vector<std::string> c = laser_.commands();
@@ -265,7 +266,7 @@ class CaptureDevices : public ::testing::Test {
     EXPECT_EQ(*last, "L=0");
     // The dataset says so too (lasers.json: the identity, and the last event off and confirmed).
     const nlohmann::json lasers = nlohmann::json::parse(read_text(dir_ / "d" / "lasers.json"));
-    ASSERT_EQ(lasers["lasers"].size(), 1u);
+    ASSERT_EQ(lasers["lasers"].size(), lasers_in_group);
     EXPECT_FALSE(lasers["lasers"][0]["serial"].get<std::string>().empty());
     ASSERT_FALSE(lasers["events"].empty());
     EXPECT_EQ(lasers["events"].front()["state"], "on");
@@ -274,13 +275,18 @@ class CaptureDevices : public ::testing::Test {
   }
 
   /// Mid-recording `signal`: exit 0, stopped, the laser switched off by the signal watcher.
-  void stops_cleanly_on(int signal, const std::string& name) {
-    const Child c = start(capture_args({"--duration", "60"}));
+  void stops_cleanly_on(int signal, const std::string& name, const std::vector<std::string>& more = {}) {
+    std::vector<std::string> extra = {"--duration", "60"};
+    extra.insert(extra.end(), more.begin(), more.end());
+    const Child c = start(capture_args(extra));
     wait_recording(2);
+    const bool line = !more.empty();
+    if (line) EXPECT_EQ(camera_->read_register(kLine2Source), 1u) << "Line2 not strobing while acquiring";
     ::kill(c.pid, signal);
     ASSERT_EQ(wait_exit(c), 0) << read_text(dir_ / "err.txt");
     EXPECT_TRUE(output()["stopped"].get<bool>());
-    expect_laser_off(name.c_str());
+    if (line) EXPECT_EQ(camera_->read_register(kLine2Source), 0u) << "Line2 still driven after the capture";
+    expect_laser_off(name.c_str(), line ? 2 : 1);
     const nlohmann::json lasers = nlohmann::json::parse(read_text(dir_ / "d/lasers.json"));
     bool by_signal = false;
     for (const auto& ev : lasers["events"]) by_signal = by_signal || ev["cause"] == name;
@@ -445,7 +451,10 @@ TEST_F(CaptureDevices, EncoderCountsAreRecordedPerFrame) {
 
 TEST_F(CaptureDevices, SigintStopsCleanlyWithTheLaserOff) { stops_cleanly_on(SIGINT, "SIGINT"); }
 
-TEST_F(CaptureDevices, SigtermStopsCleanlyWithTheLaserOff) { stops_cleanly_on(SIGTERM, "SIGTERM"); }
+// With a second laser on the camera's own output line: both switch as one group.
+TEST_F(CaptureDevices, SigtermStopsCleanlyWithBothLasersOff) {
+  stops_cleanly_on(SIGTERM, "SIGTERM", {"--laser", "camera-line:Line2"});
+}
 
 // RLIMIT_FSIZE stands in for a full disk: frames.raw (4 MB a frame) reaches 6 MB on the
 // second frame; the small files that say what happened still fit.
