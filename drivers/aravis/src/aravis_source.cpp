@@ -65,6 +65,22 @@ std::string feature_text(ArvCamera* cam, const char* (*get)(ArvCamera*, GError**
   return v != nullptr && !err.failed() ? v : "";
 }
 
+// Adds the stream's own counts (buffers lost for want of a free one, GigE packets never
+// received) to `c`.
+void add_stream_statistics(ArvStream* stream, SourceCounters& c) {
+  guint64 completed = 0;
+  guint64 failures = 0;
+  guint64 underruns = 0;
+  arv_stream_get_statistics(stream, &completed, &failures, &underruns);
+  c.underruns += underruns;
+  if (ARV_IS_GV_STREAM(stream)) {
+    guint64 resent = 0;
+    guint64 missing = 0;
+    arv_gv_stream_get_statistics(ARV_GV_STREAM(stream), &resent, &missing);
+    c.missing_packets += missing;
+  }
+}
+
 }  // namespace
 
 struct AravisSource::Device {
@@ -287,17 +303,7 @@ void AravisSource::disconnect() noexcept {
   }
   if (!old) return;
   if (!lost_.load()) arv_camera_stop_acquisition(old->camera, nullptr);
-  guint64 completed = 0;
-  guint64 failures = 0;
-  guint64 underruns = 0;
-  arv_stream_get_statistics(old->stream, &completed, &failures, &underruns);
-  closed_.underruns += underruns;
-  if (ARV_IS_GV_STREAM(old->stream)) {
-    guint64 resent = 0;
-    guint64 missing = 0;
-    arv_gv_stream_get_statistics(ARV_GV_STREAM(old->stream), &resent, &missing);
-    closed_.missing_packets += missing;
-  }
+  add_stream_statistics(old->stream, closed_);
 }
 
 void AravisSource::start() {
@@ -528,19 +534,7 @@ SourceCounters AravisSource::counters() const {
   c.underruns += closed_.underruns;
   c.missing_packets += closed_.missing_packets;
   const std::lock_guard lock(mutex_);
-  if (device_) {
-    guint64 completed = 0;
-    guint64 failures = 0;
-    guint64 underruns = 0;
-    arv_stream_get_statistics(device_->stream, &completed, &failures, &underruns);
-    c.underruns += underruns;
-    if (ARV_IS_GV_STREAM(device_->stream)) {
-      guint64 resent = 0;
-      guint64 missing = 0;
-      arv_gv_stream_get_statistics(ARV_GV_STREAM(device_->stream), &resent, &missing);
-      c.missing_packets += missing;
-    }
-  }
+  if (device_) add_stream_statistics(device_->stream, c);
   return c;
 }
 
