@@ -15,12 +15,26 @@ std::unique_ptr<CloudWriter> make_obj_writer(const std::filesystem::path& path);
 std::unique_ptr<CloudWriter> make_ply_writer(const std::filesystem::path& path);
 std::unique_ptr<CloudWriter> make_pcd_writer(const std::filesystem::path& path);
 
-/// Pads `header` to exactly `size` bytes by lengthening the comment line that
-/// starts with `comment` (which must end in '\n'), so that the point count can
-/// be rewritten in place at the end without moving the data.
-std::string pad_header(const std::string& header, const std::string& comment, std::size_t size);
+/// The layout of a binary format's header, which carries the point count.
+struct CloudHeader {
+  std::size_t size = 0;        ///< bytes reserved for it at the start of the file
+  const char* comment = "";    ///< its comment line (ending in '\n'), lengthened to fill `size`
+  std::string (*text)(std::uint64_t points) = nullptr;  ///< the header for a point count, unpadded
+};
 
-/// Rewrites the header at the start of the file, then commits it.
-void finish_with_header(AtomicFile& file, const std::string& header);
+/// A binary cloud writer: the header is written with a count of 0 first and rewritten
+/// in place with the real count on commit(), so the points never move.
+class FixedHeaderWriter : public CloudWriter {
+ public:
+  FixedHeaderWriter(const std::filesystem::path& path, const CloudHeader& header);
+  void commit() final;
+
+ protected:
+  AtomicFile file_;
+
+ private:
+  std::string padded_header() const;
+  CloudHeader header_;
+};
 
 }  // namespace omniprof::detail

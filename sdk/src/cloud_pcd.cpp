@@ -12,29 +12,27 @@
 namespace omniprof {
 namespace {
 
-constexpr std::size_t kHeaderSize = 256;
 constexpr const char* kComment = "# .PCD v0.7 - written by OmniProf\n";
 
 std::string pcd_header(std::uint64_t count) {
-  return detail::pad_header(fmt::format("{}"
-                                        "VERSION 0.7\n"
-                                        "FIELDS x y z intensity\n"
-                                        "SIZE 4 4 4 4\n"
-                                        "TYPE F F F F\n"
-                                        "COUNT 1 1 1 1\n"
-                                        "WIDTH {}\n"
-                                        "HEIGHT 1\n"
-                                        "VIEWPOINT 0 0 0 1 0 0 0\n"
-                                        "POINTS {}\n"
-                                        "DATA binary\n",
-                                        kComment, count, count),
-                            kComment, kHeaderSize);
+  return fmt::format("{}"
+                     "VERSION 0.7\n"
+                     "FIELDS x y z intensity\n"
+                     "SIZE 4 4 4 4\n"
+                     "TYPE F F F F\n"
+                     "COUNT 1 1 1 1\n"
+                     "WIDTH {}\n"
+                     "HEIGHT 1\n"
+                     "VIEWPOINT 0 0 0 1 0 0 0\n"
+                     "POINTS {}\n"
+                     "DATA binary\n",
+                     kComment, count, count);
 }
 
-class PcdWriter final : public CloudWriter {
+class PcdWriter final : public detail::FixedHeaderWriter {
  public:
-  explicit PcdWriter(const std::filesystem::path& path) : file_(path) {
-    file_.write(pcd_header(0));
+  explicit PcdWriter(const std::filesystem::path& path)
+      : FixedHeaderWriter(path, {.size = 256, .comment = kComment, .text = pcd_header}) {
     buffer_.reserve(kChunk * 4);
   }
   void write(std::span<const CloudPoint> points) override {
@@ -53,11 +51,9 @@ class PcdWriter final : public CloudWriter {
     }
     points_ += points.size();
   }
-  void commit() override { detail::finish_with_header(file_, pcd_header(points_)); }
 
  private:
   static constexpr std::size_t kChunk = 16384;
-  AtomicFile file_;
   std::vector<float> buffer_;
 };
 

@@ -14,38 +14,33 @@ namespace {
 
 static_assert(std::endian::native == std::endian::little, "PLY records are written as they lie in memory");
 
-constexpr std::size_t kHeaderSize = 384;
 constexpr const char* kComment = "comment written by OmniProf\n";
 
 std::string ply_header(std::uint64_t count) {
-  return detail::pad_header(fmt::format("ply\n"
-                                        "format binary_little_endian 1.0\n"
-                                        "{}"
-                                        "comment world frame, metres; range_sigma: predicted 1-sigma range error\n"
-                                        "element vertex {}\n"
-                                        "property float x\n"
-                                        "property float y\n"
-                                        "property float z\n"
-                                        "property float intensity\n"
-                                        "property int ray\n"
-                                        "property uint frame\n"
-                                        "property float range_sigma\n"
-                                        "end_header\n",
-                                        kComment, count),
-                            kComment, kHeaderSize);
+  return fmt::format("ply\n"
+                     "format binary_little_endian 1.0\n"
+                     "{}"
+                     "comment world frame, metres; range_sigma: predicted 1-sigma range error\n"
+                     "element vertex {}\n"
+                     "property float x\n"
+                     "property float y\n"
+                     "property float z\n"
+                     "property float intensity\n"
+                     "property int ray\n"
+                     "property uint frame\n"
+                     "property float range_sigma\n"
+                     "end_header\n",
+                     kComment, count);
 }
 
-class PlyWriter final : public CloudWriter {
+class PlyWriter final : public detail::FixedHeaderWriter {
  public:
-  explicit PlyWriter(const std::filesystem::path& path) : file_(path) { file_.write(ply_header(0)); }
+  explicit PlyWriter(const std::filesystem::path& path)
+      : FixedHeaderWriter(path, {.size = 384, .comment = kComment, .text = ply_header}) {}
   void write(std::span<const CloudPoint> points) override {
     file_.write(points.data(), points.size_bytes());
     points_ += points.size();
   }
-  void commit() override { detail::finish_with_header(file_, ply_header(points_)); }
-
- private:
-  AtomicFile file_;
 };
 
 struct Property {

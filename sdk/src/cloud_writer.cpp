@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 
 #include "cloud_formats.hpp"
 #include "omniprof/cloud_reader.hpp"
@@ -36,20 +37,26 @@ std::vector<CloudPoint> read_cloud(const std::filesystem::path& path) {
 
 namespace detail {
 
-std::string pad_header(const std::string& header, const std::string& comment, std::size_t size) {
-  const auto at = header.find(comment);
-  if (at == std::string::npos || header.size() > size) throw Error("cloud header does not fit its reserved size");
-  std::string padded = header;
-  padded.insert(at + comment.size() - 1, size - header.size(), ' ');
-  return padded;
+FixedHeaderWriter::FixedHeaderWriter(const std::filesystem::path& path, const CloudHeader& header)
+    : file_(path), header_(header) {
+  file_.write(padded_header());
 }
 
-void finish_with_header(AtomicFile& file, const std::string& header) {
-  if (std::fseek(file.handle(), 0, SEEK_SET) != 0) {
-    throw IoError("cannot write " + file.target().string() + ": seek failed");
+void FixedHeaderWriter::commit() {
+  if (std::fseek(file_.handle(), 0, SEEK_SET) != 0) {
+    throw IoError("cannot write " + file_.target().string() + ": seek failed");
   }
-  file.write(header);
-  file.commit();
+  file_.write(padded_header());
+  file_.commit();
+}
+
+std::string FixedHeaderWriter::padded_header() const {
+  std::string text = header_.text(points_);
+  const std::string comment = header_.comment;
+  const auto at = text.find(comment);
+  if (at == std::string::npos || text.size() > header_.size) throw Error("cloud header does not fit its reserved size");
+  text.insert(at + comment.size() - 1, header_.size - text.size(), ' ');
+  return text;
 }
 
 }  // namespace detail
