@@ -241,14 +241,9 @@ int params(const ParamsOptions& o) {
   ropts.sensor = sensor_file;
   const DatasetReader reader(o.dataset, ropts);
   const SensorConfig& start = reader.sensor();
-  TargetEdgeFinder finder(start, edge_settings(o.target, start));
-  const TargetObservations obs = observe_target(reader, finder, o.target_length);
-  if (obs.segments.empty()) {
-    throw CalibrationError(fmt::format(
-        "no target line in any of the {} frames ({}): capture frames in which the laser crosses the whole target, "
-        "inside the fan and the image",
-        obs.frames, obs.rejected.empty() ? "no frames" : obs.rejected.front().reason));
-  }
+  const TargetObservations obs =
+      observe_segments(reader, o.target, o.target_length, "target",
+                       "capture frames in which the laser crosses the whole target, inside the fan and the image");
   const ParamEstimate est = estimate_parameters(start, obs.segments, o.estimation);
   save_sensor_config(est.sensor, o.output);
   std::vector<FrameRejection> rejected = obs.rejected;

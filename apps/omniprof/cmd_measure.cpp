@@ -67,13 +67,8 @@ int board(const BoardOptions& o) {
   if (!o.sensor.empty()) ropts.sensor = o.sensor;
   const DatasetReader reader(o.dataset, ropts);
   const SensorConfig& sensor = reader.sensor();
-  TargetEdgeFinder finder(sensor, edge_settings(o.target, sensor));
-  const TargetObservations obs = observe_target(reader, finder, o.side);
-  if (obs.segments.empty()) {
-    throw CalibrationError(fmt::format(
-        "no board line in any of the {} frames ({}): capture frames in which the laser crosses the whole board",
-        obs.frames, obs.rejected.empty() ? "no frames" : obs.rejected.front().reason));
-  }
+  const TargetObservations obs =
+      observe_segments(reader, o.target, o.side, "board", "capture frames in which the laser crosses the whole board");
   BoardMeasurementSettings ms;
   ms.nominal = o.side;
   ms.direction_tolerance = o.direction_tolerance;

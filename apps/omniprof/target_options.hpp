@@ -1,10 +1,15 @@
 #pragma once
 // Options shared by the commands that find target segments (calibrate params, measure board).
+#include <fmt/format.h>
+
 #include <CLI/CLI.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "omniprof/calibration/target_edges.hpp"
+#include "omniprof/calibration/target_observations.hpp"
+#include "omniprof/dataset_reader.hpp"
 #include "omniprof/errors.hpp"
 
 namespace omniprof::cli {
@@ -36,6 +41,20 @@ inline EdgeSettings edge_settings(const TargetOptions& o, const SensorConfig& se
   s.dilation = o.dilation;
   if (!o.roi.empty()) s.roi = {o.roi[0], o.roi[1], o.roi[2], o.roi[3]};
   return s;
+}
+
+/// The segments of a target `length` metres wide in every frame of `reader`. Throws
+/// CalibrationError "no <name> line in any of the N frames (why): <advice>" when no
+/// frame has one.
+inline TargetObservations observe_segments(const DatasetReader& reader, const TargetOptions& o, double length,
+                                           std::string_view name, std::string_view advice) {
+  TargetEdgeFinder finder(reader.sensor(), edge_settings(o, reader.sensor()));
+  TargetObservations obs = observe_target(reader, finder, length);
+  if (obs.segments.empty()) {
+    throw CalibrationError(fmt::format("no {} line in any of the {} frames ({}): {}", name, obs.frames,
+                                       obs.rejected.empty() ? "no frames" : obs.rejected.front().reason, advice));
+  }
+  return obs;
 }
 
 }  // namespace omniprof::cli
