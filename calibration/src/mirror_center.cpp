@@ -73,6 +73,13 @@ double sample_std(const std::vector<double>& x) {
   return std::sqrt(ss / static_cast<double>(x.size() - 1));
 }
 
+// `fit`, refused for `status` with a reason that tells the user what to change.
+MirrorFrameFit rejected(MirrorFrameFit fit, MirrorFitStatus status, std::string reason) {
+  fit.status = status;
+  fit.reason = std::move(reason);
+  return fit;
+}
+
 }  // namespace
 
 MirrorFrameFit fit_mirror(const FrameView& frame, const MirrorFitSettings& settings) {
@@ -85,30 +92,25 @@ MirrorFrameFit fit_mirror(const FrameView& frame, const MirrorFitSettings& setti
   const auto longest = std::max_element(contours.begin(), contours.end(),
                                         [](const auto& x, const auto& y) { return x.size() < y.size(); });
   if (longest == contours.end()) {
-    fit.status = MirrorFitStatus::NoMirror;
-    fit.reason = fmt::format(
-        "no pixel above the threshold {}: light the mirror (ambient light, lens ring light) or lower the threshold",
-        settings.threshold);
-    return fit;
+    return rejected(std::move(fit), MirrorFitStatus::NoMirror,
+                    fmt::format("no pixel above the threshold {}: light the mirror (ambient light, lens ring "
+                                "light) or lower the threshold",
+                                settings.threshold));
   }
   fit.boundary_points = longest->size();
   if (longest->size() < settings.min_boundary) {
-    fit.status = MirrorFitStatus::BoundaryTooShort;
-    fit.reason = fmt::format(
-        "the longest bright boundary has {} points (< {}): the mirror rim is not visible; light the whole mirror "
-        "evenly and check the threshold {}",
-        longest->size(), settings.min_boundary, settings.threshold);
-    return fit;
+    return rejected(std::move(fit), MirrorFitStatus::BoundaryTooShort,
+                    fmt::format("the longest bright boundary has {} points (< {}): the mirror rim is not "
+                                "visible; light the whole mirror evenly and check the threshold {}",
+                                longest->size(), settings.min_boundary, settings.threshold));
   }
   const int m = settings.border_margin;
   for (const auto& p : *longest) {
     if (p.x <= m || p.y <= m || p.x >= frame.width - 1 - m || p.y >= frame.height - 1 - m) {
-      fit.status = MirrorFitStatus::TouchesBorder;
-      fit.reason = fmt::format(
-          "the mirror boundary touches the image edge at ({}, {}): move the mirror towards the image centre or "
-          "darken what lies outside it",
-          p.x, p.y);
-      return fit;
+      return rejected(std::move(fit), MirrorFitStatus::TouchesBorder,
+                      fmt::format("the mirror boundary touches the image edge at ({}, {}): move the mirror "
+                                  "towards the image centre or darken what lies outside it",
+                                  p.x, p.y));
     }
   }
   std::vector<Eigen::Vector2d> points;
@@ -133,21 +135,18 @@ MirrorFrameFit fit_mirror(const FrameView& frame, const MirrorFitSettings& setti
   fit.ellipse = ef.ellipse;
   fit.rms_residual = ef.rms_residual;
   if (!(ef.rms_residual <= settings.max_rms_residual)) {
-    fit.status = MirrorFitStatus::PoorFit;
-    fit.reason = fmt::format(
-        "the boundary is not an ellipse (RMS residual {:.2f} px > {:.2f} px): something occludes or reflects on "
-        "the rim; clean the mirror and remove bright objects near it",
-        ef.rms_residual, settings.max_rms_residual);
-    return fit;
+    return rejected(std::move(fit), MirrorFitStatus::PoorFit,
+                    fmt::format("the boundary is not an ellipse (RMS residual {:.2f} px > {:.2f} px): "
+                                "something occludes or reflects on the rim; clean the mirror and remove "
+                                "bright objects near it",
+                                ef.rms_residual, settings.max_rms_residual));
   }
   const double min_axis = settings.min_axis_fraction * std::min(frame.width, frame.height);
   if (ef.ellipse.major < min_axis) {
-    fit.status = MirrorFitStatus::TooSmall;
-    fit.reason = fmt::format(
-        "the largest bright outline is only {:.0f} px across (< {:.0f} px), not the mirror rim (the lens "
-        "reflection?): light the whole mirror",
-        ef.ellipse.major, min_axis);
-    return fit;
+    return rejected(std::move(fit), MirrorFitStatus::TooSmall,
+                    fmt::format("the largest bright outline is only {:.0f} px across (< {:.0f} px), not the "
+                                "mirror rim (the lens reflection?): light the whole mirror",
+                                ef.ellipse.major, min_axis));
   }
   fit.status = MirrorFitStatus::Ok;
   return fit;
