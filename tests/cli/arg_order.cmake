@@ -3,12 +3,11 @@
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 
-# run_ok(NAME ARGS...): the command must succeed and print a JSON object whose "frames" is 3.
+include(${CMAKE_CURRENT_LIST_DIR}/run_json.cmake)
+
+# run_ok(NAME ARGS...): the command must succeed and report 3 frames.
 function(run_ok name)
-  execute_process(COMMAND ${OMNIPROF} ${ARGN} --json RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(rc)
-    message(FATAL_ERROR "${name}: exit ${rc}: ${err}")
-  endif()
+  run_json(out ${ARGN})
   string(JSON frames GET "${out}" frames)
   if(NOT frames EQUAL 3)
     message(FATAL_ERROR "${name}: unexpected summary ${out}")

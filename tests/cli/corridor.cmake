@@ -3,13 +3,7 @@
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 
-function(run_json var)
-  execute_process(COMMAND ${OMNIPROF} ${ARGN} --json OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
-  if(rc)
-    message(FATAL_ERROR "omniprof ${ARGN} failed: ${err}")
-  endif()
-  set(${var} "${out}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/run_json.cmake)
 
 run_json(sim simulate corridor --output ${WORK}/corridor --frames 10 --format pgm)
 run_json(proc process ${WORK}/corridor --output ${WORK}/corridor.ply --output ${WORK}/corridor.obj)
