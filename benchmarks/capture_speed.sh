@@ -2,11 +2,11 @@
 # `omniprof capture` against the bare Aravis grab loop (aravis_grab) over loopback, run
 # the same way in the same session (docs/performance.md, "Capture"):
 #
-#   benchmarks/capture_speed.sh BUILD_DIR [DURATION_S] [REPS] [CASES]
+#   benchmarks/capture_speed.sh BUILD_DIR [DURATION_S] [REPS] [CASES] [BUFFERS]
 #
 # A case is CAMERA:PACKET_SIZE:FRAME_RATE; CAMERA is `stock` (Aravis's fake with its own
 # test pattern) or `corridor` (our fake showing virtual-sensor corridor frames); both at
-# 2048 x 1728 Mono8. Per case the grab loop and capture alternate REPS times, so a change
+# 2048 x 1728 Mono8; both use BUFFERS stream buffers (default: AravisConfig's 16). Per case the grab loop and capture alternate REPS times, so a change
 # in machine load falls on both. Capture records the raw dataset and extracts every frame
 # (corridor: also the cloud). Completed frames per second are taken the same way for both:
 # (complete frames - 1) over the host time from the first complete frame to the last.
@@ -20,6 +20,7 @@ build=$(cd "$1" && pwd)
 duration=${2:-10}
 reps=${3:-3}
 cases=${4:-"stock:1400:400 stock:8192:400 corridor:1400:400 corridor:8192:400 corridor:8192:50"}
+buffers=${5:-16}
 omniprof=$build/apps/omniprof
 grab=$build/benchmarks/aravis_grab
 fake=$build/tests/omniprof_fake_camera
@@ -57,13 +58,13 @@ for c in $cases; do
   start_camera "$camera"
   for _ in $(seq "$reps"); do
     "$grab" 127.0.0.1 --width $width --height $height --packet-size "$ps" --frame-rate "$rate" \
-        --duration "$duration" > "$work/grab.json"
+        --buffers "$buffers" --duration "$duration" > "$work/grab.json"
     python3 -c "import json,sys; d=json.load(open(sys.argv[1])); \
 print(json.dumps({'run': 'grab', 'case': sys.argv[2], **d}))" "$work/grab.json" "$c" | tee -a "$work/runs.jsonl"
     rm -rf "$work/d"
     cloud=()
     [ "$camera" = corridor ] && cloud=(--cloud "$work/d/cloud.ply")
-    "$omniprof" capture "aravis:127.0.0.1?packet_socket=false&packet_size=$ps&width=$width&height=$height&sensor=$work/sensor.json" \
+    "$omniprof" capture "aravis:127.0.0.1?packet_socket=false&packet_size=$ps&width=$width&height=$height&buffer_count=$buffers&sensor=$work/sensor.json" \
         --rate "$rate" --duration "$duration" --output "$work/d" "${cloud[@]}" --json --quiet > "$work/out.json"
     python3 - "$c" "$work/out.json" "$work/d" <<'PY' | tee -a "$work/runs.jsonl"
 import csv, json, sys
