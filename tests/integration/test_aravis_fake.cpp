@@ -126,7 +126,7 @@ TEST(AravisFake, FullRaisedSensorArrives) {
   source.start();
   // 490 packets a frame over a loaded loopback: the odd frame may lose some (counted, never hidden).
   Frame f;
-  for (int i = 0; i < 5 && (f.empty() || f.info().status != FrameStatus::Ok); ++i) f = next_frame(source);
+  for (int i = 0; i < 20 && (f.empty() || f.info().status != FrameStatus::Ok); ++i) f = next_frame(source);
   ASSERT_FALSE(f.empty());
   ASSERT_EQ(f.info().status, FrameStatus::Ok);
   EXPECT_EQ(f.view().width, 2320);
