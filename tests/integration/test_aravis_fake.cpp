@@ -271,7 +271,9 @@ TEST(AravisFake, PacketLossGivesIncompleteFramesCountedNeverHidden) {
     ASSERT_FALSE(f.empty());
     if (f.info().status == FrameStatus::Ok) {
       ++ok;
-      EXPECT_EQ(mismatches(f, camera.pattern(), f.info().index, 0, 0), 0);
+      // Whole and uncorrupted. (Not checked against the index: under loss Aravis may report
+      // a frame id of 0, and the index then counts frames instead.)
+      EXPECT_GE(identify(f, camera.pattern()), 0);
     } else {
       ++incomplete;
     }
@@ -290,7 +292,7 @@ TEST(AravisFake, PacketLossGivesIncompleteFramesCountedNeverHidden) {
     Frame f = next_frame(source);
     if (f.info().status != FrameStatus::Ok) continue;
     ++whole;
-    EXPECT_EQ(mismatches(f, camera.pattern(), f.info().index, 0, 0), 0);
+    EXPECT_GE(identify(f, camera.pattern()), 0);
   }
   EXPECT_GE(whole, 1);
 }

@@ -464,18 +464,31 @@ FetchResult AravisSource::deliver(void* arv_buffer) {
       gaps_.back().next_index = index;
     }
     first_after_connect_ = false;
+    last_frame_id_ = id;
+    last_index_ = index;
   } else {
-    std::uint64_t step = 1;
-    if (id > last_frame_id_) {
-      step = id - last_frame_id_;
-    } else if (last_frame_id_ > 0xF000 && id < 0x1000) {
-      step = 0xFFFF - last_frame_id_ + id;
+    // Signed distance from the newest id so far. Under packet loss Aravis can hand over an
+    // incomplete frame after a newer complete one (it waits out the frame retention), so
+    // ids also step back; such a late frame keeps its own index and was not dropped.
+    auto delta = static_cast<std::int64_t>(id) - static_cast<std::int64_t>(last_frame_id_);
+    if (id <= 0xFFFF && last_frame_id_ <= 0xFFFF) {  // 16-bit ids: 1..65535, then 1 again
+      if (delta < -0x8000) delta += 0xFFFF;
+      if (delta > 0x8000) delta -= 0xFFFF;
     }
-    counters_.dropped += step - 1;
-    index = last_index_ + step;
+    // A late frame is at most a pool's worth behind; an id that does not move (seen as 0
+    // under loss) or jumps back further (a camera restarting its counter) counts on.
+    if (delta == 0 || delta < -requested_.buffer_count) delta = 1;
+    if (delta > 0) {
+      counters_.dropped += static_cast<std::uint64_t>(delta - 1);
+      index = last_index_ + static_cast<std::uint64_t>(delta);
+      last_frame_id_ = id;
+      last_index_ = index;
+    } else {
+      const auto back = static_cast<std::uint64_t>(-delta);
+      index = last_index_ >= back ? last_index_ - back : 0;
+      if (counters_.dropped > 0) --counters_.dropped;
+    }
   }
-  last_frame_id_ = id;
-  last_index_ = index;
   have_frame_ = true;
 
   FrameInfo info;
