@@ -1,8 +1,8 @@
 // aravis_grab: the bare Aravis grab loop that `omniprof capture` is measured against
 // (benchmarks/capture_speed.sh). It sets the camera and stream up as AravisSource does
 // (Mono8 ROI, fixed GVSP packet size, packet socket choice, resend, automatic socket
-// buffer, the same buffer count) and only pops and pushes buffers back: no recording,
-// no extraction. Prints one JSON object.
+// buffer, the same count of page-aligned buffers) and only pops and pushes buffers back:
+// no recording, no extraction. Prints one JSON object.
 //
 //   aravis_grab ADDRESS --width W --height H --packet-size P --duration S
 //               [--frame-rate HZ] [--buffers N] [--packet-socket 0|1]
@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <map>
 #include <string>
+#include <vector>
 #include <time.h>
 
 namespace {
@@ -100,7 +101,12 @@ int main(int argc, char** argv) {
   if (stream == nullptr) die("stream", error);
   g_object_set(stream, "packet-resend", ARV_GV_STREAM_PACKET_RESEND_ALWAYS, "socket-buffer",
                ARV_GV_STREAM_SOCKET_BUFFER_AUTO, nullptr);
-  for (int i = 0; i < o.buffers; ++i) arv_stream_push_buffer(stream, arv_buffer_new(payload, nullptr));
+  // Page-aligned memory, as AravisSource allocates it (so the recorder can write it directly).
+  std::vector<void*> memory;
+  for (int i = 0; i < o.buffers; ++i) {
+    memory.push_back(std::aligned_alloc(4096, (payload + 4095) / 4096 * 4096));
+    arv_stream_push_buffer(stream, arv_buffer_new(payload, memory.back()));
+  }
 
   arv_camera_start_acquisition(camera, &error);
   if (error != nullptr) die("AcquisitionStart", error);
@@ -140,5 +146,6 @@ int main(int argc, char** argv) {
              completed > 1 && span_s > 0 ? static_cast<double>(completed - 1) / span_s : 0.0, o.duration_s);
   g_object_unref(stream);
   g_object_unref(camera);
+  for (void* m : memory) std::free(m);
   return 0;
 }

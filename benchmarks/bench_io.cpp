@@ -1,9 +1,11 @@
-// Recording and export throughput: the raw frame container (to the page cache)
-// and the point-cloud writers. Files go to $TMPDIR (default /tmp).
+// Recording and export throughput: the raw frame container (direct I/O where the file
+// system takes it) and the point-cloud writers. Files go to $TMPDIR (default /tmp).
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <vector>
 
 #include "omniprof/cloud_writer.hpp"
@@ -18,13 +20,20 @@ fs::path scratch(const std::string& name) {
   return fs::temp_directory_path() / ("omniprof-bench-" + std::to_string(::getpid()) + "-" + name);
 }
 
-// Full-resolution 8-bit frames (2320 x 1728) as the camera delivers them; the
-// file is restarted every 256 frames (1 GB) so the page cache is not exhausted.
+// Full-resolution 8-bit frames (2320 x 1728). Arg 1: page-aligned pixels, as the Aravis
+// driver's stream buffers are (written straight from memory with O_DIRECT); arg 0: an
+// ordinary heap vector, copied once into the writer's aligned staging buffer. The file is
+// restarted every 256 frames (1 GB).
 void BM_RawContainerWrite(benchmark::State& state) {
   const int w = 2320, h = 1728;
-  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(w) * h);
-  for (std::size_t i = 0; i < pixels.size(); ++i) pixels[i] = static_cast<std::uint8_t>(i * 31);
-  const FrameView view{pixels.data(), w, h, w, PixelFormat::Mono8, 8};
+  const std::size_t size = static_cast<std::size_t>(w) * h;
+  std::vector<std::uint8_t> heap(size + 1);
+  std::unique_ptr<std::uint8_t, decltype(&std::free)> page(
+      static_cast<std::uint8_t*>(std::aligned_alloc(RawFrameWriter::kAlignment, size)), &std::free);
+  // The heap copy starts one byte in, so it is never aligned by chance.
+  std::uint8_t* pixels = state.range(0) == 1 ? page.get() : heap.data() + 1;
+  for (std::size_t i = 0; i < size; ++i) pixels[i] = static_cast<std::uint8_t>(i * 31);
+  const FrameView view{pixels, w, h, w, PixelFormat::Mono8, 8};
   const fs::path path = scratch("frames.raw");
   auto writer = std::make_unique<RawFrameWriter>(path);
   FrameInfo info;
@@ -37,12 +46,13 @@ void BM_RawContainerWrite(benchmark::State& state) {
     writer->write(view, info);
     ++info.index;
   }
+  state.counters["direct"] = writer->direct() ? 1 : 0;
   writer.reset();
   fs::remove(path);
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * w * h);
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_RawContainerWrite)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RawContainerWrite)->ArgName("aligned")->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // Batches of one frame's worth of points (2048 rays), like the process pipeline.
 void cloud_write(benchmark::State& state, const char* name) {

@@ -11,6 +11,7 @@
 # (corridor: also the cloud). Completed frames per second are taken the same way for both:
 # (complete frames - 1) over the host time from the first complete frame to the last.
 # Prints one JSON line per run, then one summary line per case (medians, ratio).
+# CAPTURE_ARGS (environment) is appended to capture's command line, e.g. "--no-extract".
 # Runs itself inside a private network namespace: nothing leaves loopback.
 set -eu
 if [ "${OMNIPROF_IN_NETNS:-}" != 1 ]; then
@@ -63,9 +64,9 @@ for c in $cases; do
 print(json.dumps({'run': 'grab', 'case': sys.argv[2], **d}))" "$work/grab.json" "$c" | tee -a "$work/runs.jsonl"
     rm -rf "$work/d"
     cloud=()
-    [ "$camera" = corridor ] && cloud=(--cloud "$work/d/cloud.ply")
+    [ "$camera" = corridor ] && [[ "${CAPTURE_ARGS:-}" != *--no-extract* ]] && cloud=(--cloud "$work/d/cloud.ply")
     "$omniprof" capture "aravis:127.0.0.1?packet_socket=false&packet_size=$ps&width=$width&height=$height&buffer_count=$buffers&sensor=$work/sensor.json" \
-        --rate "$rate" --duration "$duration" --output "$work/d" "${cloud[@]}" --json --quiet > "$work/out.json"
+        --rate "$rate" --duration "$duration" --output "$work/d" "${cloud[@]}" --json --quiet ${CAPTURE_ARGS:-} > "$work/out.json"
     python3 - "$c" "$work/out.json" "$work/d" <<'PY' | tee -a "$work/runs.jsonl"
 import csv, json, sys
 case, out, dataset = sys.argv[1:4]
@@ -74,7 +75,7 @@ rows = list(csv.DictReader(open(f"{dataset}/frames.csv")))
 t = [int(r["host_timestamp_ns"]) for r in rows if r["status"] == "ok"]
 fps = (len(t) - 1) / ((t[-1] - t[0]) * 1e-9) if len(t) > 1 else 0.0
 keys = ("frames", "profiles", "points", "completed", "incomplete", "dropped", "underruns",
-        "missing_packets", "queue_high_water")
+        "missing_packets", "queue_high_water", "spilled", "behind_high_water")
 print(json.dumps({"run": "capture", "case": case, "fps": round(fps, 3), "rows": len(rows),
                   **{k: d[k] for k in keys}}))
 PY

@@ -195,6 +195,8 @@ int run(const CaptureArgs& a) {
                           {"reconnects", s.source.reconnects},
                           {"unposed", s.unposed},
                           {"queue_high_water", s.queue_high_water},
+                          {"spilled", s.spilled},
+                          {"behind_high_water", s.behind_high_water},
                           {"gaps", gaps},
                           {"stopped", s.stopped},
                           {"source", source->describe()},

@@ -2,6 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <mutex>
 #include <thread>
@@ -12,6 +17,7 @@
 #include "omniprof/errors.hpp"
 #include "omniprof/extractor.hpp"
 #include "omniprof/frame_queue.hpp"
+#include "omniprof/raw_frames.hpp"
 #include "omniprof/reconstruction.hpp"
 
 namespace omniprof {
@@ -23,12 +29,14 @@ Clock::duration seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
 
-/// Extraction, reconstruction and the cloud on a thread of their own: recording and
-/// taking the next frame off the camera never wait for them.
+/// Extraction, reconstruction and the cloud on a thread of their own, at a lower priority:
+/// recording and taking the next frame off the camera never wait for them. Frames it has no
+/// room for in memory it reads back from the recording (`raw`), so the source's buffers
+/// are never held for long.
 class Processing {
  public:
-  Processing(const SensorConfig& sensor, const CaptureOptions& o)
-      : options_(o), extractor_(sensor), queue_(o.queue_depth) {
+  Processing(const SensorConfig& sensor, const CaptureOptions& o, std::optional<std::filesystem::path> raw)
+      : options_(o), extractor_(sensor), queue_(o.queue_depth, raw ? o.spill_depth : 0), raw_path_(std::move(raw)) {
     if (o.cloud) {
       reconstructor_.emplace(sensor);
       cloud_ = open_cloud_writer(*o.cloud);
@@ -42,8 +50,19 @@ class Processing {
   Processing(const Processing&) = delete;
   Processing& operator=(const Processing&) = delete;
 
-  /// Hands a recorded frame over; false when processing has failed (error() says why).
-  bool submit(Frame& frame) { return queue_.push(frame); }
+  /// Hands a recorded frame over, `raw_offset` saying where frames.raw holds its pixels;
+  /// false when processing has failed (error() says why). A frame left with the caller
+  /// was taken from the recording.
+  bool submit(Frame& frame, std::optional<std::uint64_t> raw_offset) {
+    if (!raw_offset || queue_.spill_capacity() == 0) return queue_.push(frame);
+    if (queue_.try_push(frame)) return true;
+    const FrameView& v = frame.view();
+    const SpilledFrame spilled{frame.info(), {nullptr, v.width, v.height, v.width * v.bytes_per_pixel(), v.format, v.bit_depth},
+                               *raw_offset};
+    if (!queue_.push(spilled)) return false;
+    spilled_.fetch_add(1);
+    return true;
+  }
 
   /// Processes what is still queued, ends the thread and commits the cloud; returns the
   /// first error of the whole run, empty if none.
@@ -64,7 +83,9 @@ class Processing {
     s.profiles = profiles_.load();
     s.points = points_.load();
     s.unposed = unposed_.load();
+    s.spilled = spilled_.load();
     s.queue_high_water = queue_.high_water();
+    s.behind_high_water = queue_.behind_high_water();
   }
 
   std::string error() const {
@@ -74,27 +95,46 @@ class Processing {
 
  private:
   void run() noexcept {
+    lower_priority(options_.processing_nice);
     Frame frame;
+    std::optional<SpilledFrame> spilled;
+    std::optional<RawPixelReader> recording;
     Profile profile;
     std::vector<CloudPoint> points;
-    while (queue_.pop(frame)) {
+    while (queue_.pop(frame, spilled)) {
       try {
-        process(frame, profile, points);
+        if (spilled) {
+          if (!recording) recording.emplace(*raw_path_);
+          FrameView view = spilled->layout;
+          view.data = recording->read(spilled->offset, static_cast<std::uint64_t>(view.stride) * view.height);
+          process(view, spilled->info, profile, points);
+        } else {
+          process(frame.view(), frame.info(), profile, points);
+        }
       } catch (const std::exception& e) {
-        fail(fmt::format("processing frame {}: {}", frame.info().index, e.what()));
+        fail(fmt::format("processing frame {}: {}", spilled ? spilled->info.index : frame.info().index, e.what()));
         queue_.discard();
       }
       frame.reset();
     }
   }
 
-  void process(const Frame& f, Profile& profile, std::vector<CloudPoint>& points) {
-    extractor_.extract(f.view(), f.info(), profile);
+  // Lowering one's own priority needs no privilege; a failure only leaves it as it was.
+  static void lower_priority(int nice) {
+    if (nice <= 0) return;
+    const auto tid = static_cast<id_t>(::gettid());
+    errno = 0;
+    const int now = ::getpriority(PRIO_PROCESS, tid);
+    if (errno == 0) ::setpriority(PRIO_PROCESS, tid, std::min(19, now + nice));
+  }
+
+  void process(const FrameView& view, const FrameInfo& info, Profile& profile, std::vector<CloudPoint>& points) {
+    extractor_.extract(view, info, profile);
     profiles_.fetch_add(1);
     Eigen::Isometry3d world_base = Eigen::Isometry3d::Identity();
     if (options_.pose_for_frame) {
       // Asked for every extracted frame, cloud or not: the caller records each frame's match.
-      const auto pose = options_.pose_for_frame(f.info());
+      const auto pose = options_.pose_for_frame(info);
       if (!pose) {
         unposed_.fetch_add(1);
         return;
@@ -103,7 +143,7 @@ class Processing {
     }
     if (!cloud_) return;
     if (!options_.pose_for_frame && !options_.odometry.empty()) {
-      const auto pose = pose_at(options_.odometry, f.info().device_timestamp_ns);
+      const auto pose = pose_at(options_.odometry, info.device_timestamp_ns);
       if (!pose) {  // outside the odometry's time span: never extrapolated
         unposed_.fetch_add(1);
         return;
@@ -125,9 +165,11 @@ class Processing {
   std::optional<Reconstructor> reconstructor_;
   std::unique_ptr<CloudWriter> cloud_;
   FrameQueue queue_;
+  std::optional<std::filesystem::path> raw_path_;
   std::atomic<std::uint64_t> profiles_{0};
   std::atomic<std::uint64_t> points_{0};
   std::atomic<std::uint64_t> unposed_{0};
+  std::atomic<std::uint64_t> spilled_{0};
   mutable std::mutex error_mutex_;
   std::string error_;
   std::thread thread_;  // last: starts once everything it uses exists
@@ -152,7 +194,9 @@ CaptureStats run_capture(FrameSource& source, const CaptureOptions& o) {
   DatasetWriter writer(o.output, sensor, wo);
   if (!o.odometry.empty()) writer.write_odometry(o.odometry);
   std::optional<Processing> processing;  // after the writer: the cloud may go into the dataset folder
-  if (o.extract || o.cloud) processing.emplace(sensor, o);
+  if (o.extract || o.cloud) {
+    processing.emplace(sensor, o, o.format == ImageFormat::Raw ? std::optional(writer.raw_path()) : std::nullopt);
+  }
 
   CaptureStats s;
   const auto keep_error = [&s](const std::string& message) {
@@ -214,17 +258,18 @@ CaptureStats run_capture(FrameSource& source, const CaptureOptions& o) {
     s.incomplete += f.info().status == FrameStatus::Incomplete;
     s.bytes += static_cast<std::uint64_t>(f.view().stride) * static_cast<std::uint64_t>(f.view().height);
     last_index = f.info().index;
-    if (processing && !processing->submit(f)) break;
+    if (processing && !processing->submit(f, writer.last_raw_offset())) break;
   }
-  // Frames still queued are processed before the camera stops: they are already recorded.
-  if (processing) {
-    keep_error(processing->finish());
-    processing->read_counts(s);
-  }
+  // The camera (and its lasers) stop with the recording; the frames still waiting are
+  // already recorded and processed now, however far behind processing is.
   source.stop();
   if (o.acquisition_stopped) o.acquisition_stopped();
   s.elapsed_s = elapsed();
   s.source = source.counters();
+  if (processing) {
+    keep_error(processing->finish());
+    processing->read_counts(s);
+  }
   try {
     writer.close();
   } catch (const IoError& e) {

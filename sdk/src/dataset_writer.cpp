@@ -49,7 +49,7 @@ DatasetWriter::DatasetWriter(fs::path dir, const SensorConfig& sensor, DatasetWr
   }
   save_sensor_config(sensor_, dir_ / "sensor.json");
   if (options_.format == ImageFormat::Raw) {
-    raw_ = std::make_unique<RawFrameWriter>(dir_ / "frames.raw");
+    raw_ = std::make_unique<RawFrameWriter>(raw_path());
   } else {
     fs::create_directories(dir_ / "frames", ec);
     if (ec) throw IoError("cannot create " + (dir_ / "frames").string() + ": " + ec.message());
@@ -106,6 +106,11 @@ void DatasetWriter::write_frame(const FrameView& view, const FrameInfo& info) {
 
 void DatasetWriter::write_odometry(std::span<const PoseSample> samples) {
   write_odometry_csv(dir_ / "odometry.csv", samples);
+}
+
+std::optional<std::uint64_t> DatasetWriter::last_raw_offset() const {
+  if (!raw_ || raw_->frames() == 0) return std::nullopt;
+  return raw_->last_offset();
 }
 
 void DatasetWriter::close() {

@@ -1,10 +1,13 @@
 // The capture pipeline: the bounded frame hand-off between the recording and the
 // processing thread, and run_capture() recording and processing every frame.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
@@ -37,6 +40,22 @@ Frame make_frame(CountingOwner& owner, std::uint8_t* pixels, std::uint64_t index
   return Frame(view, info, &owner, pixels);
 }
 
+/// Pops a frame that holds its buffer (a queue without recorded-only entries).
+bool pop(FrameQueue& queue, Frame& frame) {
+  std::optional<SpilledFrame> spilled;
+  const bool ok = queue.pop(frame, spilled);
+  EXPECT_FALSE(spilled.has_value());
+  return ok;
+}
+
+SpilledFrame spilled_frame(std::uint64_t index) {
+  SpilledFrame s;
+  s.info.index = index;
+  s.layout = {nullptr, 4, 1, 4, PixelFormat::Mono8, 8};
+  s.offset = 4096 * (index + 1);
+  return s;
+}
+
 fs::path fresh_dir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("omniprof_capture_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
@@ -50,7 +69,7 @@ TEST(FrameQueue, KeepsOrderAndNeverHoldsMoreThanItsCapacity) {
   std::vector<std::uint64_t> seen;
   std::thread consumer([&] {
     Frame f;
-    while (queue.pop(f)) {
+    while (pop(queue, f)) {
       seen.push_back(f.info().index);
       std::this_thread::sleep_for(std::chrono::microseconds(200));  // slower than the producer
       f.reset();
@@ -81,9 +100,9 @@ TEST(FrameQueue, ClosedQueueRefusesFramesAndDrainsWhatItHolds) {
   EXPECT_FALSE(queue.push(b));
   EXPECT_FALSE(b.empty());  // still the caller's
   Frame out;
-  ASSERT_TRUE(queue.pop(out));
+  ASSERT_TRUE(pop(queue, out));
   EXPECT_EQ(out.info().index, 7U);
-  EXPECT_FALSE(queue.pop(out));
+  EXPECT_FALSE(pop(queue, out));
 }
 
 TEST(FrameQueue, DiscardGivesEveryBufferBackAndWakesAWaitingProducer) {
@@ -105,10 +124,67 @@ TEST(FrameQueue, DiscardGivesEveryBufferBackAndWakesAWaitingProducer) {
   EXPECT_TRUE(refused.load());
   EXPECT_EQ(owner.released.load(), 3);  // two discarded, one refused and dropped by the producer
   Frame out;
-  EXPECT_FALSE(queue.pop(out));
+  EXPECT_FALSE(pop(queue, out));
 }
 
 TEST(FrameQueue, ZeroCapacityIsAConfigError) { EXPECT_THROW(FrameQueue(0), ConfigError); }
+
+TEST(FrameQueue, RecordedOnlyFramesKeepTheirPlaceAndHoldNoBuffer) {
+  CountingOwner owner;
+  std::uint8_t pixels[4] = {};
+  FrameQueue queue(2, 3);
+  for (std::uint64_t i = 0; i < 2; ++i) {
+    Frame f = make_frame(owner, pixels, i);
+    ASSERT_TRUE(queue.try_push(f));
+  }
+  Frame third = make_frame(owner, pixels, 2);
+  EXPECT_FALSE(queue.try_push(third));  // both buffer places taken
+  EXPECT_FALSE(third.empty());
+  third.reset();  // the caller gives the buffer back and queues the frame as recorded-only
+  ASSERT_TRUE(queue.push(spilled_frame(2)));
+  ASSERT_TRUE(queue.push(spilled_frame(3)));
+  EXPECT_EQ(owner.released.load(), 1);
+  Frame f;
+  std::optional<SpilledFrame> s;
+  ASSERT_TRUE(queue.pop(f, s));  // frame 0 frees a buffer place...
+  EXPECT_EQ(f.info().index, 0U);
+  f.reset();
+  Frame fifth = make_frame(owner, pixels, 4);
+  ASSERT_TRUE(queue.try_push(fifth));  // ...which a later frame takes, behind the recorded-only ones
+  std::vector<std::uint64_t> order;
+  std::vector<bool> recorded_only;
+  while (order.size() < 4 && queue.pop(f, s)) {
+    order.push_back(s ? s->info.index : f.info().index);
+    recorded_only.push_back(s.has_value());
+    if (s) {
+      EXPECT_TRUE(f.empty());
+      EXPECT_EQ(s->offset, 4096 * (s->info.index + 1));
+    }
+    f.reset();
+  }
+  EXPECT_EQ(order, (std::vector<std::uint64_t>{1, 2, 3, 4}));
+  EXPECT_EQ(recorded_only, (std::vector<bool>{false, true, true, false}));
+  EXPECT_EQ(queue.high_water(), 2U);
+  EXPECT_EQ(queue.behind_high_water(), 4U);
+  EXPECT_EQ(owner.released.load(), 4);  // frames 0, 1, 2 and 4: 3 never held one
+}
+
+TEST(FrameQueue, AFullSpillWaitsForTheConsumerAndANoSpillQueueRefuses) {
+  EXPECT_FALSE(FrameQueue(2).push(spilled_frame(0)));
+  FrameQueue queue(1, 1);
+  ASSERT_TRUE(queue.push(spilled_frame(0)));
+  std::atomic<bool> queued{false};
+  std::thread producer([&] { queued = queue.push(spilled_frame(1)); });  // waits: no room
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_FALSE(queued.load());
+  Frame f;
+  std::optional<SpilledFrame> s;
+  ASSERT_TRUE(queue.pop(f, s));
+  producer.join();
+  EXPECT_TRUE(queued.load());
+  ASSERT_TRUE(queue.pop(f, s));
+  EXPECT_EQ(s->info.index, 1U);
+}
 
 TEST(RunCapture, EveryRecordedFrameIsExtractedAndReconstructedInOrder) {
   const fs::path dir = fresh_dir("all");
@@ -187,12 +263,71 @@ TEST(RunCapture, LivePosesDecideWhatEntersTheCloudAndHooksBracketAcquisition) {
   EXPECT_TRUE(s.error.empty()) << s.error;
   EXPECT_EQ(s.profiles, 6U);
   EXPECT_EQ(s.unposed, 3U);
-  const std::vector<std::string> expected = {"started", "pose 0", "pose 1", "pose 2", "pose 3", "pose 4", "pose 5",
-                                             "stopped"};
+  // Poses in frame order; the source stops once recording ends, maybe before the last pose.
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.front(), "started");
+  EXPECT_EQ(std::count(events.begin(), events.end(), "stopped"), 1);
+  std::erase(events, "stopped");
+  const std::vector<std::string> expected = {"started", "pose 0", "pose 1", "pose 2", "pose 3", "pose 4", "pose 5"};
   EXPECT_EQ(events, expected);
   std::set<std::uint32_t> frames;
   for (const CloudPoint& p : read_cloud(*o.cloud)) frames.insert(p.frame);
   EXPECT_EQ(frames, (std::set<std::uint32_t>{0, 2, 4}));
+  fs::remove_all(dir);
+}
+
+// Processing far slower than the camera: the frames it has no room for go back to the
+// source at once and are read back from frames.raw, in order, with the same result.
+TEST(RunCapture, ProcessingThatFallsBehindReadsFramesBackFromTheRecording) {
+  const fs::path dir = fresh_dir("spill");
+  std::mutex mutex;
+  const auto capture = [&](const std::string& name, ImageFormat format, int frames, std::chrono::milliseconds delay,
+                           std::vector<std::string>& events) {
+    // More buffers than processing holds (one in hand, one queued): the source is never short.
+    auto source = open_source("sim:corridor?frames=" + std::to_string(frames) + "&buffers=4");
+    CaptureOptions o;
+    o.output = dir / name;
+    o.format = format;
+    o.cloud = dir / (name + ".ply");
+    o.queue_depth = 1;
+    o.acquisition_stopped = [&] {
+      const std::lock_guard lock(mutex);
+      events.push_back("stopped");
+    };
+    o.pose_for_frame = [&, delay](const FrameInfo& info) -> std::optional<Eigen::Isometry3d> {
+      std::this_thread::sleep_for(delay);
+      const std::lock_guard lock(mutex);
+      events.push_back("pose " + std::to_string(info.index));
+      return Eigen::Isometry3d::Identity();
+    };
+    CaptureStats s = run_capture(*source, o);
+    EXPECT_TRUE(s.error.empty()) << s.error;
+    EXPECT_EQ(s.frames, static_cast<std::uint64_t>(frames));
+    EXPECT_EQ(s.profiles, s.frames);
+    EXPECT_LE(s.queue_high_water, 1U);
+    return s;
+  };
+  std::vector<std::string> fast_events, slow_events, png_events;
+  const CaptureStats fast = capture("fast", ImageFormat::Raw, 12, std::chrono::milliseconds(0), fast_events);
+  const CaptureStats slow = capture("slow", ImageFormat::Raw, 12, std::chrono::milliseconds(100), slow_events);
+  EXPECT_GT(slow.spilled, 0U);
+  EXPECT_GT(slow.behind_high_water, 1U);
+  // Acquisition did not wait for processing: the source stopped with poses still to come.
+  EXPECT_NE(slow_events.back(), "stopped");
+  const auto a = read_cloud(dir / "fast.ply");
+  const auto b = read_cloud(dir / "slow.ply");
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(fast.points, slow.points);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].frame, b[i].frame) << i;
+    ASSERT_EQ(a[i].ray, b[i].ray) << i;
+    ASSERT_EQ(a[i].x, b[i].x) << i;
+    ASSERT_EQ(a[i].z, b[i].z) << i;
+  }
+  // Without a raw container there is nothing to read back: acquisition waits instead.
+  const CaptureStats png = capture("png", ImageFormat::Pgm, 4, std::chrono::milliseconds(50), png_events);
+  EXPECT_EQ(png.spilled, 0U);
+  EXPECT_LE(png.behind_high_water, 1U);
   fs::remove_all(dir);
 }
 

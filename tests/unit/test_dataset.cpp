@@ -10,6 +10,7 @@
 #include "omniprof/dataset_reader.hpp"
 #include "omniprof/dataset_writer.hpp"
 #include "omniprof/errors.hpp"
+#include "omniprof/raw_frames.hpp"
 
 namespace fs = std::filesystem;
 using namespace omniprof;
@@ -327,8 +328,9 @@ TEST(RawContainer, TruncatedLastFrameIsIgnoredAndReported) {
   TempDir tmp;
   write_dataset(tmp.path(), ImageFormat::Raw, 8, 3);
   const auto file = tmp.path() / "frames.raw";
-  const auto full = fs::file_size(file);
-  for (const std::uintmax_t cut : {full - 1000, full - (kW * kH) - 40, full - (kW * kH) - 64 - 100}) {
+  const RawRecord last = RawFrameReader(file).records().back();
+  // Cut at the last pixel, after the first one, and inside the record header.
+  for (const std::uint64_t cut : {last.offset + last.payload_size - 1, last.offset + 1, last.header_offset + 40}) {
     fs::resize_file(file, cut);
     DatasetReader reader(tmp.path());
     EXPECT_EQ(reader.size(), 2u) << cut;
@@ -336,6 +338,19 @@ TEST(RawContainer, TruncatedLastFrameIsIgnoredAndReported) {
     DecodeBuffer buffer;
     EXPECT_EQ(reader.read(1, buffer).at(3, 2), make_pixels(1, 1, 255)[2 * kW + 3]);
   }
+}
+
+TEST(RawContainer, LastFrameWithoutItsPaddingIsWhole) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Raw, 8, 3);
+  const auto file = tmp.path() / "frames.raw";
+  const RawRecord last = RawFrameReader(file).records().back();
+  ASSERT_LT(last.offset + last.payload_size, fs::file_size(file));
+  fs::resize_file(file, last.offset + last.payload_size);
+  DatasetReader reader(tmp.path());
+  ASSERT_EQ(reader.size(), 3u);
+  DecodeBuffer buffer;
+  EXPECT_EQ(reader.read(2, buffer).at(kW - 1, kH - 1), make_pixels(2, 1, 255)[kW * kH - 1]);
 }
 
 TEST(RawContainer, GarbageInARecordHeaderEndsTheIndexThere) {
@@ -346,7 +361,7 @@ TEST(RawContainer, GarbageInARecordHeaderEndsTheIndexThere) {
     RawFrameReader raw(file);
     ASSERT_EQ(raw.size(), 3u);
     std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
-    f.seekp(static_cast<std::streamoff>(raw.records()[1].offset - 64 + 8));  // the index field
+    f.seekp(static_cast<std::streamoff>(raw.records()[1].header_offset + 8));  // the index field
     f.write("\xff\xff", 2);
   }
   RawFrameReader raw(file);

@@ -5,6 +5,9 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <memory>
+#include <new>
 #include <thread>
 
 #include "genicam.hpp"
@@ -42,7 +45,29 @@ int unpacked_depth(ArvPixelFormat f) {
   return 0;
 }
 
-void* tag(std::uint64_t generation) { return reinterpret_cast<void*>(static_cast<std::uintptr_t>(generation)); }
+/// A stream buffer's memory and the connection it belongs to. The memory is page-aligned so
+/// the raw recorder can hand it to the disk without a copy (O_DIRECT).
+struct PoolBuffer {
+  std::uint64_t generation;
+  void* memory;
+};
+
+ArvBuffer* new_pool_buffer(std::size_t payload, std::uint64_t generation) {
+  constexpr std::size_t kPage = 4096;
+  auto tag = std::make_unique<PoolBuffer>(PoolBuffer{generation, nullptr});
+  tag->memory = std::aligned_alloc(kPage, (payload + kPage - 1) / kPage * kPage);
+  if (tag->memory == nullptr) throw std::bad_alloc();
+  void* memory = tag->memory;
+  return arv_buffer_new_full(payload, memory, tag.release(), +[](gpointer data) {
+    auto* b = static_cast<PoolBuffer*>(data);
+    std::free(b->memory);
+    delete b;
+  });
+}
+
+std::uint64_t generation_of(ArvBuffer* b) {
+  return static_cast<const PoolBuffer*>(arv_buffer_get_user_data(b))->generation;
+}
 
 // The user output's value goes first, so the line never shows a stale level when its
 // source switches over to it.
@@ -281,7 +306,7 @@ void AravisSource::connect() {
     const std::lock_guard lock(mutex_);
     ++generation_;
     for (int i = 0; i < r.buffer_count; ++i) {
-      arv_stream_push_buffer(dev->stream, arv_buffer_new_full(dev->payload, nullptr, tag(generation_), nullptr));
+      arv_stream_push_buffer(dev->stream, new_pool_buffer(dev->payload, generation_));
     }
     dev->lost_handler = g_signal_connect(dev->device, "control-lost", G_CALLBACK(+[](ArvDevice*, gpointer self) {
                                            static_cast<AravisSource*>(self)->lost_.store(true);
@@ -332,8 +357,7 @@ void AravisSource::software_trigger() {
 void AravisSource::release(void* buffer) noexcept {
   auto* b = static_cast<ArvBuffer*>(buffer);
   const std::lock_guard lock(mutex_);
-  const auto gen = static_cast<std::uint64_t>(reinterpret_cast<std::uintptr_t>(arv_buffer_get_user_data(b)));
-  if (device_ && gen == generation_) {
+  if (device_ && generation_of(b) == generation_) {
     arv_stream_push_buffer(device_->stream, b);
   } else {
     g_object_unref(b);  // a buffer of a connection that no longer exists

@@ -32,7 +32,9 @@ struct CaptureStats {
   std::uint64_t profiles = 0;     ///< frames extracted
   std::uint64_t points = 0;       ///< points reconstructed
   std::uint64_t unposed = 0;      ///< extracted frames left out of the cloud: no odometry at their time
-  std::size_t queue_high_water = 0;  ///< most recorded frames ever waiting for extraction
+  std::size_t queue_high_water = 0;  ///< most frames ever waiting for extraction while holding a source buffer
+  std::uint64_t spilled = 0;      ///< frames extraction read back from frames.raw, having fallen behind
+  std::size_t behind_high_water = 0;  ///< most recorded frames ever waiting for extraction, both kinds
   std::uint64_t bytes = 0;        ///< pixel bytes recorded
   double elapsed_s = 0;           ///< from the first frame
   SourceCounters source;          ///< the source's own counters
@@ -63,17 +65,26 @@ struct CaptureOptions {
   /// set; 0: keep trying to reconnect until another limit ends the capture.
   double max_lost_s = 0;
   const std::atomic<bool>* stop = nullptr;  ///< set (by a signal handler) to end cleanly
-  /// Recorded frames that may wait for extraction (each holds a source buffer, so keep it
-  /// below the source's buffer count); when full, taking frames waits.
+  /// Recorded frames that may wait for extraction holding a source buffer (keep it below the
+  /// source's buffer count).
   std::size_t queue_depth = 3;
+  /// With the raw format, recorded frames beyond `queue_depth` that may wait for extraction
+  /// without a buffer: the source gets it back at once and extraction reads the pixels back
+  /// from frames.raw. Only when both limits are reached does taking frames wait. 0: never.
+  std::size_t spill_depth = 4096;
+  /// Added to the processing thread's niceness (0-19), so that taking and recording frames,
+  /// and the camera driver's receiving thread, win the CPU; processing catches up after.
+  int processing_nice = 10;
   double progress_interval_s = 1.0;
   std::function<void(const CaptureStats&)> progress;  ///< called every progress_interval_s
 };
 
 /// Runs a capture: this thread takes frames from the source and records them, a second one
-/// extracts and reconstructs them in order. Control-path problems before recording starts (bad output folder,
-/// sensor mismatch) throw; a write failure during recording (disk full) ends the capture
-/// with `error` set and every frame written before it intact and readable.
+/// (at a lower priority) extracts and reconstructs them in order. When recording ends the
+/// source is stopped at once, and what still waits is processed before returning.
+/// Control-path problems before recording starts (bad output folder, sensor mismatch)
+/// throw; a write failure during recording (disk full) ends the capture with `error` set
+/// and every frame written before it intact and readable.
 CaptureStats run_capture(FrameSource& source, const CaptureOptions& options);
 
 }  // namespace omniprof

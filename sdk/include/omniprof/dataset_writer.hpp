@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -43,6 +44,11 @@ class DatasetWriter {
   void close();
 
   std::uint64_t frames_written() const { return frames_; }
+  /// Where the last frame's pixels are in frames.raw (RawPixelReader), for the raw format
+  /// once a frame is written; nullopt otherwise.
+  std::optional<std::uint64_t> last_raw_offset() const;
+  /// The raw container's path (meaningful for the raw format).
+  std::filesystem::path raw_path() const { return dir_ / "frames.raw"; }
   const std::filesystem::path& path() const { return dir_; }
   const SensorConfig& sensor() const { return sensor_; }
 

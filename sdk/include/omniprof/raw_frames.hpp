@@ -1,17 +1,31 @@
 #pragma once
 // The raw frame container `frames.raw` (docs/formats.md): a 4 KiB file header,
-// then one record a frame, each a 64-byte header, the packed pixels and padding to
-// the next 4 KiB boundary. Sequential, large writes keep up with the camera.
+// then one record a frame, each a header block, the packed pixels and padding to
+// the next 4 KiB boundary. Every write is 4 KiB-aligned, so it can bypass the page
+// cache (O_DIRECT): the disk takes the pixels straight from the camera's buffer.
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <vector>
 
 #include "omniprof/frame.hpp"
 
 namespace omniprof {
 
+namespace detail {
+struct FreeAligned {
+  void operator()(std::uint8_t* p) const noexcept;
+};
+/// Zeroed memory at a 4 KiB boundary, rounded up to whole 4 KiB blocks (for direct I/O).
+using AlignedBytes = std::unique_ptr<std::uint8_t[], FreeAligned>;
+AlignedBytes allocate_aligned(std::size_t bytes);
+}  // namespace detail
+
 /// Appends frames to a container. Each record is complete on disk (as far as the
 /// kernel is concerned) before write() returns; a crash can only cut the last one.
+/// Pixels at a 4 KiB-aligned address with packed rows go to the disk without a copy;
+/// others are copied once into an aligned staging buffer. Where the file system
+/// refuses direct I/O the writer falls back to ordinary buffered writes.
 class RawFrameWriter {
  public:
   /// Creates (truncates) `path`; throws IoError.
@@ -25,16 +39,52 @@ class RawFrameWriter {
   /// Closes the file; throws IoError. Idempotent.
   void close();
   std::uint64_t frames() const { return frames_; }
+  /// File offset of the last frame's pixels (RawPixelReader reads them back); 0 before any.
+  std::uint64_t last_offset() const { return last_offset_; }
+  /// Whether writes bypass the page cache (false after a fall-back).
+  bool direct() const { return direct_; }
+
+  /// Alignment of every write's address, length and file offset.
+  static constexpr std::size_t kAlignment = 4096;
 
  private:
   std::filesystem::path path_;
   int fd_ = -1;
+  bool direct_ = false;
   std::uint64_t frames_ = 0;
-  std::vector<std::uint8_t> staging_;  // header + rows of a strided view, reused
+  std::uint64_t size_ = 0;         // bytes in the file
+  std::uint64_t last_offset_ = 0;
+  detail::AlignedBytes header_;    // the record's header block
+  detail::AlignedBytes tail_;      // the last partial block of pixels, then zeros
+  detail::AlignedBytes staging_;   // pixels not aligned or strided, reused
+  std::size_t staging_size_ = 0;
+};
+
+/// Reads pixels back from a container while it is still being written, at the offsets its
+/// writer reported: capture's processing, when it falls behind the camera, takes frames
+/// from the recording instead of holding on to camera buffers.
+class RawPixelReader {
+ public:
+  /// Throws IoError when the file cannot be opened.
+  explicit RawPixelReader(const std::filesystem::path& path);
+  ~RawPixelReader();
+  RawPixelReader(const RawPixelReader&) = delete;
+  RawPixelReader& operator=(const RawPixelReader&) = delete;
+
+  /// The `size` bytes at `offset` (a multiple of 4 KiB), valid until the next call; throws
+  /// FormatError naming the file when they are not all there.
+  const std::uint8_t* read(std::uint64_t offset, std::uint64_t size);
+
+ private:
+  std::filesystem::path path_;
+  int fd_ = -1;
+  detail::AlignedBytes buffer_;
+  std::size_t buffer_size_ = 0;
 };
 
 /// What one record of the container says about its frame.
 struct RawRecord {
+  std::uint64_t header_offset = 0; ///< of the record (its header), from the start of the file
   std::uint64_t offset = 0;        ///< of the pixels, from the start of the file
   std::uint64_t payload_size = 0;  ///< width * height * bytes a pixel
   FrameInfo info;
