@@ -1,6 +1,6 @@
 // Radial peak extraction on a full camera frame (2320 x 1728 Mono8, a 270-degree line):
 // (a) one plain read pass (the memory floor), (b) the OpenCV way done well, (c) the
-// Extractor on one thread, (d) batches on a thread pool. Prints the ratios at the end.
+// Extractor on one thread (and on a frame lit everywhere), (d) batches on a thread pool. Prints the ratios at the end.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -23,8 +23,15 @@ struct Scene {
   SensorConfig sensor = default_sensor_config(2320, 1728);
   test::RingLine line = test::wavy_ring(520.0, 2.0);
   std::vector<Frame> frames;
+  Frame lit;  // lit everywhere: the diagonal ramp of Aravis's fake camera, no line
 
   Scene() {
+    const int w = sensor.camera.width, h = sensor.camera.height;
+    std::vector<std::uint8_t> ramp(static_cast<std::size_t>(w) * h);
+    for (int v = 0; v < h; ++v) {
+      for (int u = 0; u < w; ++u) ramp[static_cast<std::size_t>(v) * w + u] = static_cast<std::uint8_t>((u + v) % 256);
+    }
+    lit = Frame(std::move(ramp), FrameView{nullptr, w, h, w, PixelFormat::Mono8, 8}, {});
     for (std::uint32_t seed = 1; seed <= 4; ++seed) {
       test::SyntheticFrameSpec spec;
       spec.width = sensor.camera.width;
@@ -83,6 +90,19 @@ void BM_Extractor(benchmark::State& state) {
   state.counters["mean_abs_err_px"] = mean_abs_error(out);
 }
 
+// The worst case for extraction: above the threshold nearly everywhere, every ray sampled whole.
+void BM_ExtractorLitWidely(benchmark::State& state) {
+  const Extractor ex(scene().sensor);
+  Profile out;
+  const FrameView view = scene().lit.view();
+  for (auto _ : state) {
+    ex.extract(view, {}, out);
+    benchmark::DoNotOptimize(out.peaks.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["peaks"] = static_cast<double>(out.peaks.size());
+}
+
 void BM_ExtractBatch(benchmark::State& state) {
   const Extractor ex(scene().sensor);
   ThreadPool pool(static_cast<int>(state.range(0)));
@@ -99,6 +119,7 @@ void BM_ExtractBatch(benchmark::State& state) {
 BENCHMARK(BM_MemoryFloor)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvRemap)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Extractor)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ExtractorLitWidely)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ExtractBatch)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Collects frames per second by benchmark name to print the ratios after the table.

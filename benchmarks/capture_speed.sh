@@ -10,7 +10,8 @@
 # in machine load falls on both. Capture records the raw dataset and extracts every frame
 # (corridor: also the cloud). Completed frames per second are taken the same way for both:
 # (complete frames - 1) over the host time from the first complete frame to the last.
-# Prints one JSON line per run, then one summary line per case (medians, ratio).
+# Prints one JSON line per run, then one summary line per case: median fps of each side, and
+# the median of the REPS pairs' ratios (the pairs alternate their order).
 # CAPTURE_ARGS (environment) is appended to capture's command line, e.g. "--no-extract".
 # Runs itself inside a private network namespace: nothing leaves loopback.
 set -eu
@@ -54,31 +55,39 @@ start_camera() {
 }
 
 : > "$work/runs.jsonl"
-for c in $cases; do
-  IFS=: read -r camera ps rate <<< "$c"
-  start_camera "$camera"
-  for _ in $(seq "$reps"); do
-    "$grab" 127.0.0.1 --width $width --height $height --packet-size "$ps" --frame-rate "$rate" \
-        --buffers "$buffers" --duration "$duration" > "$work/grab.json"
-    python3 -c "import json,sys; d=json.load(open(sys.argv[1])); \
-print(json.dumps({'run': 'grab', 'case': sys.argv[2], **d}))" "$work/grab.json" "$c" | tee -a "$work/runs.jsonl"
-    rm -rf "$work/d"
-    cloud=()
-    [ "$camera" = corridor ] && [[ "${CAPTURE_ARGS:-}" != *--no-extract* ]] && cloud=(--cloud "$work/d/cloud.ply")
-    "$omniprof" capture "aravis:127.0.0.1?packet_socket=false&packet_size=$ps&width=$width&height=$height&buffer_count=$buffers&sensor=$work/sensor.json" \
-        --rate "$rate" --duration "$duration" --output "$work/d" "${cloud[@]}" --json --quiet ${CAPTURE_ARGS:-} > "$work/out.json"
-    python3 - "$c" "$work/out.json" "$work/d" <<'PY' | tee -a "$work/runs.jsonl"
+run_grab() {
+  "$grab" 127.0.0.1 --width $width --height $height --packet-size "$ps" --frame-rate "$rate" \
+      --buffers "$buffers" --duration "$duration" > "$work/grab.json"
+  python3 -c "import json,sys; d=json.load(open(sys.argv[1])); \
+print(json.dumps({'run': 'grab', 'case': sys.argv[2], 'rep': int(sys.argv[3]), **d}))" "$work/grab.json" "$c" "$1" \
+      | tee -a "$work/runs.jsonl"
+}
+run_capture() {
+  rm -rf "$work/d"
+  local cloud=()
+  [ "$camera" = corridor ] && [[ "${CAPTURE_ARGS:-}" != *--no-extract* ]] && cloud=(--cloud "$work/d/cloud.ply")
+  "$omniprof" capture "aravis:127.0.0.1?packet_socket=false&packet_size=$ps&width=$width&height=$height&buffer_count=$buffers&sensor=$work/sensor.json" \
+      --rate "$rate" --duration "$duration" --output "$work/d" "${cloud[@]}" --json --quiet ${CAPTURE_ARGS:-} > "$work/out.json"
+  python3 - "$c" "$work/out.json" "$work/d" "$1" <<'PY' | tee -a "$work/runs.jsonl"
 import csv, json, sys
-case, out, dataset = sys.argv[1:4]
+case, out, dataset, rep = sys.argv[1:5]
 d = json.load(open(out))
 rows = list(csv.DictReader(open(f"{dataset}/frames.csv")))
 t = [int(r["host_timestamp_ns"]) for r in rows if r["status"] == "ok"]
 fps = (len(t) - 1) / ((t[-1] - t[0]) * 1e-9) if len(t) > 1 else 0.0
 keys = ("frames", "profiles", "points", "completed", "incomplete", "dropped", "underruns",
         "missing_packets", "queue_high_water", "spilled", "behind_high_water")
-print(json.dumps({"run": "capture", "case": case, "fps": round(fps, 3), "rows": len(rows),
+print(json.dumps({"run": "capture", "case": case, "rep": int(rep), "fps": round(fps, 3), "rows": len(rows),
                   **{k: d[k] for k in keys}}))
 PY
+}
+for c in $cases; do
+  IFS=: read -r camera ps rate <<< "$c"
+  start_camera "$camera"
+  # Pairs in the order AB, BA, AB, ...: a drift of the fake camera's own speed over the
+  # minutes of a case falls on both sides alike.
+  for rep in $(seq "$reps"); do
+    if [ $((rep % 2)) = 1 ]; then run_grab "$rep"; run_capture "$rep"; else run_capture "$rep"; run_grab "$rep"; fi
   done
   kill "$camera_pid"; wait "$camera_pid" 2>/dev/null || true
 done
@@ -91,10 +100,15 @@ for case in dict.fromkeys(r["case"] for r in runs):
     c = [r for r in runs if r["case"] == case and r["run"] == "capture"]
     fg = statistics.median(r["fps"] for r in g)
     fc = statistics.median(r["fps"] for r in c)
+    # The ratio of each adjacent pair, then their median.
+    grab_of = {r["rep"]: r["fps"] for r in g}
+    pair = [r["fps"] / grab_of[r["rep"]] for r in c if grab_of.get(r["rep"])]
     # Frames the app itself lost: delivered but not recorded, recorded but not extracted.
     lost = sum((r["completed"] + r["incomplete"] - r["frames"]) + (r["frames"] - r["profiles"]) for r in c)
     print(json.dumps({"summary": case, "grab_fps": round(fg, 2), "capture_fps": round(fc, 2),
-                      "ratio": round(fc / fg, 3) if fg else None,
+                      "ratio": round(statistics.median(pair), 3) if pair else None,
+                      "pair_ratios": [round(x, 3) for x in pair],
                       "grab_failed": sum(r["failed"] for r in g), "capture_incomplete": sum(r["incomplete"] for r in c),
-                      "capture_underruns": sum(r["underruns"] for r in c), "lost_by_app": lost}))
+                      "capture_underruns": sum(r["underruns"] for r in c), "spilled": sum(r["spilled"] for r in c),
+                      "lost_by_app": lost}))
 PY

@@ -472,6 +472,26 @@ bool measure(RaySamples<P>& ray, const Run& run, float threshold, const Extracto
   return true;
 }
 
+// Whether a quarter or more of a sparse grid of the scanned pixels (every 16th row and
+// column) is above the threshold: a frame lit far and wide (a lamp, a test pattern), not
+// by a line. Every ray is then sampled whole at once; mapping such a frame block by block
+// would only run into the budget after most of the work. A wrong guess costs time, never
+// a different result.
+template <typename P, typename Spans>
+bool lit_widely(const Pixels<P>& px, const Spans& spans, P level) {
+  std::size_t seen = 0;
+  std::size_t bright = 0;
+  for (const auto& span : spans) {
+    if (span.row % 16 != 0) continue;
+    const P* row = px.row(span.row);
+    for (int u = (span.begin + 15) / 16 * 16; u < span.end; u += 16) {
+      ++seen;
+      bright += row[u] > level ? 1 : 0;
+    }
+  }
+  return seen > 0 && 4 * bright >= seen;
+}
+
 }  // namespace
 
 template <typename P>
@@ -527,30 +547,37 @@ void Extractor::extract_typed(const FrameView& frame, Profile& out) const {
     }
   };
   // A frame bright nearly everywhere is cheaper to sample densely than to map block by block.
-  const std::size_t block_budget = 16 * n_fan + 1024;
-  std::size_t bright_blocks = 0;
-  for (const Span& span : spans_) {
-    const P* row = px.row(span.row);
-    const float dy = static_cast<float>(span.row) - cy;
-    for (int u0 = span.begin; u0 < span.end; u0 += kBlock) {
-      const int u1 = std::min(u0 + kBlock, span.end);
-      if (u1 - u0 == kBlock && u0 + kDarkBlock <= span.end && block_max<P, kDarkBlock>(row + u0) <= level) {
-        u0 += kDarkBlock - kBlock;  // a whole dark stretch at once
-        continue;
+  const auto sample_every_ray_whole = [&] {
+    std::fill_n(tmp.bins.begin(), n_fan, ~0ULL);
+    std::fill_n(tmp.lo.begin(), n_fan, 0.0F);
+    std::fill_n(tmp.hi.begin(), n_fan, static_cast<float>(samples_));
+  };
+  if (lit_widely(px, spans_, level)) {
+    sample_every_ray_whole();
+  } else {
+    const std::size_t block_budget = 16 * n_fan + 1024;
+    std::size_t bright_blocks = 0;
+    for (const Span& span : spans_) {
+      const P* row = px.row(span.row);
+      const float dy = static_cast<float>(span.row) - cy;
+      for (int u0 = span.begin; u0 < span.end; u0 += kBlock) {
+        const int u1 = std::min(u0 + kBlock, span.end);
+        if (u1 - u0 == kBlock && u0 + kDarkBlock <= span.end && block_max<P, kDarkBlock>(row + u0) <= level) {
+          u0 += kDarkBlock - kBlock;  // a whole dark stretch at once
+          continue;
+        }
+        if ((u1 - u0 == kBlock ? block_max<P, kBlock>(row + u0) : range_max(row + u0, row + u1)) <= level) continue;
+        int first = u0;
+        while (row[first] <= level) ++first;
+        int last = u1 - 1;
+        while (row[last] <= level) --last;
+        mark(reach_of_run(static_cast<float>(first) - cx, static_cast<float>(last) - cx, dy, rays_total_));
+        if (++bright_blocks > block_budget) break;
       }
-      if ((u1 - u0 == kBlock ? block_max<P, kBlock>(row + u0) : range_max(row + u0, row + u1)) <= level) continue;
-      int first = u0;
-      while (row[first] <= level) ++first;
-      int last = u1 - 1;
-      while (row[last] <= level) --last;
-      mark(reach_of_run(static_cast<float>(first) - cx, static_cast<float>(last) - cx, dy, rays_total_));
-      if (++bright_blocks > block_budget) break;
-    }
-    if (bright_blocks > block_budget) {
-      std::fill_n(tmp.bins.begin(), n_fan, ~0ULL);
-      std::fill_n(tmp.lo.begin(), n_fan, 0.0F);
-      std::fill_n(tmp.hi.begin(), n_fan, static_cast<float>(samples_));
-      break;
+      if (bright_blocks > block_budget) {
+        sample_every_ray_whole();
+        break;
+      }
     }
   }
 

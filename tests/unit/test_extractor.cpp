@@ -142,9 +142,10 @@ TEST(Extractor, AmbientGradientDoesNotShiftTheLine) {
   expect_accurate(p, spec.lines[0], 0.035, 0.015);
 }
 
-TEST(Extractor, FrameBrightAlmostEverywhereGivesTheSamePeaksAsADarkOne) {
-  // Bright texture everywhere but an annulus around the line: too many bright blocks to map,
-  // so every ray is sampled whole. The line's peaks must come out exactly as on a dark frame.
+// The line of a dark frame, with `texture(u, v)` (0: keep the dark frame's pixel) everywhere
+// but an annulus around the line: the peaks must come out exactly as on the dark frame.
+template <typename Texture>
+void expect_the_dark_frames_peaks(const Texture& texture) {
   SyntheticFrameSpec spec;
   spec.width = 2320;
   spec.height = 1728;
@@ -158,7 +159,8 @@ TEST(Extractor, FrameBrightAlmostEverywhereGivesTheSamePeaksAsADarkOne) {
     for (int u = 0; u < d.width; ++u) {
       const double r = std::hypot(u - spec.cx, v - spec.cy);
       const auto i = static_cast<std::size_t>(v) * d.width + u;
-      pixels[i] = r > 540 && r < 660 ? d.row8(v)[u] : static_cast<std::uint8_t>(100 + (7 * u + 3 * v) % 50);
+      const std::uint8_t t = texture(u, v);
+      pixels[i] = (r > 540 && r < 660) || t == 0 ? d.row8(v)[u] : t;
     }
   }
   FrameView layout = d;
@@ -174,6 +176,17 @@ TEST(Extractor, FrameBrightAlmostEverywhereGivesTheSamePeaksAsADarkOne) {
     EXPECT_EQ(a.peaks[i].radius, b.peaks[i].radius);
     EXPECT_EQ(a.peaks[i].intensity, b.peaks[i].intensity);
   }
+}
+
+TEST(Extractor, FrameBrightAlmostEverywhereGivesTheSamePeaksAsADarkOne) {
+  // Lit far and wide (a lamp, a test pattern): every ray is sampled whole from the start.
+  expect_the_dark_frames_peaks([](int u, int v) { return static_cast<std::uint8_t>(100 + (7 * u + 3 * v) % 50); });
+}
+
+TEST(Extractor, FrameDottedEverywhereGivesTheSamePeaksAsADarkOne) {
+  // Few bright pixels (1 in 7 columns) but in every scan block: not lit widely enough to be
+  // sampled whole at once, the block map runs into its budget part-way and then is.
+  expect_the_dark_frames_peaks([](int u, int) { return static_cast<std::uint8_t>(u % 7 == 0 ? 120 : 0); });
 }
 
 TEST(Extractor, CentralSelfReflectionIsIgnored) {
