@@ -147,6 +147,8 @@ set_tests_properties(odometry_net PROPERTIES LABELS integration TIMEOUT 300)
 # every test process in its own network namespace (the fake listens on 127.0.0.1:3956).
 omniprof_unit_test(test_pixel_unpack unit/test_pixel_unpack.cpp)
 target_link_libraries(test_pixel_unpack PRIVATE omniprof::aravis)
+omniprof_unit_test(test_frame_indexer unit/test_frame_indexer.cpp)
+target_link_libraries(test_frame_indexer PRIVATE omniprof::aravis)
 omniprof_unit_test(test_aravis_config unit/test_aravis_config.cpp)
 target_link_libraries(test_aravis_config PRIVATE omniprof::aravis)
 

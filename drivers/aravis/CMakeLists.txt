@@ -5,6 +5,7 @@ omniprof_add_library(NAME omniprof_aravis EXPORT_NAME aravis SOURCES
   src/aravis_config.cpp
   src/aravis_source.cpp
   src/camera_line_laser.cpp
+  src/frame_indexer.cpp
   src/genicam.cpp
   src/pixel_unpack.cpp
 )

@@ -157,7 +157,8 @@ class AravisSource::UnpackPool final : public FrameBufferOwner {
   mutable std::mutex mutex_;
 };
 
-AravisSource::AravisSource(AravisConfig config) : requested_(std::move(config)) {
+AravisSource::AravisSource(AravisConfig config)
+    : requested_(std::move(config)), indexer_(requested_.buffer_count) {
   connect();
   if (requested_.sensor_file) {
     sensor_ = load_sensor_config(*requested_.sensor_file);
@@ -317,6 +318,7 @@ void AravisSource::connect() {
   applied_ = a;
   lost_.store(false);
   first_after_connect_ = true;
+  indexer_.reconnect();
 }
 
 void AravisSource::disconnect() noexcept {
@@ -414,7 +416,7 @@ CameraIdentity AravisSource::identity() {
 FetchResult AravisSource::handle_loss(std::chrono::milliseconds timeout) {
   const std::int64_t now = monotonic_now_ns();
   if (device_) {
-    gaps_.push_back(SourceGap{now, 0, last_index_, 0});
+    gaps_.push_back(SourceGap{now, 0, indexer_.last_index(), 0});
     disconnect();
     backoff_ = requested_.reconnect_min;
     next_reconnect_ns_ = now + std::chrono::nanoseconds(backoff_).count();
@@ -477,43 +479,19 @@ FetchResult AravisSource::deliver(void* arv_buffer) {
   const std::int64_t mono = monotonic_now_ns();
   const std::int64_t real = realtime_now_ns();
 
-  // Index: the device's frame id, unwrapped (GigE Vision 1 ids are 16 bits and skip 0),
-  // continuing the previous connection's numbering after a reconnect.
-  const std::uint64_t id = arv_buffer_get_frame_id(b);
-  std::uint64_t index = 0;
+  // Index: the device's frame id, unwrapped, continuing the previous connection's numbering
+  // after a reconnect.
+  const FrameIndexer::Step step = indexer_.next(arv_buffer_get_frame_id(b));
+  const std::uint64_t index = step.index;
+  if (step.dropped > 0) counters_.dropped += static_cast<std::uint64_t>(step.dropped);
+  if (step.dropped < 0 && counters_.dropped > 0) --counters_.dropped;
   if (first_after_connect_) {
-    index = have_frame_ ? last_index_ + 1 : id;
     if (!gaps_.empty() && gaps_.back().resumed_host_ns == 0) {
       gaps_.back().resumed_host_ns = mono;
       gaps_.back().next_index = index;
     }
     first_after_connect_ = false;
-    last_frame_id_ = id;
-    last_index_ = index;
-  } else {
-    // Signed distance from the newest id so far. Under packet loss Aravis can hand over an
-    // incomplete frame after a newer complete one (it waits out the frame retention), so
-    // ids also step back; such a late frame keeps its own index and was not dropped.
-    auto delta = static_cast<std::int64_t>(id) - static_cast<std::int64_t>(last_frame_id_);
-    if (id <= 0xFFFF && last_frame_id_ <= 0xFFFF) {  // 16-bit ids: 1..65535, then 1 again
-      if (delta < -0x8000) delta += 0xFFFF;
-      if (delta > 0x8000) delta -= 0xFFFF;
-    }
-    // A late frame is at most a pool's worth behind; an id that does not move (seen as 0
-    // under loss) or jumps back further (a camera restarting its counter) counts on.
-    if (delta == 0 || delta < -requested_.buffer_count) delta = 1;
-    if (delta > 0) {
-      counters_.dropped += static_cast<std::uint64_t>(delta - 1);
-      index = last_index_ + static_cast<std::uint64_t>(delta);
-      last_frame_id_ = id;
-      last_index_ = index;
-    } else {
-      const auto back = static_cast<std::uint64_t>(-delta);
-      index = last_index_ >= back ? last_index_ - back : 0;
-      if (counters_.dropped > 0) --counters_.dropped;
-    }
   }
-  have_frame_ = true;
 
   FrameInfo info;
   info.index = index;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "omniprof/aravis_config.hpp"
+#include "omniprof/frame_indexer.hpp"
 #include "omniprof/frame_source.hpp"
 
 namespace omniprof {
@@ -99,11 +100,7 @@ class AravisSource final : public FrameSource, private FrameBufferOwner {
   std::int64_t next_reconnect_ns_ = 0;
   std::chrono::milliseconds backoff_{0};
   std::int64_t next_trigger_ns_ = 0;
-  // Frame index = device frame id unwrapped over 16-bit wrap-around, continued across reconnects.
-  std::uint64_t index_base_ = 0;
-  std::uint64_t last_frame_id_ = 0;
-  std::uint64_t last_index_ = 0;
-  bool have_frame_ = false;
+  FrameIndexer indexer_;              // device frame ids -> frame indices
   bool first_after_connect_ = true;
   SourceCounters counters_;            // this source's own counts (completed, incomplete, dropped, reconnects)
   SourceCounters closed_;              // transport counts of connections already torn down
