@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
 #include <filesystem>
 #include <mutex>
 #include <optional>
@@ -280,9 +281,13 @@ TEST(RunCapture, LivePosesDecideWhatEntersTheCloudAndHooksBracketAcquisition) {
 // source at once and are read back from frames.raw, in order, with the same result.
 TEST(RunCapture, ProcessingThatFallsBehindReadsFramesBackFromTheRecording) {
   const fs::path dir = fresh_dir("spill");
-  std::mutex mutex;
-  const auto capture = [&](const std::string& name, ImageFormat format, int frames, std::chrono::milliseconds delay,
+  // Held: processing waits on frame 0 until the source has stopped, so it is behind by the
+  // whole recording whatever the speed of this build; recording must not wait for it.
+  enum class Pace { Free, Held, Slow };
+  const auto capture = [&](const std::string& name, ImageFormat format, int frames, Pace pace,
                            std::vector<std::string>& events) {
+    std::mutex mutex;
+    std::condition_variable stopped;
     // More buffers than processing holds (one in hand, one queued): the source is never short.
     auto source = open_source("sim:corridor?frames=" + std::to_string(frames) + "&buffers=4");
     CaptureOptions o;
@@ -291,12 +296,19 @@ TEST(RunCapture, ProcessingThatFallsBehindReadsFramesBackFromTheRecording) {
     o.cloud = dir / (name + ".ply");
     o.queue_depth = 1;
     o.acquisition_stopped = [&] {
-      const std::lock_guard lock(mutex);
-      events.push_back("stopped");
+      {
+        const std::lock_guard lock(mutex);
+        events.push_back("stopped");
+      }
+      stopped.notify_all();
     };
-    o.pose_for_frame = [&, delay](const FrameInfo& info) -> std::optional<Eigen::Isometry3d> {
-      std::this_thread::sleep_for(delay);
-      const std::lock_guard lock(mutex);
+    o.pose_for_frame = [&](const FrameInfo& info) -> std::optional<Eigen::Isometry3d> {
+      std::unique_lock lock(mutex);
+      if (pace == Pace::Held && info.index == 0) {
+        stopped.wait_for(lock, std::chrono::seconds(60),
+                         [&] { return std::find(events.begin(), events.end(), "stopped") != events.end(); });
+      }
+      if (pace == Pace::Slow) std::this_thread::sleep_for(std::chrono::milliseconds(20));
       events.push_back("pose " + std::to_string(info.index));
       return Eigen::Isometry3d::Identity();
     };
@@ -307,25 +319,27 @@ TEST(RunCapture, ProcessingThatFallsBehindReadsFramesBackFromTheRecording) {
     EXPECT_LE(s.queue_high_water, 1U);
     return s;
   };
-  std::vector<std::string> fast_events, slow_events, png_events;
-  const CaptureStats fast = capture("fast", ImageFormat::Raw, 12, std::chrono::milliseconds(0), fast_events);
-  const CaptureStats slow = capture("slow", ImageFormat::Raw, 12, std::chrono::milliseconds(100), slow_events);
-  EXPECT_GT(slow.spilled, 0U);
-  EXPECT_GT(slow.behind_high_water, 1U);
-  // Acquisition did not wait for processing: the source stopped with poses still to come.
-  EXPECT_NE(slow_events.back(), "stopped");
-  const auto a = read_cloud(dir / "fast.ply");
-  const auto b = read_cloud(dir / "slow.ply");
+  std::vector<std::string> free_events, held_events, png_events;
+  const CaptureStats free = capture("free", ImageFormat::Raw, 12, Pace::Free, free_events);
+  const CaptureStats held = capture("held", ImageFormat::Raw, 12, Pace::Held, held_events);
+  // Frame 0 in processing's hands, frame 1 queued with its buffer, the other ten read back.
+  EXPECT_EQ(held.spilled, 10U);
+  EXPECT_EQ(held.behind_high_water, 11U);
+  ASSERT_FALSE(held_events.empty());
+  EXPECT_EQ(held_events.front(), "stopped");  // recording ended before frame 0 was processed
+  EXPECT_EQ(held_events.size(), 13U);
+  const auto a = read_cloud(dir / "free.ply");
+  const auto b = read_cloud(dir / "held.ply");
   ASSERT_EQ(a.size(), b.size());
-  ASSERT_EQ(fast.points, slow.points);
+  ASSERT_EQ(free.points, held.points);
   for (std::size_t i = 0; i < a.size(); ++i) {
     ASSERT_EQ(a[i].frame, b[i].frame) << i;
     ASSERT_EQ(a[i].ray, b[i].ray) << i;
     ASSERT_EQ(a[i].x, b[i].x) << i;
     ASSERT_EQ(a[i].z, b[i].z) << i;
   }
-  // Without a raw container there is nothing to read back: acquisition waits instead.
-  const CaptureStats png = capture("png", ImageFormat::Pgm, 4, std::chrono::milliseconds(50), png_events);
+  // Without a raw container there is nothing to read back: taking frames waits instead.
+  const CaptureStats png = capture("png", ImageFormat::Pgm, 4, Pace::Slow, png_events);
   EXPECT_EQ(png.spilled, 0U);
   EXPECT_LE(png.behind_high_water, 1U);
   fs::remove_all(dir);
