@@ -121,7 +121,9 @@ int main(int argc, char** argv) {
     ArvBuffer* buffer = arv_stream_timeout_pop_buffer(stream, 100000);
     if (buffer == nullptr) continue;
     if (arv_buffer_get_status(buffer) == ARV_BUFFER_STATUS_SUCCESS) {
-      last_ns = now_ns();
+      // When the stream completed the frame, the instant capture records too (not when it is
+      // popped here: the first pop comes late and would shorten the span).
+      last_ns = static_cast<std::int64_t>(arv_buffer_get_system_timestamp(buffer));
       if (completed++ == 0) first_ns = last_ns;
     } else {
       ++failed;

@@ -12,7 +12,8 @@
 # (complete frames - 1) over the host time from the first complete frame to the last.
 # Prints one JSON line per run, then one summary line per case: median fps of each side, and
 # the median of the REPS pairs' ratios (the pairs alternate their order).
-# CAPTURE_ARGS (environment) is appended to capture's command line, e.g. "--no-extract".
+# CAPTURE_ARGS (environment) is appended to capture's command line, e.g. "--no-extract";
+# PIN=1 keeps the fake camera and the app on separate CPUs (needs at least 2).
 # Runs itself inside a private network namespace: nothing leaves loopback.
 set -eu
 if [ "${OMNIPROF_IN_NETNS:-}" != 1 ]; then
@@ -23,11 +24,18 @@ duration=${2:-10}
 reps=${3:-3}
 cases=${4:-"stock:1400:400 stock:8192:400 corridor:1400:400 corridor:8192:400 corridor:8192:50"}
 buffers=${5:-16}
+# PIN=1: the fake camera on CPU 0, the grab loop and capture on the others, as a real
+# camera does its own work: what the app spends then cannot slow the camera down.
+camera_cpu="" app_cpu=""
+if [ "${PIN:-0}" = 1 ]; then
+  last=$(($(nproc) - 1))
+  camera_cpu="taskset -c 0" app_cpu="taskset -c 1-$last"
+fi
 omniprof=$build/apps/omniprof
 grab=$build/benchmarks/aravis_grab
 fake=$build/tests/omniprof_fake_camera
 work=$(mktemp -d /tmp/omniprof_capture_speed.XXXXXX)
-trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$work"' EXIT
+trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
 width=2048 height=1728
 
 # The virtual sensor at 2048 x 1728 with the mirror centred, for both cameras' extraction.
@@ -44,11 +52,11 @@ PY
 
 start_camera() {
   if [ "$1" = stock ]; then
-    arv-fake-gv-camera-0.8 -i 127.0.0.1 > "$work/fake.log" 2>&1 &
+    $camera_cpu arv-fake-gv-camera-0.8 -i 127.0.0.1 > "$work/fake.log" 2>&1 &
     camera_pid=$!
     sleep 1.5
   else
-    "$fake" corridor --frames 50 --config "$work/sim.json" > "$work/fake.log" &
+    $camera_cpu "$fake" corridor --frames 50 --config "$work/sim.json" > "$work/fake.log" &
     camera_pid=$!
     for _ in $(seq 300); do grep -q ready "$work/fake.log" 2>/dev/null && break; sleep 0.1; done
   fi
@@ -56,7 +64,7 @@ start_camera() {
 
 : > "$work/runs.jsonl"
 run_grab() {
-  "$grab" 127.0.0.1 --width $width --height $height --packet-size "$ps" --frame-rate "$rate" \
+  $app_cpu "$grab" 127.0.0.1 --width $width --height $height --packet-size "$ps" --frame-rate "$rate" \
       --buffers "$buffers" --duration "$duration" > "$work/grab.json"
   python3 -c "import json,sys; d=json.load(open(sys.argv[1])); \
 print(json.dumps({'run': 'grab', 'case': sys.argv[2], 'rep': int(sys.argv[3]), **d}))" "$work/grab.json" "$c" "$1" \
@@ -66,7 +74,7 @@ run_capture() {
   rm -rf "$work/d"
   local cloud=()
   [ "$camera" = corridor ] && [[ "${CAPTURE_ARGS:-}" != *--no-extract* ]] && cloud=(--cloud "$work/d/cloud.ply")
-  "$omniprof" capture "aravis:127.0.0.1?packet_socket=false&packet_size=$ps&width=$width&height=$height&buffer_count=$buffers&sensor=$work/sensor.json" \
+  $app_cpu "$omniprof" capture "aravis:127.0.0.1?packet_socket=false&packet_size=$ps&width=$width&height=$height&buffer_count=$buffers&sensor=$work/sensor.json" \
       --rate "$rate" --duration "$duration" --output "$work/d" "${cloud[@]}" --json --quiet ${CAPTURE_ARGS:-} > "$work/out.json"
   python3 - "$c" "$work/out.json" "$work/d" "$1" <<'PY' | tee -a "$work/runs.jsonl"
 import csv, json, sys
