@@ -3,7 +3,6 @@
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <vector>
@@ -28,8 +27,7 @@ void BM_RawContainerWrite(benchmark::State& state) {
   const int w = 2320, h = 1728;
   const std::size_t size = static_cast<std::size_t>(w) * h;
   std::vector<std::uint8_t> heap(size + 1);
-  std::unique_ptr<std::uint8_t, decltype(&std::free)> page(
-      static_cast<std::uint8_t*>(std::aligned_alloc(RawFrameWriter::kAlignment, size)), &std::free);
+  const AlignedBytes page = allocate_aligned(size);
   // The heap copy starts one byte in, so it is never aligned by chance.
   std::uint8_t* pixels = state.range(0) == 1 ? page.get() : heap.data() + 1;
   for (std::size_t i = 0; i < size; ++i) pixels[i] = static_cast<std::uint8_t>(i * 31);

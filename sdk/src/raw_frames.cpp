@@ -19,7 +19,7 @@ namespace {
 
 static_assert(std::endian::native == std::endian::little, "the container is little endian");
 
-constexpr std::uint64_t kAlign = 4096;
+constexpr std::uint64_t kAlign = kRawAlignment;
 constexpr char kFileMagic[16] = "OMNIPROF-RAW/1\n";
 constexpr std::uint32_t kRecordMagic = 0x5246504F;  // "OPFR"
 
@@ -106,9 +106,6 @@ void read_exact(int fd, std::uint64_t offset, std::uint64_t size, std::uint8_t* 
 
 }  // namespace
 
-static_assert(RawFrameWriter::kAlignment == kAlign);
-
-namespace detail {
 void FreeAligned::operator()(std::uint8_t* p) const noexcept { std::free(p); }
 
 AlignedBytes allocate_aligned(std::size_t bytes) {
@@ -117,10 +114,9 @@ AlignedBytes allocate_aligned(std::size_t bytes) {
   std::memset(p, 0, round_up(bytes));
   return AlignedBytes(p);
 }
-}  // namespace detail
 
 RawFrameWriter::RawFrameWriter(const std::filesystem::path& path)
-    : path_(path), header_(detail::allocate_aligned(kAlign)), tail_(detail::allocate_aligned(kAlign)) {
+    : path_(path), header_(allocate_aligned(kAlign)), tail_(allocate_aligned(kAlign)) {
   constexpr int kFlags = O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC;
   fd_ = ::open(path.c_str(), kFlags | O_DIRECT, 0644);
   direct_ = fd_ >= 0;
@@ -164,8 +160,7 @@ void RawFrameWriter::write(const FrameView& view, const FrameInfo& info) {
   h.record_size = kAlign + round_up(payload);
   h.status = static_cast<std::uint8_t>(info.status);
   h.checksum = fnv1a(&h, offsetof(RecordHeader, checksum));
-  std::memset(header_.get(), 0, kAlign);
-  std::memcpy(header_.get(), &h, sizeof h);
+  std::memcpy(header_.get(), &h, sizeof h);  // the rest of the block stays zero
 
   iovec iov[3];
   int count = 1;
@@ -184,7 +179,7 @@ void RawFrameWriter::write(const FrameView& view, const FrameInfo& info) {
     // One pass over memory into a reused aligned buffer, zero-padded to a whole block.
     const std::size_t size = round_up(payload);
     if (staging_size_ < size) {
-      staging_ = detail::allocate_aligned(size);
+      staging_ = allocate_aligned(size);
       staging_size_ = size;
     }
     for (int v = 0; v < view.height; ++v) {
@@ -279,7 +274,7 @@ const std::uint8_t* RawPixelReader::read(std::uint64_t offset, std::uint64_t siz
   // Whole blocks, as written: the record's padding is on disk.
   const std::size_t blocks = round_up(size);
   if (buffer_size_ < blocks) {
-    buffer_ = detail::allocate_aligned(blocks);
+    buffer_ = allocate_aligned(blocks);
     buffer_size_ = blocks;
   }
   read_exact(fd_, offset, blocks, buffer_.get(), path_, [offset] { return fmt::format("the frame at offset {}", offset); });

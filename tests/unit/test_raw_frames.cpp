@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -31,10 +30,6 @@ class TempFile {
   fs::path path_;
 };
 
-struct FreeBytes {
-  void operator()(std::uint8_t* p) const { std::free(p); }
-};
-
 /// Where the caller's pixels sit: page-aligned and packed (written without a copy),
 /// off by one byte, or rows with a gap between them.
 enum class Memory { Aligned, Misaligned, Strided };
@@ -47,8 +42,8 @@ class TestFrame {
     const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(width) * bpp;
     const std::ptrdiff_t stride = memory == Memory::Strided ? row + 13 : row;
     const std::size_t offset = memory == Memory::Misaligned ? 1 : 0;
-    const std::size_t bytes = (offset + stride * height + 4095) / 4096 * 4096;
-    memory_.reset(static_cast<std::uint8_t*>(std::aligned_alloc(4096, bytes)));
+    const std::size_t bytes = offset + stride * height;  // allocate_aligned rounds up
+    memory_ = allocate_aligned(bytes);
     std::memset(memory_.get(), 0xAB, bytes);
     view_ = {memory_.get() + offset, width, height, stride, format, bpp == 1 ? 8 : 12};
     for (int v = 0; v < height; ++v) {
@@ -71,7 +66,7 @@ class TestFrame {
   }
 
  private:
-  std::unique_ptr<std::uint8_t[], FreeBytes> memory_;
+  AlignedBytes memory_;
   FrameView view_;
 };
 

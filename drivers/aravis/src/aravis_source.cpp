@@ -5,14 +5,13 @@
 #include <time.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <memory>
-#include <new>
 #include <thread>
 
 #include "genicam.hpp"
 #include "omniprof/errors.hpp"
 #include "omniprof/pixel_unpack.hpp"
+#include "omniprof/raw_frames.hpp"
 
 namespace omniprof {
 namespace {
@@ -45,24 +44,18 @@ int unpacked_depth(ArvPixelFormat f) {
   return 0;
 }
 
-/// A stream buffer's memory and the connection it belongs to. The memory is page-aligned so
-/// the raw recorder can hand it to the disk without a copy (O_DIRECT).
+/// A stream buffer's memory and the connection it belongs to. The memory is the raw
+/// recorder's aligned kind, so frames.raw takes it without a copy (O_DIRECT).
 struct PoolBuffer {
   std::uint64_t generation;
-  void* memory;
+  AlignedBytes memory;
 };
 
 ArvBuffer* new_pool_buffer(std::size_t payload, std::uint64_t generation) {
-  constexpr std::size_t kPage = 4096;
-  auto tag = std::make_unique<PoolBuffer>(PoolBuffer{generation, nullptr});
-  tag->memory = std::aligned_alloc(kPage, (payload + kPage - 1) / kPage * kPage);
-  if (tag->memory == nullptr) throw std::bad_alloc();
-  void* memory = tag->memory;
-  return arv_buffer_new_full(payload, memory, tag.release(), +[](gpointer data) {
-    auto* b = static_cast<PoolBuffer*>(data);
-    std::free(b->memory);
-    delete b;
-  });
+  auto tag = std::make_unique<PoolBuffer>(PoolBuffer{generation, allocate_aligned(payload)});
+  void* memory = tag->memory.get();
+  return arv_buffer_new_full(payload, memory, tag.release(),
+                             +[](gpointer data) { delete static_cast<PoolBuffer*>(data); });
 }
 
 std::uint64_t generation_of(ArvBuffer* b) {

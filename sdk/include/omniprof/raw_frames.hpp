@@ -12,14 +12,16 @@
 
 namespace omniprof {
 
-namespace detail {
+/// Alignment of the container's records and of memory that direct I/O takes as it is.
+inline constexpr std::size_t kRawAlignment = 4096;
+
 struct FreeAligned {
   void operator()(std::uint8_t* p) const noexcept;
 };
-/// Zeroed memory at a 4 KiB boundary, rounded up to whole 4 KiB blocks (for direct I/O).
+/// Zeroed memory at a kRawAlignment boundary, rounded up to whole blocks: what the writer
+/// sends to the disk without a copy (the Aravis driver's stream buffers are such memory).
 using AlignedBytes = std::unique_ptr<std::uint8_t[], FreeAligned>;
 AlignedBytes allocate_aligned(std::size_t bytes);
-}  // namespace detail
 
 /// Appends frames to a container. Each record is complete on disk (as far as the
 /// kernel is concerned) before write() returns; a crash can only cut the last one.
@@ -45,7 +47,7 @@ class RawFrameWriter {
   bool direct() const { return direct_; }
 
   /// Alignment of every write's address, length and file offset.
-  static constexpr std::size_t kAlignment = 4096;
+  static constexpr std::size_t kAlignment = kRawAlignment;
 
  private:
   std::filesystem::path path_;
@@ -54,9 +56,9 @@ class RawFrameWriter {
   std::uint64_t frames_ = 0;
   std::uint64_t size_ = 0;         // bytes in the file
   std::uint64_t last_offset_ = 0;
-  detail::AlignedBytes header_;    // the record's header block
-  detail::AlignedBytes tail_;      // the last partial block of pixels, then zeros
-  detail::AlignedBytes staging_;   // pixels not aligned or strided, reused
+  AlignedBytes header_;    // the record's header block
+  AlignedBytes tail_;      // the last partial block of pixels, then zeros
+  AlignedBytes staging_;   // pixels not aligned or strided, reused
   std::size_t staging_size_ = 0;
 };
 
@@ -78,7 +80,7 @@ class RawPixelReader {
  private:
   std::filesystem::path path_;
   int fd_ = -1;
-  detail::AlignedBytes buffer_;
+  AlignedBytes buffer_;
   std::size_t buffer_size_ = 0;
 };
 
