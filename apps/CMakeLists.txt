@@ -1,5 +1,11 @@
 find_package(CLI11 REQUIRED)
 
+# The OpenCV ways of extracting the line, the yardstick of `omniprof bench` and bench_extract.
+add_library(omniprof_extract_baselines STATIC baselines/extract_baselines.cpp)
+omniprof_target_settings(omniprof_extract_baselines)
+target_include_directories(omniprof_extract_baselines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/baselines)
+target_link_libraries(omniprof_extract_baselines PUBLIC omniprof::core PRIVATE ${OpenCV_LIBS})
+
 add_executable(omniprof
   omniprof/main.cpp
   omniprof/cmd_calibrate.cpp
@@ -17,6 +23,7 @@ add_executable(omniprof
   omniprof/cmd_measure.cpp
 )
 omniprof_target_settings(omniprof)
-target_link_libraries(omniprof PRIVATE omniprof::sdk omniprof::calibration omniprof::aravis omniprof::laser omniprof::odometry CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(omniprof PRIVATE omniprof::core omniprof::io omniprof::sim omniprof::plot
+  omniprof::acquisition omniprof_extract_baselines omniprof::calibration omniprof::aravis omniprof::laser omniprof::odometry CLI11::CLI11 nlohmann_json::nlohmann_json
                                        fmt::fmt ${OpenCV_LIBS})
-install(TARGETS omniprof EXPORT OmniProfTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS omniprof RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

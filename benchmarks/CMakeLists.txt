@@ -4,7 +4,7 @@ find_package(benchmark REQUIRED)
 function(omniprof_benchmark name)
   add_executable(${name} ${ARGN})
   omniprof_program_settings(${name})
-  target_link_libraries(${name} PRIVATE omniprof::sdk benchmark::benchmark_main)
+  target_link_libraries(${name} PRIVATE omniprof::core omniprof::io omniprof::sim benchmark::benchmark_main)
 endfunction()
 
 omniprof_benchmark(bench_io bench_io.cpp)
@@ -13,7 +13,7 @@ omniprof_benchmark(bench_io bench_io.cpp)
 if(OMNIPROF_BUILD_TESTS)
   add_executable(bench_extract bench_extract.cpp)
   omniprof_program_settings(bench_extract)
-  target_link_libraries(bench_extract PRIVATE omniprof::sdk omniprof_synthetic_frame benchmark::benchmark
+  target_link_libraries(bench_extract PRIVATE omniprof::core omniprof_extract_baselines omniprof_synthetic_frame benchmark::benchmark
                                         ${OpenCV_LIBS})
 endif()
 omniprof_benchmark(bench_sim bench_sim.cpp)

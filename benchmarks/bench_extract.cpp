@@ -10,9 +10,9 @@
 #include <opencv2/core.hpp>
 #include <string>
 
-#include "omniprof/extract_baselines.hpp"
-#include "omniprof/extract_batch.hpp"
-#include "omniprof/extractor.hpp"
+#include "extract_baselines.hpp"
+#include "omniprof/core/extract_batch.hpp"
+#include "omniprof/core/extractor.hpp"
 #include "synthetic_frame.hpp"
 
 using namespace omniprof;

@@ -7,8 +7,8 @@
 #include <memory>
 #include <vector>
 
-#include "omniprof/cloud_writer.hpp"
-#include "omniprof/raw_frames.hpp"
+#include "omniprof/io/cloud_writer.hpp"
+#include "omniprof/io/raw_frames.hpp"
 
 namespace fs = std::filesystem;
 using namespace omniprof;

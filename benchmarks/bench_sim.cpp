@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "omniprof/virtual_sensor.hpp"
+#include "omniprof/sim/virtual_sensor.hpp"
 
 using namespace omniprof;
 

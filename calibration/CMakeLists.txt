@@ -7,7 +7,11 @@ omniprof_add_library(NAME omniprof_calibration EXPORT_NAME calibration SOURCES
   src/param_estimation.cpp
   src/target_edges.cpp
   src/target_observations.cpp
+  COMPONENTS core io
+  PACKAGES "Ceres" "fmt" "OpenCV 4 COMPONENTS core imgproc imgcodecs"
+  PKGCONFIG fmt opencv4
+  PKGCONFIG_LIBS -lceres -lglog
 )
 target_link_libraries(omniprof_calibration
-  PUBLIC omniprof::sdk Eigen3::Eigen
+  PUBLIC omniprof::core omniprof::io Eigen3::Eigen
   PRIVATE Ceres::ceres fmt::fmt ${OpenCV_LIBS})

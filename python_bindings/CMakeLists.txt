@@ -21,7 +21,8 @@ pybind11_add_module(omniprof_python MODULE NO_EXTRAS
 set_target_properties(omniprof_python PROPERTIES OUTPUT_NAME omniprof
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_features(omniprof_python PRIVATE cxx_std_20)
-target_link_libraries(omniprof_python PRIVATE omniprof::sdk omniprof::calibration omniprof::aravis)
+target_link_libraries(omniprof_python PRIVATE omniprof::core omniprof::io omniprof::sim omniprof::plot
+  omniprof::acquisition omniprof::calibration omniprof::aravis)
 if(OMNIPROF_SANITIZE)
   message(FATAL_ERROR "the Python module is not built with sanitizers: pass -DOMNIPROF_BUILD_PYTHON=OFF")
 endif()

@@ -5,7 +5,8 @@ include(GoogleTest)
 function(omniprof_unit_test name)
   add_executable(${name} ${ARGN})
   omniprof_program_settings(${name})
-  target_link_libraries(${name} PRIVATE omniprof::sdk GTest::gtest_main GTest::gmock)
+  target_link_libraries(${name} PRIVATE omniprof::core omniprof::io omniprof::sim omniprof::plot
+                                        omniprof::acquisition GTest::gtest_main GTest::gmock)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
 
@@ -13,7 +14,7 @@ endfunction()
 add_library(omniprof_synthetic_frame STATIC support/synthetic_frame.cpp)
 omniprof_program_settings(omniprof_synthetic_frame)
 target_include_directories(omniprof_synthetic_frame PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(omniprof_synthetic_frame PUBLIC omniprof::sdk)
+target_link_libraries(omniprof_synthetic_frame PUBLIC omniprof::core omniprof::io)
 omniprof_unit_test(test_extractor unit/test_extractor.cpp)
 target_link_libraries(test_extractor PRIVATE omniprof_synthetic_frame)
 add_executable(make_ring_image support/make_ring_image.cpp)
@@ -57,6 +58,7 @@ omniprof_unit_test(test_process unit/test_process.cpp)
 target_link_libraries(test_process PRIVATE omniprof_ring_dataset)
 omniprof_unit_test(test_corridor unit/test_corridor.cpp)
 omniprof_unit_test(test_capture_session unit/test_capture_session.cpp)
+target_link_libraries(test_capture_session PRIVATE omniprof_acquisition_internal)
 omniprof_unit_test(test_acquisition_options unit/test_acquisition_options.cpp)
 
 # The CLI as a user runs it.
@@ -146,9 +148,9 @@ set_tests_properties(odometry_net PROPERTIES LABELS integration TIMEOUT 300)
 # The Aravis driver: pure parts as unit tests, the rest against Aravis's GigE fake camera,
 # every test process in its own network namespace (the fake listens on 127.0.0.1:3956).
 omniprof_unit_test(test_pixel_unpack unit/test_pixel_unpack.cpp)
-target_link_libraries(test_pixel_unpack PRIVATE omniprof::aravis)
+target_link_libraries(test_pixel_unpack PRIVATE omniprof_aravis_internal)
 omniprof_unit_test(test_frame_indexer unit/test_frame_indexer.cpp)
-target_link_libraries(test_frame_indexer PRIVATE omniprof::aravis)
+target_link_libraries(test_frame_indexer PRIVATE omniprof_aravis_internal)
 omniprof_unit_test(test_aravis_config unit/test_aravis_config.cpp)
 target_link_libraries(test_aravis_config PRIVATE omniprof::aravis)
 
@@ -176,7 +178,7 @@ add_dependencies(test_capture_devices omniprof)
 
 add_executable(omniprof_fake_camera support/fake_camera_main.cpp)
 omniprof_program_settings(omniprof_fake_camera)
-target_link_libraries(omniprof_fake_camera PRIVATE omniprof::sdk PkgConfig::ARAVIS)
+target_link_libraries(omniprof_fake_camera PRIVATE omniprof::core omniprof::io omniprof::sim PkgConfig::ARAVIS)
 
 # aravis: sources from Python, against the fake camera started by the test, in a namespace of its own.
 if(OMNIPROF_BUILD_PYTHON)

@@ -2,8 +2,8 @@
 
 #include <fmt/format.h>
 
-#include "omniprof/atomic_file.hpp"
-#include "omniprof/errors.hpp"
+#include "omniprof/io/atomic_file.hpp"
+#include "omniprof/core/errors.hpp"
 #include "omniprof/laser/open_laser.hpp"
 
 namespace omniprof::cli {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "omniprof/frame_source.hpp"
+#include "omniprof/core/frame_source.hpp"
 #include "omniprof/laser/laser_group.hpp"
 #include "omniprof/laser/laser_session.hpp"
 

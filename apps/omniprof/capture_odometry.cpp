@@ -4,8 +4,8 @@
 
 #include <algorithm>
 
-#include "omniprof/atomic_file.hpp"
-#include "omniprof/odometry.hpp"
+#include "omniprof/io/atomic_file.hpp"
+#include "omniprof/io/odometry.hpp"
 #include "omniprof/odometry/open_odometry.hpp"
 #include "omniprof/odometry/serial_encoder_source.hpp"
 

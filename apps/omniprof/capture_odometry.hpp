@@ -2,7 +2,7 @@
 // The live odometry of `omniprof capture`: each frame is paired with the pose at its
 // arrival time through the PoseBuffer's T_s rule (waiting, bounded, for a sample still in
 // flight); unmatched frames are flagged and kept out of the cloud. The dataset gets the
-// poses used (odometry.csv, CONTRACT section 3) and every frame's match (frame_poses.csv).
+// poses used (odometry.csv, docs/formats.md) and every frame's match (frame_poses.csv).
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -14,7 +14,7 @@
 
 #include <Eigen/Geometry>
 
-#include "omniprof/frame.hpp"
+#include "omniprof/core/frame.hpp"
 #include "omniprof/odometry/odometry_source.hpp"
 
 namespace omniprof {

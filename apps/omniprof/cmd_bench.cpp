@@ -9,9 +9,9 @@
 
 #include "commands.hpp"
 #include "image_input.hpp"
-#include "omniprof/errors.hpp"
-#include "omniprof/extract_baselines.hpp"
-#include "omniprof/extract_batch.hpp"
+#include "omniprof/core/errors.hpp"
+#include "extract_baselines.hpp"
+#include "omniprof/core/extract_batch.hpp"
 
 namespace omniprof::cli {
 namespace {

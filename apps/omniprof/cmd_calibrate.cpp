@@ -7,14 +7,15 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "omniprof/io/sensor_file.hpp"
 #include "omniprof/calibration/mirror_center.hpp"
 #include "omniprof/calibration/overlay.hpp"
 #include "omniprof/calibration/param_estimation.hpp"
 #include "omniprof/calibration/target_observations.hpp"
-#include "omniprof/dataset_reader.hpp"
-#include "omniprof/errors.hpp"
-#include "omniprof/frame_source.hpp"
-#include "omniprof/sensor_config.hpp"
+#include "omniprof/io/dataset_reader.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/core/frame_source.hpp"
+#include "omniprof/core/sensor_config.hpp"
 #include "target_options.hpp"
 
 namespace omniprof::cli {
@@ -130,7 +131,6 @@ int mirror_live(const MirrorOptions& o) {
   if (o.frames <= 0 && o.duration <= 0) {
     fmt::print(stderr, "omniprof: live alignment until interrupted (Ctrl-C); --frames or --duration stop it\n");
   }
-  register_builtin_sources();
   const auto source = open_source(o.live);
   const SensorConfig& sensor = source->sensor();
   source->start();
@@ -198,7 +198,7 @@ int mirror_live(const MirrorOptions& o) {
 void register_mirror(CLI::App* calibrate, Action& action) {
   auto o = std::make_shared<MirrorOptions>();
   auto* cmd = calibrate->add_subcommand("mirror", "Mirror centre and rim ellipse from frames of the lit mirror");
-  cmd->add_option("DATASET", o->dataset, "Dataset of mirror frames (CONTRACT section 3)");
+  cmd->add_option("DATASET", o->dataset, "Dataset of mirror frames (docs/formats.md)");
   cmd->add_option("--live", o->live,
                   "Live alignment from a source URI (aravis:ID, sim:mirror, replay:DATASET): prints the offset, "
                   "eccentricity and which way to move, several times a second");

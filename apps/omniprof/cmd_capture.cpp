@@ -13,13 +13,13 @@
 #include "capture_lasers.hpp"
 #include "capture_odometry.hpp"
 #include "commands.hpp"
-#include "omniprof/acquisition_options.hpp"
-#include "omniprof/aravis_source.hpp"
-#include "omniprof/camera_line_laser.hpp"
-#include "omniprof/capture_session.hpp"
-#include "omniprof/errors.hpp"
+#include "omniprof/acquisition/acquisition_options.hpp"
+#include "omniprof/aravis/aravis_source.hpp"
+#include "omniprof/aravis/camera_line_laser.hpp"
+#include "omniprof/acquisition/capture_session.hpp"
+#include "omniprof/core/errors.hpp"
 #include "omniprof/laser/shutdown_signals.hpp"
-#include "omniprof/sim_source.hpp"
+#include "omniprof/sim/sim_source.hpp"
 
 namespace omniprof::cli {
 namespace {
@@ -76,7 +76,6 @@ int run(const CaptureArgs& a) {
     if (CaptureLasers* l = lasers_to_stop.load()) l->emergency_off(signal == SIGINT ? "SIGINT" : "SIGTERM");
     stop.store(true);
   });
-  register_aravis_source();
   register_camera_line_laser();
   const std::string scheme = scheme_of(a.source);
   SourceOptions options;

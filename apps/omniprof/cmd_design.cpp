@@ -2,8 +2,8 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
-#include "omniprof/design.hpp"
-#include "omniprof/design_figures.hpp"
+#include "omniprof/core/design.hpp"
+#include "omniprof/plot/design_figures.hpp"
 
 namespace omniprof::cli {
 namespace {

@@ -4,8 +4,8 @@
 #include <filesystem>
 
 #include "commands.hpp"
-#include "omniprof/cloud_error.hpp"
-#include "omniprof/cloud_reader.hpp"
+#include "omniprof/sim/cloud_error.hpp"
+#include "omniprof/io/cloud_reader.hpp"
 
 namespace omniprof::cli {
 namespace {

@@ -7,10 +7,10 @@
 
 #include "commands.hpp"
 #include "image_input.hpp"
-#include "omniprof/atomic_file.hpp"
-#include "omniprof/errors.hpp"
-#include "omniprof/extractor.hpp"
-#include "omniprof/sensor_model.hpp"
+#include "omniprof/io/atomic_file.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/core/extractor.hpp"
+#include "omniprof/core/sensor_model.hpp"
 
 namespace omniprof::cli {
 namespace {

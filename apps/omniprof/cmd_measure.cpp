@@ -7,10 +7,10 @@
 #include "commands.hpp"
 #include "omniprof/calibration/board_measurement.hpp"
 #include "omniprof/calibration/target_observations.hpp"
-#include "omniprof/dataset_reader.hpp"
-#include "omniprof/errors.hpp"
-#include "omniprof/plot.hpp"
-#include "omniprof/rgb_image.hpp"
+#include "omniprof/io/dataset_reader.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/plot/plot.hpp"
+#include "omniprof/io/rgb_image.hpp"
 #include "target_options.hpp"
 
 namespace omniprof::cli {

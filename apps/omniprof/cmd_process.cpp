@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "commands.hpp"
-#include "omniprof/process.hpp"
+#include "omniprof/io/process.hpp"
 
 namespace omniprof::cli {
 namespace {

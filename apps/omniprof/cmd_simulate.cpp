@@ -1,4 +1,4 @@
-// `omniprof simulate`: a CONTRACT section 3 dataset (plus truth.json) from the virtual sensor.
+// `omniprof simulate`: a docs/formats.md dataset (plus truth.json) from the virtual sensor.
 #include <fmt/format.h>
 
 #include <chrono>
@@ -9,10 +9,10 @@
 #include <thread>
 
 #include "commands.hpp"
-#include "omniprof/atomic_file.hpp"
-#include "omniprof/dataset_writer.hpp"
-#include "omniprof/errors.hpp"
-#include "omniprof/virtual_sensor.hpp"
+#include "omniprof/io/atomic_file.hpp"
+#include "omniprof/io/dataset_writer.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/sim/virtual_sensor.hpp"
 
 namespace omniprof::cli {
 namespace {

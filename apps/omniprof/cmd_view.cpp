@@ -4,9 +4,9 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "omniprof/cloud_reader.hpp"
-#include "omniprof/cloud_view.hpp"
-#include "omniprof/errors.hpp"
+#include "omniprof/io/cloud_reader.hpp"
+#include "omniprof/plot/cloud_view.hpp"
+#include "omniprof/core/errors.hpp"
 
 namespace omniprof::cli {
 namespace {

@@ -1,6 +1,7 @@
 #include "image_input.hpp"
 
-#include "omniprof/image_file.hpp"
+#include "omniprof/io/sensor_file.hpp"
+#include "omniprof/io/image_file.hpp"
 
 namespace omniprof::cli {
 

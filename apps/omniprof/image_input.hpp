@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <string>
 
-#include "omniprof/frame.hpp"
-#include "omniprof/sensor_config.hpp"
+#include "omniprof/core/frame.hpp"
+#include "omniprof/core/sensor_config.hpp"
 
 namespace omniprof::cli {
 
@@ -14,7 +14,7 @@ struct ImageInput {
 };
 
 /// Loads the image and the sensor file, or without one the paper's design for a camera
-/// of the image's size (CONTRACT section 5). A 16-bit image takes the sensor file's
+/// of the image's size (docs/cli.md). A 16-bit image takes the sensor file's
 /// camera.bit_depth when it states one.
 ImageInput load_image_input(const std::filesystem::path& image, const std::string& sensor_file);
 

@@ -3,12 +3,20 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "omniprof/errors.hpp"
+#include "omniprof/aravis/aravis_source.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/version.hpp"
+#include "omniprof/io/dataset_reader.hpp"
+#include "omniprof/sim/sim_source.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"OmniProf: driver and SDK for the catadioptric laser profilometer", "omniprof"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "omniprof 0.1.0");
+  app.set_version_flag("--version", std::string("omniprof ") + omniprof::version_string);
+  // Every source scheme this program links: replay:, sim:, aravis:.
+  omniprof::register_replay_source();
+  omniprof::register_sim_source();
+  omniprof::register_aravis_source();
   omniprof::cli::Action action;
   omniprof::cli::register_design(app, action);
   omniprof::cli::register_extract(app, action);

@@ -9,8 +9,8 @@
 
 #include "omniprof/calibration/target_edges.hpp"
 #include "omniprof/calibration/target_observations.hpp"
-#include "omniprof/dataset_reader.hpp"
-#include "omniprof/errors.hpp"
+#include "omniprof/io/dataset_reader.hpp"
+#include "omniprof/core/errors.hpp"
 
 namespace omniprof::cli {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "omniprof/errors.hpp"
-#include "omniprof/sensor_model.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/core/sensor_model.hpp"
 
 namespace omniprof {
 namespace {

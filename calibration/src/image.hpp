@@ -2,7 +2,7 @@
 // Private helpers shared by the calibration sources: OpenCV views of frames.
 #include <opencv2/core.hpp>
 
-#include "omniprof/frame.hpp"
+#include "omniprof/core/frame.hpp"
 
 namespace omniprof::detail {
 

@@ -8,7 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "image.hpp"
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 
 namespace omniprof {
 namespace {

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "image.hpp"
-#include "omniprof/atomic_file.hpp"
-#include "omniprof/errors.hpp"
+#include "omniprof/io/atomic_file.hpp"
+#include "omniprof/core/errors.hpp"
 
 namespace omniprof {
 namespace {

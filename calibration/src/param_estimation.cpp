@@ -8,8 +8,8 @@
 #include <set>
 
 #include "omniprof/calibration/triangulation.hpp"
-#include "omniprof/errors.hpp"
-#include "omniprof/sensor_model.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/core/sensor_model.hpp"
 
 namespace omniprof {
 namespace {

@@ -10,8 +10,8 @@
 
 #include "image.hpp"
 #include "omniprof/calibration/ellipse.hpp"
-#include "omniprof/errors.hpp"
-#include "omniprof/sensor_model.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/core/sensor_model.hpp"
 
 namespace omniprof {
 namespace {

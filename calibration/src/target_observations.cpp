@@ -1,6 +1,6 @@
 #include "omniprof/calibration/target_observations.hpp"
 
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 
 namespace omniprof {
 

@@ -1,6 +1,3 @@
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET GLOBAL aravis-0.8)
-
 omniprof_add_library(NAME omniprof_aravis EXPORT_NAME aravis SOURCES
   src/aravis_config.cpp
   src/aravis_source.cpp
@@ -8,7 +5,10 @@ omniprof_add_library(NAME omniprof_aravis EXPORT_NAME aravis SOURCES
   src/frame_indexer.cpp
   src/genicam.cpp
   src/pixel_unpack.cpp
+  COMPONENTS core io laser
+  PACKAGES "fmt" "Threads" "pkg:ARAVIS=aravis-0.8"
+  PKGCONFIG fmt aravis-0.8
 )
 target_link_libraries(omniprof_aravis
-  PUBLIC omniprof::sdk omniprof::laser
+  PUBLIC omniprof::core omniprof::io omniprof::laser
   PRIVATE PkgConfig::ARAVIS fmt::fmt Threads::Threads)

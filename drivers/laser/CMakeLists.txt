@@ -1,6 +1,3 @@
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
-
 omniprof_add_library(NAME omniprof_laser EXPORT_NAME laser SOURCES
   src/cube_laser.cpp
   src/laser_group.cpp
@@ -12,7 +9,10 @@ omniprof_add_library(NAME omniprof_laser EXPORT_NAME laser SOURCES
   src/usb_enable_laser.cpp
   src/usb_io_board.cpp
   src/usb_io_protocol.cpp
+  COMPONENTS core serial
+  PACKAGES "fmt" "Threads" "pkg:LIBUSB=libusb-1.0"
+  PKGCONFIG fmt libusb-1.0
 )
 target_link_libraries(omniprof_laser
-  PUBLIC omniprof::sdk omniprof::serial
+  PUBLIC omniprof::core omniprof::serial
   PRIVATE PkgConfig::LIBUSB fmt::fmt Threads::Threads)

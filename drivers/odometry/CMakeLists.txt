@@ -9,7 +9,10 @@ omniprof_add_library(NAME omniprof_odometry EXPORT_NAME odometry SOURCES
   src/serial_encoder_source.cpp
   src/tcp_pose_client.cpp
   src/udp_pose_listener.cpp
+  COMPONENTS core io serial
+  PACKAGES "fmt" "Threads"
+  PKGCONFIG fmt
 )
 target_link_libraries(omniprof_odometry
-  PUBLIC omniprof::sdk omniprof::serial Threads::Threads
-  PRIVATE Boost::headers fmt::fmt)
+  PUBLIC omniprof::core omniprof::io omniprof::serial Threads::Threads
+  PRIVATE $<BUILD_INTERFACE:Boost::headers> fmt::fmt)

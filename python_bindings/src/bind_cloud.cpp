@@ -6,10 +6,10 @@
 
 #include "bindings.hpp"
 #include "numpy_util.hpp"
-#include "omniprof/cloud_reader.hpp"
-#include "omniprof/cloud_writer.hpp"
-#include "omniprof/profile.hpp"
-#include "omniprof/reconstruction.hpp"
+#include "omniprof/io/cloud_reader.hpp"
+#include "omniprof/io/cloud_writer.hpp"
+#include "omniprof/core/profile.hpp"
+#include "omniprof/core/reconstruction.hpp"
 
 namespace omniprof::python {
 

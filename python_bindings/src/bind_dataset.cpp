@@ -1,14 +1,14 @@
-// Datasets (CONTRACT section 3), odometry and pose interpolation.
+// Datasets (docs/formats.md), odometry and pose interpolation.
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
 #include "bindings.hpp"
 #include "numpy_util.hpp"
-#include "omniprof/dataset_reader.hpp"
-#include "omniprof/dataset_writer.hpp"
-#include "omniprof/odometry.hpp"
-#include "omniprof/pose.hpp"
+#include "omniprof/io/dataset_reader.hpp"
+#include "omniprof/io/dataset_writer.hpp"
+#include "omniprof/io/odometry.hpp"
+#include "omniprof/core/pose.hpp"
 
 namespace omniprof::python {
 namespace {
@@ -65,7 +65,7 @@ iterating gives zero-copy Frames in order.)")
           },
           py::arg("k"), "Decodes frame k (a copy the caller owns).");
 
-  py::class_<DatasetWriter>(m, "DatasetWriter", R"(Writes a dataset folder (CONTRACT section 3).
+  py::class_<DatasetWriter>(m, "DatasetWriter", R"(Writes a dataset folder (docs/formats.md).
 
 format: "png", "pgm", "tiff" or "raw" (the fast frames.raw container). Use as a
 context manager or call close(); every file is consistent after each frame.)")

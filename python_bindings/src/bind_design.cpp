@@ -2,8 +2,8 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
-#include "omniprof/design.hpp"
-#include "omniprof/design_sweep.hpp"
+#include "omniprof/core/design.hpp"
+#include "omniprof/core/design_sweep.hpp"
 #include <pybind11/numpy.h>
 
 namespace omniprof::python {

@@ -1,7 +1,7 @@
 // C++ exceptions become a small Python hierarchy rooted at omniprof.Error, with the
 // C++ message. ConfigError also derives from ValueError, IoError from OSError.
 #include "bindings.hpp"
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 
 namespace omniprof::python {
 

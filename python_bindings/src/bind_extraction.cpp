@@ -3,7 +3,7 @@
 
 #include "bindings.hpp"
 #include "numpy_util.hpp"
-#include "omniprof/extractor.hpp"
+#include "omniprof/core/extractor.hpp"
 
 namespace omniprof::python {
 

@@ -5,7 +5,8 @@
 
 #include "bindings.hpp"
 #include "numpy_util.hpp"
-#include "omniprof/sensor_model.hpp"
+#include "omniprof/io/sensor_file.hpp"
+#include "omniprof/core/sensor_model.hpp"
 
 namespace omniprof::python {
 
@@ -24,7 +25,7 @@ void bind_sensor(py::module_& m) {
       .def_readwrite("r_max", &ExtractionSettings::r_max, "pixels from the mirror centre");
 
   py::class_<SensorConfig>(m, "SensorConfig",
-                           "Every parameter of one instrument: the sensor file (CONTRACT section 2).")
+                           "Every parameter of one instrument: the sensor file (docs/formats.md).")
       .def(py::init<>())
       .def_readwrite("camera", &SensorConfig::camera, "width, height (pixels), pixel_size (m)")
       .def_readwrite("magnification", &SensorConfig::magnification, "telecentric lens magnification M")

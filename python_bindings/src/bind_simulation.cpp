@@ -5,10 +5,10 @@
 
 #include "bindings.hpp"
 #include "numpy_util.hpp"
-#include "omniprof/scene_truth.hpp"
-#include "omniprof/sim_source.hpp"
-#include "omniprof/simulation_config.hpp"
-#include "omniprof/virtual_sensor.hpp"
+#include "omniprof/sim/scene_truth.hpp"
+#include "omniprof/sim/sim_source.hpp"
+#include "omniprof/sim/simulation_config.hpp"
+#include "omniprof/sim/virtual_sensor.hpp"
 
 namespace omniprof::python {
 namespace {

@@ -6,8 +6,8 @@
 
 #include "bindings.hpp"
 #include "numpy_util.hpp"
-#include "omniprof/dataset_reader.hpp"
-#include "omniprof/frame_source.hpp"
+#include "omniprof/io/dataset_reader.hpp"
+#include "omniprof/core/frame_source.hpp"
 
 namespace omniprof::python {
 namespace {

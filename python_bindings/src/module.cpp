@@ -1,13 +1,14 @@
 #include "bindings.hpp"
-#include "omniprof/aravis_source.hpp"
-#include "omniprof/dataset_reader.hpp"
-#include "omniprof/sim_source.hpp"
+#include "omniprof/aravis/aravis_source.hpp"
+#include "omniprof/io/dataset_reader.hpp"
+#include "omniprof/sim/sim_source.hpp"
+#include "omniprof/version.hpp"
 
 PYBIND11_MODULE(omniprof, m) {
   m.doc() =
       "OmniProf: sensor model, extraction, reconstruction and I/O for the catadioptric laser "
       "profilometer. Units are SI (metres) unless a name says pixels.";
-  m.attr("__version__") = "0.1.0";
+  m.attr("__version__") = omniprof::version_string;
   omniprof::python::bind_errors(m);
   omniprof::python::bind_sensor(m);
   omniprof::python::bind_design(m);

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 
 namespace omniprof::python {
 
@@ -51,8 +51,8 @@ inline DoubleArray require_rows(const py::object& x, py::ssize_t k, const char* 
 
 }  // namespace omniprof::python
 
-#include "omniprof/frame.hpp"
-#include "omniprof/pose.hpp"
+#include "omniprof/core/frame.hpp"
+#include "omniprof/core/pose.hpp"
 
 namespace omniprof::python {
 

@@ -7,8 +7,8 @@
 #include <thread>
 
 #include "fake_gv_camera.hpp"
-#include "omniprof/aravis_source.hpp"
-#include "omniprof/errors.hpp"
+#include "omniprof/aravis/aravis_source.hpp"
+#include "omniprof/core/errors.hpp"
 
 using namespace omniprof;
 using namespace std::chrono_literals;

@@ -8,8 +8,8 @@
 #include <thread>
 
 #include "fake_gv_camera.hpp"
-#include "omniprof/camera_line_laser.hpp"
-#include "omniprof/errors.hpp"
+#include "omniprof/aravis/camera_line_laser.hpp"
+#include "omniprof/core/errors.hpp"
 #include "omniprof/laser/open_laser.hpp"
 
 using namespace omniprof;

@@ -34,13 +34,14 @@
 
 #include "fake_gv_camera.hpp"
 #include "laser_simulator.hpp"
-#include "omniprof/cloud_error.hpp"
-#include "omniprof/cloud_reader.hpp"
-#include "omniprof/dataset_reader.hpp"
-#include "omniprof/odometry.hpp"
-#include "omniprof/scene_truth.hpp"
-#include "omniprof/sim_source.hpp"
-#include "omniprof/virtual_sensor.hpp"
+#include "omniprof/io/sensor_file.hpp"
+#include "omniprof/sim/cloud_error.hpp"
+#include "omniprof/io/cloud_reader.hpp"
+#include "omniprof/io/dataset_reader.hpp"
+#include "omniprof/io/odometry.hpp"
+#include "omniprof/sim/scene_truth.hpp"
+#include "omniprof/sim/sim_source.hpp"
+#include "omniprof/sim/virtual_sensor.hpp"
 
 extern char** environ;
 

@@ -8,14 +8,15 @@
 #include <filesystem>
 
 #include "fake_gv_camera.hpp"
-#include "omniprof/aravis_source.hpp"
-#include "omniprof/capture_session.hpp"
-#include "omniprof/cloud_reader.hpp"
-#include "omniprof/dataset_reader.hpp"
-#include "omniprof/extractor.hpp"
-#include "omniprof/reconstruction.hpp"
-#include "omniprof/sim_source.hpp"
-#include "omniprof/virtual_sensor.hpp"
+#include "omniprof/io/sensor_file.hpp"
+#include "omniprof/aravis/aravis_source.hpp"
+#include "omniprof/acquisition/capture_session.hpp"
+#include "omniprof/io/cloud_reader.hpp"
+#include "omniprof/io/dataset_reader.hpp"
+#include "omniprof/core/extractor.hpp"
+#include "omniprof/core/reconstruction.hpp"
+#include "omniprof/sim/sim_source.hpp"
+#include "omniprof/sim/virtual_sensor.hpp"
 
 using namespace omniprof;
 namespace fs = std::filesystem;

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 #include "omniprof/odometry/open_odometry.hpp"
 #include "omniprof/odometry/pose_wire.hpp"
 #include "omniprof/odometry/tcp_pose_client.hpp"

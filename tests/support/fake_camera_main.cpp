@@ -15,9 +15,9 @@
 #include <thread>
 #include <vector>
 
-#include "omniprof/errors.hpp"
-#include "omniprof/sim_source.hpp"
-#include "omniprof/virtual_sensor.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/sim/sim_source.hpp"
+#include "omniprof/sim/virtual_sensor.hpp"
 
 namespace {
 

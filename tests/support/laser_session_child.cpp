@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 #include "omniprof/laser/laser_session.hpp"
 #include "omniprof/laser/open_laser.hpp"
 #include "omniprof/laser/shutdown_signals.hpp"

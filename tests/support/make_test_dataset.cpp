@@ -4,7 +4,7 @@
 #include <iostream>
 #include <string>
 
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 #include "ring_dataset.hpp"
 
 int main(int argc, char** argv) {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <vector>
 
-#include "omniprof/dataset_writer.hpp"
+#include "omniprof/io/dataset_writer.hpp"
 #include "synthetic_frame.hpp"
 
 namespace omniprof::test {

@@ -3,9 +3,9 @@
 // every ray, for the pipeline and CLI tests.
 #include <filesystem>
 
-#include "omniprof/image_format.hpp"
-#include "omniprof/pose.hpp"
-#include "omniprof/sensor_config.hpp"
+#include "omniprof/core/image_format.hpp"
+#include "omniprof/core/pose.hpp"
+#include "omniprof/core/sensor_config.hpp"
 
 namespace omniprof::test {
 

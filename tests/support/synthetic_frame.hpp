@@ -5,7 +5,7 @@
 #include <functional>
 #include <vector>
 
-#include "omniprof/frame.hpp"
+#include "omniprof/core/frame.hpp"
 
 namespace omniprof::test {
 

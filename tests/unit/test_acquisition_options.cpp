@@ -4,9 +4,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "omniprof/acquisition_options.hpp"
-#include "omniprof/errors.hpp"
-#include "omniprof/sensor_config.hpp"
+#include "omniprof/io/sensor_file.hpp"
+#include "omniprof/acquisition/acquisition_options.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/core/sensor_config.hpp"
 
 namespace omniprof {
 namespace {

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "omniprof/aravis_config.hpp"
-#include "omniprof/errors.hpp"
+#include "omniprof/aravis/aravis_config.hpp"
+#include "omniprof/core/errors.hpp"
 
 using namespace omniprof;
 

@@ -14,16 +14,20 @@
 #include <thread>
 #include <vector>
 
-#include "omniprof/capture_session.hpp"
-#include "omniprof/cloud_reader.hpp"
-#include "omniprof/dataset_reader.hpp"
-#include "omniprof/errors.hpp"
-#include "omniprof/frame_queue.hpp"
-#include "omniprof/frame_source.hpp"
-#include "omniprof/sensor_config.hpp"
+#include "omniprof/acquisition/capture_session.hpp"
+#include "omniprof/io/cloud_reader.hpp"
+#include "omniprof/io/dataset_reader.hpp"
+#include "omniprof/core/errors.hpp"
+#include "frame_queue.hpp"
+#include "omniprof/core/frame_source.hpp"
+#include "omniprof/sim/sim_source.hpp"
+#include "omniprof/core/sensor_config.hpp"
 
 namespace omniprof {
 namespace {
+
+// open_source() knows the schemes a program registers.
+const bool kSchemesRegistered = (register_sim_source(), true);
 
 namespace fs = std::filesystem;
 

@@ -7,10 +7,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "omniprof/atomic_file.hpp"
-#include "omniprof/cloud_reader.hpp"
-#include "omniprof/cloud_writer.hpp"
-#include "omniprof/errors.hpp"
+#include "omniprof/io/atomic_file.hpp"
+#include "omniprof/io/cloud_reader.hpp"
+#include "omniprof/io/cloud_writer.hpp"
+#include "omniprof/core/errors.hpp"
 
 namespace fs = std::filesystem;
 using namespace omniprof;

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <vector>
 
-#include "omniprof/cloud_view.hpp"
-#include "omniprof/errors.hpp"
+#include "omniprof/plot/cloud_view.hpp"
+#include "omniprof/core/errors.hpp"
 
 using namespace omniprof;
 

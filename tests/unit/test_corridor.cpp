@@ -6,12 +6,12 @@
 #include <filesystem>
 #include <vector>
 
-#include "omniprof/cloud_error.hpp"
-#include "omniprof/cloud_reader.hpp"
-#include "omniprof/dataset_writer.hpp"
-#include "omniprof/process.hpp"
-#include "omniprof/simulation_config.hpp"
-#include "omniprof/virtual_sensor.hpp"
+#include "omniprof/sim/cloud_error.hpp"
+#include "omniprof/io/cloud_reader.hpp"
+#include "omniprof/io/dataset_writer.hpp"
+#include "omniprof/io/process.hpp"
+#include "omniprof/sim/simulation_config.hpp"
+#include "omniprof/sim/virtual_sensor.hpp"
 
 namespace fs = std::filesystem;
 using namespace omniprof;

@@ -6,17 +6,21 @@
 #include <filesystem>
 #include <fstream>
 
-#include "omniprof/atomic_file.hpp"
-#include "omniprof/dataset_reader.hpp"
-#include "omniprof/dataset_writer.hpp"
-#include "omniprof/errors.hpp"
-#include "omniprof/raw_frames.hpp"
+#include "omniprof/io/sensor_file.hpp"
+#include "omniprof/io/atomic_file.hpp"
+#include "omniprof/io/dataset_reader.hpp"
+#include "omniprof/io/dataset_writer.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/io/raw_frames.hpp"
 
 namespace fs = std::filesystem;
 using namespace omniprof;
 using ::testing::HasSubstr;
 
 namespace {
+
+// open_source() knows the schemes a program registers.
+const bool kSchemesRegistered = (register_replay_source(), true);
 
 class TempDir {
  public:

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "omniprof/design.hpp"
-#include "omniprof/errors.hpp"
+#include "omniprof/core/design.hpp"
+#include "omniprof/core/errors.hpp"
 
 using namespace omniprof;
 

@@ -5,10 +5,10 @@
 #include <fstream>
 #include <unistd.h>
 
-#include "omniprof/design_figures.hpp"
-#include "omniprof/design_sweep.hpp"
-#include "omniprof/errors.hpp"
-#include "omniprof/sensor_model.hpp"
+#include "omniprof/plot/design_figures.hpp"
+#include "omniprof/core/design_sweep.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/core/sensor_model.hpp"
 
 using namespace omniprof;
 namespace fs = std::filesystem;

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "synthetic_frame.hpp"
-#include "omniprof/errors.hpp"
-#include "omniprof/extract_batch.hpp"
-#include "omniprof/extractor.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/core/extract_batch.hpp"
+#include "omniprof/core/extractor.hpp"
 
 namespace omniprof {
 namespace {

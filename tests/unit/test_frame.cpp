@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "omniprof/errors.hpp"
-#include "omniprof/frame.hpp"
-#include "omniprof/frame_source.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/core/frame.hpp"
+#include "omniprof/core/frame_source.hpp"
 
 using namespace omniprof;
 

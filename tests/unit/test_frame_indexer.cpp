@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "omniprof/frame_indexer.hpp"
+#include "frame_indexer.hpp"
 
 namespace omniprof {
 namespace {

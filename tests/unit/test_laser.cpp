@@ -3,7 +3,7 @@
 #include <stdexcept>
 
 #include "laser_simulator.hpp"
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 #include "omniprof/laser/cube_laser.hpp"
 #include "omniprof/laser/laser_group.hpp"
 #include "omniprof/laser/laser_session.hpp"

@@ -5,7 +5,7 @@
 #include <random>
 
 #include "omniprof/calibration/mirror_center.hpp"
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 
 namespace omniprof {
 namespace {

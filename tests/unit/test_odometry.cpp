@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "omniprof/errors.hpp"
-#include "omniprof/odometry.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/io/odometry.hpp"
 
 namespace fs = std::filesystem;
 using namespace omniprof;

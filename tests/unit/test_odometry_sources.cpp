@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <thread>
 
-#include "omniprof/errors.hpp"
-#include "omniprof/odometry.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/io/odometry.hpp"
 #include "omniprof/odometry/open_odometry.hpp"
 #include "omniprof/odometry/serial_encoder_source.hpp"
 

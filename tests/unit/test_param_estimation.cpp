@@ -8,8 +8,8 @@
 
 #include "omniprof/calibration/param_estimation.hpp"
 #include "omniprof/calibration/triangulation.hpp"
-#include "omniprof/errors.hpp"
-#include "omniprof/sensor_model.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/core/sensor_model.hpp"
 
 namespace omniprof {
 namespace {

@@ -3,7 +3,7 @@
 #include <random>
 #include <vector>
 
-#include "omniprof/pixel_unpack.hpp"
+#include "pixel_unpack.hpp"
 
 using namespace omniprof;
 

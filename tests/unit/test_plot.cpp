@@ -7,11 +7,11 @@
 #include <limits>
 #include <unistd.h>
 
-#include "omniprof/atomic_file.hpp"
-#include "omniprof/color_map.hpp"
-#include "omniprof/errors.hpp"
-#include "omniprof/plot.hpp"
-#include "omniprof/rgb_image.hpp"
+#include "omniprof/io/atomic_file.hpp"
+#include "omniprof/plot/color_map.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/plot/plot.hpp"
+#include "omniprof/io/rgb_image.hpp"
 
 using namespace omniprof;
 namespace fs = std::filesystem;

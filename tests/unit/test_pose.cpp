@@ -3,7 +3,7 @@
 #include <numbers>
 #include <vector>
 
-#include "omniprof/pose.hpp"
+#include "omniprof/core/pose.hpp"
 
 using namespace omniprof;
 

@@ -7,7 +7,7 @@
 
 #include "omniprof/odometry/clock_offset.hpp"
 #include "omniprof/odometry/pose_buffer.hpp"
-#include "omniprof/pose.hpp"
+#include "omniprof/core/pose.hpp"
 
 using namespace omniprof;
 

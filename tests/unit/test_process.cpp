@@ -8,12 +8,12 @@
 #include <filesystem>
 #include <fstream>
 
-#include "omniprof/atomic_file.hpp"
-#include "omniprof/cloud_reader.hpp"
-#include "omniprof/errors.hpp"
-#include "omniprof/odometry.hpp"
-#include "omniprof/process.hpp"
-#include "omniprof/sensor_model.hpp"
+#include "omniprof/io/atomic_file.hpp"
+#include "omniprof/io/cloud_reader.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/io/odometry.hpp"
+#include "omniprof/io/process.hpp"
+#include "omniprof/core/sensor_model.hpp"
 #include "ring_dataset.hpp"
 
 namespace fs = std::filesystem;

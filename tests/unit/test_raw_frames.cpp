@@ -9,8 +9,8 @@
 #include <memory>
 #include <string>
 
-#include "omniprof/errors.hpp"
-#include "omniprof/raw_frames.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/io/raw_frames.hpp"
 
 namespace fs = std::filesystem;
 using namespace omniprof;

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "omniprof/errors.hpp"
-#include "omniprof/pose.hpp"
-#include "omniprof/reconstruction.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/core/pose.hpp"
+#include "omniprof/core/reconstruction.hpp"
 
 using namespace omniprof;
 

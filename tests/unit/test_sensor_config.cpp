@@ -3,8 +3,9 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "omniprof/errors.hpp"
-#include "omniprof/sensor_config.hpp"
+#include "omniprof/io/sensor_file.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/core/sensor_config.hpp"
 
 using namespace omniprof;
 using nlohmann::json;

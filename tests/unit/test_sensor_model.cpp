@@ -5,8 +5,8 @@
 #include <random>
 #include <vector>
 
-#include "omniprof/errors.hpp"
-#include "omniprof/sensor_model.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/core/sensor_model.hpp"
 
 using namespace omniprof;
 
@@ -109,7 +109,7 @@ TEST(SensorModel, PixelPointRoundTrip) {
     EXPECT_DOUBLE_EQ(point.z(), -m.baseline());
     EXPECT_LT((m.point_to_pixel(point) - px).norm(), 1e-8);
   }
-  // The angle follows CONTRACT section 1: phi grows from +u towards +v.
+  // The angle follows docs/model.md: phi grows from +u towards +v.
   const Eigen::Vector3d along_v = m.pixel_to_point(m.config().center + Eigen::Vector2d(0, 100));
   EXPECT_NEAR(along_v.x(), 0, 1e-12);
   EXPECT_GT(along_v.y(), 0);

@@ -6,7 +6,7 @@
 #include <array>
 #include <string>
 
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 #include "omniprof/serial/serial_line.hpp"
 
 using namespace omniprof;

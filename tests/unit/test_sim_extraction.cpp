@@ -5,8 +5,8 @@
 #include <cmath>
 #include <vector>
 
-#include "omniprof/extractor.hpp"
-#include "omniprof/virtual_sensor.hpp"
+#include "omniprof/core/extractor.hpp"
+#include "omniprof/sim/virtual_sensor.hpp"
 
 using namespace omniprof;
 

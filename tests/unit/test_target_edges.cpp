@@ -7,7 +7,7 @@
 #include <random>
 
 #include "omniprof/calibration/target_edges.hpp"
-#include "omniprof/sensor_model.hpp"
+#include "omniprof/core/sensor_model.hpp"
 
 namespace omniprof {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <vector>
 
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 #include "omniprof/laser/usb_io_board.hpp"
 #include "omniprof/laser/usb_io_protocol.hpp"
 

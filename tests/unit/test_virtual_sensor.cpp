@@ -4,15 +4,18 @@
 #include <numbers>
 #include <vector>
 
-#include "omniprof/errors.hpp"
-#include "omniprof/scene_truth.hpp"
-#include "omniprof/sensor_model.hpp"
-#include "omniprof/sim_source.hpp"
-#include "omniprof/virtual_sensor.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/sim/scene_truth.hpp"
+#include "omniprof/core/sensor_model.hpp"
+#include "omniprof/sim/sim_source.hpp"
+#include "omniprof/sim/virtual_sensor.hpp"
 
 using namespace omniprof;
 
 namespace {
+
+// open_source() knows the schemes a program registers.
+const bool kSchemesRegistered = (register_sim_source(), true);
 
 constexpr double kPi = std::numbers::pi;
 

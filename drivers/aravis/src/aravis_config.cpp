@@ -1,11 +1,11 @@
-#include "omniprof/aravis_config.hpp"
+#include "omniprof/aravis/aravis_config.hpp"
 
 #include <charconv>
 #include <cmath>
 #include <functional>
 #include <map>
 
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 
 namespace omniprof {
 namespace {

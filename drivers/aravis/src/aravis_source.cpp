@@ -1,4 +1,5 @@
-#include "omniprof/aravis_source.hpp"
+#include "omniprof/io/sensor_file.hpp"
+#include "omniprof/aravis/aravis_source.hpp"
 
 #include <arv.h>
 #include <fmt/format.h>
@@ -9,9 +10,10 @@
 #include <thread>
 
 #include "genicam.hpp"
-#include "omniprof/errors.hpp"
-#include "omniprof/pixel_unpack.hpp"
-#include "omniprof/raw_frames.hpp"
+#include "omniprof/core/errors.hpp"
+#include "frame_indexer.hpp"
+#include "pixel_unpack.hpp"
+#include "omniprof/io/raw_frames.hpp"
 
 namespace omniprof {
 namespace {
@@ -151,7 +153,7 @@ class AravisSource::UnpackPool final : public FrameBufferOwner {
 };
 
 AravisSource::AravisSource(AravisConfig config)
-    : requested_(std::move(config)), indexer_(requested_.buffer_count) {
+    : requested_(std::move(config)), indexer_(std::make_unique<FrameIndexer>(requested_.buffer_count)) {
   connect();
   if (requested_.sensor_file) {
     sensor_ = load_sensor_config(*requested_.sensor_file);
@@ -311,7 +313,7 @@ void AravisSource::connect() {
   applied_ = a;
   lost_.store(false);
   first_after_connect_ = true;
-  indexer_.reconnect();
+  indexer_->reconnect();
 }
 
 void AravisSource::disconnect() noexcept {
@@ -409,7 +411,7 @@ CameraIdentity AravisSource::identity() {
 FetchResult AravisSource::handle_loss(std::chrono::milliseconds timeout) {
   const std::int64_t now = monotonic_now_ns();
   if (device_) {
-    gaps_.push_back(SourceGap{now, 0, indexer_.last_index(), 0});
+    gaps_.push_back(SourceGap{now, 0, indexer_->last_index(), 0});
     disconnect();
     backoff_ = requested_.reconnect_min;
     next_reconnect_ns_ = now + std::chrono::nanoseconds(backoff_).count();
@@ -474,7 +476,7 @@ FetchResult AravisSource::deliver(void* arv_buffer) {
 
   // Index: the device's frame id, unwrapped, continuing the previous connection's numbering
   // after a reconnect.
-  const FrameIndexer::Step step = indexer_.next(arv_buffer_get_frame_id(b));
+  const FrameIndexer::Step step = indexer_->next(arv_buffer_get_frame_id(b));
   const std::uint64_t index = step.index;
   if (step.dropped > 0) counters_.dropped += static_cast<std::uint64_t>(step.dropped);
   if (step.dropped < 0 && counters_.dropped > 0) --counters_.dropped;

@@ -1,10 +1,10 @@
-#include "omniprof/camera_line_laser.hpp"
+#include "omniprof/aravis/camera_line_laser.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 #include "omniprof/laser/open_laser.hpp"
 
 namespace omniprof {

@@ -1,4 +1,4 @@
-#include "omniprof/frame_indexer.hpp"
+#include "frame_indexer.hpp"
 
 namespace omniprof {
 namespace {

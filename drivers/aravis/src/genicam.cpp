@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 
 namespace omniprof::genicam {
 

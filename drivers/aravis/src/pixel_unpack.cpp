@@ -1,4 +1,4 @@
-#include "omniprof/pixel_unpack.hpp"
+#include "pixel_unpack.hpp"
 
 namespace omniprof {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <exception>
 
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 
 namespace omniprof {
 

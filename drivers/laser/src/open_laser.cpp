@@ -4,7 +4,7 @@
 #include <map>
 #include <mutex>
 
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 #include "omniprof/laser/cube_laser.hpp"
 #include "omniprof/laser/obis_laser.hpp"
 #include "omniprof/laser/usb_enable_laser.hpp"

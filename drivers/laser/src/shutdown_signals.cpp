@@ -7,7 +7,7 @@
 #include <csignal>
 #include <cstring>
 
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 
 namespace omniprof {
 namespace {

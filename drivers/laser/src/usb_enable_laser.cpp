@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 
 namespace omniprof {
 

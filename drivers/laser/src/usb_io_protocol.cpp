@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <string>
 
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 
 namespace omniprof::usb_io {
 

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "omniprof/odometry.hpp"
+#include "omniprof/io/odometry.hpp"
 
 namespace omniprof {
 namespace {

@@ -2,12 +2,12 @@
 
 #include <charconv>
 
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 #include "omniprof/odometry/csv_odometry_source.hpp"
 #include "omniprof/odometry/serial_encoder_source.hpp"
 #include "omniprof/odometry/tcp_pose_client.hpp"
 #include "omniprof/odometry/udp_pose_listener.hpp"
-#include "omniprof/uri.hpp"
+#include "omniprof/core/uri.hpp"
 
 namespace omniprof {
 namespace {

@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cmath>
 
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 
 namespace omniprof {
 namespace {

@@ -7,7 +7,7 @@
 #include <boost/asio/steady_timer.hpp>
 #include <thread>
 
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 
 namespace omniprof {
 namespace asio = boost::asio;

@@ -5,7 +5,7 @@
 #include <thread>
 #include <vector>
 
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 
 namespace omniprof {
 namespace asio = boost::asio;

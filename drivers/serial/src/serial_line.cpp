@@ -11,7 +11,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "omniprof/errors.hpp"
+#include "omniprof/core/errors.hpp"
 
 namespace omniprof {
 namespace asio = boost::asio;

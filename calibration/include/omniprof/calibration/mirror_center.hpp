@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "omniprof/calibration/ellipse.hpp"
-#include "omniprof/frame.hpp"
+#include "omniprof/core/frame.hpp"
 
 namespace omniprof {
 

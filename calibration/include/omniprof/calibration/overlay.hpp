@@ -3,7 +3,7 @@
 #include <filesystem>
 
 #include "omniprof/calibration/ellipse.hpp"
-#include "omniprof/frame.hpp"
+#include "omniprof/core/frame.hpp"
 
 namespace omniprof {
 

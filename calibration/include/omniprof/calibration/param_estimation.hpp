@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "omniprof/calibration/mirror_center.hpp"
-#include "omniprof/sensor_config.hpp"
+#include "omniprof/core/sensor_config.hpp"
 
 namespace omniprof {
 

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "omniprof/frame.hpp"
-#include "omniprof/sensor_config.hpp"
+#include "omniprof/core/frame.hpp"
+#include "omniprof/core/sensor_config.hpp"
 
 namespace omniprof {
 

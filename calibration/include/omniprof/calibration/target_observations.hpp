@@ -4,7 +4,7 @@
 
 #include "omniprof/calibration/param_estimation.hpp"
 #include "omniprof/calibration/target_edges.hpp"
-#include "omniprof/dataset_reader.hpp"
+#include "omniprof/io/dataset_reader.hpp"
 
 namespace omniprof {
 

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "omniprof/laser/laser_controller.hpp"
-#include "omniprof/uri.hpp"
+#include "omniprof/core/uri.hpp"
 
 namespace omniprof {
 

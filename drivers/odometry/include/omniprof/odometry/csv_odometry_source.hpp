@@ -1,5 +1,5 @@
 #pragma once
-// odometry.csv (CONTRACT section 3) behind the live interface: every sample is
+// odometry.csv (docs/formats.md) behind the live interface: every sample is
 // there from the start, stamped in this host's clock (ClockMode::Host), for
 // replays and rehearsals without a robot.
 #include <filesystem>

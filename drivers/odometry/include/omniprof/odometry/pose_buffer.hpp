@@ -9,7 +9,7 @@
 
 #include <Eigen/Geometry>
 
-#include "omniprof/pose.hpp"
+#include "omniprof/core/pose.hpp"
 
 namespace omniprof {
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "omniprof/pose.hpp"
+#include "omniprof/core/pose.hpp"
 
 namespace omniprof {
 

@@ -1,0 +1,16 @@
+#pragma once
+// The capture config file: a sensor file (docs/formats.md, JSON or YAML) with an extra
+// "acquisition" object whose entries are source options (docs/capture.md), so one file
+// describes both the instrument and how to acquire from it.
+#include <filesystem>
+
+#include "omniprof/core/frame_source.hpp"
+
+namespace omniprof {
+
+/// The "acquisition" object of `config` as source options (values as text); empty when the
+/// file has none. IoError when unreadable, FormatError when not JSON/YAML, ConfigError
+/// naming the key for a value that is not a string, number or boolean.
+SourceOptions load_acquisition_options(const std::filesystem::path& config);
+
+}  // namespace omniprof

@@ -1,0 +1,288 @@
+#include "omniprof/acquisition/capture_session.hpp"
+
+#include <fmt/format.h>
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <mutex>
+#include <thread>
+
+#include "omniprof/io/atomic_file.hpp"
+#include "omniprof/io/cloud_writer.hpp"
+#include "omniprof/io/dataset_writer.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/core/extractor.hpp"
+#include "frame_queue.hpp"
+#include "omniprof/io/raw_frames.hpp"
+#include "omniprof/core/reconstruction.hpp"
+
+namespace omniprof {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+Clock::duration seconds(double s) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+
+/// Extraction, reconstruction and the cloud on a thread of their own, at a lower priority:
+/// recording and taking the next frame off the camera never wait for them. Frames it has no
+/// room for in memory it reads back from the recording (`raw`), so the source's buffers
+/// are never held for long.
+class Processing {
+ public:
+  Processing(const SensorConfig& sensor, const CaptureOptions& o, std::optional<std::filesystem::path> raw)
+      : options_(o), extractor_(sensor), queue_(o.queue_depth, raw ? o.spill_depth : 0), raw_path_(std::move(raw)) {
+    if (o.cloud) {
+      reconstructor_.emplace(sensor);
+      cloud_ = open_cloud_writer(*o.cloud);
+    }
+    thread_ = std::thread([this] { run(); });
+  }
+  ~Processing() {
+    queue_.close();
+    if (thread_.joinable()) thread_.join();
+  }
+  Processing(const Processing&) = delete;
+  Processing& operator=(const Processing&) = delete;
+
+  /// Hands a recorded frame over, `raw_offset` saying where frames.raw holds its pixels;
+  /// false when processing has failed (error() says why). A frame left with the caller
+  /// was taken from the recording.
+  bool submit(Frame& frame, std::optional<std::uint64_t> raw_offset) {
+    if (!raw_offset || queue_.spill_capacity() == 0) return queue_.push(frame);
+    if (queue_.try_push(frame)) return true;
+    const FrameView& v = frame.view();
+    const SpilledFrame spilled{frame.info(), {nullptr, v.width, v.height, v.width * v.bytes_per_pixel(), v.format, v.bit_depth},
+                               *raw_offset};
+    if (!queue_.push(spilled)) return false;
+    spilled_.fetch_add(1);
+    return true;
+  }
+
+  /// Processes what is still queued, ends the thread and commits the cloud; returns the
+  /// first error of the whole run, empty if none.
+  std::string finish() {
+    queue_.close();
+    thread_.join();
+    if (cloud_ && error().empty()) {
+      try {
+        cloud_->commit();
+      } catch (const IoError& e) {
+        fail(e.what());
+      }
+    }
+    return error();
+  }
+
+  void read_counts(CaptureStats& s) const {
+    s.profiles = profiles_.load();
+    s.points = points_.load();
+    s.unposed = unposed_.load();
+    s.spilled = spilled_.load();
+    s.queue_high_water = queue_.high_water();
+    s.behind_high_water = queue_.behind_high_water();
+  }
+
+  std::string error() const {
+    const std::lock_guard lock(error_mutex_);
+    return error_;
+  }
+
+ private:
+  void run() noexcept {
+    lower_priority(options_.processing_nice);
+    Frame frame;
+    std::optional<SpilledFrame> spilled;
+    std::optional<RawPixelReader> recording;
+    Profile profile;
+    std::vector<CloudPoint> points;
+    while (queue_.pop(frame, spilled)) {
+      try {
+        if (spilled) {
+          if (!recording) recording.emplace(*raw_path_);
+          FrameView view = spilled->layout;
+          view.data = recording->read(spilled->offset, static_cast<std::uint64_t>(view.stride) * view.height);
+          process(view, spilled->info, profile, points);
+        } else {
+          process(frame.view(), frame.info(), profile, points);
+        }
+      } catch (const std::exception& e) {
+        fail(fmt::format("processing frame {}: {}", spilled ? spilled->info.index : frame.info().index, e.what()));
+        queue_.discard();
+      }
+      frame.reset();
+    }
+  }
+
+  // Lowering one's own priority needs no privilege; a failure only leaves it as it was.
+  static void lower_priority(int nice) {
+    if (nice <= 0) return;
+    const auto tid = static_cast<id_t>(::gettid());
+    errno = 0;
+    const int now = ::getpriority(PRIO_PROCESS, tid);
+    if (errno == 0) ::setpriority(PRIO_PROCESS, tid, std::min(19, now + nice));
+  }
+
+  void process(const FrameView& view, const FrameInfo& info, Profile& profile, std::vector<CloudPoint>& points) {
+    extractor_.extract(view, info, profile);
+    profiles_.fetch_add(1);
+    Eigen::Isometry3d world_base = Eigen::Isometry3d::Identity();
+    if (options_.pose_for_frame) {
+      // Asked for every extracted frame, cloud or not: the caller records each frame's match.
+      const auto pose = options_.pose_for_frame(info);
+      if (!pose) {
+        unposed_.fetch_add(1);
+        return;
+      }
+      world_base = *pose;
+    }
+    if (!cloud_) return;
+    if (!options_.pose_for_frame && !options_.odometry.empty()) {
+      const auto pose = pose_at(options_.odometry, info.device_timestamp_ns);
+      if (!pose) {  // outside the odometry's time span: never extrapolated
+        unposed_.fetch_add(1);
+        return;
+      }
+      world_base = *pose;
+    }
+    points.clear();
+    points_.fetch_add(reconstructor_->to_world(profile, world_base, points).points);
+    cloud_->write(points);
+  }
+
+  void fail(const std::string& message) {
+    const std::lock_guard lock(error_mutex_);
+    if (error_.empty()) error_ = message;
+  }
+
+  const CaptureOptions& options_;
+  Extractor extractor_;
+  std::optional<Reconstructor> reconstructor_;
+  std::unique_ptr<CloudWriter> cloud_;
+  FrameQueue queue_;
+  std::optional<std::filesystem::path> raw_path_;
+  std::atomic<std::uint64_t> profiles_{0};
+  std::atomic<std::uint64_t> points_{0};
+  std::atomic<std::uint64_t> unposed_{0};
+  std::atomic<std::uint64_t> spilled_{0};
+  mutable std::mutex error_mutex_;
+  std::string error_;
+  std::thread thread_;  // last: starts once everything it uses exists
+};
+
+void write_gaps(const std::filesystem::path& path, const std::vector<CaptureGap>& gaps) {
+  AtomicFile file(path);
+  file.write("lost_host_ns,resumed_host_ns,last_index,next_index\n");
+  for (const CaptureGap& g : gaps) {
+    file.write(fmt::format("{},{},{},{}\n", g.lost_host_ns, g.resumed_host_ns, g.last_index, g.next_index));
+  }
+  file.commit();
+}
+
+}  // namespace
+
+CaptureStats run_capture(FrameSource& source, const CaptureOptions& o) {
+  const SensorConfig& sensor = source.sensor();
+  DatasetWriterOptions wo;
+  wo.format = o.format;
+  wo.overwrite = o.overwrite;
+  DatasetWriter writer(o.output, sensor, wo);
+  if (!o.odometry.empty()) writer.write_odometry(o.odometry);
+  std::optional<Processing> processing;  // after the writer: the cloud may go into the dataset folder
+  if (o.extract || o.cloud) {
+    processing.emplace(sensor, o, o.format == ImageFormat::Raw ? std::optional(writer.raw_path()) : std::nullopt);
+  }
+
+  CaptureStats s;
+  const auto keep_error = [&s](const std::string& message) {
+    if (s.error.empty()) s.error = message;
+  };
+  bool in_gap = false;
+  std::uint64_t last_index = 0;
+  const auto began = Clock::now();
+  std::optional<Clock::time_point> first;
+  auto next_progress = began + seconds(o.progress_interval_s);
+  const auto elapsed = [&] {
+    return first ? std::chrono::duration<double>(Clock::now() - *first).count() : 0.0;
+  };
+
+  if (o.acquisition_started) o.acquisition_started();
+  source.start();
+  for (;;) {
+    if (o.stop != nullptr && o.stop->load()) {
+      s.stopped = true;
+      break;
+    }
+    if (o.max_frames > 0 && s.frames >= o.max_frames) break;
+    if (o.max_duration_s > 0 && std::chrono::duration<double>(Clock::now() - began).count() >= o.max_duration_s) break;
+    if (o.progress && Clock::now() >= next_progress) {
+      s.elapsed_s = elapsed();
+      s.source = source.counters();
+      if (processing) processing->read_counts(s);
+      o.progress(s);
+      next_progress += seconds(o.progress_interval_s);
+    }
+
+    FetchResult r = source.next(std::chrono::milliseconds(100));
+    if (r.status == FetchStatus::EndOfStream) break;
+    if (r.status == FetchStatus::Lost) {
+      if (!in_gap) s.gaps.push_back({monotonic_now_ns(), 0, last_index, 0});
+      in_gap = true;
+      if (o.max_lost_s > 0 && static_cast<double>(monotonic_now_ns() - s.gaps.back().lost_host_ns) * 1e-9 >= o.max_lost_s) {
+        s.error = fmt::format("the source has been lost for {:.1f} s, giving up on reconnecting", o.max_lost_s);
+        break;
+      }
+      continue;
+    }
+    if (r.status != FetchStatus::Frame) continue;
+
+    Frame& f = r.frame;
+    if (!first) first = Clock::now();
+    if (in_gap) {
+      s.gaps.back().resumed_host_ns = f.info().host_timestamp_ns;
+      s.gaps.back().next_index = f.info().index;
+      in_gap = false;
+    }
+    try {
+      writer.write_frame(f.view(), f.info());
+    } catch (const IoError& e) {
+      s.error = e.what();
+      break;
+    }
+    ++s.frames;
+    s.incomplete += f.info().status == FrameStatus::Incomplete;
+    s.bytes += static_cast<std::uint64_t>(f.view().stride) * static_cast<std::uint64_t>(f.view().height);
+    last_index = f.info().index;
+    if (processing && !processing->submit(f, writer.last_raw_offset())) break;
+  }
+  // The camera (and its lasers) stop with the recording; the frames still waiting are
+  // already recorded and processed now, however far behind processing is.
+  source.stop();
+  if (o.acquisition_stopped) o.acquisition_stopped();
+  s.elapsed_s = elapsed();
+  s.source = source.counters();
+  if (processing) {
+    keep_error(processing->finish());
+    processing->read_counts(s);
+  }
+  try {
+    writer.close();
+  } catch (const IoError& e) {
+    keep_error(e.what());
+  }
+  if (!s.gaps.empty()) {
+    try {
+      write_gaps(o.output / "gaps.csv", s.gaps);
+    } catch (const IoError& e) {
+      keep_error(e.what());
+    }
+  }
+  return s;
+}
+
+}  // namespace omniprof

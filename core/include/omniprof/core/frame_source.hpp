@@ -1,0 +1,96 @@
+#pragma once
+// The one pull-based source interface: camera, virtual sensor and dataset replay
+// all hand out frames through next(timeout).
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <iterator>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "omniprof/core/frame.hpp"
+#include "omniprof/core/sensor_config.hpp"
+
+namespace omniprof {
+
+enum class FetchStatus : std::uint8_t {
+  Frame,        ///< `frame` holds the next frame
+  Timeout,      ///< nothing arrived within the timeout; call again
+  EndOfStream,  ///< a finite source (replay, a fixed number of simulated frames) is done
+  Lost,         ///< the device went away; the source is reconnecting, call again
+};
+
+struct FetchResult {
+  FetchStatus status = FetchStatus::Timeout;
+  Frame frame;
+};
+
+/// Counters of the data path, cumulative since open.
+struct SourceCounters {
+  std::uint64_t completed = 0;       ///< frames delivered complete
+  std::uint64_t incomplete = 0;      ///< delivered with missing data
+  std::uint64_t missing_packets = 0; ///< packets the transport never got
+  std::uint64_t underruns = 0;       ///< frames lost because no buffer was free
+  std::uint64_t dropped = 0;         ///< frames the source knows it never delivered (index gaps)
+  std::uint64_t reconnects = 0;      ///< successful recoveries after a loss
+};
+
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+
+  /// The sensor file of this source (dataset's, camera config's, simulation's).
+  virtual const SensorConfig& sensor() const = 0;
+  /// Starts acquisition; idempotent.
+  virtual void start() = 0;
+  /// Stops acquisition; idempotent, never throws. Frames already handed out stay valid.
+  virtual void stop() noexcept = 0;
+  /// Waits up to `timeout` for the next frame.
+  virtual FetchResult next(std::chrono::milliseconds timeout) = 0;
+  virtual SourceCounters counters() const = 0;
+  /// Human-readable description ("replay:/data/run1", "aravis:127.0.0.1").
+  virtual std::string describe() const = 0;
+
+  /// Range-for over frames until EndOfStream; Timeout and Lost are waited through.
+  class Iterator {
+   public:
+    using iterator_category = std::input_iterator_tag;
+    using value_type = Frame;
+    using difference_type = std::ptrdiff_t;
+    Iterator() = default;
+    explicit Iterator(FrameSource* source) : source_(source) { advance(); }
+    Frame& operator*() { return current_; }
+    Iterator& operator++() {
+      advance();
+      return *this;
+    }
+    bool operator==(const Iterator& other) const { return source_ == other.source_; }
+
+   private:
+    void advance();
+    FrameSource* source_ = nullptr;
+    Frame current_;
+  };
+  Iterator begin() {
+    start();
+    return Iterator(this);
+  }
+  Iterator end() { return Iterator(); }
+};
+
+/// Options common to every URI: `key=value` pairs after '?' in the URI land here too.
+using SourceOptions = std::map<std::string, std::string>;
+
+/// Opens `scheme:rest[?key=value&...]`. Schemes are registered by the components that
+/// implement them, by call: register_replay_source() (io), register_sim_source() (sim),
+/// register_aravis_source() (aravis); a program registers the ones it links.
+std::unique_ptr<FrameSource> open_source(const std::string& uri, const SourceOptions& options = {});
+
+using SourceFactory = std::function<std::unique_ptr<FrameSource>(const std::string& rest, const SourceOptions&)>;
+/// Makes `scheme:` openable by open_source(). Returns true (for static registration).
+bool register_source_scheme(const std::string& scheme, SourceFactory factory);
+
+
+}  // namespace omniprof

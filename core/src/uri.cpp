@@ -1,0 +1,33 @@
+#include "omniprof/core/uri.hpp"
+
+#include "omniprof/core/errors.hpp"
+
+namespace omniprof {
+
+Uri parse_uri(const std::string& text, const std::string& key) {
+  const auto colon = text.find(':');
+  if (colon == std::string::npos || colon == 0) {
+    throw ConfigError(key, "'" + text + "' is not a URI (scheme:target)");
+  }
+  Uri uri;
+  uri.scheme = text.substr(0, colon);
+  uri.target = text.substr(colon + 1);
+  if (const auto q = uri.target.find('?'); q != std::string::npos) {
+    const std::string query = uri.target.substr(q + 1);
+    uri.target.resize(q);
+    std::size_t start = 0;
+    while (start <= query.size()) {
+      const auto amp = query.find('&', start);
+      const std::string pair = query.substr(start, amp == std::string::npos ? std::string::npos : amp - start);
+      if (!pair.empty()) {
+        const auto eq = pair.find('=');
+        uri.options[pair.substr(0, eq)] = eq == std::string::npos ? "" : pair.substr(eq + 1);
+      }
+      if (amp == std::string::npos) break;
+      start = amp + 1;
+    }
+  }
+  return uri;
+}
+
+}  // namespace omniprof

@@ -1,0 +1,58 @@
+#pragma once
+// The processing pipeline behind `omniprof process`: frames of a dataset to a
+// world-frame point cloud. Workers read, decode, extract and reconstruct frames in
+// parallel; the calling thread writes their points in frame order.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "omniprof/core/extractor.hpp"
+#include "omniprof/core/reconstruction.hpp"
+
+namespace omniprof {
+
+struct ProcessProgress {
+  std::uint64_t frames_done = 0;   ///< written or skipped
+  std::uint64_t frames_total = 0;
+  std::uint64_t points = 0;
+  std::uint64_t skipped_frames = 0;
+  double seconds = 0;
+};
+
+struct ProcessOptions {
+  std::filesystem::path dataset;
+  /// One or more clouds (.obj, .ply, .pcd), written together from the same points.
+  std::vector<std::filesystem::path> outputs;
+  std::optional<std::filesystem::path> sensor;  ///< instead of DATASET/sensor.json
+  ExtractorOptions extraction;
+  ReconstructionOptions reconstruction;
+  int threads = 0;  ///< worker threads; 0 = one per core
+  /// Called on the calling thread after each frame; keep it cheap.
+  std::function<void(const ProcessProgress&)> progress;
+};
+
+struct ProcessSummary {
+  std::uint64_t frames = 0;           ///< frames in the dataset
+  std::uint64_t processed_frames = 0;
+  std::uint64_t skipped_frames = 0;   ///< outside the odometry time span
+  std::uint64_t incomplete_frames = 0;
+  std::uint64_t points = 0;
+  std::uint64_t filtered_points = 0;  ///< dropped by max_range_sigma
+  std::uint64_t invalid_points = 0;   ///< peaks outside the model's domain
+  std::uint64_t rays_in_fan = 0;      ///< summed over processed frames
+  std::uint64_t rays_with_peak = 0;
+  double min_frame_coverage = 0;      ///< lowest rays_with_peak / rays_in_fan of a processed frame
+  std::uint64_t ignored_tail = 0;     ///< see DatasetReader::ignored_tail()
+  int threads = 0;
+  double seconds = 0;
+  double fps = 0;                     ///< frames (processed or skipped) per second
+};
+
+/// Runs the whole pipeline and commits the output files. On any error (IoError,
+/// FormatError, ConfigError, with the file named) nothing is left under any of
+/// `options.outputs` and the exception propagates.
+ProcessSummary process_dataset(const ProcessOptions& options);
+
+}  // namespace omniprof

@@ -1,0 +1,193 @@
+#include "omniprof/io/process.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "omniprof/io/cloud_writer.hpp"
+#include "omniprof/io/dataset_reader.hpp"
+#include "omniprof/core/errors.hpp"
+
+namespace omniprof {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// One frame's result, in a ring of slots that the workers fill and the writer empties.
+struct Slot {
+  bool ready = false;
+  bool skipped = false;
+  bool incomplete = false;
+  std::vector<CloudPoint> points;  // capacity kept from frame to frame
+  ReconstructionCounts counts;
+  int rays_in_fan = 0;
+  int rays_with_peak = 0;
+};
+
+class Pipeline {
+ public:
+  Pipeline(const ProcessOptions& options, const DatasetReader& reader,
+           std::vector<std::unique_ptr<CloudWriter>>& writers, int threads)
+      : options_(options),
+        reader_(reader),
+        writers_(writers),
+        extractor_(reader.sensor(), options.extraction),
+        reconstructor_(reader.sensor(), options.reconstruction),
+        threads_(threads),
+        slots_(static_cast<std::size_t>(2 * threads + 2)) {}
+
+  ProcessSummary run() {
+    const auto start = Clock::now();
+    std::vector<std::thread> workers;
+    workers.reserve(threads_);
+    for (int i = 0; i < threads_; ++i) workers.emplace_back([this] { work(); });
+    ProcessSummary summary;
+    summary.min_frame_coverage = 1.0;
+    try {
+      write_in_order(summary, start);
+    } catch (...) {
+      fail(std::current_exception());
+    }
+    for (auto& w : workers) w.join();
+    if (error_) std::rethrow_exception(error_);
+    if (summary.processed_frames == 0) summary.min_frame_coverage = 0;
+    summary.frames = reader_.size();
+    summary.ignored_tail = reader_.ignored_tail();
+    summary.threads = threads_;
+    summary.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    summary.fps = summary.seconds > 0 ? static_cast<double>(summary.frames) / summary.seconds : 0;
+    return summary;
+  }
+
+ private:
+  void fail(std::exception_ptr e) {
+    const std::lock_guard lock(mutex_);
+    if (!error_) error_ = e;
+    changed_.notify_all();
+  }
+
+  void work() {
+    DecodeBuffer buffer;
+    Profile profile;
+    const auto& odometry = reader_.odometry();
+    try {
+      while (true) {
+        const std::size_t k = next_.fetch_add(1);
+        if (k >= reader_.size()) return;
+        Slot* slot = nullptr;
+        {
+          // Bounded look-ahead: wait until the writer has emptied this frame's slot.
+          std::unique_lock lock(mutex_);
+          changed_.wait(lock, [&] { return error_ || k < written_ + slots_.size(); });
+          if (error_) return;
+          slot = &slots_[k % slots_.size()];
+        }
+        const FrameInfo& info = reader_.info(k);
+        slot->points.clear();
+        slot->counts = {};
+        slot->skipped = false;
+        slot->incomplete = info.status != FrameStatus::Ok;
+        Eigen::Isometry3d world_base = Eigen::Isometry3d::Identity();
+        if (reader_.pose_flagged(k)) {
+          slot->skipped = true;  // the live odometry had no synchronised pose for it
+        } else if (!odometry.empty()) {
+          const auto pose = pose_at(odometry, info.device_timestamp_ns);
+          slot->skipped = !pose.has_value();
+          if (pose) world_base = *pose;
+        }
+        if (!slot->skipped) {
+          const FrameView view = reader_.read(k, buffer);
+          extractor_.extract(view, info, profile);
+          slot->rays_in_fan = profile.rays_in_fan;
+          slot->rays_with_peak = profile.rays_with_peak;
+          slot->counts = reconstructor_.to_world(profile, world_base, slot->points);
+        }
+        const std::lock_guard lock(mutex_);
+        slot->ready = true;
+        changed_.notify_all();
+      }
+    } catch (...) {
+      fail(std::current_exception());
+    }
+  }
+
+  void write_in_order(ProcessSummary& s, Clock::time_point start) {
+    ProcessProgress progress;
+    progress.frames_total = reader_.size();
+    for (std::size_t k = 0; k < reader_.size(); ++k) {
+      Slot& slot = slots_[k % slots_.size()];
+      {
+        std::unique_lock lock(mutex_);
+        changed_.wait(lock, [&] { return error_ || slot.ready; });
+        if (error_) return;
+      }
+      for (auto& writer : writers_) writer->write(slot.points);
+      if (slot.skipped) {
+        ++s.skipped_frames;
+      } else {
+        ++s.processed_frames;
+        s.incomplete_frames += slot.incomplete ? 1 : 0;
+        s.points += slot.counts.points;
+        s.filtered_points += slot.counts.filtered;
+        s.invalid_points += slot.counts.invalid;
+        s.rays_in_fan += static_cast<std::uint64_t>(slot.rays_in_fan);
+        s.rays_with_peak += static_cast<std::uint64_t>(slot.rays_with_peak);
+        if (slot.rays_in_fan > 0) {
+          s.min_frame_coverage =
+              std::min(s.min_frame_coverage, static_cast<double>(slot.rays_with_peak) / slot.rays_in_fan);
+        }
+      }
+      {
+        const std::lock_guard lock(mutex_);
+        slot.ready = false;
+        ++written_;
+        changed_.notify_all();
+      }
+      if (options_.progress) {
+        progress.frames_done = k + 1;
+        progress.points = s.points;
+        progress.skipped_frames = s.skipped_frames;
+        progress.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+        options_.progress(progress);
+      }
+    }
+  }
+
+  const ProcessOptions& options_;
+  const DatasetReader& reader_;
+  std::vector<std::unique_ptr<CloudWriter>>& writers_;
+  const Extractor extractor_;
+  const Reconstructor reconstructor_;
+  const int threads_;
+  std::vector<Slot> slots_;
+  std::atomic<std::size_t> next_{0};
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::size_t written_ = 0;  // guarded by mutex_
+  std::exception_ptr error_;
+};
+
+}  // namespace
+
+ProcessSummary process_dataset(const ProcessOptions& options) {
+  if (options.threads < 0) throw ConfigError("threads", "must be >= 0 (0: one per core)");
+  if (options.outputs.empty()) throw ConfigError("output", "no output file given");
+  for (const auto& output : options.outputs) cloud_format_for(output);  // a wrong extension fails before any work
+  const DatasetReader reader(options.dataset, {.sensor = options.sensor});
+  const int threads = options.threads > 0 ? options.threads
+                                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::unique_ptr<CloudWriter>> writers;
+  for (const auto& output : options.outputs) writers.push_back(open_cloud_writer(output));
+  Pipeline pipeline(options, reader, writers, threads);
+  ProcessSummary summary = pipeline.run();
+  // A failed commit leaves the files committed before it: each is complete in itself.
+  for (auto& writer : writers) writer->commit();
+  return summary;
+}
+
+}  // namespace omniprof

@@ -1,0 +1,16 @@
+# Figures and point-cloud pictures.
+omniprof_add_library(NAME omniprof_plot EXPORT_NAME plot SOURCES
+  src/cloud_view.cpp
+  src/color_map.cpp
+  src/design_figures.cpp
+  src/plot_canvas.cpp
+  src/plot_heat_map.cpp
+  src/plot_line.cpp
+  src/plot_ticks.cpp
+  COMPONENTS core io
+  PACKAGES "fmt" "OpenCV 4 COMPONENTS core imgproc imgcodecs"
+  PKGCONFIG fmt opencv4
+)
+target_link_libraries(omniprof_plot
+  PUBLIC omniprof::core omniprof::io
+  PRIVATE fmt::fmt ${OpenCV_LIBS})

@@ -1,0 +1,59 @@
+#pragma once
+// Draws one camera frame: a static background (ambient mirror disk, lens
+// self-reflection, dark beyond the rim), the laser line drawn per pixel from the
+// pixel's own (r, phi), read noise, quantization and saturation.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "laser_profile.hpp"
+#include "omniprof/sim/simulation_config.hpp"
+#include "omniprof/sim/virtual_sensor.hpp"
+
+namespace omniprof::sim {
+
+class FrameRenderer {
+ public:
+  /// `rim`: the mirror rim ellipse (pixels); `inside_level`: brightness inside it (8-bit scale).
+  FrameRenderer(const SensorConfig& truth, const RenderSettings& settings, const MirrorEllipse& rim,
+                double inside_level);
+
+  /// Renders into `data`; `profile` null draws no laser. `noise_seed` fixes the noise.
+  void render(const LaserProfile* profile, std::uint64_t noise_seed, std::uint8_t* data, std::ptrdiff_t stride);
+
+  /// Line sigma (pixels) at image radius r: defocus grows it away from the focus radius.
+  double sigma_at(double r) const;
+  /// Noise-free line intensity (8-bit scale, before rim masking) at pixel (u, v).
+  double line_value(const LaserProfile& profile, double u, double v) const;
+
+ private:
+  void build_background(const MirrorEllipse& rim, double inside_level);
+  void mark_tiles(const LaserProfile& profile);
+  void mark_square(double u, double v, double half);
+  double rim_coverage(double x, double y) const;
+
+  SensorConfig truth_;
+  RenderSettings settings_;
+  MirrorEllipse rim_;
+  double rim_cos_ = 1;
+  double rim_sin_ = 0;
+  double rim_inner2_ = 0;  // squared normalised radius inside which the rim covers fully
+  double rim_outer2_ = 0;
+  int width_;
+  int height_;
+  double scale_;       // output grey levels per 8-bit level
+  int max_value_;
+  std::vector<float> background_;  // output grey levels
+  std::vector<float> line_;        // output grey levels, zero outside touched tiles
+  std::vector<std::uint8_t> tile_marked_;
+  std::vector<int> tiles_;
+  int tiles_x_;
+  int tiles_y_;
+  std::array<float, 65536> gauss_{};  // inverse normal CDF at the midpoints of 2^16 bins
+};
+
+/// Smooth 0..1 coverage across an edge at signed distance d (pixels, > 0 outside) blurred by sigma.
+double edge_coverage(double d, double sigma);
+
+}  // namespace omniprof::sim

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.25)
+project(omniprof_consumer_io LANGUAGES CXX)
+find_package(OmniProf 0.1 REQUIRED COMPONENTS io)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE omniprof::io)
