@@ -159,7 +159,8 @@ target_link_libraries(test_aravis_config PRIVATE omniprof::aravis)
 function(omniprof_fake_camera_test name timeout)
   add_executable(${name} integration/${name}.cpp)
   omniprof_program_settings(${name})
-  target_link_libraries(${name} PRIVATE omniprof::aravis PkgConfig::ARAVIS GTest::gtest_main ${ARGN})
+  target_link_libraries(${name} PRIVATE omniprof::aravis omniprof::acquisition omniprof::sim PkgConfig::ARAVIS
+                                        GTest::gtest_main ${ARGN})
   target_compile_definitions(${name} PRIVATE OMNIPROF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   set_target_properties(${name} PROPERTIES
     CROSSCOMPILING_EMULATOR "sh;${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh")
