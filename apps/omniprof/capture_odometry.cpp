@@ -77,6 +77,7 @@ nlohmann::json CaptureOdometry::json() const {
                         {"duplicates", h.buffer.duplicates},
                         {"out_of_order", h.buffer.out_of_order},
                         {"invalid", h.buffer.invalid},
+                        {"time_outliers", h.time_outliers},
                         {"malformed", h.decoder.malformed},
                         {"reconnects", h.reconnects},
                         {"sync_ms", static_cast<double>(source_->config().buffer.sync_threshold_ns) / 1e6}};

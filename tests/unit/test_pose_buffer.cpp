@@ -5,7 +5,10 @@
 #include <thread>
 #include <vector>
 
+#include <limits>
+
 #include "omniprof/odometry/clock_offset.hpp"
+#include "omniprof/odometry/odometry_source.hpp"
 #include "omniprof/odometry/pose_buffer.hpp"
 #include "omniprof/core/pose.hpp"
 
@@ -162,4 +165,71 @@ TEST(ClockOffset, WindowFollowsDrift) {
   EXPECT_EQ(*clock.offset_ns(), 1500);
   clock.reset();
   EXPECT_FALSE(clock.offset_ns().has_value());
+}
+
+// Stamps far from the others in time (hardening: one UDP sample stamped now + 1e18 ns, a
+// sender time of INT64_MIN) are rejected and counted, never adopted.
+TEST(ClockOffset, OutlierStampsAreRejectedNotAdopted) {
+  ClockOffsetEstimator clock({64, 8});
+  const std::int64_t offset = 5'000 * kMs;
+  for (int i = 0; i < 50; ++i) EXPECT_TRUE(clock.add(i * 10 * kMs, i * 10 * kMs + offset + kMs));
+  const std::int64_t before = *clock.offset_ns();
+  EXPECT_FALSE(clock.add(500 * kMs + 1'000'000'000'000'000'000, 500 * kMs + offset));
+  EXPECT_FALSE(clock.add(std::numeric_limits<std::int64_t>::min(), 510 * kMs + offset));
+  EXPECT_FALSE(clock.add(std::numeric_limits<std::int64_t>::max(), std::numeric_limits<std::int64_t>::min()));
+  EXPECT_EQ(clock.outliers(), 3u);
+  EXPECT_EQ(*clock.offset_ns(), before);
+  EXPECT_TRUE(clock.add(520 * kMs, 520 * kMs + offset + kMs));
+}
+
+TEST(ClockOffset, AnOutlierWhileWarmingUpDoesNotBecomeTheEstimate) {
+  ClockOffsetEstimator clock({64, 8});
+  const std::int64_t offset = 2'000 * kMs;
+  clock.add(1'000'000'000'000'000'000, 0);  // the very first pair is absurd
+  for (int i = 1; i < 30; ++i) clock.add(i * 10 * kMs, i * 10 * kMs + offset + kMs);
+  ASSERT_TRUE(clock.offset_ns().has_value());
+  EXPECT_EQ(*clock.offset_ns(), offset + kMs);
+}
+
+TEST(ClockOffset, ASenderClockThatJumpsIsFollowedAfterMinSamplesPairs) {
+  ClockOffsetEstimator clock({64, 8});
+  for (int i = 0; i < 40; ++i) clock.add(i * 10 * kMs, i * 10 * kMs + 1'000 * kMs);
+  // The robot's computer restarts: its clock now reads 100 s less.
+  for (int i = 40; i < 48; ++i) clock.add(i * 10 * kMs - 100'000 * kMs, i * 10 * kMs + 1'000 * kMs);
+  EXPECT_EQ(clock.restarts(), 1u);
+  ASSERT_TRUE(clock.offset_ns().has_value());
+  EXPECT_EQ(*clock.offset_ns(), 101'000 * kMs);
+}
+
+namespace {
+// A link fed directly, to exercise OdometrySource's own handling of what arrives.
+class DirectOdometry final : public OdometrySource {
+ public:
+  explicit DirectOdometry(OdometryConfig config) : OdometrySource(config) {}
+  std::string describe() const override { return "direct"; }
+  void receive(std::int64_t sender_ns, std::int64_t host_ns) {
+    PoseSample s;
+    s.timestamp_ns = sender_ns;
+    s.position = Eigen::Vector3d(static_cast<double>(sender_ns % 1000), 0, 0);
+    ingest(s, host_ns);
+  }
+};
+}  // namespace
+
+TEST(OdometrySourceTime, OneAbsurdStampDoesNotMakeLaterSamplesOutOfOrder) {
+  for (const ClockMode mode : {ClockMode::Estimate, ClockMode::Host}) {
+    OdometryConfig config;
+    config.clock_mode = mode;
+    DirectOdometry link(config);
+    const std::int64_t offset = mode == ClockMode::Host ? 0 : 3'000 * kMs;
+    for (int i = 0; i < 30; ++i) {
+      const std::int64_t t = (1000 + i * 10) * kMs;
+      if (i == 15) link.receive(t + 1'000'000'000'000'000'000, t + offset);
+      link.receive(t, t + offset + kMs);
+    }
+    const OdometryHealth h = link.health();
+    EXPECT_EQ(h.time_outliers, 1u);
+    EXPECT_EQ(h.buffer.accepted, 30u);
+    EXPECT_EQ(h.buffer.out_of_order, 0u);
+  }
 }

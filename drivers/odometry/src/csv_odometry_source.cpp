@@ -21,8 +21,7 @@ CsvOdometrySource::CsvOdometrySource(std::filesystem::path path, OdometryConfig 
 CsvOdometrySource::CsvOdometrySource(std::filesystem::path path, const OdometryConfig& config,
                                      std::vector<PoseSample> samples)
     : OdometrySource(sized_for(config, samples.size())), path_(std::move(path)) {
-  const std::int64_t now = host_now_ns();
-  for (const PoseSample& s : samples) ingest(s, now);
+  for (const PoseSample& s : samples) ingest_recorded(s);
   set_connected(true);
 }
 

@@ -1,5 +1,7 @@
 #include "omniprof/odometry/odometry_source.hpp"
 
+#include <limits>
+
 #include <time.h>
 
 namespace omniprof {
@@ -21,6 +23,8 @@ OdometryHealth OdometrySource::health() const {
   h.decoder = decoder_;
   h.reconnects = reconnects_;
   h.clock_offset_ns = config_.clock_mode == ClockMode::Host ? std::optional<std::int64_t>(0) : clock_.offset_ns();
+  h.time_outliers = clock_.outliers() + host_outliers_;
+  h.clock_restarts = clock_.restarts();
   h.last_receive_ns = last_receive_ns_;
   h.last_error = last_error_;
   return h;
@@ -66,12 +70,37 @@ bool OdometrySource::wait_until(const std::function<bool(const OdometryHealth&)>
   }
 }
 
+bool OdometrySource::plausible_in_time(const PoseSample& sample, std::int64_t host_receive_ns) {
+  if (config_.clock_mode == ClockMode::Estimate) return clock_.add(sample.timestamp_ns, host_receive_ns);
+  // Host stamps: a sample cannot arrive (much) before it was taken. An old one is still
+  // a true pose of its time.
+  const bool ok = difference_within(host_receive_ns, sample.timestamp_ns, config_.clock.max_early_ns,
+                                    std::numeric_limits<std::int64_t>::max());
+  if (!ok) ++host_outliers_;
+  return ok;
+}
+
 void OdometrySource::ingest(const PoseSample& sample, std::int64_t host_receive_ns) {
+  bool accepted = false;
+  {
+    const std::lock_guard lock(mutex_);
+    accepted = plausible_in_time(sample, host_receive_ns);
+    last_receive_ns_ = host_receive_ns;
+  }
+  // An outlier in time never reaches the buffer: adopted as its newest sample, it would make
+  // every later one "out of order".
+  if (accepted) buffer_.push(sample);
+  {
+    const std::lock_guard lock(mutex_);
+    ++generation_;
+  }
+  changed_.notify_all();
+}
+
+void OdometrySource::ingest_recorded(const PoseSample& sample) {
   buffer_.push(sample);
   {
     const std::lock_guard lock(mutex_);
-    if (config_.clock_mode == ClockMode::Estimate) clock_.add(sample.timestamp_ns, host_receive_ns);
-    last_receive_ns_ = host_receive_ns;
     ++generation_;
   }
   changed_.notify_all();

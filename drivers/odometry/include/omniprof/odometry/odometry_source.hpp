@@ -38,6 +38,8 @@ struct OdometryHealth {
   DecoderCounters decoder;
   std::uint64_t reconnects = 0;                 ///< successful connections after the first
   std::optional<std::int64_t> clock_offset_ns;  ///< host = sender + offset (0 in Host mode)
+  std::uint64_t time_outliers = 0;              ///< samples rejected for an absurd time stamp
+  std::uint64_t clock_restarts = 0;             ///< times the sender's clock jumped and was followed
   std::optional<std::int64_t> last_receive_ns;  ///< host monotonic time of the last sample
   std::string last_error;                       ///< why the link last went down
 };
@@ -70,15 +72,20 @@ class OdometrySource {
   explicit OdometrySource(OdometryConfig config);
   /// A decoded sample stamped by the sender, received at `host_receive_ns`.
   void ingest(const PoseSample& sample, std::int64_t host_receive_ns);
+  /// A sample from a recording (odometry.csv): its stamp is the record, not a live time.
+  void ingest_recorded(const PoseSample& sample);
   void set_connected(bool connected, const std::string& error = {});
   void set_decoder_counters(const DecoderCounters& counters);
 
  private:
+  bool plausible_in_time(const PoseSample& sample, std::int64_t host_receive_ns);  // under mutex_
+
   OdometryConfig config_;
   PoseBuffer buffer_;
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   ClockOffsetEstimator clock_;
+  std::uint64_t host_outliers_ = 0;  // ClockMode::Host samples rejected for their time
   bool connected_ = false;
   bool ever_connected_ = false;
   std::uint64_t reconnects_ = 0;
