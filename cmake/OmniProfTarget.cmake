@@ -1,7 +1,13 @@
 # Sanitizer flags; a library passes the link flag on to whatever links it (PUBLIC),
 # a program keeps it to itself (PRIVATE).
 function(_omniprof_sanitizer_settings target link_scope)
-  if(OMNIPROF_SANITIZE)
+  if(OMNIPROF_FUZZ)
+    # The libraries under the fuzzers: coverage for libFuzzer plus the sanitizers; the fuzz
+    # targets add the libFuzzer runtime themselves.
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+                                             -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+    target_link_options(${target} ${link_scope} -fsanitize=address,undefined)
+  elseif(OMNIPROF_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
                                              -fno-sanitize-recover=undefined)
     target_link_options(${target} ${link_scope} -fsanitize=address,undefined)

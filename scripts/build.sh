@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Configures and builds one build tree. Usage: scripts/build.sh [BUILD_DIR] [extra cmake args...]
+# OMNIPROF_TARGET=<target> builds only that target (and what it needs).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build}
@@ -16,4 +17,4 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
 else
   cmake -S "$root" -B "$build" "$@" >/dev/null
 fi
-cmake --build "$build" -j "${OMNIPROF_JOBS:-2}"
+cmake --build "$build" -j "${OMNIPROF_JOBS:-2}" ${OMNIPROF_TARGET:+--target "$OMNIPROF_TARGET"}

@@ -14,6 +14,7 @@ packages=(
   libboost-dev libboost-system-dev
   python3 python3-dev python3-numpy python3-pytest python3-matplotlib pybind11-dev
   util-linux iproute2
+  clang libclang-rt-14-dev
 )
 $SUDO apt-get update
 $SUDO apt-get install -y --no-install-recommends "${packages[@]}"

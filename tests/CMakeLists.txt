@@ -199,3 +199,6 @@ add_test(NAME cli_capture_fake COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/support/ne
          ${CMAKE_CURRENT_BINARY_DIR}/cli_capture_fake $<TARGET_FILE:omniprof_fake_camera>
          ${CMAKE_CURRENT_SOURCE_DIR}/data/omniprof-fake-camera.xml)
 set_tests_properties(cli_capture_fake PROPERTIES LABELS "cli;integration" TIMEOUT 300)
+
+# The parsers' fuzz targets over their corpus (scripts/fuzz.sh runs them under libFuzzer).
+add_subdirectory(fuzz)
