@@ -23,6 +23,10 @@ constexpr std::uint64_t kAlign = kRawAlignment;
 constexpr char kFileMagic[16] = "OMNIPROF-RAW/1\n";
 constexpr std::uint32_t kRecordMagic = 0x5246504F;  // "OPFR"
 
+// No camera frame is wider or taller; a record claiming more is damaged (and its size
+// products cannot overflow).
+constexpr std::uint32_t kMaxFrameSide = 1u << 16;
+
 struct FileHeader {
   char magic[16];
   std::uint32_t header_size;  // offset of the first record
@@ -216,6 +220,11 @@ RawFrameReader::RawFrameReader(const std::filesystem::path& path) : path_(path) 
     ::close(fd_);
     throw FormatError(path.string() + ": not an OmniProf raw frame container");
   }
+  if (fh.header_size < sizeof fh || fh.header_size > file_size) {
+    ::close(fd_);
+    throw FormatError(fmt::format("{}: damaged file header (first record at byte {} of a {}-byte file)", path.string(),
+                                  fh.header_size, file_size));
+  }
   std::uint64_t offset = fh.header_size;
   while (offset < file_size) {
     RecordHeader h{};
@@ -223,7 +232,7 @@ RawFrameReader::RawFrameReader(const std::filesystem::path& path) : path_(path) 
                        ::pread(fd_, &h, sizeof h, static_cast<off_t>(offset)) == static_cast<ssize_t>(sizeof h);
     const bool valid = whole && h.magic == kRecordMagic && h.checksum == fnv1a(&h, offsetof(RecordHeader, checksum)) &&
                        h.format <= 1 && (h.format == 0 ? h.bit_depth == 8 : h.bit_depth > 8 && h.bit_depth <= 16) &&
-                       h.width > 0 && h.height > 0 &&
+                       h.width > 0 && h.height > 0 && h.width <= kMaxFrameSide && h.height <= kMaxFrameSide &&
                        h.payload_size == std::uint64_t{h.width} * h.height * (h.format + 1u) &&
                        h.header_size >= sizeof h && h.record_size >= h.header_size + h.payload_size;
     // The padding after the last record's pixels may be missing; the pixels may not.
@@ -241,6 +250,12 @@ RawFrameReader::RawFrameReader(const std::filesystem::path& path) : path_(path) 
     r.format = h.format == 0 ? PixelFormat::Mono8 : PixelFormat::Mono16;
     r.bit_depth = h.bit_depth;
     records_.push_back(r);
+    // The last record's padding may be missing: stop there rather than step past the end
+    // (a huge record size would wrap the offset around).
+    if (h.record_size >= file_size - offset) {
+      offset = file_size;
+      break;
+    }
     offset += h.record_size;
   }
   trailing_bytes_ = offset < file_size ? file_size - offset : 0;

@@ -201,4 +201,42 @@ TEST(RawWriter, RefusesAnInvalidViewAndAClosedFile) {
   EXPECT_EQ(writer.frames(), 0u);
 }
 
+// A damaged file header is named as such, not read as "no frames"; a record claiming a
+// huge size ends the index instead of wrapping the offset around.
+TEST(RawReader, DamagedHeadersAreNamed) {
+  TempFile file;
+  {
+    RawFrameWriter writer(file.path());
+    const TestFrame frame(64, 48, PixelFormat::Mono8, Memory::Aligned, 0);
+    writer.write(frame.view(), {});
+    writer.write(frame.view(), {});
+    writer.close();
+  }
+  std::vector<char> good(fs::file_size(file.path()));
+  std::ifstream(file.path(), std::ios::binary).read(good.data(), static_cast<std::streamsize>(good.size()));
+  const auto write_with = [&](std::size_t at, std::uint64_t value, std::size_t width, std::size_t keep) {
+    std::vector<char> bytes(good.begin(), good.begin() + static_cast<std::ptrdiff_t>(std::min(keep, good.size())));
+    if (at + width <= bytes.size()) std::memcpy(bytes.data() + at, &value, width);
+    std::ofstream(file.path(), std::ios::binary | std::ios::trunc)
+        .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  };
+  for (const std::uint64_t header_size : {0ull, 16ull, 0xffffffffull}) {
+    write_with(16, header_size, 4, good.size());
+    try {
+      RawFrameReader reader(file.path());
+      ADD_FAILURE() << "header size " << header_size << " accepted";
+    } catch (const FormatError& e) {
+      EXPECT_NE(std::string(e.what()).find("damaged file header"), std::string::npos) << e.what();
+    }
+  }
+  write_with(0, 0, 0, 1000);  // shorter than the 4 KiB header block
+  EXPECT_THROW(RawFrameReader{file.path()}, FormatError);
+  // The first record's size field (at 48 in its header, which starts at 4096) set huge: the
+  // checksum no longer matches, so that record and everything after is a damaged tail.
+  write_with(4096 + 48, ~0ull, 8, good.size());
+  const RawFrameReader reader(file.path());
+  EXPECT_EQ(reader.size(), 0u);
+  EXPECT_EQ(reader.trailing_bytes(), good.size() - 4096);
+}
+
 }  // namespace
