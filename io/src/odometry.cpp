@@ -12,6 +12,9 @@
 namespace omniprof {
 namespace {
 constexpr std::array<const char*, 8> kColumns = {"timestamp_ns", "x", "y", "z", "qw", "qx", "qy", "qz"};
+// Farther from the world origin than any survey (10,000 km), a position is a corrupt value:
+// kept, it would turn the cloud's float coordinates into infinities.
+constexpr double kMaxPosition = 1e7;
 }  // namespace
 
 std::vector<PoseSample> read_odometry_csv(const std::filesystem::path& path) {
@@ -31,6 +34,12 @@ std::vector<PoseSample> read_odometry_csv(const std::filesystem::path& path) {
     s.timestamp_ns = csv.integer(f[0], kColumns[0]);
     double v[7];
     for (int i = 0; i < 7; ++i) v[i] = csv.number(f[i + 1], kColumns[i + 1]);
+    for (int i = 0; i < 3; ++i) {
+      if (std::abs(v[i]) > kMaxPosition) {
+        csv.fail(fmt::format("{} = {:.6g} m is beyond any survey (|{}| <= {:.0e} m)", kColumns[i + 1], v[i],
+                             kColumns[i + 1], kMaxPosition));
+      }
+    }
     s.position = {v[0], v[1], v[2]};
     const Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
     if (std::abs(q.norm() - 1.0) > 1e-4) {
@@ -43,10 +52,14 @@ std::vector<PoseSample> read_odometry_csv(const std::filesystem::path& path) {
     }
     samples.push_back(s);
   }
+  // A header alone is not "no odometry" (that is a missing file): the poses are missing.
+  if (samples.empty()) throw FormatError(path.string() + ": holds the header but no samples");
   return samples;
 }
 
 void write_odometry_csv(const std::filesystem::path& path, std::span<const PoseSample> samples) {
+  // Readers refuse a header without samples; so no writer makes one.
+  if (samples.empty()) throw DomainError("no odometry samples to write");
   std::string text = "timestamp_ns,x,y,z,qw,qx,qy,qz\n";
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const auto& s = samples[i];

@@ -85,4 +85,16 @@ TEST_F(OdometryCsv, WriterRefusesNonIncreasingTimes) {
   EXPECT_FALSE(fs::exists(path_));
 }
 
+// Hardening: a header-only file is an error, not "no odometry" (identity poses applied);
+// a position beyond any survey is refused rather than written as inf points.
+TEST_F(OdometryCsv, HeaderOnlyAndAbsurdPositionsAreErrors) {
+  write("timestamp_ns,x,y,z,qw,qx,qy,qz\n");
+  EXPECT_NE(error().find("holds the header but no samples"), std::string::npos) << error();
+  write("timestamp_ns,x,y,z,qw,qx,qy,qz\n0,1e300,0,0,1,0,0,0\n");
+  EXPECT_NE(error().find("x = 1e+300 m is beyond any survey"), std::string::npos) << error();
+  write("timestamp_ns,x,y,z,qw,qx,qy,qz\n0,0,0,-2e7,1,0,0,0\n");
+  EXPECT_NE(error().find("z = -2e+07 m"), std::string::npos) << error();
+  EXPECT_THROW(write_odometry_csv(path_, std::vector<PoseSample>{}), DomainError);
+}
+
 }  // namespace
