@@ -13,6 +13,7 @@ add_executable(omniprof
   omniprof/cmd_simulate.cpp
   omniprof/cmd_evaluate.cpp
   omniprof/cmd_process.cpp
+  omniprof/cmd_process_many.cpp
   omniprof/cmd_view.cpp
   omniprof/cmd_measure.cpp
 )

@@ -13,6 +13,7 @@ packages=(
   libglib2.0-dev libusb-1.0-0-dev libaravis-dev aravis-tools
   libboost-dev libboost-system-dev
   python3 python3-dev python3-numpy python3-pytest python3-matplotlib pybind11-dev
+  python3-dask python3-distributed
   util-linux iproute2
 )
 $SUDO apt-get update

@@ -32,6 +32,7 @@ omniprof_add_library(NAME omniprof_sdk EXPORT_NAME sdk SOURCES
   src/plot_ticks.cpp
   src/pose.cpp
   src/process.cpp
+  src/frame_range.cpp
   src/raw_frames.cpp
   src/reconstruction.cpp
   src/rgb_image.cpp

@@ -107,6 +107,16 @@ if(OMNIPROF_BUILD_PYTHON)
     ENVIRONMENT "OMNIPROF_PYTHONPATH=${CMAKE_BINARY_DIR}/python_bindings;OMNIPROF_BIN=$<TARGET_FILE:omniprof>")
 endif()
 
+# omniprof.distributed on a real cluster: dask-scheduler and two dask-worker processes on
+# loopback, in a network namespace of their own.
+if(OMNIPROF_BUILD_PYTHON)
+  add_test(NAME dask_cluster
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh ${Python_EXECUTABLE} -m pytest -q
+                   -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/integration/test_dask_cluster.py)
+  set_tests_properties(dask_cluster PROPERTIES LABELS integration TIMEOUT 600
+    ENVIRONMENT "OMNIPROF_PYTHONPATH=${CMAKE_BINARY_DIR}/python_bindings;OMNIPROF_BIN=$<TARGET_FILE:omniprof>")
+endif()
+
 # Device drivers against simulated devices (pseudo-terminals; no network).
 add_library(omniprof_test_support STATIC support/laser_simulator.cpp)
 omniprof_program_settings(omniprof_test_support)

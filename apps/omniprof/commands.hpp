@@ -16,6 +16,7 @@ void register_bench(CLI::App& app, Action& action);
 void register_capture(CLI::App& app, Action& action);
 void register_simulate(CLI::App& app, Action& action);
 void register_process(CLI::App& app, Action& action);
+void register_process_many(CLI::App& app, Action& action);
 void register_evaluate(CLI::App& app, Action& action);
 void register_view(CLI::App& app, Action& action);
 void register_calibrate(CLI::App& app, Action& action);

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   omniprof::cli::register_capture(app, action);
   omniprof::cli::register_simulate(app, action);
   omniprof::cli::register_process(app, action);
+  omniprof::cli::register_process_many(app, action);
   omniprof::cli::register_evaluate(app, action);
   omniprof::cli::register_view(app, action);
   omniprof::cli::register_calibrate(app, action);
@@ -23,7 +24,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::cerr << "omniprof: error: " << e.what() << "\nRun with --help for more information.\n";
+    return 2;
   }
   try {
     return action();

@@ -30,5 +30,6 @@ void bind_cloud(py::module_& m);
 void bind_extraction(py::module_& m);
 void bind_simulation(py::module_& m);
 void bind_calibration(py::module_& m);
+void bind_process(py::module_& m);
 
 }  // namespace omniprof::python

@@ -3,7 +3,7 @@
 #include "omniprof/dataset_reader.hpp"
 #include "omniprof/sim_source.hpp"
 
-PYBIND11_MODULE(omniprof, m) {
+PYBIND11_MODULE(_omniprof, m) {
   m.doc() =
       "OmniProf: sensor model, extraction, reconstruction and I/O for the catadioptric laser "
       "profilometer. Units are SI (metres) unless a name says pixels.";
@@ -17,6 +17,7 @@ PYBIND11_MODULE(omniprof, m) {
   omniprof::python::bind_extraction(m);
   omniprof::python::bind_simulation(m);
   omniprof::python::bind_calibration(m);
+  omniprof::python::bind_process(m);
   omniprof::register_aravis_source();
   omniprof::register_replay_source();
   omniprof::register_sim_source();

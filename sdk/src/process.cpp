@@ -1,5 +1,7 @@
 #include "omniprof/process.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -31,11 +33,12 @@ struct Slot {
 
 class Pipeline {
  public:
-  Pipeline(const ProcessOptions& options, const DatasetReader& reader,
-           std::vector<std::unique_ptr<CloudWriter>>& writers, int threads)
+  Pipeline(const ProcessOptions& options, const DatasetReader& reader, std::span<CloudWriter* const> writers,
+           FrameRange range, int threads)
       : options_(options),
         reader_(reader),
         writers_(writers),
+        range_(range),
         extractor_(reader.sensor(), options.extraction),
         reconstructor_(reader.sensor(), options.reconstruction),
         threads_(threads),
@@ -56,7 +59,7 @@ class Pipeline {
     for (auto& w : workers) w.join();
     if (error_) std::rethrow_exception(error_);
     if (summary.processed_frames == 0) summary.min_frame_coverage = 0;
-    summary.frames = reader_.size();
+    summary.frames = range_.size();
     summary.ignored_tail = reader_.ignored_tail();
     summary.threads = threads_;
     summary.seconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -77,15 +80,16 @@ class Pipeline {
     const auto& odometry = reader_.odometry();
     try {
       while (true) {
-        const std::size_t k = next_.fetch_add(1);
-        if (k >= reader_.size()) return;
+        const std::size_t i = next_.fetch_add(1);  // position in the range
+        if (i >= range_.size()) return;
+        const std::size_t k = range_.begin + i;
         Slot* slot = nullptr;
         {
           // Bounded look-ahead: wait until the writer has emptied this frame's slot.
           std::unique_lock lock(mutex_);
-          changed_.wait(lock, [&] { return error_ || k < written_ + slots_.size(); });
+          changed_.wait(lock, [&] { return error_ || i < written_ + slots_.size(); });
           if (error_) return;
-          slot = &slots_[k % slots_.size()];
+          slot = &slots_[i % slots_.size()];
         }
         const FrameInfo& info = reader_.info(k);
         slot->points.clear();
@@ -118,9 +122,9 @@ class Pipeline {
 
   void write_in_order(ProcessSummary& s, Clock::time_point start) {
     ProcessProgress progress;
-    progress.frames_total = reader_.size();
-    for (std::size_t k = 0; k < reader_.size(); ++k) {
-      Slot& slot = slots_[k % slots_.size()];
+    progress.frames_total = range_.size();
+    for (std::size_t i = 0; i < range_.size(); ++i) {
+      Slot& slot = slots_[i % slots_.size()];
       {
         std::unique_lock lock(mutex_);
         changed_.wait(lock, [&] { return error_ || slot.ready; });
@@ -149,7 +153,7 @@ class Pipeline {
         changed_.notify_all();
       }
       if (options_.progress) {
-        progress.frames_done = k + 1;
+        progress.frames_done = i + 1;
         progress.points = s.points;
         progress.skipped_frames = s.skipped_frames;
         progress.seconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -160,7 +164,8 @@ class Pipeline {
 
   const ProcessOptions& options_;
   const DatasetReader& reader_;
-  std::vector<std::unique_ptr<CloudWriter>>& writers_;
+  std::span<CloudWriter* const> writers_;
+  const FrameRange range_;
   const Extractor extractor_;
   const Reconstructor reconstructor_;
   const int threads_;
@@ -168,23 +173,41 @@ class Pipeline {
   std::atomic<std::size_t> next_{0};
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::size_t written_ = 0;  // guarded by mutex_
+  std::size_t written_ = 0;  // frames of the range written; guarded by mutex_
   std::exception_ptr error_;
 };
 
 }  // namespace
 
-ProcessSummary process_dataset(const ProcessOptions& options) {
+ProcessSummary process_frames(const DatasetReader& reader, const ProcessOptions& options,
+                              std::span<CloudWriter* const> writers) {
   if (options.threads < 0) throw ConfigError("threads", "must be >= 0 (0: one per core)");
+  const FrameRange range = options.frames.value_or(FrameRange{0, reader.size()});
+  if (range.begin > range.end || range.end > reader.size()) {
+    throw ConfigError("frames", fmt::format("range [{}, {}) is outside the dataset's {} frames", range.begin,
+                                            range.end, reader.size()));
+  }
+  const int threads = options.threads > 0
+                          ? options.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  Pipeline pipeline(options, reader, writers, range, threads);
+  return pipeline.run();
+}
+
+ProcessSummary process_dataset(const ProcessOptions& options) {
   if (options.outputs.empty()) throw ConfigError("output", "no output file given");
-  for (const auto& output : options.outputs) cloud_format_for(output);  // a wrong extension fails before any work
-  const DatasetReader reader(options.dataset, {.sensor = options.sensor});
-  const int threads = options.threads > 0 ? options.threads
-                                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  for (const auto& output : options.outputs)
+    cloud_format_for(output);  // a wrong extension fails before any work
+  DatasetReaderOptions reader_options;
+  reader_options.sensor = options.sensor;
+  const DatasetReader reader(options.dataset, reader_options);
   std::vector<std::unique_ptr<CloudWriter>> writers;
-  for (const auto& output : options.outputs) writers.push_back(open_cloud_writer(output));
-  Pipeline pipeline(options, reader, writers, threads);
-  ProcessSummary summary = pipeline.run();
+  std::vector<CloudWriter*> sinks;
+  for (const auto& output : options.outputs) {
+    writers.push_back(open_cloud_writer(output));
+    sinks.push_back(writers.back().get());
+  }
+  ProcessSummary summary = process_frames(reader, options, sinks);
   // A failed commit leaves the files committed before it: each is complete in itself.
   for (auto& writer : writers) writer->commit();
   return summary;

@@ -7,7 +7,7 @@ import pytest
 
 import omniprof
 
-STUB = os.path.join(os.path.dirname(__file__), "..", "..", "python_bindings", "omniprof.pyi")
+STUB = os.path.join(os.path.dirname(__file__), "..", "..", "python_bindings", "omniprof", "__init__.pyi")
 
 
 def stub_names():
@@ -34,6 +34,8 @@ def test_every_public_name_has_a_stub():
     stubs = stub_names()
     missing = []
     for name in (n for n in dir(omniprof) if not n.startswith("_")):
+        if inspect.ismodule(getattr(omniprof, name)):
+            continue  # pure-Python submodules (omniprof.distributed) document themselves
         if name not in stubs:
             missing.append(name)
             continue

@@ -10,6 +10,8 @@
 
 #include "omniprof/atomic_file.hpp"
 #include "omniprof/cloud_reader.hpp"
+#include "omniprof/cloud_writer.hpp"
+#include "omniprof/dataset_reader.hpp"
 #include "omniprof/errors.hpp"
 #include "omniprof/odometry.hpp"
 #include "omniprof/process.hpp"
@@ -43,7 +45,8 @@ class Process : public ::testing::Test {
     return process_dataset(options);
   }
   std::size_t files_in_out() const {
-    return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir_ / "out"), fs::directory_iterator()));
+    return static_cast<std::size_t>(
+        std::distance(fs::directory_iterator(dir_ / "out"), fs::directory_iterator()));
   }
   fs::path dir_;
 };
@@ -95,6 +98,51 @@ TEST_F(Process, RawContainerAndImagesGiveTheSameCloud) {
   run(dataset("png", {.frames = 4, .bit_depth = 12}), "png.ply");
   run(dataset("raw", {.frames = 4, .bit_depth = 12, .format = ImageFormat::Raw}), "raw.ply");
   EXPECT_EQ(read_text_file(dir_ / "out" / "png.ply"), read_text_file(dir_ / "out" / "raw.ply"));
+}
+
+// What omniprof.distributed relies on: ranges in order, with the sensor and odometry
+// handed over already loaded, write exactly the whole run's bytes.
+TEST_F(Process, FrameRangesInOrderWriteTheWholeRunsCloud) {
+  const test::RingDatasetSpec spec{
+      .frames = 9, .format = ImageFormat::Raw, .odometry_first = 1, .odometry_last = 7};
+  const auto data = dataset("rings", spec);
+  run(data, "whole.ply");
+  DatasetReaderOptions given;
+  given.sensor_config = test::ring_sensor(spec);
+  given.odometry = read_odometry_csv(data / "odometry.csv");
+  const DatasetReader reader(data, given);
+  auto writer = open_cloud_writer(dir_ / "out" / "pieces.ply");
+  CloudWriter* const sinks[] = {writer.get()};
+  std::uint64_t frames = 0;
+  for (const FrameRange& range : split_frames(reader.size(), 4)) {
+    ProcessOptions options;
+    options.threads = 2;
+    options.frames = range;
+    frames += process_frames(reader, options, sinks).frames;
+  }
+  writer->commit();
+  EXPECT_EQ(frames, 9u);
+  EXPECT_EQ(read_text_file(dir_ / "out" / "whole.ply"), read_text_file(dir_ / "out" / "pieces.ply"));
+}
+
+TEST_F(Process, SplitFramesCoversEveryFrameOnce) {
+  EXPECT_EQ(split_frames(10, 4), (std::vector<FrameRange>{{0, 4}, {4, 8}, {8, 10}}));
+  EXPECT_EQ(split_frames(4, 4), (std::vector<FrameRange>{{0, 4}}));
+  EXPECT_TRUE(split_frames(0, 4).empty());
+  EXPECT_THROW(split_frames(4, 0), ConfigError);
+}
+
+TEST_F(Process, ARangeOutsideTheDatasetIsAConfigError) {
+  const auto data = dataset("rings", {.frames = 3});
+  const DatasetReader reader(data);
+  ProcessOptions options;
+  options.frames = FrameRange{2, 4};
+  try {
+    process_frames(reader, options, {});
+    FAIL() << "processed frames past the end";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "frames");
+  }
 }
 
 TEST_F(Process, ACorruptFrameStopsTheRunAndLeavesNoFile) {

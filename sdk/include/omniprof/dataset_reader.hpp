@@ -18,6 +18,10 @@ namespace omniprof {
 struct DatasetReaderOptions {
   /// Sensor file to use instead of DATASET/sensor.json.
   std::optional<std::filesystem::path> sensor;
+  /// A sensor already loaded (shipped to a cluster worker once); wins over `sensor`.
+  std::optional<SensorConfig> sensor_config;
+  /// T_world_base samples to use instead of DATASET/odometry.csv.
+  std::optional<std::vector<PoseSample>> odometry;
 };
 
 /// Decoding scratch memory: the file bytes and the decoded pixels, kept across

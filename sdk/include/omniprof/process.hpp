@@ -6,15 +6,20 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "omniprof/extractor.hpp"
+#include "omniprof/frame_range.hpp"
 #include "omniprof/reconstruction.hpp"
 
 namespace omniprof {
 
+class CloudWriter;
+class DatasetReader;
+
 struct ProcessProgress {
-  std::uint64_t frames_done = 0;   ///< written or skipped
+  std::uint64_t frames_done = 0;  ///< written or skipped
   std::uint64_t frames_total = 0;
   std::uint64_t points = 0;
   std::uint64_t skipped_frames = 0;
@@ -29,30 +34,39 @@ struct ProcessOptions {
   ExtractorOptions extraction;
   ReconstructionOptions reconstruction;
   int threads = 0;  ///< worker threads; 0 = one per core
+  /// Only these frames; their points are exactly those the whole run writes for them,
+  /// in the same order. Unset: every frame.
+  std::optional<FrameRange> frames;
   /// Called on the calling thread after each frame; keep it cheap.
   std::function<void(const ProcessProgress&)> progress;
 };
 
 struct ProcessSummary {
-  std::uint64_t frames = 0;           ///< frames in the dataset
+  std::uint64_t frames = 0;  ///< frames in the dataset (in the range when one is given)
   std::uint64_t processed_frames = 0;
-  std::uint64_t skipped_frames = 0;   ///< outside the odometry time span
+  std::uint64_t skipped_frames = 0;  ///< outside the odometry time span
   std::uint64_t incomplete_frames = 0;
   std::uint64_t points = 0;
   std::uint64_t filtered_points = 0;  ///< dropped by max_range_sigma
   std::uint64_t invalid_points = 0;   ///< peaks outside the model's domain
   std::uint64_t rays_in_fan = 0;      ///< summed over processed frames
   std::uint64_t rays_with_peak = 0;
-  double min_frame_coverage = 0;      ///< lowest rays_with_peak / rays_in_fan of a processed frame
-  std::uint64_t ignored_tail = 0;     ///< see DatasetReader::ignored_tail()
+  double min_frame_coverage = 0;   ///< lowest rays_with_peak / rays_in_fan of a processed frame
+  std::uint64_t ignored_tail = 0;  ///< see DatasetReader::ignored_tail()
   int threads = 0;
   double seconds = 0;
-  double fps = 0;                     ///< frames (processed or skipped) per second
+  double fps = 0;  ///< frames (processed or skipped) per second
 };
 
 /// Runs the whole pipeline and commits the output files. On any error (IoError,
 /// FormatError, ConfigError, with the file named) nothing is left under any of
 /// `options.outputs` and the exception propagates.
 ProcessSummary process_dataset(const ProcessOptions& options);
+
+/// The same pipeline on a dataset already open, into writers the caller owns and
+/// commits (options.dataset, sensor and outputs are not used). Throws ConfigError
+/// (key "frames") for a range outside the dataset.
+ProcessSummary process_frames(const DatasetReader& reader, const ProcessOptions& options,
+                              std::span<CloudWriter* const> writers);
 
 }  // namespace omniprof

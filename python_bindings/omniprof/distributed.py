@@ -1,0 +1,419 @@
+# SPDX-License-Identifier: BSD-3-Clause
+"""Processing datasets on a Dask distributed cluster (docs/distributed.md).
+
+A dataset is split into frame ranges (whole frames.raw records or image files); each
+range is one Dask task running the C++ `process` pipeline with the GIL released. The
+client merges the ranges' points in frame order, as they arrive, into each dataset's
+outputs through the C++ cloud writers: the files equal `omniprof process` of the
+dataset byte for byte, and appear under their names only once complete.
+
+    python3 -m omniprof.distributed DATASET... --output-dir DIR [--format ply] ...
+
+is what `omniprof process-many` runs.
+"""
+import argparse
+import dataclasses
+import importlib.util
+import json
+import os
+import sys
+import threading
+import time
+import uuid
+from collections import OrderedDict
+from pathlib import Path
+
+import distributed
+from distributed.scheduler import KilledWorker
+
+from . import _omniprof
+
+REFINEMENT_ISSUE = "issue 16 (drift-free reconstruction)"
+DEFAULT_FRAMES_PER_TASK = 64
+
+__all__ = ["process_dataset", "process_many", "outputs_in", "RangeError", "DatasetFailed", "ProcessManyError",
+           "REFINEMENT_ISSUE", "DEFAULT_FRAMES_PER_TASK"]
+
+
+class RangeError(Exception):
+    """A frame range that could not be processed: names the dataset, the frames, the
+    worker and (in the C++ message) the file and frame."""
+
+    def __init__(self, message, dataset, begin, end, worker):
+        super().__init__(message)
+        self.dataset, self.begin, self.end, self.worker = dataset, begin, end, worker
+
+    def __reduce__(self):  # travels from the worker to the client by pickle
+        return type(self), (str(self), self.dataset, self.begin, self.end, self.worker)
+
+
+class DatasetFailed(Exception):
+    """A dataset with at least one failed range; `errors` holds every RangeError. Its
+    outputs were discarded: nothing is left under their names."""
+
+    def __init__(self, dataset, errors):
+        lines = "\n  ".join(str(e) for e in errors)
+        super().__init__(f"{dataset}: {len(errors)} of its frame ranges failed:\n  {lines}")
+        self.dataset, self.errors = dataset, errors
+
+
+class ProcessManyError(Exception):
+    """Some datasets failed; the others were written. `results` lists one entry per
+    dataset: a summary dict or a DatasetFailed."""
+
+    def __init__(self, results):
+        failed = [r for r in results if isinstance(r, DatasetFailed)]
+        super().__init__("\n".join(str(f) for f in failed))
+        self.results = results
+
+
+@dataclasses.dataclass(frozen=True)
+class _Shipment:
+    """What every task of a dataset needs besides its range: scattered once."""
+    token: str
+    dataset: str
+    sensor_text: str
+    sensor_source: str
+    odometry: object  # odometry_dtype records, exact
+    max_range_sigma: object
+
+
+def _sensor_file(dataset, sensor):
+    if sensor is not None:
+        return Path(sensor)
+    for name in ("sensor.json", "sensor.yaml"):
+        if (Path(dataset) / name).exists():
+            return Path(dataset) / name
+    raise _omniprof.IoError(f"{dataset} has no sensor.json (give the sensor file with sensor=)")
+
+
+def _shipment(dataset, sensor, max_range_sigma):
+    """Opens the dataset on the client (every error the CLI gives, before any work) and
+    returns its shipment and frame count."""
+    dataset = os.path.abspath(os.fspath(dataset))
+    reader = _omniprof.DatasetReader(dataset, sensor=sensor)
+    source = _sensor_file(dataset, sensor)
+    try:
+        text = source.read_text()
+    except OSError as e:
+        raise _omniprof.IoError(f"cannot read {source}: {e.strerror}") from None
+    return _Shipment(uuid.uuid4().hex, dataset, text, str(source), reader.odometry_records,
+                     max_range_sigma), len(reader)
+
+
+# One reader a dataset per worker process: indexing frames.raw or frames.csv once, not per task.
+_readers = OrderedDict()
+_readers_lock = threading.Lock()
+_READERS_KEPT = 4
+
+
+def _reader(shipment):
+    with _readers_lock:
+        reader = _readers.get(shipment.token)
+        if reader is None:
+            sensor = _omniprof.parse_sensor(shipment.sensor_text, shipment.sensor_source)
+            reader = _omniprof.DatasetReader(shipment.dataset, sensor=sensor, odometry=shipment.odometry)
+            _readers[shipment.token] = reader
+            while len(_readers) > _READERS_KEPT:
+                _readers.popitem(last=False)
+        _readers.move_to_end(shipment.token)
+        return reader
+
+
+def _worker_name():
+    try:
+        return distributed.get_worker().address
+    except ValueError:  # not on a worker (a direct call)
+        return "this process"
+
+
+def _process_range(shipment, begin, end):
+    """The task: frames [begin, end) -> (points, summary)."""
+    try:
+        return _omniprof.process_frames(_reader(shipment), begin, end, shipment.max_range_sigma, threads=1)
+    except _omniprof.Error as e:
+        raise RangeError(f"{shipment.dataset}: frames {begin}..{end - 1} on worker {_worker_name()}: {e}",
+                         shipment.dataset, begin, end, _worker_name()) from None
+
+
+def _add(total, part):
+    """Sums range summaries into the dataset's (`process --json` keys)."""
+    if total is None:
+        return dict(part)
+    had_frames = total["processed_frames"]
+    for key, value in part.items():
+        if key not in ("min_frame_coverage", "ignored_tail", "threads", "fps"):
+            total[key] += value
+    if part["processed_frames"]:
+        coverage = part["min_frame_coverage"]
+        total["min_frame_coverage"] = min(total["min_frame_coverage"], coverage) if had_frames else coverage
+    return total
+
+
+class _Job:
+    """One dataset: its ranges as futures, merged into its outputs in order."""
+
+    def __init__(self, dataset, outputs, sensor, max_range_sigma):
+        self.dataset = os.fspath(dataset)
+        self.outputs = [os.fspath(o) for o in outputs]
+        self.shipment, self.frames = _shipment(dataset, sensor, max_range_sigma)
+        self.futures, self.scattered = [], None
+
+    def submit(self, client, frames_per_task, first_priority):
+        shipment = self.shipment
+        # Every worker gets a copy: a worker lost mid-run must not take the only one with it.
+        scattered = client.scatter(shipment, broadcast=True, hash=False)
+        ranges = _omniprof.split_frames(self.frames, frames_per_task)
+        # Earlier frames first, so that results arrive about in the order they are merged.
+        self.futures = [
+            client.submit(_process_range, scattered, b, e, key=f"omniprof-range-{shipment.token}-{b}",
+                          priority=first_priority - i, pure=False)
+            for i, (b, e) in enumerate(ranges)
+        ]
+        self.scattered = scattered
+
+    def merge(self):
+        """Writes the outputs; returns the summary or a DatasetFailed (outputs discarded)."""
+        writers = [_omniprof.open_cloud_writer(o) for o in self.outputs]
+        summary, errors = None, []
+        try:
+            for future in self.futures:
+                try:
+                    points, part = future.result()
+                except (RangeError, KilledWorker) as e:  # KilledWorker: the range killed every worker it met
+                    errors.append(e)
+                    continue
+                finally:
+                    future.release()
+                if not errors:
+                    for writer in writers:
+                        writer.write(points)
+                    summary = _add(summary, part)
+                del points
+            if errors:
+                return DatasetFailed(self.dataset, errors)
+            for writer in writers:
+                writer.commit()
+        finally:
+            for writer in writers:
+                writer.discard()  # after commit() a no-op; otherwise the temporary file goes
+            self.scattered.release()
+        summary["outputs"] = self.outputs
+        summary["dataset"] = self.dataset
+        return summary
+
+
+def _check_outputs(outputs):
+    # A bad extension or an unwritable folder fails before any work (the writers' own checks).
+    for output in outputs:
+        _omniprof.open_cloud_writer(output).discard()
+
+
+def _progress(jobs):
+    """Dask's text progress bar, one dataset after the other, while the client merges."""
+    def show():
+        for job in jobs:
+            distributed.progress(job.futures, multi=False)
+    thread = threading.Thread(target=show, name="omniprof-progress", daemon=True)
+    thread.start()
+    return thread
+
+
+def _local_client(workers):
+    """A LocalCluster of `workers` single-threaded worker processes; prints the dashboard link."""
+    dashboard = importlib.util.find_spec("bokeh") is not None
+    cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
+                                       dashboard_address=":8787" if dashboard else None)
+    client = distributed.Client(cluster)
+    _print_dashboard(client, dashboard)
+    return client
+
+
+def _print_dashboard(client, available=True):
+    services = client.scheduler_info().get("services", {})
+    if available and "dashboard" in services:
+        print(f"omniprof: dashboard at {client.dashboard_link}", file=sys.stderr)
+    else:
+        print("omniprof: no dashboard (the scheduler has none; it needs python3-bokeh)", file=sys.stderr)
+
+
+def _refine_unavailable():
+    raise NotImplementedError(f"refine=True: trajectory refinement is not available yet ({REFINEMENT_ISSUE}); "
+                              "process without it")
+
+
+def process_many(datasets, sensor=None, outputs=None, client=None, frames_per_task=DEFAULT_FRAMES_PER_TASK,
+                 refine=False, max_range_sigma=None, progress=None):
+    """Processes datasets on a Dask cluster; returns one summary dict per dataset (the
+    keys of `omniprof process --json`, plus dataset and outputs).
+
+    outputs: one entry per dataset, a cloud path or a list of them (.obj, .ply, .pcd, ...:
+    every format `omniprof process` writes). sensor: a sensor file for every dataset
+    instead of each one's sensor.json. client: a distributed.Client; None starts a
+    LocalCluster (one worker per core) for the call. progress: Dask's progress bar
+    (default: when stdout is a terminal).
+
+    Every dataset's ranges are submitted at once, so the cluster works on them all; a
+    range whose frames are corrupt fails alone (RangeError names dataset, frames, worker
+    and file), the other ranges and datasets finish, and ProcessManyError is raised at
+    the end with every result. A failed dataset leaves nothing under its outputs' names.
+    """
+    if refine:
+        _refine_unavailable()
+    datasets = list(datasets)
+    if outputs is None or len(outputs) != len(datasets):
+        raise ValueError("outputs: give one output (a path or a list of paths) for each dataset")
+    outputs = [[o] if isinstance(o, (str, os.PathLike)) else list(o) for o in outputs]
+    _check_outputs([o for per in outputs for o in per])
+    own_client = client is None
+    if own_client:
+        client = _local_client(None)
+    try:
+        return _run(client, datasets, outputs, sensor, frames_per_task, max_range_sigma, progress)
+    finally:
+        if own_client:
+            cluster = client.cluster
+            client.close()
+            cluster.close()
+
+
+def _run(client, datasets, outputs, sensor, frames_per_task, max_range_sigma, progress):
+    start = time.monotonic()
+    # Every dataset is opened before any work: a missing one fails the call at once.
+    jobs = [_Job(dataset, outs, sensor, max_range_sigma) for dataset, outs in zip(datasets, outputs)]
+    priority = 0
+    for job in jobs:
+        job.submit(client, frames_per_task, priority)
+        priority -= len(job.futures)
+    if progress is None:
+        progress = sys.stdout.isatty()
+    bar = _progress(jobs) if progress else None
+    results = []
+    for job in jobs:
+        result = job.merge()
+        if isinstance(result, dict):  # seconds: from the start of the call to this dataset's commit
+            result["seconds"] = time.monotonic() - start
+            result["fps"] = result["frames"] / result["seconds"] if result["seconds"] > 0 else 0.0
+        results.append(result)
+    if bar is not None:
+        bar.join()
+    if any(isinstance(r, DatasetFailed) for r in results):
+        raise ProcessManyError(results)
+    return results
+
+
+def process_dataset(dataset, output, sensor=None, client=None, frames_per_task=DEFAULT_FRAMES_PER_TASK,
+                    refine=False, max_range_sigma=None, progress=None):
+    """One dataset on the cluster: process_many([dataset], ...)[0]; a failure raises its
+    DatasetFailed."""
+    try:
+        return process_many([dataset], sensor, [output], client, frames_per_task, refine, max_range_sigma,
+                            progress)[0]
+    except ProcessManyError as e:
+        raise e.results[0] from None
+
+
+def outputs_in(output_dir, datasets, fmt="ply"):
+    """DIR/NAME.FMT for each dataset (NAME: its folder's name); two datasets of the same
+    name are a ValueError."""
+    names = {}
+    for dataset in datasets:
+        name = Path(os.path.abspath(os.fspath(dataset))).name
+        if name in names:
+            raise ValueError(f"datasets {names[name]} and {dataset} have the same name {name!r}: "
+                             "their outputs would collide in the output directory")
+        names[name] = dataset
+    return [os.path.join(output_dir, f"{name}.{fmt.lstrip('.')}") for name in names]
+
+
+def _parser():
+    p = argparse.ArgumentParser(
+        prog="omniprof process-many",
+        description="Datasets to point clouds on a Dask cluster: DIR/NAME.EXT for each, identical to "
+                    "`omniprof process` of each (docs/distributed.md).")
+    p.add_argument("datasets", nargs="+", metavar="DATASET")
+    p.add_argument("--output-dir", required=True, metavar="DIR")
+    p.add_argument("--format", default="ply", metavar="EXT", help="cloud format by extension (default ply)")
+    p.add_argument("--scheduler", metavar="ADDR", help="Dask scheduler (tcp://HOST:PORT or a scheduler file)")
+    p.add_argument("--workers", type=int, metavar="N", help="local cluster size without --scheduler (default: cores)")
+    p.add_argument("--sensor", metavar="FILE", help="sensor file for every dataset instead of its sensor.json")
+    p.add_argument("--frames-per-task", type=int, default=DEFAULT_FRAMES_PER_TASK, metavar="N")
+    p.add_argument("--max-range-sigma", type=float, metavar="M")
+    p.add_argument("--refine", action="store_true", help=f"not available yet ({REFINEMENT_ISSUE})")
+    p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    return p
+
+
+def _usage_error(parser, message):
+    print(f"omniprof: error: {message}\n{parser.format_usage().rstrip()}", file=sys.stderr)
+    sys.exit(2)
+
+
+def _connect(args):
+    if args.scheduler is None:
+        return _local_client(args.workers)
+    if os.path.isfile(args.scheduler):
+        client = distributed.Client(scheduler_file=args.scheduler)
+    else:
+        client = distributed.Client(args.scheduler, timeout="30s")
+    _print_dashboard(client)
+    return client
+
+
+def main(argv=None):
+    parser = _parser()
+    parser.error = lambda message: _usage_error(parser, message)
+    args = parser.parse_args(argv)
+    if args.workers is not None and args.workers < 1:
+        _usage_error(parser, "--workers must be at least 1")
+    if args.workers is not None and args.scheduler is not None:
+        _usage_error(parser, "--workers sizes a local cluster: it cannot go with --scheduler")
+    if args.frames_per_task < 1:
+        _usage_error(parser, "--frames-per-task must be at least 1")
+    try:
+        if args.refine:
+            _refine_unavailable()
+        os.makedirs(args.output_dir, exist_ok=True)
+        outputs = outputs_in(args.output_dir, args.datasets, args.format)
+        _check_outputs(outputs)
+        client = _connect(args)
+    except (NotImplementedError, ValueError, OSError, _omniprof.Error) as e:
+        print(f"omniprof: error: {e}", file=sys.stderr)
+        return 1
+    try:
+        results = _run(client, args.datasets, [[o] for o in outputs], args.sensor, args.frames_per_task,
+                       args.max_range_sigma, None if not args.json else False)
+        failed = []
+    except ProcessManyError as e:
+        results = e.results
+        failed = [r for r in results if isinstance(r, DatasetFailed)]
+    except (ValueError, OSError, _omniprof.Error) as e:
+        print(f"omniprof: error: {e}", file=sys.stderr)
+        return 1
+    finally:
+        cluster = getattr(client, "cluster", None) if args.scheduler is None else None
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    _report(results, args.json)
+    for f in failed:
+        print(f"omniprof: error: {f}", file=sys.stderr)
+    return 1 if failed else 0
+
+
+def _report(results, as_json):
+    done = [r for r in results if isinstance(r, dict)]
+    if as_json:
+        doc = {"datasets": [r if isinstance(r, dict) else {"dataset": r.dataset, "error": str(r)} for r in results],
+               "frames": sum(r["frames"] for r in done), "points": sum(r["points"] for r in done),
+               "failed": len(results) - len(done)}
+        print(json.dumps(doc, indent=2))
+        return
+    for r in done:
+        print(f"{r['dataset']}: {r['frames']} frames ({r['processed_frames']} processed, "
+              f"{r['skipped_frames']} outside the odometry span) -> {r['points']} points, wrote "
+              f"{', '.join(r['outputs'])}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The `omniprof process` pipeline, whole or a frame range at a time (omniprof.distributed).
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <limits>
+
+#include "bindings.hpp"
+#include "omniprof/cloud_point.hpp"
+#include "omniprof/cloud_writer.hpp"
+#include "omniprof/dataset_reader.hpp"
+#include "omniprof/frame_range.hpp"
+#include "omniprof/process.hpp"
+
+namespace omniprof::python {
+namespace {
+
+// Collects a range's points for the caller, in the order the pipeline writes them.
+class VectorWriter final : public CloudWriter {
+ public:
+  void write(std::span<const CloudPoint> points) override {
+    points_.insert(points_.end(), points.begin(), points.end());
+    CloudWriter::points_ += points.size();
+  }
+  void commit() override {}
+  std::vector<CloudPoint> take() { return std::move(points_); }
+
+ private:
+  std::vector<CloudPoint> points_;
+};
+
+// The vector becomes the array's memory: a range's points are not copied again.
+py::array_t<CloudPoint> adopt(std::vector<CloudPoint> points) {
+  auto* owned = new std::vector<CloudPoint>(std::move(points));
+  const py::capsule free(owned, [](void* p) { delete static_cast<std::vector<CloudPoint>*>(p); });
+  return {static_cast<py::ssize_t>(owned->size()), owned->data(), free};
+}
+
+// The keys of `omniprof process --json` (docs/cli.md).
+py::dict summary_dict(const ProcessSummary& s) {
+  py::dict d;
+  d["frames"] = s.frames;
+  d["points"] = s.points;
+  d["skipped_frames"] = s.skipped_frames;
+  d["processed_frames"] = s.processed_frames;
+  d["incomplete_frames"] = s.incomplete_frames;
+  d["filtered_points"] = s.filtered_points;
+  d["invalid_points"] = s.invalid_points;
+  d["rays_in_fan"] = s.rays_in_fan;
+  d["rays_with_peak"] = s.rays_with_peak;
+  d["min_frame_coverage"] = s.min_frame_coverage;
+  d["ignored_tail"] = s.ignored_tail;
+  d["threads"] = s.threads;
+  d["seconds"] = s.seconds;
+  d["fps"] = s.fps;
+  return d;
+}
+
+ProcessOptions pipeline_options(std::optional<double> max_range_sigma, int threads) {
+  ProcessOptions o;
+  if (max_range_sigma) o.reconstruction.max_range_sigma = *max_range_sigma;
+  o.threads = threads;
+  return o;
+}
+
+}  // namespace
+
+void bind_process(py::module_& m) {
+  m.def(
+      "process",
+      [](const std::filesystem::path& dataset, const std::vector<std::filesystem::path>& outputs,
+         std::optional<std::filesystem::path> sensor, std::optional<double> max_range_sigma, int threads) {
+        ProcessOptions o = pipeline_options(max_range_sigma, threads);
+        o.dataset = dataset;
+        o.outputs = outputs;
+        o.sensor = std::move(sensor);
+        ProcessSummary s;
+        {
+          py::gil_scoped_release release;
+          s = process_dataset(o);
+        }
+        return summary_dict(s);
+      },
+      py::arg("dataset"), py::arg("outputs"), py::arg("sensor") = py::none(),
+      py::arg("max_range_sigma") = py::none(), py::arg("threads") = 0,
+      "`omniprof process`: a dataset to clouds (.obj, .ply, .pcd by extension), committed atomically; "
+      "returns the summary of `process --json`. The GIL is released.");
+  m.def(
+      "process_frames",
+      [](const DatasetReader& reader, std::size_t begin, std::size_t end,
+         std::optional<double> max_range_sigma, int threads) {
+        ProcessOptions o = pipeline_options(max_range_sigma, threads);
+        o.frames = FrameRange{begin, end};
+        VectorWriter sink;
+        CloudWriter* const sinks[] = {&sink};
+        ProcessSummary s;
+        {
+          py::gil_scoped_release release;
+          s = process_frames(reader, o, sinks);
+        }
+        return py::make_tuple(adopt(sink.take()), summary_dict(s));
+      },
+      py::arg("reader"), py::arg("begin"), py::arg("end"), py::arg("max_range_sigma") = py::none(),
+      py::arg("threads") = 1,
+      "Frames [begin, end) of a DatasetReader through the process pipeline -> (point_dtype array, summary): "
+      "exactly the points `process` writes for those frames, in its order. The GIL is released.");
+  m.def(
+      "split_frames",
+      [](std::size_t frames, std::size_t frames_per_task) {
+        std::vector<std::pair<std::size_t, std::size_t>> out;
+        for (const FrameRange& r : split_frames(frames, frames_per_task)) out.emplace_back(r.begin, r.end);
+        return out;
+      },
+      py::arg("frames"), py::arg("frames_per_task"),
+      "[(begin, end), ...] covering frames 0..frames-1 in order, frames_per_task each (the last shorter); a "
+      "frame is one frames.raw record or one image file.");
+}
+
+}  // namespace omniprof::python

@@ -1,0 +1,153 @@
+# SPDX-License-Identifier: BSD-3-Clause
+"""omniprof.distributed on an in-process LocalCluster, and the frame-range bindings under it.
+The real scheduler and worker processes: tests/integration/test_dask_cluster.py."""
+import os
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+import omniprof
+
+distributed = pytest.importorskip("distributed")
+from omniprof import distributed as od  # noqa: E402
+
+
+def write_corridor(path, frames, seed, fmt):
+    vs = omniprof.VirtualSensor("corridor", frames=frames, seed=seed)
+    with omniprof.DatasetWriter(path, vs.sensor, format=fmt) as w:
+        for k in range(len(vs)):
+            w.write_frame(vs.render(k), index=k, timestamp_ns=vs.timestamp_ns(k))
+        odometry = vs.odometry()
+        w.write_odometry(odometry[1:-1])  # the first and last frames fall outside: skipped
+    return path
+
+
+@pytest.fixture(scope="module")
+def datasets(tmp_path_factory):
+    root = tmp_path_factory.mktemp("datasets")
+    return [write_corridor(root / "raw_a", 7, 1, "raw"), write_corridor(root / "png_b", 5, 2, "png")]
+
+
+@pytest.fixture(scope="module")
+def client():
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster, distributed.Client(cluster) as c:
+        yield c
+
+
+def reference(dataset, out):
+    omniprof.process(dataset, [out], threads=2)
+    return out.read_bytes()
+
+
+def test_package_keeps_the_module_surface():
+    assert omniprof.__version__ == omniprof._omniprof.__version__
+    assert omniprof.DatasetReader.__module__ == "omniprof"
+    assert issubclass(omniprof.FormatError, omniprof.Error)
+
+
+def test_split_frames_covers_every_frame_in_order():
+    assert omniprof.split_frames(10, 4) == [(0, 4), (4, 8), (8, 10)]
+    with pytest.raises(omniprof.ConfigError):
+        omniprof.split_frames(10, 0)
+
+
+def test_frame_ranges_concatenate_to_the_whole_run(tmp_path, datasets):
+    ds = datasets[0]
+    whole = reference(ds, tmp_path / "whole.ply")
+    reader = omniprof.DatasetReader(ds, sensor=omniprof.load_sensor(ds / "sensor.json"),
+                                    odometry=omniprof.DatasetReader(ds).odometry_records)
+    parts = [omniprof.process_frames(reader, b, e)[0] for b, e in omniprof.split_frames(len(reader), 3)]
+    assert sum(omniprof.process_frames(reader, b, e)[1]["skipped_frames"]
+               for b, e in omniprof.split_frames(len(reader), 3)) == 2
+    omniprof.write_cloud(tmp_path / "parts.ply", np.concatenate(parts))
+    assert (tmp_path / "parts.ply").read_bytes() == whole
+    with pytest.raises(omniprof.ConfigError, match="outside the dataset"):
+        omniprof.process_frames(reader, 5, 9)
+
+
+def test_odometry_records_keep_nanoseconds(tmp_path):
+    ds = tmp_path / "ds"
+    with omniprof.DatasetWriter(ds, omniprof.default_sensor(320, 240)) as w:
+        w.write_frame(np.zeros((240, 320), np.uint8), index=0, timestamp_ns=0)
+    t = 1_700_000_000_123_456_789  # epoch nanoseconds: more than a double holds
+    (ds / "odometry.csv").write_text(f"timestamp_ns,x,y,z,qw,qx,qy,qz\n{t},0,0,0,1,0,0,0\n{t + 1},1,0,0,1,0,0,0\n")
+    records = omniprof.DatasetReader(ds).odometry_records
+    assert records.dtype == omniprof.odometry_dtype and records["timestamp_ns"].tolist() == [t, t + 1]
+    again = omniprof.DatasetReader(ds, odometry=records[:1]).odometry_records
+    assert again["timestamp_ns"].tolist() == [t]
+
+
+@pytest.mark.parametrize("ext", ["ply", "obj", "pcd"])
+def test_process_many_equals_process(tmp_path, datasets, client, ext):
+    outputs = od.outputs_in(tmp_path, datasets, ext)
+    results = od.process_many(datasets, outputs=outputs, client=client, frames_per_task=2, progress=False)
+    for ds, out, result in zip(datasets, outputs, results):
+        assert open(out, "rb").read() == reference(ds, tmp_path / f"ref.{ext}")
+        assert result["frames"] == len(omniprof.DatasetReader(ds)) and result["skipped_frames"] == 2
+    assert sorted(os.listdir(tmp_path)) == sorted([os.path.basename(o) for o in outputs] + [f"ref.{ext}"])
+
+
+def test_process_dataset_writes_several_formats(tmp_path, datasets, client):
+    ds = datasets[1]
+    result = od.process_dataset(ds, [tmp_path / "c.ply", tmp_path / "c.obj"], client=client, frames_per_task=1)
+    assert (tmp_path / "c.ply").read_bytes() == reference(ds, tmp_path / "r.ply")
+    assert (tmp_path / "c.obj").read_bytes() == reference(ds, tmp_path / "r.obj")
+    assert result["points"] == len(omniprof.read_cloud(tmp_path / "c.ply"))
+
+
+def test_a_corrupt_frame_fails_its_dataset_alone(tmp_path, datasets, client):
+    bad = shutil.copytree(datasets[1], tmp_path / "bad")
+    victim = sorted((bad / "frames").iterdir())[2]
+    victim.write_bytes(b"not a png")
+    out = tmp_path / "out"
+    out.mkdir()
+    outputs = od.outputs_in(out, [datasets[0], bad])
+    with pytest.raises(od.ProcessManyError) as caught:
+        od.process_many([datasets[0], bad], outputs=outputs, client=client, frames_per_task=2)
+    good, failed = caught.value.results
+    assert good["points"] > 0 and isinstance(failed, od.DatasetFailed)
+    assert len(failed.errors) == 1 and (failed.errors[0].begin, failed.errors[0].end) == (2, 4)
+    message = str(failed)
+    assert str(bad) in message and victim.name in message and "frames 2..3" in message
+    assert os.listdir(out) == ["raw_a.ply"]  # nothing of the failed dataset, no temporary file
+
+
+def test_bad_arguments_fail_before_any_work(tmp_path, datasets, client):
+    with pytest.raises(omniprof.ConfigError):
+        od.process_many(datasets[:1], outputs=[tmp_path / "x.xyz"], client=client)
+    with pytest.raises(ValueError, match="one output"):
+        od.process_many(datasets, outputs=[tmp_path / "x.ply"], client=client)
+    with pytest.raises(omniprof.IoError, match="does not exist"):
+        od.process_many([tmp_path / "missing"], outputs=[tmp_path / "m.ply"], client=client)
+    with pytest.raises(ValueError, match="same name"):
+        od.outputs_in(tmp_path, [datasets[0], tmp_path / "raw_a"])
+    with pytest.raises(NotImplementedError, match="issue 16"):
+        od.process_many(datasets, outputs=od.outputs_in(tmp_path, datasets), client=client, refine=True)
+    assert os.listdir(tmp_path) == []
+
+
+def cli(*args):
+    binary = os.environ.get("OMNIPROF_BIN")
+    if not binary:
+        pytest.skip("OMNIPROF_BIN not set (run through CTest)")
+    return subprocess.run([binary, "process-many", *map(str, args)], capture_output=True, text=True, timeout=120)
+
+
+@pytest.mark.parametrize("args", [[], ["ds"], ["ds", "--output-dir", "o", "--workers", "0"],
+                                  ["ds", "--output-dir", "o", "--workers", "2", "--scheduler", "tcp://x:1"],
+                                  ["ds", "--output-dir", "o", "--frames-per-task", "0"]])
+def test_cli_usage_errors_exit_2(args):
+    out = cli(*args)
+    assert out.returncode == 2 and out.stderr.startswith("omniprof: error: "), out.stderr
+
+
+def test_cli_runtime_errors_exit_1(tmp_path, datasets):
+    out = cli(tmp_path / "missing", "--output-dir", tmp_path / "o", "--workers", "1")
+    assert out.returncode == 1 and "omniprof: error: " in out.stderr and "missing" in out.stderr
+    out = cli(datasets[0], "--output-dir", tmp_path / "o", "--format", "xyz")
+    assert out.returncode == 1 and "xyz" in out.stderr
+    out = cli(datasets[0], "--output-dir", tmp_path / "o", "--refine")
+    assert out.returncode == 1 and "issue 16" in out.stderr
