@@ -1,16 +1,16 @@
 #include "omniprof/dataset_reader.hpp"
 
 #include <fcntl.h>
-#include <fmt/format.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <unordered_set>
+#include <fmt/format.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <unordered_set>
 
 #include "csv.hpp"
 #include "omniprof/errors.hpp"
@@ -91,13 +91,11 @@ DatasetReader::DatasetReader(fs::path dir, DatasetReaderOptions options) : dir_(
     if (fs::is_directory(dir_ / "frames", ec)) {
       for (const auto& entry : fs::directory_iterator(dir_ / "frames")) {
         const auto name = entry.path().filename().string();
-        if (name.empty() || name.front() == '.' || !entry.is_regular_file() || !is_image_name(entry.path()))
-          continue;
+        if (name.empty() || name.front() == '.' || !entry.is_regular_file() || !is_image_name(entry.path())) continue;
         images_.push_back(entry.path());
       }
-      std::sort(images_.begin(), images_.end(), [](const fs::path& a, const fs::path& b) {
-        return a.filename().string() < b.filename().string();
-      });
+      std::sort(images_.begin(), images_.end(),
+                [](const fs::path& a, const fs::path& b) { return a.filename().string() < b.filename().string(); });
     }
     if (fs::exists(dir_ / "frames.csv")) {
       detail::CsvReader csv(dir_ / "frames.csv");
@@ -172,8 +170,7 @@ void DatasetReader::read_frame_poses() {
   const std::size_t columns = f.size();
   std::unordered_set<std::uint64_t> matched;
   while (csv.next(f)) {
-    if (f.size() != columns)
-      csv.fail(fmt::format("expected {} fields like the header, got {}", columns, f.size()));
+    if (f.size() != columns) csv.fail(fmt::format("expected {} fields like the header, got {}", columns, f.size()));
     const auto index = csv.integer(f[0], "index");
     if (index < 0) csv.fail("index must not be negative");
     if (f[3] == "matched") {
@@ -201,8 +198,8 @@ FrameView DatasetReader::read(std::size_t k, DecodeBuffer& buffer) const {
     name = fmt::format("{} (frame {})", raw_->path().string(), k);
     b.raw.resize(r.payload_size);
     raw_->read_pixels(k, b.raw.data());
-    view = {b.raw.data(), r.width,    r.height, static_cast<std::ptrdiff_t>(r.payload_size / r.height),
-            r.format,     r.bit_depth};
+    view = {b.raw.data(), r.width, r.height, static_cast<std::ptrdiff_t>(r.payload_size / r.height), r.format,
+            r.bit_depth};
   } else {
     const fs::path& path = images_[k];
     name = path.string();
@@ -225,28 +222,22 @@ FrameView DatasetReader::read(std::size_t k, DecodeBuffer& buffer) const {
     const bool eight = b.image.depth() == CV_8U;
     if (!eight && b.image.depth() != CV_16U) throw FormatError(name + ": pixels are neither 8 nor 16 bit");
     if (eight && recorded_depth > 8) {
-      throw FormatError(
-          fmt::format("{}: is an 8-bit image but frames.csv gives bit_depth {}", name, recorded_depth));
+      throw FormatError(fmt::format("{}: is an 8-bit image but frames.csv gives bit_depth {}", name, recorded_depth));
     }
     if (!eight && recorded_depth == 8) {
       throw FormatError(name + ": is a 16-bit image but frames.csv gives bit_depth 8");
     }
     const int depth = eight ? 8 : (recorded_depth != 0 ? recorded_depth : 16);
-    view = {b.image.data,
-            b.image.cols,
-            b.image.rows,
-            static_cast<std::ptrdiff_t>(b.image.step[0]),
-            eight ? PixelFormat::Mono8 : PixelFormat::Mono16,
-            depth};
+    view = {b.image.data, b.image.cols, b.image.rows, static_cast<std::ptrdiff_t>(b.image.step[0]),
+            eight ? PixelFormat::Mono8 : PixelFormat::Mono16, depth};
   }
   if (view.width != cam.width || view.height != cam.height) {
     throw FormatError(fmt::format("{}: image is {} x {} but the sensor file says {} x {}", name, view.width,
                                   view.height, cam.width, cam.height));
   }
   if (cam.bit_depth != 0 && view.bit_depth != cam.bit_depth) {
-    throw FormatError(
-        fmt::format("{}: image has {} significant bits but the sensor file says camera.bit_depth {}", name,
-                    view.bit_depth, cam.bit_depth));
+    throw FormatError(fmt::format("{}: image has {} significant bits but the sensor file says camera.bit_depth {}",
+                                  name, view.bit_depth, cam.bit_depth));
   }
   if (view.format == PixelFormat::Mono16 && view.bit_depth < 16) {
     const cv::Mat pixels(view.height, view.width, CV_16UC1, const_cast<std::uint8_t*>(view.data),
@@ -254,8 +245,8 @@ FrameView DatasetReader::read(std::size_t k, DecodeBuffer& buffer) const {
     double max_value = 0;
     cv::minMaxLoc(pixels, nullptr, &max_value);
     if (max_value > view.max_value()) {
-      throw FormatError(fmt::format("{}: pixel value {} does not fit its {} significant bits", name,
-                                    max_value, view.bit_depth));
+      throw FormatError(fmt::format("{}: pixel value {} does not fit its {} significant bits", name, max_value,
+                                    view.bit_depth));
     }
   }
   return view;
