@@ -5,6 +5,7 @@ omniprof_add_library(NAME omniprof_core EXPORT_NAME core SOURCES
   src/extract_batch.cpp
   src/extractor.cpp
   src/frame.cpp
+  src/frame_range.cpp
   src/frame_source.cpp
   src/image_format.cpp
   src/pose.cpp

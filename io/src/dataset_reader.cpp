@@ -61,6 +61,7 @@ void read_file(const fs::path& path, std::vector<unsigned char>& bytes) {
 }
 
 SensorConfig load_dataset_sensor(const fs::path& dir, const DatasetReaderOptions& options) {
+  if (options.sensor_config) return *options.sensor_config;
   if (options.sensor) return load_sensor_config(*options.sensor);
   for (const char* name : {"sensor.json", "sensor.yaml"}) {
     if (fs::exists(dir / name)) return load_sensor_config(dir / name);
@@ -74,7 +75,11 @@ DatasetReader::DatasetReader(fs::path dir, DatasetReaderOptions options) : dir_(
   std::error_code ec;
   if (!fs::is_directory(dir_, ec)) throw IoError("dataset folder " + dir_.string() + " does not exist");
   sensor_ = load_dataset_sensor(dir_, options);
-  if (fs::exists(dir_ / "odometry.csv")) odometry_ = read_odometry_csv(dir_ / "odometry.csv");
+  if (options.odometry) {
+    odometry_ = std::move(*options.odometry);
+  } else if (fs::exists(dir_ / "odometry.csv")) {
+    odometry_ = read_odometry_csv(dir_ / "odometry.csv");
+  }
 
   if (fs::exists(dir_ / "frames.raw")) {
     raw_ = std::make_unique<RawFrameReader>(dir_ / "frames.raw");

@@ -29,7 +29,8 @@ py::array_t<CloudPoint> points_array(const std::vector<CloudPoint>& points) {
 
 // A structured CloudPoint array, or an (N, 3) array of coordinates with the other fields zero.
 std::vector<CloudPoint> points_from(const py::array& a) {
-  if (py::isinstance<py::array_t<CloudPoint>>(a) && a.dtype().is(py::dtype::of<CloudPoint>())) {
+  // Equal, not identical: points that crossed a process boundary carry an unpickled dtype.
+  if (a.dtype().attr("__eq__")(py::dtype::of<CloudPoint>()).cast<bool>()) {
     const auto typed = py::array_t<CloudPoint, py::array::c_style | py::array::forcecast>::ensure(a);
     return {typed.data(), typed.data() + typed.size()};
   }

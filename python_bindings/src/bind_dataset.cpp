@@ -27,21 +27,74 @@ std::vector<PoseSample> samples_from(const py::object& rows) {
   return out;
 }
 
+// Odometry without rounding: int64 timestamps (epoch nanoseconds exceed a double's 53 bits).
+struct OdometryRecord {
+  std::int64_t timestamp_ns;
+  double x, y, z, qw, qx, qy, qz;
+};
+using RecordArray = py::array_t<OdometryRecord, py::array::c_style | py::array::forcecast>;
+
+RecordArray odometry_records(const std::vector<PoseSample>& samples) {
+  RecordArray out(static_cast<py::ssize_t>(samples.size()));
+  auto* r = out.mutable_data();
+  for (const PoseSample& s : samples) {
+    *r++ = {s.timestamp_ns, s.position.x(), s.position.y(), s.position.z(),
+            s.rotation.w(), s.rotation.x(), s.rotation.y(), s.rotation.z()};
+  }
+  return out;
+}
+
+// Structured odometry_dtype records exactly, (N, 8) rows as samples_from() reads them.
+std::vector<PoseSample> odometry_from(const py::object& odometry) {
+  // Equal, not identical: records that crossed a process boundary carry an unpickled dtype.
+  if (!py::isinstance<py::array>(odometry) ||
+      !py::reinterpret_borrow<py::array>(odometry).dtype().attr("__eq__")(py::dtype::of<OdometryRecord>()).cast<bool>()) {
+    return samples_from(odometry);
+  }
+  const auto a = RecordArray::ensure(odometry);
+  std::vector<PoseSample> out(static_cast<std::size_t>(a.size()));
+  for (py::ssize_t i = 0; i < a.size(); ++i) {
+    const OdometryRecord& r = a.data()[i];
+    out[static_cast<std::size_t>(i)] = {
+        r.timestamp_ns, {r.x, r.y, r.z}, Eigen::Quaterniond(r.qw, r.qx, r.qy, r.qz)};
+  }
+  return out;
+}
+
+// sensor: None (DATASET/sensor.json), a path or a SensorConfig; odometry: None (odometry.csv) or given.
+DatasetReaderOptions reader_options(const py::object& sensor, const py::object& odometry) {
+  DatasetReaderOptions o;
+  if (py::isinstance<SensorConfig>(sensor)) {
+    o.sensor_config = sensor.cast<SensorConfig>();
+  } else if (!sensor.is_none()) {
+    o.sensor = sensor.cast<std::filesystem::path>();
+  }
+  if (!odometry.is_none()) o.odometry = odometry_from(odometry);
+  return o;
+}
+
 }  // namespace
 
 void bind_dataset(py::module_& m) {
+  PYBIND11_NUMPY_DTYPE(OdometryRecord, timestamp_ns, x, y, z, qw, qx, qy, qz);
+  m.attr("odometry_dtype") = py::dtype::of<OdometryRecord>();
+
   py::class_<DatasetReader, FrameSource, SourceHolder<DatasetReader>>(m, "DatasetReader", R"(A recorded dataset: random access and replay.
 
 len(reader) frames; reader.read(k) decodes frame k into a new numpy array;
-iterating gives zero-copy Frames in order.)")
-      .def(py::init([](const std::filesystem::path& dir, std::optional<std::filesystem::path> sensor) {
-             return SourceHolder<DatasetReader>(new DatasetReader(dir, DatasetReaderOptions{sensor}));
+iterating gives zero-copy Frames in order. sensor: a sensor file or a SensorConfig
+instead of DATASET/sensor.json; odometry: odometry_dtype records or (N, 8) rows instead
+of DATASET/odometry.csv.)")
+      .def(py::init([](const std::filesystem::path& dir, const py::object& sensor, const py::object& odometry) {
+             return SourceHolder<DatasetReader>(new DatasetReader(dir, reader_options(sensor, odometry)));
            }),
-           py::arg("path"), py::arg("sensor") = py::none())
+           py::arg("path"), py::arg("sensor") = py::none(), py::arg("odometry") = py::none())
       .def("__len__", &DatasetReader::size)
       .def_property_readonly("path", &DatasetReader::path, "the dataset folder")
       .def_property_readonly("odometry", [](const DatasetReader& r) { return odometry_rows(r.odometry()); },
                              "(N, 8) array: timestamp_ns, x, y, z, qw, qx, qy, qz")
+      .def_property_readonly("odometry_records", [](const DatasetReader& r) { return odometry_records(r.odometry()); },
+                             "the same samples as odometry_dtype records: int64 timestamps, exact")
       .def("timestamp_ns", [](const DatasetReader& r, std::size_t k) {
         if (k >= r.size()) throw py::index_error("frame index out of range");
         return r.info(k).device_timestamp_ns;

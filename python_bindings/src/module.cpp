@@ -4,7 +4,7 @@
 #include "omniprof/sim/sim_source.hpp"
 #include "omniprof/version.hpp"
 
-PYBIND11_MODULE(omniprof, m) {
+PYBIND11_MODULE(_omniprof, m) {
   m.doc() =
       "OmniProf: sensor model, extraction, reconstruction and I/O for the catadioptric laser "
       "profilometer. Units are SI (metres) unless a name says pixels.";
@@ -18,6 +18,7 @@ PYBIND11_MODULE(omniprof, m) {
   omniprof::python::bind_extraction(m);
   omniprof::python::bind_simulation(m);
   omniprof::python::bind_calibration(m);
+  omniprof::python::bind_process(m);
   omniprof::register_aravis_source();
   omniprof::register_replay_source();
   omniprof::register_sim_source();
