@@ -15,15 +15,17 @@ add_executable(omniprof
   omniprof/image_input.cpp
   omniprof/cmd_capture.cpp
   omniprof/capture_lasers.cpp
+  omniprof/capture_live.cpp
   omniprof/capture_odometry.cpp
   omniprof/cmd_simulate.cpp
   omniprof/cmd_evaluate.cpp
   omniprof/cmd_process.cpp
   omniprof/cmd_view.cpp
   omniprof/cmd_measure.cpp
+  omniprof/cmd_serve.cpp
 )
 omniprof_target_settings(omniprof)
 target_link_libraries(omniprof PRIVATE omniprof::core omniprof::io omniprof::sim omniprof::plot
-  omniprof::acquisition omniprof_extract_baselines omniprof::calibration omniprof::aravis omniprof::laser omniprof::odometry CLI11::CLI11 nlohmann_json::nlohmann_json
+  omniprof::acquisition omniprof_extract_baselines omniprof::calibration omniprof::aravis omniprof::laser omniprof::odometry omniprof::live CLI11::CLI11 nlohmann_json::nlohmann_json
                                        fmt::fmt ${OpenCV_LIBS})
 install(TARGETS omniprof RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

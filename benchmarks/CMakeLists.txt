@@ -27,3 +27,7 @@ if(TARGET omniprof::aravis)
   omniprof_program_settings(aravis_grab)
   target_link_libraries(aravis_grab PRIVATE PkgConfig::ARAVIS fmt::fmt)
 endif()
+
+# The live server's cost to the producer with several clients (run in a network namespace).
+omniprof_benchmark(bench_live bench_live.cpp)
+target_link_libraries(bench_live PRIVATE omniprof::live Boost::headers)

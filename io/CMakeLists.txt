@@ -14,6 +14,8 @@ omniprof_add_library(NAME omniprof_io EXPORT_NAME io SOURCES
   src/process.cpp
   src/raw_frames.cpp
   src/rgb_image.cpp
+  src/ros2_cdr.cpp
+  src/ros2_messages.cpp
   src/sensor_file.cpp
   COMPONENTS core
   PACKAGES "nlohmann_json 3" "yaml-cpp" "fmt" "OpenCV 4 COMPONENTS core imgproc imgcodecs"

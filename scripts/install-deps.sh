@@ -15,6 +15,7 @@ packages=(
   python3 python3-dev python3-numpy python3-pytest python3-matplotlib pybind11-dev
   util-linux iproute2
   clang libclang-rt-14-dev
+  nodejs npm chromium
 )
 $SUDO apt-get update
 $SUDO apt-get install -y --no-install-recommends "${packages[@]}"

@@ -202,3 +202,30 @@ set_tests_properties(cli_capture_fake PROPERTIES LABELS "cli;integration" TIMEOU
 
 # The parsers' fuzz targets over their corpus (scripts/fuzz.sh runs them under libFuzzer).
 add_subdirectory(fuzz)
+
+# The live view: encodings as unit tests, the server on real sockets in a namespace of its own.
+omniprof_unit_test(test_live_protocol unit/test_live_protocol.cpp)
+target_link_libraries(test_live_protocol PRIVATE omniprof_live_internal nlohmann_json::nlohmann_json)
+add_executable(test_live_server integration/test_live_server.cpp)
+omniprof_program_settings(test_live_server)
+target_link_libraries(test_live_server PRIVATE omniprof::live Boost::headers nlohmann_json::nlohmann_json GTest::gtest_main)
+add_test(NAME live_server COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh $<TARGET_FILE:test_live_server>)
+set_tests_properties(live_server PROPERTIES LABELS integration TIMEOUT 300)
+
+# The live view against real clients: the Foxglove reference client (Node) and Debian's
+# headless chromium. The npm packages (tests/node/package-lock.json) are installed into the
+# build tree by a fixture; the tests run in a network namespace of their own.
+find_program(NODE_EXECUTABLE node)
+find_program(NPM_EXECUTABLE npm)
+if(NODE_EXECUTABLE AND NPM_EXECUTABLE)
+  add_test(NAME live_npm_install COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/install-npm.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(live_npm_install PROPERTIES FIXTURES_SETUP live_npm LABELS "node;browser" TIMEOUT 600)
+  foreach(case protocol page)
+    add_test(NAME live_${case} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh
+             sh ${CMAKE_CURRENT_SOURCE_DIR}/node/run.sh ${CMAKE_BINARY_DIR}/node live_${case}.test.mjs)
+    set_tests_properties(live_${case} PROPERTIES FIXTURES_REQUIRED live_npm TIMEOUT 300
+      ENVIRONMENT "OMNIPROF=$<TARGET_FILE:omniprof>;WORK=${CMAKE_CURRENT_BINARY_DIR}/live_${case}")
+  endforeach()
+  set_tests_properties(live_protocol PROPERTIES LABELS node)
+  set_tests_properties(live_page PROPERTIES LABELS browser)
+endif()

@@ -131,27 +131,21 @@ class Processing {
   void process(const FrameView& view, const FrameInfo& info, Profile& profile, std::vector<CloudPoint>& points) {
     extractor_.extract(view, info, profile);
     profiles_.fetch_add(1);
-    Eigen::Isometry3d world_base = Eigen::Isometry3d::Identity();
+    std::optional<Eigen::Isometry3d> world_base = Eigen::Isometry3d::Identity();
     if (options_.pose_for_frame) {
       // Asked for every extracted frame, cloud or not: the caller records each frame's match.
-      const auto pose = options_.pose_for_frame(info);
-      if (!pose) {
-        unposed_.fetch_add(1);
-        return;
-      }
-      world_base = *pose;
+      world_base = options_.pose_for_frame(info);
+    } else if (!options_.odometry.empty() && (cloud_ || options_.profile_ready)) {
+      world_base = pose_at(options_.odometry, info.device_timestamp_ns);  // never extrapolated
+    }
+    if (options_.profile_ready) options_.profile_ready(view, profile, world_base);
+    if (!world_base) {
+      if (options_.pose_for_frame || cloud_) unposed_.fetch_add(1);
+      return;
     }
     if (!cloud_) return;
-    if (!options_.pose_for_frame && !options_.odometry.empty()) {
-      const auto pose = pose_at(options_.odometry, info.device_timestamp_ns);
-      if (!pose) {  // outside the odometry's time span: never extrapolated
-        unposed_.fetch_add(1);
-        return;
-      }
-      world_base = *pose;
-    }
     points.clear();
-    points_.fetch_add(reconstructor_->to_world(profile, world_base, points).points);
+    points_.fetch_add(reconstructor_->to_world(profile, *world_base, points).points);
     cloud_->write(points);
   }
 

@@ -20,6 +20,7 @@ void register_evaluate(CLI::App& app, Action& action);
 void register_view(CLI::App& app, Action& action);
 void register_calibrate(CLI::App& app, Action& action);
 void register_measure(CLI::App& app, Action& action);
+void register_serve(CLI::App& app, Action& action);
 
 /// Prints one JSON object on stdout (docs/cli.md).
 inline void print_json(const nlohmann::json& doc) { std::cout << doc.dump(2) << '\n'; }

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   omniprof::cli::register_view(app, action);
   omniprof::cli::register_calibrate(app, action);
   omniprof::cli::register_measure(app, action);
+  omniprof::cli::register_serve(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

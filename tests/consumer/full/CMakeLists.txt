@@ -5,4 +5,4 @@ add_executable(consumer main.cpp)
 # Every exported component, so that a missing or broken export fails here.
 target_link_libraries(consumer PRIVATE omniprof::core omniprof::io omniprof::sim omniprof::plot
                                        omniprof::acquisition omniprof::calibration omniprof::serial
-                                       omniprof::laser omniprof::odometry omniprof::aravis)
+                                       omniprof::laser omniprof::odometry omniprof::aravis omniprof::live)

@@ -15,6 +15,7 @@
 #include "omniprof/core/frame_source.hpp"
 #include "omniprof/core/image_format.hpp"
 #include "omniprof/core/pose.hpp"
+#include "omniprof/core/profile.hpp"
 
 namespace omniprof {
 
@@ -75,6 +76,9 @@ struct CaptureOptions {
   /// Added to the processing thread's niceness (0-19), so that taking and recording frames,
   /// and the camera driver's receiving thread, win the CPU; processing catches up after.
   int processing_nice = 10;
+  /// Called on the processing thread after each extraction with T_world_base at the frame's
+  /// time (nullopt: none) - the live view. Keep it quick: it delays processing, never recording.
+  std::function<void(const FrameView&, const Profile&, const std::optional<Eigen::Isometry3d>&)> profile_ready;
   double progress_interval_s = 1.0;
   std::function<void(const CaptureStats&)> progress;  ///< called every progress_interval_s
 };

@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+// `capture --serve`: the live view fed from the capture's processing thread and progress.
+#include <optional>
+#include <string>
+
+#include "omniprof/acquisition/capture_session.hpp"
+#include "omniprof/live/live_publisher.hpp"
+
+namespace omniprof::cli {
+
+class CaptureLive {
+ public:
+  /// Listens on `listen` ([ADDR:]PORT); throws IoError when the port cannot be had.
+  CaptureLive(const std::string& listen, const SensorConfig& sensor, bool lasers);
+  /// Hooks into `o`: its profile_ready, and its progress (the existing one still runs).
+  void attach(CaptureOptions& o);
+  std::string url() const;
+
+ private:
+  void status(const CaptureStats& s);
+
+  LiveServer server_;
+  LivePublisher publisher_;
+  bool lasers_;
+  std::filesystem::path output_;
+  CaptureStats last_;
+};
+
+}  // namespace omniprof::cli
