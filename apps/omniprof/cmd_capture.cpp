@@ -16,9 +16,9 @@
 #include "commands.hpp"
 #include "listen_option.hpp"
 #include "omniprof/acquisition/acquisition_options.hpp"
-#include "omniprof/acquisition/capture_session.hpp"
 #include "omniprof/aravis/aravis_source.hpp"
 #include "omniprof/aravis/camera_line_laser.hpp"
+#include "omniprof/acquisition/capture_session.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/laser/shutdown_signals.hpp"
 #include "omniprof/sim/sim_source.hpp"
@@ -54,19 +54,17 @@ std::string scheme_of(const std::string& uri) { return uri.substr(0, uri.find(':
 std::string progress_line(const CaptureStats& s, const CaptureStats& last, double dt) {
   const double fps = dt > 0 ? static_cast<double>(s.frames - last.frames) / dt : 0;
   const double mbps = dt > 0 ? static_cast<double>(s.bytes - last.bytes) / dt / 1e6 : 0;
-  return fmt::format(
-      "{:.1f} fps  {} frames  {} profiles  {} points  dropped {}  incomplete {}  underruns {}  "
-      "disk {:.1f} MB/s{}",
-      fps, s.frames, s.profiles, s.points, s.source.dropped, s.incomplete, s.source.underruns, mbps,
-      s.gaps.empty() || s.gaps.back().resumed_host_ns != 0 ? "" : "  CAMERA LOST, reconnecting");
+  return fmt::format("{:.1f} fps  {} frames  {} profiles  {} points  dropped {}  incomplete {}  underruns {}  "
+                     "disk {:.1f} MB/s{}",
+                     fps, s.frames, s.profiles, s.points, s.source.dropped, s.incomplete, s.source.underruns, mbps,
+                     s.gaps.empty() || s.gaps.back().resumed_host_ns != 0 ? "" : "  CAMERA LOST, reconnecting");
 }
 
 int run(const CaptureArgs& a) {
   // A file-size limit must fail the write, not kill the process.
   std::signal(SIGXFSZ, SIG_IGN);
   if (!a.odometry.empty() && a.no_extract) {
-    throw ConfigError("--odometry",
-                      "frames are matched to odometry as they are extracted (drop --no-extract)");
+    throw ConfigError("--odometry", "frames are matched to odometry as they are extracted (drop --no-extract)");
   }
   // Declared before the signal watcher, so that they outlive it: the watcher's action may be
   // switching the lasers off when the watcher is torn down.
@@ -121,8 +119,7 @@ int run(const CaptureArgs& a) {
   co.max_lost_s = a.lost_timeout;
 
   source = open_source(a.source, options);
-  if (const auto* sim = dynamic_cast<const SimSource*>(source.get()))
-    co.odometry = sim->virtual_sensor().odometry();
+  if (const auto* sim = dynamic_cast<const SimSource*>(source.get())) co.odometry = sim->virtual_sensor().odometry();
   if (!a.lasers.empty()) {
     lasers.emplace(a.lasers, source.get());
     lasers_to_stop.store(&*lasers);
@@ -135,10 +132,8 @@ int run(const CaptureArgs& a) {
     odometry.emplace(a.odometry, std::chrono::milliseconds(a.odometry_latency_ms));
     // Frames before the link is synchronised could only be flagged: give it a moment.
     if (!odometry->wait_ready(std::chrono::seconds(3)) && !a.quiet) {
-      fmt::print(stderr,
-                 "omniprof: warning: no synchronised odometry from {} yet ({}); frames are flagged "
-                 "until it comes\n",
-                 odometry->source().describe(), odometry->progress_text());
+      fmt::print(stderr, "omniprof: warning: no synchronised odometry from {} yet ({}); frames are flagged "
+                         "until it comes\n", odometry->source().describe(), odometry->progress_text());
     }
     co.pose_for_frame = [&](const FrameInfo& info) { return odometry->pose_for(info); };
   }
@@ -161,8 +156,7 @@ int run(const CaptureArgs& a) {
   }
   std::optional<CaptureLive> live;
   if (!a.serve.empty()) {
-    if (a.no_extract)
-      throw ConfigError("--serve", "the live view shows extracted profiles (drop --no-extract)");
+    if (a.no_extract) throw ConfigError("--serve", "the live view shows extracted profiles (drop --no-extract)");
     live.emplace(a.serve, source->sensor(), !a.lasers.empty());
     live->attach(co);
     if (!a.quiet) fmt::print(stderr, "omniprof: live view at {}\n", live->url());
@@ -193,10 +187,8 @@ int run(const CaptureArgs& a) {
   if (a.json) {
     nlohmann::json gaps = nlohmann::json::array();
     for (const CaptureGap& g : s.gaps) {
-      gaps.push_back({{"lost_host_ns", g.lost_host_ns},
-                      {"resumed_host_ns", g.resumed_host_ns},
-                      {"last_index", g.last_index},
-                      {"next_index", g.next_index}});
+      gaps.push_back({{"lost_host_ns", g.lost_host_ns}, {"resumed_host_ns", g.resumed_host_ns},
+                      {"last_index", g.last_index}, {"next_index", g.next_index}});
     }
     nlohmann::json doc = {{"frames", s.frames},
                           {"dropped", s.source.dropped},
@@ -223,10 +215,8 @@ int run(const CaptureArgs& a) {
     if (!s.error.empty()) doc["error"] = s.error;
     print_json(doc);
   } else if (!a.quiet) {
-    fmt::print(
-        stderr,
-        "{} frames ({} incomplete, {} dropped) in {:.1f} s, {:.1f} fps, {} profiles, {} points -> {}\n",
-        s.frames, s.incomplete, s.source.dropped, s.elapsed_s, fps, s.profiles, s.points, a.output);
+    fmt::print(stderr, "{} frames ({} incomplete, {} dropped) in {:.1f} s, {:.1f} fps, {} profiles, {} points -> {}\n",
+               s.frames, s.incomplete, s.source.dropped, s.elapsed_s, fps, s.profiles, s.points, a.output);
   }
   if (!s.error.empty()) {
     std::cerr << "omniprof: error: recording stopped: " << s.error << "; the " << s.frames
@@ -240,9 +230,8 @@ int run(const CaptureArgs& a) {
 
 void register_capture(CLI::App& app, Action& action) {
   auto a = std::make_shared<CaptureArgs>();
-  auto* cmd = app.add_subcommand("capture",
-                                 "Record a camera, the virtual sensor or a dataset into a dataset, "
-                                 "extracting profiles live");
+  auto* cmd = app.add_subcommand("capture", "Record a camera, the virtual sensor or a dataset into a dataset, "
+                                            "extracting profiles live");
   cmd->add_option("SOURCE", a->source,
                   "aravis:<device id, serial or IP>, sim:<scene>, replay:<dataset>; options after '?' "
                   "(aravis:192.168.10.2?exposure_us=500&pixel_format=Mono12Packed)")
@@ -252,11 +241,9 @@ void register_capture(CLI::App& app, Action& action) {
   cmd->add_option("--duration", a->duration, "Stop after S seconds");
   cmd->add_option("--config", a->config,
                   "Sensor file (JSON or YAML) plus an \"acquisition\" object of source options");
-  cmd->add_option("--mode", a->mode,
-                  "Trigger mode (aravis): free-run, software or hardware (encoder on Line1)")
+  cmd->add_option("--mode", a->mode, "Trigger mode (aravis): free-run, software or hardware (encoder on Line1)")
       ->check(CLI::IsMember({"free-run", "software", "hardware"}));
-  cmd->add_option("--rate", a->rate,
-                  "Profiles per second: free-run frame rate, software trigger rate, sim pacing")
+  cmd->add_option("--rate", a->rate, "Profiles per second: free-run frame rate, software trigger rate, sim pacing")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--format", a->format, "Frame storage: raw (frames.raw, fastest), png, pgm or tiff")
       ->capture_default_str();
@@ -264,10 +251,9 @@ void register_capture(CLI::App& app, Action& action) {
   // Repeatable options take one value per occurrence, so a SOURCE after them stays SOURCE.
   cmd->add_option("--set", a->sets, "Source option KEY=VALUE (repeatable), overriding the config file")
       ->allow_extra_args(false);
-  cmd->add_option(
-         "--laser", a->lasers,
-         "Laser switched on only while acquiring (repeatable: several act as one group): "
-         "serial:/dev/ttyUSB0?protocol=cube|obis, usb:VID:PID[?line=N], camera-line:Line2[?mode=level]")
+  cmd->add_option("--laser", a->lasers,
+                  "Laser switched on only while acquiring (repeatable: several act as one group): "
+                  "serial:/dev/ttyUSB0?protocol=cube|obis, usb:VID:PID[?line=N], camera-line:Line2[?mode=level]")
       ->allow_extra_args(false);
   cmd->add_option("--odometry", a->odometry,
                   "Live odometry the frames are matched to: tcp://HOST:PORT, udp://[ADDR]:PORT, "
@@ -280,8 +266,7 @@ void register_capture(CLI::App& app, Action& action) {
                   "Give up (error, lasers off) when the camera stays lost this long, s; 0 = never")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  cmd->add_option("--serve", a->serve,
-                  "Live view (page and Foxglove WebSocket) on [ADDR:]PORT (docs/live.md)")
+  cmd->add_option("--serve", a->serve, "Live view (page and Foxglove WebSocket) on [ADDR:]PORT (docs/live.md)")
       ->check(listen_address_validator("--serve"));
   cmd->add_flag("--no-extract", a->no_extract, "Record only, no live extraction");
   cmd->add_flag("--overwrite", a->overwrite, "Replace the frames of an existing dataset in the folder");

@@ -3,7 +3,7 @@
 // The ROS 2 messages OmniProf publishes (live view) and records (MCAP): their names, their
 // `ros2msg` definitions (the .msg text followed by every type it depends on, each after a
 // line of 80 '=' and "MSG: package/Type", as rosbag2 stores them) and CDR encoders
-// (omniprof/ros2_cdr.hpp). docs/live.md lists the channels that carry them.
+// (omniprof/io/ros2_cdr.hpp). docs/live.md lists the channels that carry them.
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <span>
