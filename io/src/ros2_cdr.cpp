@@ -31,6 +31,12 @@ void CdrWriter::put(T v) {
   std::memcpy(out_.data() + at, &v, sizeof(T));
 }
 
+// The primitives the inline writers of the header use.
+template void CdrWriter::put<std::int32_t>(std::int32_t);
+template void CdrWriter::put<std::uint32_t>(std::uint32_t);
+template void CdrWriter::put<float>(float);
+template void CdrWriter::put<double>(double);
+
 void CdrWriter::write_sequence_length(std::size_t n) {
   if (n > std::numeric_limits<std::uint32_t>::max()) throw DomainError("CDR sequence longer than 2^32 - 1");
   write_u32(static_cast<std::uint32_t>(n));

@@ -108,7 +108,7 @@ test("omniprof serve speaks the Foxglove WebSocket protocol", { timeout: 120_000
   for (const p of pts) {
     const e = expected.get(p.ray);
     assert.ok(e, `ray ${p.ray} has no peak in extract's CSV`);
-    const tol = 1e-6 * Math.max(1, Math.hypot(e[0], e[1]));
+    const tol = 5e-6;  // metres: the CSV keeps 4 decimals of a pixel radius, the message float32
     assert.ok(Math.abs(p.x - e[0]) < tol && Math.abs(p.y - e[1]) < tol && Math.abs(p.z - e[2]) < tol,
               `ray ${p.ray}: ${[p.x, p.y, p.z]} vs ${e}`);
   }

@@ -30,7 +30,7 @@ TEST(Ros2Cdr, AlignsFromTheEndOfTheEncapsulationHeader) {
                                            1, 0, 0, 0,               // u8 + padding to 4
                                            1, 2, 3, 4,               // u32
                                            3, 0, 0, 0, 'a', 'b', 0,  // string with its NUL
-                                           0, 0, 0, 0, 0,            // padding to 8 (offset 15 -> 20)
+                                           0,                        // padding to 8 (offset 15 -> 16)
                                            0, 0, 0, 0, 0,   0,   0xf0, 0x3f};
   EXPECT_EQ(out, expected);
 }
