@@ -54,22 +54,28 @@ test("the live page shows the swath, the camera and the counters", { timeout: 18
 
     const shot = path.join(WORK, "live_page.png");
     const png = await page.screenshot({ path: shot, fullPage: true });
-    // Read the screenshot back and count pixels that differ from the page's background.
-    const lit = await page.evaluate(async (b64) => {
+    // Read the saved screenshot back and count the lit pixels where the swath is drawn
+    // (its canvas is black where there are no points).
+    const box = await page.$eval("#swath", (e) => {
+      const r = e.getBoundingClientRect();
+      return { x: r.left + window.scrollX, y: r.top + window.scrollY, w: r.width, h: r.height };
+    });
+    const lit = await page.evaluate(async (b64, b) => {
       const img = new Image();
       img.src = `data:image/png;base64,${b64}`;
       await img.decode();
       const c = document.createElement("canvas");
-      c.width = img.width;
-      c.height = img.height;
+      c.width = Math.floor(b.w);
+      c.height = Math.floor(b.h);
       const ctx = c.getContext("2d");
-      ctx.drawImage(img, 0, 0);
+      ctx.drawImage(img, -b.x, -b.y);
       const d = ctx.getImageData(0, 0, c.width, c.height).data;
       let n = 0;
-      for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - 0x11) + Math.abs(d[i + 1] - 0x14) + Math.abs(d[i + 2] - 0x18) > 30) n++;
+      for (let i = 0; i < d.length; i += 4) if (d[i] + d[i + 1] + d[i + 2] > 120) n++;
       return n / (d.length / 4);
-    }, Buffer.from(png).toString("base64"));
-    assert.ok(lit > 0.2, `only ${(100 * lit).toFixed(1)} % of the screenshot differs from the background`);
+    }, Buffer.from(png).toString("base64"), box);
+    assert.ok(fs.statSync(shot).size > 10_000);
+    assert.ok(lit > 0.005, `only ${(100 * lit).toFixed(2)} % of the swath is lit in the screenshot`);
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();
