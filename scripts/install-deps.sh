@@ -16,6 +16,7 @@ packages=(
   python3-dask python3-distributed
   util-linux iproute2
   clang libclang-rt-14-dev
+  nodejs npm chromium
 )
 $SUDO apt-get update
 $SUDO apt-get install -y --no-install-recommends "${packages[@]}"

@@ -11,8 +11,10 @@
 #include <vector>
 
 #include "capture_lasers.hpp"
+#include "capture_live.hpp"
 #include "capture_odometry.hpp"
 #include "commands.hpp"
+#include "listen_option.hpp"
 #include "omniprof/acquisition/acquisition_options.hpp"
 #include "omniprof/aravis/aravis_source.hpp"
 #include "omniprof/aravis/camera_line_laser.hpp"
@@ -43,6 +45,7 @@ struct CaptureArgs {
   std::string odometry;
   int odometry_latency_ms = 100;
   double lost_timeout = 30;
+  std::string serve;
 };
 
 /// Splits the URI's scheme; open_source() merges the options after '?' over `options`.
@@ -151,6 +154,13 @@ int run(const CaptureArgs& a) {
       last = s;
     };
   }
+  std::optional<CaptureLive> live;
+  if (!a.serve.empty()) {
+    if (a.no_extract) throw ConfigError("--serve", "the live view shows extracted profiles (drop --no-extract)");
+    live.emplace(a.serve, source->sensor(), !a.lasers.empty());
+    live->attach(co);
+    if (!a.quiet) fmt::print(stderr, "omniprof: live view at {}\n", live->url());
+  }
   CaptureStats s = run_capture(*source, co);
   if (!a.quiet && tty) fmt::print(stderr, "\n");
   // What the devices did goes into the dataset too, whatever ended the capture.
@@ -256,6 +266,8 @@ void register_capture(CLI::App& app, Action& action) {
                   "Give up (error, lasers off) when the camera stays lost this long, s; 0 = never")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--serve", a->serve, "Live view (page and Foxglove WebSocket) on [ADDR:]PORT (docs/live.md)")
+      ->check(listen_address_validator("--serve"));
   cmd->add_flag("--no-extract", a->no_extract, "Record only, no live extraction");
   cmd->add_flag("--overwrite", a->overwrite, "Replace the frames of an existing dataset in the folder");
   cmd->add_flag("--quiet", a->quiet, "No progress line on stderr");
