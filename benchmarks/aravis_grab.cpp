@@ -14,9 +14,12 @@
 #include <map>
 #include <string>
 #include <vector>
-#include <time.h>
+
+#include "omniprof/core/clock.hpp"
 
 namespace {
+
+using omniprof::monotonic_now_ns;
 
 struct Options {
   std::string address;
@@ -39,12 +42,6 @@ std::string status_name(ArvBufferStatus status) {
     case ARV_BUFFER_STATUS_WRONG_PACKET_ID: return "wrong_packet_id";
     default: return fmt::format("status_{}", static_cast<int>(status));
   }
-}
-
-std::int64_t now_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
 }
 
 [[noreturn]] void die(const std::string& what, GError* error) {
@@ -110,14 +107,14 @@ int main(int argc, char** argv) {
 
   arv_camera_start_acquisition(camera, &error);
   if (error != nullptr) die("AcquisitionStart", error);
-  const std::int64_t began = now_ns();
+  const std::int64_t began = monotonic_now_ns();
   const std::int64_t end = began + static_cast<std::int64_t>(o.duration_s * 1e9);
   std::uint64_t completed = 0;
   std::uint64_t failed = 0;
   std::map<std::string, std::uint64_t> failures;  // by ArvBufferStatus
   std::int64_t first_ns = 0;
   std::int64_t last_ns = 0;
-  while (now_ns() < end) {
+  while (monotonic_now_ns() < end) {
     ArvBuffer* buffer = arv_stream_timeout_pop_buffer(stream, 100000);
     if (buffer == nullptr) continue;
     if (arv_buffer_get_status(buffer) == ARV_BUFFER_STATUS_SUCCESS) {

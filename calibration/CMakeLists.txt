@@ -1,5 +1,6 @@
 omniprof_add_library(NAME omniprof_calibration EXPORT_NAME calibration SOURCES
   src/board_measurement.cpp
+  src/calibration_report.cpp
   src/ellipse.cpp
   src/image.cpp
   src/mirror_center.cpp
@@ -8,10 +9,10 @@ omniprof_add_library(NAME omniprof_calibration EXPORT_NAME calibration SOURCES
   src/target_edges.cpp
   src/target_observations.cpp
   COMPONENTS core io
-  PACKAGES "Ceres" "fmt" "OpenCV 4 COMPONENTS core imgproc imgcodecs"
+  PACKAGES "Ceres" "fmt" "nlohmann_json 3" "OpenCV 4 COMPONENTS core imgproc imgcodecs"
   PKGCONFIG fmt opencv4
   PKGCONFIG_LIBS -lceres -lglog
 )
 target_link_libraries(omniprof_calibration
   PUBLIC omniprof::core omniprof::io Eigen3::Eigen
-  PRIVATE Ceres::ceres fmt::fmt ${OpenCV_LIBS})
+  PRIVATE Ceres::ceres fmt::fmt nlohmann_json::nlohmann_json ${OpenCV_LIBS})

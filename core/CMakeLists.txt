@@ -1,7 +1,9 @@
 # The instrument without any device or file format: Eigen only.
 omniprof_add_library(NAME omniprof_core EXPORT_NAME core SOURCES
+  src/clock.cpp
   src/design.cpp
   src/design_sweep.cpp
+  src/ellipse.cpp
   src/extract_batch.cpp
   src/extractor.cpp
   src/frame.cpp

@@ -175,10 +175,10 @@ class Processing {
   std::thread thread_;  // last: starts once everything it uses exists
 };
 
-void write_gaps(const std::filesystem::path& path, const std::vector<CaptureGap>& gaps) {
+void write_gaps(const std::filesystem::path& path, const std::vector<SourceGap>& gaps) {
   AtomicFile file(path);
   file.write("lost_host_ns,resumed_host_ns,last_index,next_index\n");
-  for (const CaptureGap& g : gaps) {
+  for (const SourceGap& g : gaps) {
     file.write(fmt::format("{},{},{},{}\n", g.lost_host_ns, g.resumed_host_ns, g.last_index, g.next_index));
   }
   file.commit();

@@ -43,7 +43,7 @@ std::optional<Eigen::Isometry3d> CaptureOdometry::pose_for(const FrameInfo& info
   // arrived or will not be within T_s of it anyway.
   const std::int64_t until = info.host_timestamp_ns + source_->config().buffer.sync_threshold_ns +
                              std::chrono::nanoseconds(latency_).count();
-  const auto wait = std::chrono::milliseconds(std::max<std::int64_t>(0, (until - host_now_ns()) / 1'000'000));
+  const auto wait = std::chrono::milliseconds(std::max<std::int64_t>(0, (until - monotonic_now_ns()) / 1'000'000));
   Record r{info, source_->match_host_time(info.host_timestamp_ns, wait), std::nullopt};
   if (encoder_ != nullptr && r.match.status == MatchStatus::Matched) r.ticks = encoder_->ticks_at(r.match.pose.translation());
   records_.push_back(r);
@@ -53,7 +53,7 @@ std::optional<Eigen::Isometry3d> CaptureOdometry::pose_for(const FrameInfo& info
 
 std::string CaptureOdometry::progress_text() {
   const OdometryHealth h = source_->health();
-  const std::int64_t now = host_now_ns();
+  const std::int64_t now = monotonic_now_ns();
   if (rate_ns_ > 0 && now > rate_ns_) {
     rate_hz_ = static_cast<double>(h.buffer.accepted - rate_samples_) * 1e9 / static_cast<double>(now - rate_ns_);
   }
@@ -82,7 +82,7 @@ nlohmann::json CaptureOdometry::json() const {
                         {"reconnects", h.reconnects},
                         {"sync_ms", static_cast<double>(source_->config().buffer.sync_threshold_ns) / 1e6}};
   doc["clock_offset_ns"] = h.clock_offset_ns ? nlohmann::json(*h.clock_offset_ns) : nlohmann::json(nullptr);
-  doc["last_age_ms"] = h.last_receive_ns ? nlohmann::json(static_cast<double>(host_now_ns() - *h.last_receive_ns) / 1e6)
+  doc["last_age_ms"] = h.last_receive_ns ? nlohmann::json(static_cast<double>(monotonic_now_ns() - *h.last_receive_ns) / 1e6)
                                          : nlohmann::json(nullptr);
   if (!h.last_error.empty()) doc["last_error"] = h.last_error;
   return doc;

@@ -7,12 +7,13 @@
 #include <optional>
 
 #include "commands.hpp"
-#include "omniprof/io/sensor_file.hpp"
+#include "omniprof/calibration/calibration_report.hpp"
 #include "omniprof/calibration/mirror_center.hpp"
 #include "omniprof/calibration/overlay.hpp"
 #include "omniprof/calibration/param_estimation.hpp"
 #include "omniprof/calibration/target_observations.hpp"
 #include "omniprof/io/dataset_reader.hpp"
+#include "omniprof/io/sensor_file.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/frame_source.hpp"
 #include "omniprof/core/sensor_config.hpp"
@@ -63,13 +64,6 @@ struct MirrorOptions {
   double interval = 0.2;
 };
 
-nlohmann::json ellipse_json(const Ellipse& e) {
-  return {{"center", {e.center.x(), e.center.y()}},
-          {"axes", {e.major, e.minor}},
-          {"angle_deg", e.angle_deg},
-          {"eccentricity", e.eccentricity()}};
-}
-
 int mirror_from_dataset(const MirrorOptions& o) {
   const DatasetReader reader(o.dataset);
   MirrorCalibrator calibrator(o.fit);
@@ -97,7 +91,7 @@ int mirror_from_dataset(const MirrorOptions& o) {
   }
   for (const auto& r : cal.rejected) fmt::print(stderr, "omniprof: frame {} rejected: {}\n", r.frame, r.reason);
   if (o.json) {
-    nlohmann::json j = ellipse_json(cal.ellipse);
+    nlohmann::json j = nlohmann::json::parse(ellipse_json(cal.ellipse));
     j["eccentricity"] = cal.eccentricity;
     j["frames_used"] = cal.frames_used;
     j["frames_rejected"] = cal.rejected.size();
@@ -179,7 +173,7 @@ int mirror_live(const MirrorOptions& o) {
   }
   const AlignmentAdvice a = alignment_advice(last_good->ellipse, sensor.camera.width, sensor.camera.height);
   if (o.json) {
-    nlohmann::json j = ellipse_json(last_good->ellipse);
+    nlohmann::json j = nlohmann::json::parse(ellipse_json(last_good->ellipse));
     j["frames"] = frames;
     j["frames_used"] = good;
     j["frames_rejected"] = frames - good;
@@ -244,40 +238,17 @@ int params(const ParamsOptions& o) {
   const TargetObservations obs =
       observe_segments(reader, o.target, o.target_length, "target",
                        "capture frames in which the laser crosses the whole target, inside the fan and the image");
-  const ParamEstimate est = estimate_parameters(start, obs.segments, o.estimation);
+  const CalibrationReport report = calibrate_parameters(start, obs.segments, obs.frames, obs.rejected, o.estimation);
+  const ParamEstimate& est = report.estimate;
+  const std::vector<FrameRejection>& rejected = report.rejected;
   save_sensor_config(est.sensor, o.output);
-  std::vector<FrameRejection> rejected = obs.rejected;
-  rejected.insert(rejected.end(), est.rejected.begin(), est.rejected.end());
   if (est.frames_used < 100) {
     fmt::print(stderr, "omniprof: warning: only {} frames used; the paper uses more than 100 at many distances and "
                        "directions\n", est.frames_used);
   }
   if (o.json) {
-    nlohmann::json errs = nlohmann::json::array();
-    for (const auto& e : est.old_errors) errs.push_back({{"range", e.range}, {"error", e.error}});
-    nlohmann::json j = {
-        {"focal_length", est.focal_length},
-        {"baseline", est.baseline},
-        {"curvature", 1.0 / (4.0 * est.focal_length)},
-        {"focal_length_sigma", est.focal_length_sigma},
-        {"baseline_sigma", est.baseline_sigma},
-        {"correlation", est.correlation},
-        {"center", {est.center.x(), est.center.y()}},
-        {"residual", est.residual},
-        {"cost", est.cost},
-        {"iterations", est.iterations},
-        {"frames", obs.frames},
-        {"frames_used", est.frames_used},
-        {"segments_used", est.segments_used},
-        {"rejected", rejected.size()},
-        {"rejections", rejections_json(rejected)},
-        {"range_min", est.range_min},
-        {"range_max", est.range_max},
-        {"start", {{"focal_length", start.focal_length}, {"baseline", start.baseline}}},
-        {"old_errors", errs},
-        {"output", o.output},
-    };
-    if (o.estimation.estimate_center) j["center_sigma"] = {est.center_sigma.x(), est.center_sigma.y()};
+    nlohmann::json j = nlohmann::json::parse(calibration_report_json(report));
+    j["output"] = o.output;
     print_json(j);
   } else {
     fmt::print("Calibrated from {} segments in {} of {} frames ({} rejected), {:.2f} to {:.2f} m\n",

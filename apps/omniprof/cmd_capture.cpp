@@ -176,7 +176,7 @@ int run(const CaptureArgs& a) {
   const double fps = s.elapsed_s > 0 && s.frames > 1 ? static_cast<double>(s.frames - 1) / s.elapsed_s : 0;
   if (a.json) {
     nlohmann::json gaps = nlohmann::json::array();
-    for (const CaptureGap& g : s.gaps) {
+    for (const SourceGap& g : s.gaps) {
       gaps.push_back({{"lost_host_ns", g.lost_host_ns}, {"resumed_host_ns", g.resumed_host_ns},
                       {"last_index", g.last_index}, {"next_index", g.next_index}});
     }

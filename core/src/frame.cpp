@@ -1,7 +1,5 @@
 #include "omniprof/core/frame.hpp"
 
-#include <time.h>
-
 #include <string>
 #include <utility>
 
@@ -60,12 +58,6 @@ void Frame::reset() noexcept {
   buffer_ = nullptr;
   owned_.clear();
   view_ = {};
-}
-
-std::int64_t monotonic_now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
 }
 
 }  // namespace omniprof

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "omniprof/core/errors.hpp"
+#include "omniprof/core/range_equation.hpp"
 
 namespace omniprof {
 
@@ -20,7 +21,7 @@ double SensorModel::range_from_radius(double r) const {
     throw DomainError("radius " + std::to_string(r) + " m is outside the model's domain 0 <= r < " +
                       std::to_string(singular_radius()) + " m (2ar < 1)");
   }
-  return k_ * r / (1.0 - 4.0 * a_ * a_ * r * r);
+  return omniprof::range_from_radius(r, a_, config_.baseline);
 }
 
 double SensorModel::radius_from_range(double rho) const {
@@ -67,9 +68,8 @@ std::size_t SensorModel::ranges_from_pixel_radii(std::span<const double> r_px, s
   const double a2 = 4.0 * a_ * a_;
   for (std::size_t i = 0; i < r_px.size(); ++i) {
     const double r = r_px[i] * pixel_;
-    const double q = a2 * r * r;
-    if (r >= 0.0 && q < 1.0) {
-      rho[i] = k_ * r / (1.0 - q);
+    if (r >= 0.0 && a2 * r * r < 1.0) {
+      rho[i] = omniprof::range_from_radius(r, a_, config_.baseline);
     } else {
       rho[i] = std::numeric_limits<double>::quiet_NaN();
       ++invalid;
@@ -84,10 +84,9 @@ std::size_t SensorModel::pixels_to_points(std::span<const Eigen::Vector2d> uv,
   std::size_t invalid = 0;
   for (std::size_t i = 0; i < uv.size(); ++i) {
     const Eigen::Vector2d xy = (uv[i] - config_.center) * pixel_;
-    const double r = xy.norm();
-    const double q = 4.0 * a_ * a_ * r * r;
-    if (q < 1.0 && xy.allFinite()) {
-      const double s = r > 0.0 ? k_ / (1.0 - q) : k_;  // rho / r
+    const double r_squared = xy.squaredNorm();
+    if (4.0 * a_ * a_ * r_squared < 1.0 && xy.allFinite()) {
+      const double s = range_over_radius(r_squared, a_, config_.baseline);
       points[i] = {xy.x() * s, xy.y() * s, -config_.baseline};
     } else {
       points[i].setConstant(std::numeric_limits<double>::quiet_NaN());

@@ -9,6 +9,7 @@
 #include "bindings.hpp"
 #include "numpy_util.hpp"
 #include "omniprof/calibration/board_measurement.hpp"
+#include "omniprof/calibration/calibration_report.hpp"
 #include "omniprof/calibration/ellipse.hpp"
 #include "omniprof/calibration/mirror_center.hpp"
 #include "omniprof/calibration/overlay.hpp"
@@ -39,11 +40,8 @@ py::list rejections_list(const std::vector<FrameRejection>& rejected) {
   return out;
 }
 
-py::dict ellipse_dict(const Ellipse& e) {
-  return py::dict(py::arg("center") = py::make_tuple(e.center.x(), e.center.y()),
-                  py::arg("axes") = py::make_tuple(e.major, e.minor), py::arg("angle_deg") = e.angle_deg,
-                  py::arg("eccentricity") = e.eccentricity());
-}
+// The shared JSON reports (calibration_report.hpp) as Python objects.
+py::object json_object(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
 
 const char* status_name(MirrorFitStatus s) {
   switch (s) {
@@ -95,61 +93,17 @@ std::vector<SegmentObservation> segments_from(const py::iterable& segments) {
   return out;
 }
 
-/// estimate_parameters() as `omniprof calibrate params` reports it: the estimate, the
-/// frames looked at and every rejection (finding the ends, then the fit).
-struct Calibration {
-  ParamEstimate estimate;
-  SensorConfig start;
-  std::size_t frames = 0;
-  std::vector<FrameRejection> rejected;
-  bool center_estimated = false;
-};
-
-Calibration calibrate(const SensorConfig& initial, const std::vector<SegmentObservation>& segments,
-                      std::size_t frames, std::vector<FrameRejection> rejected, const ParamEstimationSettings& s) {
-  Calibration c;
-  {
-    py::gil_scoped_release release;
-    c.estimate = estimate_parameters(initial, segments, s);
-  }
-  c.start = initial;
-  c.frames = frames;
-  c.center_estimated = s.estimate_center;
-  c.rejected = std::move(rejected);
-  c.rejected.insert(c.rejected.end(), c.estimate.rejected.begin(), c.estimate.rejected.end());
-  return c;
+CalibrationReport calibrate(const SensorConfig& initial, const std::vector<SegmentObservation>& segments,
+                            std::size_t frames, std::vector<FrameRejection> rejected,
+                            const ParamEstimationSettings& s) {
+  py::gil_scoped_release release;
+  return calibrate_parameters(initial, segments, frames, std::move(rejected), s);
 }
 
 py::list old_errors_list(const ParamEstimate& e) {
   py::list out;
   for (const auto& r : e.old_errors) out.append(py::dict(py::arg("range") = r.range, py::arg("error") = r.error));
   return out;
-}
-
-py::dict calibration_dict(const Calibration& c) {
-  const ParamEstimate& e = c.estimate;
-  py::dict d;
-  d["focal_length"] = e.focal_length;
-  d["baseline"] = e.baseline;
-  d["curvature"] = 1.0 / (4.0 * e.focal_length);
-  d["focal_length_sigma"] = e.focal_length_sigma;
-  d["baseline_sigma"] = e.baseline_sigma;
-  d["correlation"] = e.correlation;
-  d["center"] = py::make_tuple(e.center.x(), e.center.y());
-  d["residual"] = e.residual;
-  d["cost"] = e.cost;
-  d["iterations"] = e.iterations;
-  d["frames"] = c.frames;
-  d["frames_used"] = e.frames_used;
-  d["segments_used"] = e.segments_used;
-  d["rejected"] = c.rejected.size();
-  d["rejections"] = rejections_list(c.rejected);
-  d["range_min"] = e.range_min;
-  d["range_max"] = e.range_max;
-  d["start"] = py::dict(py::arg("focal_length") = c.start.focal_length, py::arg("baseline") = c.start.baseline);
-  d["old_errors"] = old_errors_list(e);
-  if (c.center_estimated) d["center_sigma"] = py::make_tuple(e.center_sigma.x(), e.center_sigma.y());
-  return d;
 }
 
 /// measure_board() with the frames looked at and every rejection, as `omniprof measure board` reports it.
@@ -181,12 +135,8 @@ std::size_t distinct_frames(const std::vector<SegmentObservation>& segments) {
   return frames.size();
 }
 
-}  // namespace
-
-void bind_calibration(py::module_& m) {
-  PYBIND11_NUMPY_DTYPE(BoardSample, frame, side, sigma, distance, direction_deg);
-
-  // --- ellipses and the mirror centre ---------------------------------------------
+// Ellipse, EllipseFit and fit_ellipse().
+void bind_ellipse(py::module_& m) {
   py::class_<Ellipse>(m, "Ellipse", R"(An ellipse in image coordinates (pixels).
 
 center (u, v); major and minor are the full axis lengths; angle_deg is the major axis'
@@ -206,7 +156,7 @@ direction from +u towards +v, in [0, 180).)")
       .def("major_axis_ends", &Ellipse::major_axis_ends, "The two ends of the major axis, (u, v) each.")
       .def("distance", &Ellipse::distance, py::arg("p"),
            "Signed first-order distance (pixels) of (u, v) from the curve; negative inside.")
-      .def("to_dict", &ellipse_dict, "{center, axes, angle_deg, eccentricity}, as `omniprof calibrate mirror --json`.")
+      .def("to_dict", [](const Ellipse& e) { return json_object(ellipse_json(e)); }, "{center, axes, angle_deg, eccentricity}, as `omniprof calibrate mirror --json`.")
       .def("__repr__", [](const Ellipse& e) {
         return py::str("<Ellipse centre ({:.3f}, {:.3f}) axes {:.3f} x {:.3f} px at {:.2f} deg>")
             .format(e.center.x(), e.center.y(), e.major, e.minor, e.angle_deg);
@@ -227,7 +177,10 @@ direction from +u towards +v, in [0, 180).)")
       py::arg("points"),
       "Direct least-squares ellipse (Fitzgibbon) through (N, 2) points (pixels); CalibrationError with fewer "
       "than 6 points or a degenerate set.");
+}
 
+// One frame's rim fit.
+void bind_mirror_fit(py::module_& m) {
   py::class_<MirrorFitSettings>(m, "MirrorFitSettings", R"(How fit_mirror() finds the lit mirror's rim.
 
 MirrorFitSettings(**fields), e.g. MirrorFitSettings(threshold=30).)")
@@ -271,7 +224,10 @@ status: "ok", "no_mirror", "boundary_too_short", "touches_border", "poor_fit" or
 
 Bad image content is a status, never an exception. bit_depth: significant bits of a
 uint16 image (default 16); the threshold is in grey levels of that depth.)");
+}
 
+// The rim over many frames.
+void bind_mirror_calibrator(py::module_& m) {
   py::class_<MirrorCalibration>(m, "MirrorCalibration", R"(Mean rim and its spread over the accepted frames.
 
 Spreads are sample standard deviations: center_std (pixels), major_std, minor_std
@@ -310,7 +266,10 @@ was usable. Set the sensor file's mirror.center to result().ellipse.center.)")
       .def("reject", &MirrorCalibrator::reject, py::arg("index"), py::arg("reason"),
            "Records a frame that could not be read at all.")
       .def("result", &MirrorCalibrator::result, "The mean rim over the kept frames; CalibrationError if none.");
+}
 
+// What to do with the stages, and the overlay.
+void bind_alignment(py::module_& m) {
   py::class_<AlignmentAdvice>(m, "AlignmentAdvice", "What to do with the micrometric stages, in image terms.")
       .def_readonly("offset", &AlignmentAdvice::offset, "mirror centre minus image centre, pixels")
       .def_readonly("eccentricity", &AlignmentAdvice::eccentricity)
@@ -340,8 +299,10 @@ was usable. Set the sensor file's mirror.center to result().ellipse.center.)")
       py::arg("image"), py::arg("rim"), py::arg("png"), py::arg("bit_depth") = 0,
       "Writes the image with the fitted rim (green), its centre (red cross) and the image centre (blue cross) "
       "as a PNG, atomically; IoError when it cannot.");
+}
 
-  // --- target segment ends --------------------------------------------------------
+// How the target's segment ends are found.
+void bind_edge_settings(py::module_& m) {
   py::class_<EdgeSettings>(m, "EdgeSettings", R"(How the target's segment ends are found (docs/calibration.md).
 
 EdgeSettings(**fields). method: "polar" (along the line's profile, default) or
@@ -367,7 +328,10 @@ the whole image. Lengths are pixels, threshold grey levels.)")
       .def_readwrite("fan_margin_deg", &EdgeSettings::fan_margin_deg, "degrees: an end this close to the fan is cut")
       .def_readwrite("border_margin", &EdgeSettings::border_margin,
                      "pixels: an end this close to the ROI, image or r_min/r_max is cut");
+}
 
+// The segment ends of one frame.
+void bind_target_edges(py::module_& m) {
   py::class_<SegmentEnds>(m, "SegmentEnds", "One complete target segment in a frame.")
       .def_property_readonly("ends", [](const SegmentEnds& s) { return ends_array(s.ends); },
                              "(2, 2): the two ends (u, v), pixels")
@@ -426,7 +390,10 @@ SegmentObservation for estimate_parameters().)")
       },
       py::arg("image"), py::arg("sensor"), py::arg("settings") = py::none(), py::arg("bit_depth") = 0,
       "One frame's segments without keeping a TargetEdgeFinder (same defaults).");
+}
 
+// The segments of a dataset, for estimation.
+void bind_target_observations(py::module_& m) {
   py::class_<SegmentObservation>(m, "SegmentObservation", R"(One target segment seen in one frame, for estimation.
 
 SegmentObservation(frame, ends, length, sigma=(0.1, 0.1)): ends (2, 2) rows of (u, v)
@@ -480,8 +447,10 @@ segments: SegmentObservation list, labelled with frame indices; rejected:
         return observe_target(reader, finder, length);
       },
       py::arg("dataset"), py::arg("finder"), py::arg("length"));
+}
 
-  // --- F and b --------------------------------------------------------------------
+// F and b: the settings and the result.
+void bind_param_estimate(py::module_& m) {
   py::class_<ParamEstimationSettings>(m, "ParamEstimationSettings", "Settings of estimate_parameters(); **fields.")
       .def(py::init(&from_kwargs<ParamEstimationSettings>))
       .def_readwrite("estimate_center", &ParamEstimationSettings::estimate_center,
@@ -496,7 +465,7 @@ segments: SegmentObservation list, labelled with frame indices; rejected:
                      "sigma(F)/F or sigma(b)/b above this is an error")
       .def_readwrite("max_iterations", &ParamEstimationSettings::max_iterations);
 
-  py::class_<Calibration>(m, "ParamEstimate", R"(F and b estimated from target segments.
+  py::class_<CalibrationReport>(m, "ParamEstimate", R"(F and b estimated from target segments.
 
 The attributes are the fields of `omniprof calibrate params --json` (to_dict() gives
 them as that object, without "output"): focal_length, baseline (m), curvature (1/m),
@@ -505,37 +474,40 @@ length, m), cost, iterations, frames (read), frames_used, segments_used, rejecte
 (count), rejections ([{frame, reason}]), range_min, range_max (m), start ({focal_length,
 baseline}), old_errors ([{range, error}] in m: the starting values' range error at
 1, 2, 3 m). sensor is the starting sensor with the estimates written in.)")
-      .def_property_readonly("sensor", [](const Calibration& c) { return c.estimate.sensor; })
-      .def_property_readonly("focal_length", [](const Calibration& c) { return c.estimate.focal_length; })
-      .def_property_readonly("baseline", [](const Calibration& c) { return c.estimate.baseline; })
-      .def_property_readonly("curvature", [](const Calibration& c) { return 1.0 / (4.0 * c.estimate.focal_length); })
-      .def_property_readonly("focal_length_sigma", [](const Calibration& c) { return c.estimate.focal_length_sigma; })
-      .def_property_readonly("baseline_sigma", [](const Calibration& c) { return c.estimate.baseline_sigma; })
-      .def_property_readonly("correlation", [](const Calibration& c) { return c.estimate.correlation; })
-      .def_property_readonly("center", [](const Calibration& c) { return c.estimate.center; })
-      .def_property_readonly("center_sigma", [](const Calibration& c) { return c.estimate.center_sigma; },
+      .def_property_readonly("sensor", [](const CalibrationReport& c) { return c.estimate.sensor; })
+      .def_property_readonly("focal_length", [](const CalibrationReport& c) { return c.estimate.focal_length; })
+      .def_property_readonly("baseline", [](const CalibrationReport& c) { return c.estimate.baseline; })
+      .def_property_readonly("curvature", [](const CalibrationReport& c) { return 1.0 / (4.0 * c.estimate.focal_length); })
+      .def_property_readonly("focal_length_sigma", [](const CalibrationReport& c) { return c.estimate.focal_length_sigma; })
+      .def_property_readonly("baseline_sigma", [](const CalibrationReport& c) { return c.estimate.baseline_sigma; })
+      .def_property_readonly("correlation", [](const CalibrationReport& c) { return c.estimate.correlation; })
+      .def_property_readonly("center", [](const CalibrationReport& c) { return c.estimate.center; })
+      .def_property_readonly("center_sigma", [](const CalibrationReport& c) { return c.estimate.center_sigma; },
                              "pixels; zero unless estimate_center")
-      .def_property_readonly("residual", [](const Calibration& c) { return c.estimate.residual; })
-      .def_property_readonly("cost", [](const Calibration& c) { return c.estimate.cost; })
-      .def_property_readonly("iterations", [](const Calibration& c) { return c.estimate.iterations; })
-      .def_readonly("frames", &Calibration::frames)
-      .def_property_readonly("frames_used", [](const Calibration& c) { return c.estimate.frames_used; })
-      .def_property_readonly("segments_used", [](const Calibration& c) { return c.estimate.segments_used; })
-      .def_property_readonly("rejected", [](const Calibration& c) { return c.rejected.size(); })
-      .def_property_readonly("rejections", [](const Calibration& c) { return rejections_list(c.rejected); })
-      .def_property_readonly("range_min", [](const Calibration& c) { return c.estimate.range_min; })
-      .def_property_readonly("range_max", [](const Calibration& c) { return c.estimate.range_max; })
-      .def_property_readonly("start", [](const Calibration& c) {
+      .def_property_readonly("residual", [](const CalibrationReport& c) { return c.estimate.residual; })
+      .def_property_readonly("cost", [](const CalibrationReport& c) { return c.estimate.cost; })
+      .def_property_readonly("iterations", [](const CalibrationReport& c) { return c.estimate.iterations; })
+      .def_readonly("frames", &CalibrationReport::frames)
+      .def_property_readonly("frames_used", [](const CalibrationReport& c) { return c.estimate.frames_used; })
+      .def_property_readonly("segments_used", [](const CalibrationReport& c) { return c.estimate.segments_used; })
+      .def_property_readonly("rejected", [](const CalibrationReport& c) { return c.rejected.size(); })
+      .def_property_readonly("rejections", [](const CalibrationReport& c) { return rejections_list(c.rejected); })
+      .def_property_readonly("range_min", [](const CalibrationReport& c) { return c.estimate.range_min; })
+      .def_property_readonly("range_max", [](const CalibrationReport& c) { return c.estimate.range_max; })
+      .def_property_readonly("start", [](const CalibrationReport& c) {
         return py::dict(py::arg("focal_length") = c.start.focal_length, py::arg("baseline") = c.start.baseline);
       })
-      .def_property_readonly("old_errors", [](const Calibration& c) { return old_errors_list(c.estimate); })
-      .def("to_dict", &calibration_dict, "The `omniprof calibrate params --json` object, without \"output\".")
-      .def("__repr__", [](const Calibration& c) {
+      .def_property_readonly("old_errors", [](const CalibrationReport& c) { return old_errors_list(c.estimate); })
+      .def("to_dict", [](const CalibrationReport& c) { return json_object(calibration_report_json(c)); }, "The `omniprof calibrate params --json` object, without \"output\".")
+      .def("__repr__", [](const CalibrationReport& c) {
         return py::str("<ParamEstimate F={:.5f} mm b={:.3f} mm from {} segments in {} frames>")
             .format(c.estimate.focal_length * 1e3, c.estimate.baseline * 1e3, c.estimate.segments_used,
                     c.estimate.frames_used);
       });
+}
 
+// F and b: the calls.
+void bind_estimate_parameters(py::module_& m) {
   m.def(
       "estimate_parameters",
       [](const SensorConfig& initial, const TargetObservations& obs, std::optional<ParamEstimationSettings> s) {
@@ -562,8 +534,11 @@ F and b (too few, one distance, no convergence, poorly conditioned).)");
         "triangulated.");
   m.def("range_error", &range_error, py::arg("truth"), py::arg("other"), py::arg("rho"),
         "What `other` measures at true range rho (m) when `truth` is right, minus rho (m).");
+}
 
-  // --- board measurement ----------------------------------------------------------
+// The board measurement (paper Section 3.3).
+void bind_board(py::module_& m) {
+  PYBIND11_NUMPY_DTYPE(BoardSample, frame, side, sigma, distance, direction_deg);
   m.attr("board_sample_dtype") = py::dtype::of<BoardSample>();
   py::class_<Board>(m, "BoardMeasurement", R"(The board's side from every segment (paper Section 3.3, Table 6).
 
@@ -620,6 +595,21 @@ CalibrationError when no segment can be measured.)");
       },
       py::arg("sensor"), py::arg("segments"), py::arg("nominal") = BoardMeasurementSettings{}.nominal,
       py::arg("direction_tolerance") = BoardMeasurementSettings{}.direction_tolerance);
+}
+
+}  // namespace
+
+void bind_calibration(py::module_& m) {
+  bind_ellipse(m);
+  bind_mirror_fit(m);
+  bind_mirror_calibrator(m);
+  bind_alignment(m);
+  bind_edge_settings(m);
+  bind_target_edges(m);
+  bind_target_observations(m);
+  bind_param_estimate(m);
+  bind_estimate_parameters(m);
+  bind_board(m);
 }
 
 }  // namespace omniprof::python

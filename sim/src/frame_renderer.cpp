@@ -60,7 +60,7 @@ double edge_coverage(double d, double sigma) {
   return normal_cdf(-d / sigma);
 }
 
-FrameRenderer::FrameRenderer(const SensorConfig& truth, const RenderSettings& settings, const MirrorEllipse& rim,
+FrameRenderer::FrameRenderer(const SensorConfig& truth, const RenderSettings& settings, const Ellipse& rim,
                              double inside_level)
     : truth_(truth),
       settings_(settings),
@@ -73,7 +73,7 @@ FrameRenderer::FrameRenderer(const SensorConfig& truth, const RenderSettings& se
   rim_cos_ = std::cos(angle);
   rim_sin_ = std::sin(angle);
   // The band of f = |x / axes| around 1 where the blurred edge is neither 0 nor 1.
-  const double band = kCutoff * std::max(settings.edge_blur, 0.5) / std::min(rim.major, rim.minor);
+  const double band = kCutoff * std::max(settings.edge_blur, 0.5) / (0.5 * std::min(rim.major, rim.minor));
   rim_inner2_ = std::pow(std::max(1.0 - band, 0.0), 2);
   rim_outer2_ = std::pow(1.0 + band, 2);
   const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
@@ -98,8 +98,8 @@ FrameRenderer::FrameRenderer(const SensorConfig& truth, const RenderSettings& se
 double FrameRenderer::rim_coverage(double x, double y) const {
   const double xr = rim_cos_ * x + rim_sin_ * y;
   const double yr = -rim_sin_ * x + rim_cos_ * y;
-  const double ia = 1.0 / (rim_.major * rim_.major);
-  const double ib = 1.0 / (rim_.minor * rim_.minor);
+  const double ia = 4.0 / (rim_.major * rim_.major);  // 1 / semi-axis^2
+  const double ib = 4.0 / (rim_.minor * rim_.minor);
   const double f2 = xr * xr * ia + yr * yr * ib;
   // Far from the edge the coverage is exactly 0 or 1; skip the erfc there.
   if (f2 < rim_inner2_) return 1.0;
@@ -110,7 +110,7 @@ double FrameRenderer::rim_coverage(double x, double y) const {
   return edge_coverage(d, settings_.edge_blur);
 }
 
-void FrameRenderer::build_background(const MirrorEllipse& rim, double inside_level) {
+void FrameRenderer::build_background(const Ellipse& rim, double inside_level) {
   const double cx = truth_.center.x();
   const double cy = truth_.center.y();
   const double lens = settings_.lens_radius;
@@ -204,7 +204,7 @@ void FrameRenderer::mark_tiles(const LaserProfile& profile) {
   const auto& samples = profile.samples();
   const double cx = truth_.center.x();
   const double cy = truth_.center.y();
-  const double rim_outer = std::max(rim_.major, rim_.minor) + kCutoff * std::max(settings_.edge_blur, 0.5);
+  const double rim_outer = 0.5 * std::max(rim_.major, rim_.minor) + kCutoff * std::max(settings_.edge_blur, 0.5);
   for (std::size_t j = 0; j < samples.size(); ++j) {
     const LineSample& s = samples[j];
     if (s.label < 0 || s.radius > rim_outer + kCutoff * sigma_at(s.radius)) continue;

@@ -16,7 +16,7 @@ namespace omniprof::sim {
 class FrameRenderer {
  public:
   /// `rim`: the mirror rim ellipse (pixels); `inside_level`: brightness inside it (8-bit scale).
-  FrameRenderer(const SensorConfig& truth, const RenderSettings& settings, const MirrorEllipse& rim,
+  FrameRenderer(const SensorConfig& truth, const RenderSettings& settings, const Ellipse& rim,
                 double inside_level);
 
   /// Renders into `data`; `profile` null draws no laser. `noise_seed` fixes the noise.
@@ -28,14 +28,14 @@ class FrameRenderer {
   double line_value(const LaserProfile& profile, double u, double v) const;
 
  private:
-  void build_background(const MirrorEllipse& rim, double inside_level);
+  void build_background(const Ellipse& rim, double inside_level);
   void mark_tiles(const LaserProfile& profile);
   void mark_square(double u, double v, double half);
   double rim_coverage(double x, double y) const;
 
   SensorConfig truth_;
   RenderSettings settings_;
-  MirrorEllipse rim_;
+  Ellipse rim_;
   double rim_cos_ = 1;
   double rim_sin_ = 0;
   double rim_inner2_ = 0;  // squared normalised radius inside which the rim covers fully

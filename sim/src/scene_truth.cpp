@@ -168,10 +168,10 @@ std::string truth_document(const VirtualSensor& sensor) {
   };
   if (const auto m = sensor.mirror_ellipse()) {
     doc["mirror"] = {{"center", vec2(m->center)},
-                     {"axes", {2 * m->major, 2 * m->minor}},
-                     {"semi_axes", {m->major, m->minor}},
+                     {"axes", {m->major, m->minor}},
+                     {"semi_axes", {m->major / 2, m->minor / 2}},
                      {"angle_deg", m->angle_deg},
-                     {"eccentricity", m->eccentricity}};
+                     {"eccentricity", m->eccentricity()}};
   }
   return doc.dump(1) + "\n";
 }
@@ -264,13 +264,12 @@ SceneTruth SceneTruth::parse(const std::string& text, const std::string& source)
   if (doc.contains("mirror")) {
     const json& m = doc["mirror"];
     const std::string where = source + ": mirror";
-    MirrorEllipse e;
+    Ellipse e;
     e.center = vector<2>(at(m, "center", where), where + ".center");
-    const Eigen::Vector2d semi = vector<2>(at(m, "semi_axes", where), where + ".semi_axes");
-    e.major = semi.x();
-    e.minor = semi.y();
+    const Eigen::Vector2d axes = vector<2>(at(m, "axes", where), where + ".axes");
+    e.major = axes.x();
+    e.minor = axes.y();
     e.angle_deg = number(at(m, "angle_deg", where), where + ".angle_deg");
-    e.eccentricity = number(at(m, "eccentricity", where), where + ".eccentricity");
     t.mirror_ = e;
   }
   return t;

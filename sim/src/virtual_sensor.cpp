@@ -38,7 +38,7 @@ struct VirtualSensor::Impl {
   double rate = 25;
   std::vector<Scene> scenes;
   std::vector<std::size_t> frame_scene;
-  MirrorEllipse rim;
+  Ellipse rim;
   bool has_laser = true;
   std::unique_ptr<SensorModel> model;
   std::unique_ptr<sim::LaserProfile> profile;
@@ -84,16 +84,15 @@ VirtualSensor::VirtualSensor(SimulationConfig config) : impl_(std::make_unique<I
   m.model = std::make_unique<SensorModel>(m.truth);
 
   const double rim_radius = c.render.rim_radius > 0 ? c.render.rim_radius : m.truth.extraction.r_max;
-  m.rim = {m.truth.center, rim_radius, rim_radius, 0.0, 0.0};
+  m.rim = {m.truth.center, 2 * rim_radius, 2 * rim_radius, 0.0};
   double inside = c.render.ambient;
   SensorConfig render_truth = m.truth;
   if (c.scene == "mirror") {
     const double tilt = c.mirror.tilt_deg * std::numbers::pi / 180.0;
     m.rim.center = m.truth.center + c.mirror.center_offset;
-    m.rim.major = c.mirror.radius;
-    m.rim.minor = c.mirror.radius * std::cos(tilt);
+    m.rim.major = 2 * c.mirror.radius;
+    m.rim.minor = 2 * c.mirror.radius * std::cos(tilt);
     m.rim.angle_deg = c.mirror.angle_deg;
-    m.rim.eccentricity = std::sin(tilt);
     inside = c.mirror.level;
     render_truth.center = m.rim.center;  // the lens reflection sits at the mirror's centre
   }
@@ -251,7 +250,7 @@ std::vector<LineSegment> VirtualSensor::segments(std::size_t index) const {
   return out;
 }
 
-std::optional<MirrorEllipse> VirtualSensor::mirror_ellipse() const {
+std::optional<Ellipse> VirtualSensor::mirror_ellipse() const {
   if (impl_->config.scene != "mirror") return std::nullopt;
   return impl_->rim;
 }

@@ -34,6 +34,7 @@
 
 #include "fake_gv_camera.hpp"
 #include "laser_simulator.hpp"
+#include "omniprof/core/clock.hpp"
 #include "omniprof/io/sensor_file.hpp"
 #include "omniprof/sim/cloud_error.hpp"
 #include "omniprof/io/cloud_reader.hpp"
@@ -53,12 +54,6 @@ namespace {
 
 constexpr int kSceneFrames = 8;
 constexpr std::uint32_t kLine2Source = 0x420 + 2 * 4;  // LineSource[Line2] in omniprof-fake-camera.xml
-
-std::int64_t now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 /// The robot's controller: a TCP server sending T_world_base lines (docs/odometry.md) at
 /// 50 Hz and at once whenever the pose changes, each stamped with this host's clock when
@@ -98,7 +93,7 @@ class OdometryServer {
     {
       const std::lock_guard lock(mutex_);
       pose_ = pose;
-      queue_.push_back(line(now_ns()));
+      queue_.push_back(line(monotonic_now_ns()));
     }
     changed_.notify_all();
   }
@@ -129,7 +124,7 @@ class OdometryServer {
           std::unique_lock lock(mutex_);
           changed_.wait_for(lock, 20ms, [&] { return stop_ || !queue_.empty(); });
           if (stop_) break;
-          if (queue_.empty()) queue_.push_back(line(now_ns()));
+          if (queue_.empty()) queue_.push_back(line(monotonic_now_ns()));
           out.swap(queue_);
           if (paused_) out.clear();
         }

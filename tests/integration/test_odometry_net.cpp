@@ -110,7 +110,7 @@ TEST(TcpPoseClient, BinaryStreamWithClockEstimation) {
   // The robot stamps with its own clock, 7 s behind this host's.
   std::vector<std::int64_t> stamps;
   for (int i = 0; i < 20; ++i) {
-    stamps.push_back(host_now_ns() - 7'000 * kMs);
+    stamps.push_back(monotonic_now_ns() - 7'000 * kMs);
     const auto p = encode_pose_packet(sample(stamps.back(), i * 0.01));
     asio::write(link, asio::buffer(p.data(), p.size()));
   }

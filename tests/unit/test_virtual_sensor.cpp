@@ -393,8 +393,9 @@ TEST(VirtualSensor, MirrorSceneHasAnEllipticRimAndNoLaser) {
   VirtualSensor sensor(c);
   const auto rim = sensor.mirror_ellipse();
   ASSERT_TRUE(rim.has_value());
-  EXPECT_NEAR(rim->minor, 840 * std::cos(1.5 * kPi / 180), 1e-9);
-  EXPECT_NEAR(rim->eccentricity, std::sqrt(1 - rim->minor * rim->minor / (rim->major * rim->major)), 1e-12);
+  EXPECT_NEAR(rim->major, 2 * 840, 1e-9);  // full axes, as calibration's fit
+  EXPECT_NEAR(rim->minor, 2 * 840 * std::cos(1.5 * kPi / 180), 1e-9);
+  EXPECT_NEAR(rim->eccentricity(), std::sin(1.5 * kPi / 180), 1e-12);
   const Image img = render(sensor, 0);
   const double a = rim->angle_deg * kPi / 180;
   const Eigen::Vector2d major(std::cos(a), std::sin(a));
@@ -402,10 +403,10 @@ TEST(VirtualSensor, MirrorSceneHasAnEllipticRimAndNoLaser) {
   const auto at = [&](const Eigen::Vector2d& p) { return img.view.at(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))); };
   const int level = static_cast<int>(std::lround(c.mirror.level * 257));
   const int outside = static_cast<int>(std::lround(c.render.outside_level * 257));
-  EXPECT_EQ(at(rim->center + (rim->major - 4) * major), level);
-  EXPECT_EQ(at(rim->center + (rim->major + 4) * major), outside);
-  EXPECT_EQ(at(rim->center + (rim->minor - 4) * minor), level);
-  EXPECT_EQ(at(rim->center + (rim->minor + 4) * minor), outside);
+  EXPECT_EQ(at(rim->center + (rim->major / 2 - 4) * major), level);
+  EXPECT_EQ(at(rim->center + (rim->major / 2 + 4) * major), outside);
+  EXPECT_EQ(at(rim->center + (rim->minor / 2 - 4) * minor), level);
+  EXPECT_EQ(at(rim->center + (rim->minor / 2 + 4) * minor), outside);
   EXPECT_EQ(at(rim->center), std::lround(c.render.lens_level * 257));
   EXPECT_TRUE(sensor.segments(0).empty());
 }

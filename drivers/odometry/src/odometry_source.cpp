@@ -2,15 +2,7 @@
 
 #include <limits>
 
-#include <time.h>
-
 namespace omniprof {
-
-std::int64_t host_now_ns() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 OdometrySource::OdometrySource(OdometryConfig config)
     : config_(config), buffer_(config.buffer), clock_(config.clock) {}

@@ -81,7 +81,7 @@ void SerialEncoderSource::run() {
         if (r.status == LineStatus::Oversized) {
           ++counters.oversized;
         } else if (const auto reading = parse_encoder_line(r.text)) {
-          const std::int64_t now = host_now_ns();
+          const std::int64_t now = monotonic_now_ns();
           latest_ticks_.store(reading->ticks);
           have_ticks_.store(true);
           ingest(pose_for(reading->ticks, reading->timestamp_ns.value_or(now)), now);

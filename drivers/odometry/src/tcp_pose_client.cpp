@@ -27,7 +27,7 @@ struct TcpPoseClient::Impl {
 
   explicit Impl(TcpPoseClient& o)
       : owner(o), decoder(o.config().format, o.config().max_line), backoff(o.config().backoff_min) {
-    sink = [this](const PoseSample& s) { owner.ingest(s, host_now_ns()); };
+    sink = [this](const PoseSample& s) { owner.ingest(s, monotonic_now_ns()); };
   }
 
   void connect() {

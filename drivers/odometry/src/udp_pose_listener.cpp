@@ -24,7 +24,7 @@ struct UdpPoseListener::Impl {
   explicit Impl(UdpPoseListener& o) : owner(o), decoder(o.config().format, o.config().max_line) {
     // One byte more than allowed, so an oversized datagram is recognised rather than truncated silently.
     datagram.resize(o.config().max_datagram + 1);
-    sink = [this](const PoseSample& s) { owner.ingest(s, host_now_ns()); };
+    sink = [this](const PoseSample& s) { owner.ingest(s, monotonic_now_ns()); };
   }
 
   void receive() {

@@ -18,14 +18,6 @@
 
 namespace omniprof {
 
-/// A stretch without frames because the source lost its device (FetchStatus::Lost).
-struct CaptureGap {
-  std::int64_t lost_host_ns = 0;
-  std::int64_t resumed_host_ns = 0;  ///< 0: the capture ended while still lost
-  std::uint64_t last_index = 0;      ///< last frame recorded before
-  std::uint64_t next_index = 0;      ///< first frame recorded after
-};
-
 struct CaptureStats {
   std::uint64_t frames = 0;       ///< recorded in the dataset
   std::uint64_t incomplete = 0;   ///< of those, with missing data
@@ -38,7 +30,7 @@ struct CaptureStats {
   std::uint64_t bytes = 0;        ///< pixel bytes recorded
   double elapsed_s = 0;           ///< from the first frame
   SourceCounters source;          ///< the source's own counters
-  std::vector<CaptureGap> gaps;
+  std::vector<SourceGap> gaps;  ///< indices are of frames recorded
   bool stopped = false;           ///< ended by a stop request
   std::string error;              ///< why recording stopped early (disk full...), empty otherwise
 };

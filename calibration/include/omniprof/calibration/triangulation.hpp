@@ -1,8 +1,10 @@
 #pragma once
-// Eq. 6 triangulation templated on the scalar type, so that Ceres can
-// differentiate it with respect to the parameters being calibrated. For double it
-// equals SensorModel::pixel_to_point (tests hold it to that).
+// Triangulation templated on the scalar type, so that Ceres can differentiate it with
+// respect to the parameters being calibrated. It evaluates eq. 6 through the same
+// range_over_radius() as SensorModel, so for double it equals SensorModel::pixel_to_point.
 #include <Eigen/Core>
+
+#include "omniprof/core/range_equation.hpp"
 
 namespace omniprof {
 
@@ -21,10 +23,9 @@ bool triangulate(const TriangulationParams<T>& m, const Eigen::Vector2d& uv, Eig
   const T a = T(0.25) / m.focal_length;
   const T x = (T(uv.x()) - m.center.x()) * m.pixel;
   const T y = (T(uv.y()) - m.center.y()) * m.pixel;
-  const T q = T(4) * a * a * (x * x + y * y);
-  if (!(q < T(1))) return false;
-  // rho / r, so (x, y) * s is (rho cos phi, rho sin phi) without an atan2 singular at r = 0.
-  const T s = (T(1) + T(4) * a * m.baseline) / (T(1) - q);
+  const T r_squared = x * x + y * y;
+  if (!(T(4) * a * a * r_squared < T(1))) return false;
+  const T s = range_over_radius(r_squared, a, m.baseline);
   point << x * s, y * s, -m.baseline;
   return true;
 }

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "omniprof/core/clock.hpp"  // host_timestamp_ns is on monotonic_now_ns()
+
 namespace omniprof {
 
 enum class PixelFormat : std::uint8_t {
@@ -85,8 +87,5 @@ class Frame {
   void* buffer_ = nullptr;
   std::vector<std::uint8_t> owned_;
 };
-
-/// Monotonic host clock in nanoseconds (CLOCK_MONOTONIC), the time base of host timestamps.
-std::int64_t monotonic_now_ns();
 
 }  // namespace omniprof

@@ -37,6 +37,15 @@ struct SourceCounters {
   std::uint64_t reconnects = 0;      ///< successful recoveries after a loss
 };
 
+/// A stretch without frames because the source lost its device (FetchStatus::Lost): from the
+/// loss to the first frame after it. Sources and the capture session both record these.
+struct SourceGap {
+  std::int64_t lost_host_ns = 0;     ///< monotonic_now_ns() when the loss was noticed
+  std::int64_t resumed_host_ns = 0;  ///< when frames resumed; 0 while still lost (or it ended lost)
+  std::uint64_t last_index = 0;      ///< index of the last frame delivered before the loss
+  std::uint64_t next_index = 0;      ///< index of the first frame after it
+};
+
 class FrameSource {
  public:
   virtual ~FrameSource() = default;

@@ -35,7 +35,7 @@ class SceneTruth {
   const SensorConfig& nominal_sensor() const { return nominal_; }
   const std::vector<Scene>& scenes() const { return scenes_; }
   const std::vector<FrameTruth>& frames() const { return frames_; }
-  const std::optional<MirrorEllipse>& mirror() const { return mirror_; }
+  const std::optional<Ellipse>& mirror() const { return mirror_; }
 
   /// Distance (metres) from a world point to the nearest surface of the first scene:
   /// the scene of every frame when it does not move (corridor, pipe, mirror).
@@ -49,7 +49,7 @@ class SceneTruth {
   SensorConfig nominal_;
   std::vector<Scene> scenes_;
   std::vector<FrameTruth> frames_;
-  std::optional<MirrorEllipse> mirror_;
+  std::optional<Ellipse> mirror_;
 };
 
 }  // namespace omniprof

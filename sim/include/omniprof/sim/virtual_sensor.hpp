@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "omniprof/core/ellipse.hpp"
 #include "omniprof/core/frame.hpp"
 #include "omniprof/core/pose.hpp"
 #include "omniprof/sim/scene.hpp"
@@ -41,15 +42,6 @@ struct LineSegment {
   SegmentEnd end;
   /// Euclidean distance between the end points (metres): for a board, its side.
   double length() const { return (end.world - start.world).norm(); }
-};
-
-/// The rim ellipse of the mirror scene, in pixels.
-struct MirrorEllipse {
-  Eigen::Vector2d center{0, 0};
-  double major = 0;         ///< semi-axis
-  double minor = 0;         ///< semi-axis
-  double angle_deg = 0;     ///< major-axis direction from +u towards +v
-  double eccentricity = 0;  ///< sqrt(1 - minor^2 / major^2)
 };
 
 class VirtualSensor {
@@ -86,7 +78,7 @@ class VirtualSensor {
   /// The continuous pieces of the line in frame `index`, with exact end points.
   std::vector<LineSegment> segments(std::size_t index) const;
   /// The mirror scene's rim ellipse.
-  std::optional<MirrorEllipse> mirror_ellipse() const;
+  std::optional<Ellipse> mirror_ellipse() const;
 
   /// Renders frame `index` into `data` (sensor height rows of `stride` bytes each,
   /// `stride` >= frame width * bytes per pixel). Not thread safe: one instance a thread.

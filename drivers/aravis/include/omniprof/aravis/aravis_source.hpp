@@ -15,14 +15,6 @@ namespace omniprof {
 
 class FrameIndexer;
 
-/// A stretch of time without a camera: from the loss to the first frame after reconnecting.
-struct SourceGap {
-  std::int64_t lost_host_ns = 0;     ///< host CLOCK_MONOTONIC when the loss was noticed
-  std::int64_t resumed_host_ns = 0;  ///< host time streaming resumed (0 while still lost)
-  std::uint64_t last_index = 0;      ///< index of the last frame delivered before the loss
-  std::uint64_t next_index = 0;      ///< index of the first frame after it
-};
-
 /// How one output line of the camera is driven (GenICam SFNC digital IO control).
 struct OutputLineDrive {
   std::string line;         ///< LineSelector entry, "Line2"

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "omniprof/core/clock.hpp"
 #include "omniprof/odometry/clock_offset.hpp"
 #include "omniprof/odometry/pose_buffer.hpp"
 #include "omniprof/odometry/pose_stream_decoder.hpp"
@@ -43,9 +44,6 @@ struct OdometryHealth {
   std::optional<std::int64_t> last_receive_ns;  ///< host monotonic time of the last sample
   std::string last_error;                       ///< why the link last went down
 };
-
-/// This host's monotonic clock (CLOCK_MONOTONIC, as FrameInfo::host_timestamp_ns).
-std::int64_t host_now_ns();
 
 class OdometrySource {
  public:
