@@ -173,34 +173,40 @@ AravisSource::~AravisSource() {
   disconnect();
 }
 
-void AravisSource::connect() {
-  const AravisConfig& r = requested_;
+namespace {
+
+using Device = AravisSource::Device;
+
+std::unique_ptr<Device> open_device(const std::string& id) {
   auto dev = std::make_unique<Device>();
   genicam::ErrorSlot err;
-  dev->camera = arv_camera_new(r.device.c_str(), err.out());
+  dev->camera = arv_camera_new(id.c_str(), err.out());
   if (dev->camera == nullptr || err.failed()) {
-    throw DeviceError(fmt::format("cannot open camera '{}': {}", r.device,
-                                  err.failed() ? err.message() : "no such device"));
+    throw DeviceError(
+        fmt::format("cannot open camera '{}': {}", id, err.failed() ? err.message() : "no such device"));
   }
   dev->device = arv_camera_get_device(dev->camera);
-  ArvCamera* cam = dev->camera;
-  AravisConfig a = r;
+  return dev;
+}
 
-  // Trigger first: some cameras lock ROI and format while a trigger mode is being changed.
+// Trigger first: some cameras lock ROI and format while a trigger mode is being changed.
+void apply_trigger(ArvCamera* cam, const AravisConfig& r, AravisConfig& a) {
   if (genicam::available(cam, "TriggerSelector")) genicam::set_enum(cam, "TriggerSelector", "FrameStart");
   if (r.trigger == TriggerMode::FreeRun) {
     if (genicam::available(cam, "TriggerMode")) genicam::set_enum(cam, "TriggerMode", "Off");
-  } else {
-    genicam::set_enum(cam, "TriggerMode", "On");
-    if (r.trigger == TriggerMode::Software) {
-      a.trigger_source = genicam::set_enum(cam, "TriggerSource", "Software");
-      genicam::require(cam, "TriggerSoftware");
-    } else {
-      a.trigger_source = genicam::set_enum(cam, "TriggerSource", r.trigger_source);
-      a.trigger_activation = genicam::set_enum(cam, "TriggerActivation", r.trigger_activation);
-    }
+    return;
   }
+  genicam::set_enum(cam, "TriggerMode", "On");
+  if (r.trigger == TriggerMode::Software) {
+    a.trigger_source = genicam::set_enum(cam, "TriggerSource", "Software");
+    genicam::require(cam, "TriggerSoftware");
+  } else {
+    a.trigger_source = genicam::set_enum(cam, "TriggerSource", r.trigger_source);
+    a.trigger_activation = genicam::set_enum(cam, "TriggerActivation", r.trigger_activation);
+  }
+}
 
+void apply_format_and_roi(ArvCamera* cam, const AravisConfig& r, AravisConfig& a) {
   a.pixel_format = genicam::set_enum(cam, "PixelFormat", r.pixel_format);
   // Offsets to zero first so that any width up to the sensor's is accepted, then the ROI.
   if (genicam::available(cam, "OffsetX")) {
@@ -214,28 +220,13 @@ void AravisSource::connect() {
       static_cast<int>(r.height > 0 ? genicam::set_int(cam, "Height", r.height) : genicam::get_int(cam, "Height"));
   if (r.offset_x) a.offset_x = static_cast<int>(genicam::set_int(cam, "OffsetX", *r.offset_x));
   if (r.offset_y) a.offset_y = static_cast<int>(genicam::set_int(cam, "OffsetY", *r.offset_y));
+}
 
-  if (r.exposure_us) {
-    if (genicam::available(cam, "ExposureAuto")) genicam::set_enum(cam, "ExposureAuto", "Off");
-    const std::string name = genicam::first_available(cam, {"ExposureTime", "ExposureTimeAbs"});
-    if (name.empty()) genicam::require(cam, "ExposureTime");
-    a.exposure_us = genicam::set_float(cam, name, *r.exposure_us);
-  }
-  if (r.gain) {
-    if (genicam::available(cam, "GainAuto")) genicam::set_enum(cam, "GainAuto", "Off");
-    if (genicam::available(cam, "Gain")) {
-      a.gain = genicam::set_float(cam, "Gain", *r.gain);
-    } else if (genicam::available(cam, "GainRaw")) {
-      a.gain = static_cast<double>(genicam::set_int(cam, "GainRaw", std::llround(*r.gain)));
-    } else {
-      genicam::require(cam, "Gain");
-    }
-  }
+void apply_exposure(ArvCamera* cam, const AravisConfig& r, AravisConfig& a) {
+  if (r.exposure_us) a.exposure_us = genicam::set_float(cam, genicam::kExposureTime, *r.exposure_us);
+  if (r.gain) a.gain = genicam::set_float(cam, genicam::kGain, *r.gain);
   if (r.frame_rate && r.trigger == TriggerMode::FreeRun) {
-    if (genicam::available(cam, "AcquisitionFrameRateEnable")) genicam::set_bool(cam, "AcquisitionFrameRateEnable", true);
-    const std::string name = genicam::first_available(cam, {"AcquisitionFrameRate", "AcquisitionFrameRateAbs"});
-    if (name.empty()) genicam::require(cam, "AcquisitionFrameRate");
-    a.frame_rate = genicam::set_float(cam, name, *r.frame_rate);
+    a.frame_rate = genicam::set_float(cam, genicam::kFrameRate, *r.frame_rate);
   }
   if (!r.strobe_line.empty()) {
     genicam::set_enum(cam, "LineSelector", r.strobe_line);
@@ -243,65 +234,89 @@ void AravisSource::connect() {
     genicam::set_enum(cam, "LineSource", "ExposureActive");
   }
   if (genicam::available(cam, "AcquisitionMode")) genicam::set_enum(cam, "AcquisitionMode", "Continuous");
+}
 
-  if (arv_camera_is_gv_device(cam) != FALSE) {
-    if (!r.packet_socket) arv_camera_gv_set_stream_options(cam, ARV_GV_STREAM_OPTION_PACKET_SOCKET_DISABLED);
-    if (r.packet_size > 0) {
-      arv_camera_gv_set_packet_size(cam, r.packet_size, err.out());
-      err.throw_if_failed("GevSCPSPacketSize");
-    } else {
-      arv_camera_gv_auto_packet_size(cam, err.out());
-      err.throw_if_failed("GevSCPSPacketSize");
-    }
-    // The size is settled here; stop Aravis from renegotiating behind our back at stream creation.
-    arv_camera_gv_set_packet_size_adjustment(cam, ARV_GV_PACKET_SIZE_ADJUSTMENT_NEVER);
-    a.packet_size = static_cast<int>(arv_camera_gv_get_packet_size(cam, err.out()));
-    err.throw_if_failed("GevSCPSPacketSize");
-    if (r.packet_size > 0 && a.packet_size != r.packet_size) {
-      throw ConfigError("GevSCPSPacketSize",
-                        fmt::format("set to {} but the camera reports {}", r.packet_size, a.packet_size));
-    }
+// GigE Vision only: the packet socket and the packet size, checked against the read-back.
+void apply_gv_transport(ArvCamera* cam, const AravisConfig& r, AravisConfig& a) {
+  if (arv_camera_is_gv_device(cam) == FALSE) return;
+  genicam::ErrorSlot err;
+  if (!r.packet_socket) arv_camera_gv_set_stream_options(cam, ARV_GV_STREAM_OPTION_PACKET_SOCKET_DISABLED);
+  if (r.packet_size > 0) {
+    arv_camera_gv_set_packet_size(cam, r.packet_size, err.out());
+  } else {
+    arv_camera_gv_auto_packet_size(cam, err.out());
   }
+  err.throw_if_failed("GevSCPSPacketSize");
+  // The size is settled here; stop Aravis from renegotiating behind our back at stream creation.
+  arv_camera_gv_set_packet_size_adjustment(cam, ARV_GV_PACKET_SIZE_ADJUSTMENT_NEVER);
+  a.packet_size = static_cast<int>(arv_camera_gv_get_packet_size(cam, err.out()));
+  err.throw_if_failed("GevSCPSPacketSize");
+  if (r.packet_size > 0 && a.packet_size != r.packet_size) {
+    throw ConfigError("GevSCPSPacketSize",
+                      fmt::format("set to {} but the camera reports {}", r.packet_size, a.packet_size));
+  }
+}
 
-  dev->payload = arv_camera_get_payload(cam, err.out());
+void open_stream(Device& dev, const AravisConfig& r) {
+  genicam::ErrorSlot err;
+  dev.payload = arv_camera_get_payload(dev.camera, err.out());
   err.throw_if_failed("PayloadSize");
-  dev->stream = arv_camera_create_stream(cam, nullptr, nullptr, err.out());
-  if (dev->stream == nullptr || err.failed()) {
+  dev.stream = arv_camera_create_stream(dev.camera, nullptr, nullptr, err.out());
+  if (dev.stream == nullptr || err.failed()) {
     throw DeviceError(fmt::format("cannot open a stream from camera '{}': {}", r.device, err.message()));
   }
-  if (ARV_IS_GV_STREAM(dev->stream)) {
-    g_object_set(dev->stream, "packet-resend",
-                 r.packet_resend ? ARV_GV_STREAM_PACKET_RESEND_ALWAYS : ARV_GV_STREAM_PACKET_RESEND_NEVER, nullptr);
-    if (r.socket_buffer > 0) {
-      g_object_set(dev->stream, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_FIXED, "socket-buffer-size",
-                   r.socket_buffer, nullptr);
-    } else {
-      g_object_set(dev->stream, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_AUTO, nullptr);
-    }
+  if (!ARV_IS_GV_STREAM(dev.stream)) return;
+  g_object_set(dev.stream, "packet-resend",
+               r.packet_resend ? ARV_GV_STREAM_PACKET_RESEND_ALWAYS : ARV_GV_STREAM_PACKET_RESEND_NEVER, nullptr);
+  if (r.socket_buffer > 0) {
+    g_object_set(dev.stream, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_FIXED, "socket-buffer-size",
+                 r.socket_buffer, nullptr);
+  } else {
+    g_object_set(dev.stream, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_AUTO, nullptr);
   }
+}
 
-  const ArvPixelFormat format = arv_camera_get_pixel_format(cam, err.out());
+void read_pixel_format(Device& dev, const AravisConfig& a) {
+  genicam::ErrorSlot err;
+  dev.pixel_format = arv_camera_get_pixel_format(dev.camera, err.out());
   err.throw_if_failed("PixelFormat");
-  dev->pixel_format = format;
-  if (unpacked_depth(format) == 0 && !packed_layout(format)) {
+  if (unpacked_depth(dev.pixel_format) == 0 && !packed_layout(dev.pixel_format)) {
     throw ConfigError("PixelFormat", fmt::format("'{}' is not a grey format OmniProf reads", a.pixel_format));
   }
+}
+
+}  // namespace
+
+void AravisSource::connect() {
+  const AravisConfig& r = requested_;
+  std::unique_ptr<Device> dev = open_device(r.device);
+  ArvCamera* cam = dev->camera;
+  AravisConfig a = r;
+  apply_trigger(cam, r, a);
+  apply_format_and_roi(cam, r, a);
+  apply_exposure(cam, r, a);
+  apply_gv_transport(cam, r, a);
+  open_stream(*dev, r);
+  read_pixel_format(*dev, a);
   const std::size_t pixels = static_cast<std::size_t>(a.width) * static_cast<std::size_t>(a.height);
-  if (packed_layout(format) && (!unpack_ || unpack_->pixels() != pixels)) {
+  if (packed_layout(dev->pixel_format) && (!unpack_ || unpack_->pixels() != pixels)) {
     // Frames still holding the old pool keep it alive only if it is not replaced: keep it then.
     if (!unpack_ || unpack_->all_free()) {
       unpack_ = std::make_unique<UnpackPool>(static_cast<std::size_t>(r.buffer_count), pixels);
     }
   }
+  publish(std::move(dev), a);
+}
 
+void AravisSource::publish(std::unique_ptr<Device> dev, const AravisConfig& applied) {
   // The remembered line drives are reapplied and the connection published in one step, so a
   // drive from another thread lands either before (and is reapplied) or on the new connection.
   const std::lock_guard control(control_mutex_);
-  for (const OutputLineDrive& d : line_drives_) apply_line_drive(cam, d);
+  for (const OutputLineDrive& d : line_drives_) apply_line_drive(dev->camera, d);
   {
     const std::lock_guard lock(mutex_);
     ++generation_;
-    for (int i = 0; i < r.buffer_count; ++i) {
+    for (int i = 0; i < requested_.buffer_count; ++i) {
       arv_stream_push_buffer(dev->stream, new_pool_buffer(dev->payload, generation_));
     }
     dev->lost_handler = g_signal_connect(dev->device, "control-lost", G_CALLBACK(+[](ArvDevice*, gpointer self) {
@@ -310,7 +325,7 @@ void AravisSource::connect() {
                                          this);
     device_ = std::move(dev);
   }
-  applied_ = a;
+  applied_ = applied;
   lost_.store(false);
   first_after_connect_ = true;
   indexer_->reconnect();

@@ -21,13 +21,6 @@ bool available(ArvCamera* camera, const std::string& feature) {
   return ok && !err.failed();
 }
 
-std::string first_available(ArvCamera* camera, std::initializer_list<const char*> names) {
-  for (const char* name : names) {
-    if (available(camera, name)) return name;
-  }
-  return {};
-}
-
 void require(ArvCamera* camera, const std::string& feature) {
   if (!available(camera, feature)) throw ConfigError(feature, "the camera does not offer this GenICam feature");
 }
@@ -82,21 +75,26 @@ std::int64_t set_int(ArvCamera* camera, const std::string& feature, std::int64_t
   return back;
 }
 
-double set_float(ArvCamera* camera, const std::string& feature, double value) {
-  require(camera, feature);
+double set_float(ArvCamera* camera, const CameraFloat& s, double value) {
   ErrorSlot err;
+  const bool offered = s.available(camera, err.out()) != FALSE;
+  err.throw_if_failed(s.feature);
+  if (!offered) throw ConfigError(s.feature, "the camera does not offer this GenICam feature");
+  if (s.auto_available != nullptr && s.auto_available(camera, err.out()) != FALSE) {
+    s.set_auto(camera, ARV_AUTO_OFF, err.out());
+    err.throw_if_failed(std::string(s.feature) + " (automatic mode)");
+  }
   double lo = 0;
   double hi = 0;
-  arv_camera_get_float_bounds(camera, feature.c_str(), &lo, &hi, err.out());
-  err.throw_if_failed(feature);
+  s.bounds(camera, &lo, &hi, err.out());
+  err.throw_if_failed(s.feature);
   if (value < lo || value > hi) {
-    throw ConfigError(feature, fmt::format("{} is outside the camera's range [{}, {}]", value, lo, hi));
+    throw ConfigError(s.feature, fmt::format("{} is outside the camera's range [{}, {}]", value, lo, hi));
   }
-  arv_camera_set_float(camera, feature.c_str(), value, err.out());
-  err.throw_if_failed(feature);
-  // Cameras quantise floats (exposure in line periods, gain steps): the read-back is the truth.
-  const double back = arv_camera_get_float(camera, feature.c_str(), err.out());
-  err.throw_if_failed(feature);
+  s.set(camera, value, err.out());
+  err.throw_if_failed(s.feature);
+  const double back = s.get(camera, err.out());
+  err.throw_if_failed(s.feature);
   return back;
 }
 

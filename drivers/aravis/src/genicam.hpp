@@ -5,7 +5,6 @@
 #include <arv.h>
 
 #include <cstdint>
-#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -35,15 +34,48 @@ class ErrorSlot {
 };
 
 bool available(ArvCamera* camera, const std::string& feature);
-/// The first of `names` the camera implements, or "" (SFNC name first, legacy names after).
-std::string first_available(ArvCamera* camera, std::initializer_list<const char*> names);
 /// Throws ConfigError(feature) when the camera does not offer it.
 void require(ArvCamera* camera, const std::string& feature);
 
 /// Sets an enumeration by entry name; throws ConfigError listing the entries on offer.
 std::string set_enum(ArvCamera* camera, const std::string& feature, const std::string& value);
 std::int64_t set_int(ArvCamera* camera, const std::string& feature, std::int64_t value);
-double set_float(ArvCamera* camera, const std::string& feature, double value);
+/// Exposure, gain or frame rate through Aravis's own camera calls, which know the vendors'
+/// feature names (ExposureTimeAbs, GainRaw, AcquisitionFrameRateAbs, the frame-rate enable...).
+struct CameraFloat {
+  const char* feature;  ///< the SFNC name errors are keyed by
+  gboolean (*available)(ArvCamera*, GError**);
+  gboolean (*auto_available)(ArvCamera*, GError**);     ///< nullptr: no automatic mode
+  void (*set_auto)(ArvCamera*, ArvAuto, GError**);      ///< nullptr: no automatic mode
+  void (*bounds)(ArvCamera*, double*, double*, GError**);
+  void (*set)(ArvCamera*, double, GError**);
+  double (*get)(ArvCamera*, GError**);
+};
+inline constexpr CameraFloat kExposureTime{"ExposureTime",
+                                           arv_camera_is_exposure_time_available,
+                                           arv_camera_is_exposure_auto_available,
+                                           arv_camera_set_exposure_time_auto,
+                                           arv_camera_get_exposure_time_bounds,
+                                           arv_camera_set_exposure_time,
+                                           arv_camera_get_exposure_time};
+inline constexpr CameraFloat kGain{"Gain",
+                                   arv_camera_is_gain_available,
+                                   arv_camera_is_gain_auto_available,
+                                   arv_camera_set_gain_auto,
+                                   arv_camera_get_gain_bounds,
+                                   arv_camera_set_gain,
+                                   arv_camera_get_gain};
+inline constexpr CameraFloat kFrameRate{"AcquisitionFrameRate",
+                                        arv_camera_is_frame_rate_available,
+                                        nullptr,
+                                        nullptr,
+                                        arv_camera_get_frame_rate_bounds,
+                                        arv_camera_set_frame_rate,
+                                        arv_camera_get_frame_rate};
+/// Turns the automatic mode off, checks the camera's bounds, sets `value` and returns the
+/// read-back (cameras quantise: exposure in line periods, gain in steps). ConfigError keyed by
+/// the feature when the camera lacks it or the value is out of range.
+double set_float(ArvCamera* camera, const CameraFloat& setting, double value);
 /// Sets a boolean and checks the read-back.
 void set_bool(ArvCamera* camera, const std::string& feature, bool value);
 void execute(ArvCamera* camera, const std::string& feature);

@@ -73,6 +73,8 @@ class AravisSource final : public FrameSource, private FrameBufferOwner {
  private:
   void release(void* buffer) noexcept override;
   void connect();
+  /// Reapplies the line drives, queues the buffers and makes `dev` the connection.
+  void publish(std::unique_ptr<Device> dev, const AravisConfig& applied);
   void disconnect() noexcept;
   FetchResult handle_loss(std::chrono::milliseconds timeout);
   FetchResult deliver(void* arv_buffer);
