@@ -492,6 +492,174 @@ bool lit_widely(const Pixels<P>& px, const Spans& spans, P level) {
   return seen > 0 && 4 * bright >= seen;
 }
 
+// What the candidate scan needs of the extractor's fan.
+struct FanBins {
+  const std::int32_t* slot = nullptr;  // ray index -> position in the fan, or -1
+  std::size_t n_fan = 0;
+  int rays_total = 0;
+  int samples = 0;
+  int bin_samples = 1;  // samples per bit of a ray's candidate mask
+  float r_min = 0;
+};
+
+// Marks, on every in-fan ray a bright run can reach, the radial bins it can reach.
+void mark_reach(const Reach& reach, const FanBins& fan, Scratch& tmp) {
+  const float k_lo = std::max(reach.r_lo - fan.r_min, 0.0F);
+  const float k_hi = reach.r_hi - fan.r_min;
+  if (k_hi < 0.0F || k_lo > static_cast<float>(fan.samples - 1)) return;
+  const int b0 = static_cast<int>(k_lo) / fan.bin_samples;
+  const int b1 = std::min(static_cast<int>(k_hi), fan.samples - 1) / fan.bin_samples;
+  const std::uint64_t bits = (b1 == 63 ? ~0ULL : (2ULL << b1) - 1) & ~((1ULL << b0) - 1);
+  const auto add = [&](std::size_t s) {
+    tmp.bins[s] |= bits;
+    tmp.lo[s] = std::min(tmp.lo[s], k_lo);
+    tmp.hi[s] = std::max(tmp.hi[s], k_hi);
+  };
+  if (reach.all_rays || reach.j_hi - reach.j_lo + 1 >= fan.rays_total) {
+    for (std::size_t s = 0; s < fan.n_fan; ++s) add(s);
+    return;
+  }
+  const std::int64_t n = fan.rays_total;
+  std::int64_t i = ((reach.j_lo % n) + n) % n;
+  for (std::int64_t j = reach.j_lo; j <= reach.j_hi; ++j) {
+    const std::int32_t s = fan.slot[static_cast<std::size_t>(i)];
+    if (s >= 0) add(static_cast<std::size_t>(s));
+    if (++i == n) i = 0;
+  }
+}
+
+// A frame bright nearly everywhere is cheaper to sample densely than to map block by block.
+void mark_every_ray_whole(const FanBins& fan, Scratch& tmp) {
+  std::fill_n(tmp.bins.begin(), fan.n_fan, ~0ULL);
+  std::fill_n(tmp.lo.begin(), fan.n_fan, 0.0F);
+  std::fill_n(tmp.hi.begin(), fan.n_fan, static_cast<float>(fan.samples));
+}
+
+// 1. Candidate scan: the bright blocks of the annulus tell each ray which of its 64 radial
+//    bins can hold a sample above the threshold; the others are known dark without being read.
+template <typename P, typename Spans>
+void scan_candidates(const Pixels<P>& px, const Spans& spans, P level, float cx, float cy, const FanBins& fan,
+                     Scratch& tmp) {
+  if (lit_widely(px, spans, level)) {
+    mark_every_ray_whole(fan, tmp);
+    return;
+  }
+  const std::size_t block_budget = 16 * fan.n_fan + 1024;
+  std::size_t bright_blocks = 0;
+  for (const auto& span : spans) {
+    const P* row = px.row(span.row);
+    const float dy = static_cast<float>(span.row) - cy;
+    for (int u0 = span.begin; u0 < span.end; u0 += kBlock) {
+      const int u1 = std::min(u0 + kBlock, span.end);
+      if (u1 - u0 == kBlock && u0 + kDarkBlock <= span.end && block_max<P, kDarkBlock>(row + u0) <= level) {
+        u0 += kDarkBlock - kBlock;  // a whole dark stretch at once
+        continue;
+      }
+      if ((u1 - u0 == kBlock ? block_max<P, kBlock>(row + u0) : range_max(row + u0, row + u1)) <= level) continue;
+      int first = u0;
+      while (row[first] <= level) ++first;
+      int last = u1 - 1;
+      while (row[last] <= level) --last;
+      mark_reach(reach_of_run(static_cast<float>(first) - cx, static_cast<float>(last) - cx, dy, fan.rays_total), fan,
+                 tmp);
+      if (++bright_blocks > block_budget) break;
+    }
+    if (bright_blocks > block_budget) {
+      mark_every_ray_whole(fan, tmp);
+      return;
+    }
+  }
+}
+
+// The complete runs of one ray as they close, and the one the selection rule keeps.
+struct RunChoice {
+  int k_begin = 0;  // a run touching either end of the ray is cut off: its centre cannot be measured
+  int k_end = 0;
+  PeakSelection selection = PeakSelection::Strongest;
+  Run best;
+  int peaks = 0;
+  bool have_best = false;
+
+  void close(const Run& run) {
+    if (run.first <= k_begin || run.last >= k_end - 1) return;
+    ++peaks;
+    const bool take = !have_best || (selection == PeakSelection::Strongest && run.max > best.max) ||
+                      selection == PeakSelection::Farthest;
+    if (take) {
+      best = run;
+      have_best = true;
+    }
+  }
+};
+
+// 2. One ray: samples its candidate bins `bins` (trimmed to [lo, hi]), finds the runs above
+//    the threshold and returns which one the selection keeps.
+template <typename P>
+RunChoice choose_run(RaySamples<P>& ray, std::uint64_t bins, float lo, float hi, int bin, float threshold,
+                     const ExtractorOptions& options, RunChoice choice) {
+  Run current;
+  bool open = false;
+  int gap = 0;
+  int next = choice.k_begin;  // first sample not yet classified
+  while (bins != 0) {
+    // One group of consecutive candidate bins; everything between groups is dark.
+    const int b0 = std::countr_zero(bins);
+    const int b1 = b0 + std::countr_one(bins >> b0);  // one past the group
+    bins = b1 >= 64 ? 0 : bins & (~0ULL << b1);
+    // The outermost groups are trimmed to the nearest and farthest marked sample.
+    const int ka = std::max({b0 * bin, choice.k_begin, static_cast<int>(std::ceil(lo))});
+    const int kb = std::min({b1 * bin, choice.k_end, static_cast<int>(std::floor(hi)) + 1}) - 1;
+    if (ka > kb) continue;
+    if (ka > next && open) {
+      gap += ka - next;
+      if (gap >= options.min_separation) {
+        choice.close(current);
+        open = false;
+        gap = 0;
+      }
+    }
+    ray.ensure(ka, kb);
+    for (int k = ka; k <= kb; ++k) {
+      const float value = ray[k];
+      if (value > threshold) {
+        if (!open) {
+          current = Run{k, k, value, k, k};
+          open = true;
+        } else {
+          current.last = k;
+          if (value > current.max) {
+            current.max = value;
+            current.max_first = current.max_last = k;
+          } else if (value == current.max && current.max_last == k - 1 && gap == 0) {
+            current.max_last = k;
+          }
+        }
+        gap = 0;
+      } else if (open && ++gap >= options.min_separation) {
+        choice.close(current);
+        open = false;
+        gap = 0;
+      }
+    }
+    next = kb + 1;
+  }
+  if (open) choice.close(current);
+  return choice;
+}
+
+// Sizes the scratch for `n_fan` rays of `samples` samples and clears the candidate bins.
+void reset_candidates(Scratch& tmp, std::size_t n_fan, int samples) {
+  if (tmp.bins.size() < n_fan) {
+    tmp.bins.resize(n_fan);
+    tmp.lo.resize(n_fan);
+    tmp.hi.resize(n_fan);
+  }
+  if (tmp.samples.size() < static_cast<std::size_t>(samples)) tmp.samples.resize(static_cast<std::size_t>(samples));
+  std::fill_n(tmp.bins.begin(), n_fan, 0);
+  std::fill_n(tmp.lo.begin(), n_fan, static_cast<float>(samples));
+  std::fill_n(tmp.hi.begin(), n_fan, -1.0F);
+}
+
 }  // namespace
 
 template <typename P>
@@ -499,15 +667,7 @@ void Extractor::extract_typed(const FrameView& frame, Profile& out) const {
   const std::size_t n_fan = rays_.size();
   if (n_fan == 0 || samples_ == 0) return;
   Scratch& tmp = scratch();
-  if (tmp.bins.size() < n_fan) {
-    tmp.bins.resize(n_fan);
-    tmp.lo.resize(n_fan);
-    tmp.hi.resize(n_fan);
-  }
-  if (tmp.samples.size() < static_cast<std::size_t>(samples_)) tmp.samples.resize(static_cast<std::size_t>(samples_));
-  std::fill_n(tmp.bins.begin(), n_fan, 0);
-  std::fill_n(tmp.lo.begin(), n_fan, static_cast<float>(samples_));
-  std::fill_n(tmp.hi.begin(), n_fan, -1.0F);
+  reset_candidates(tmp, n_fan, samples_);
 
   const Pixels<P> px{frame.data, frame.stride, frame.width, frame.height};
   const float threshold = static_cast<float>(sensor_.extraction.threshold);
@@ -517,145 +677,23 @@ void Extractor::extract_typed(const FrameView& frame, Profile& out) const {
   const float cx = static_cast<float>(sensor_.center.x());
   const float cy = static_cast<float>(sensor_.center.y());
   const float r_min = static_cast<float>(sensor_.extraction.r_min);
-  const int bin = bin_samples_;
-
-  // 1. Candidate scan: the bright blocks of the annulus tell each ray which of its 64
-  //    radial bins can hold a sample above the threshold; the others are known dark
-  //    without being read.
-  const auto mark = [&](const Reach& reach) {
-    const float k_lo = std::max(reach.r_lo - r_min, 0.0F);
-    const float k_hi = reach.r_hi - r_min;
-    if (k_hi < 0.0F || k_lo > static_cast<float>(samples_ - 1)) return;
-    const int b0 = static_cast<int>(k_lo) / bin;
-    const int b1 = std::min(static_cast<int>(k_hi), samples_ - 1) / bin;
-    const std::uint64_t bits = (b1 == 63 ? ~0ULL : (2ULL << b1) - 1) & ~((1ULL << b0) - 1);
-    const auto add = [&](std::size_t s) {
-      tmp.bins[s] |= bits;
-      tmp.lo[s] = std::min(tmp.lo[s], k_lo);
-      tmp.hi[s] = std::max(tmp.hi[s], k_hi);
-    };
-    if (reach.all_rays || reach.j_hi - reach.j_lo + 1 >= rays_total_) {
-      for (std::size_t s = 0; s < n_fan; ++s) add(s);
-      return;
-    }
-    const std::int64_t n = rays_total_;
-    std::int64_t i = ((reach.j_lo % n) + n) % n;
-    for (std::int64_t j = reach.j_lo; j <= reach.j_hi; ++j) {
-      const std::int32_t s = slot_[static_cast<std::size_t>(i)];
-      if (s >= 0) add(static_cast<std::size_t>(s));
-      if (++i == n) i = 0;
-    }
-  };
-  // A frame bright nearly everywhere is cheaper to sample densely than to map block by block.
-  const auto sample_every_ray_whole = [&] {
-    std::fill_n(tmp.bins.begin(), n_fan, ~0ULL);
-    std::fill_n(tmp.lo.begin(), n_fan, 0.0F);
-    std::fill_n(tmp.hi.begin(), n_fan, static_cast<float>(samples_));
-  };
-  if (lit_widely(px, spans_, level)) {
-    sample_every_ray_whole();
-  } else {
-    const std::size_t block_budget = 16 * n_fan + 1024;
-    std::size_t bright_blocks = 0;
-    for (const Span& span : spans_) {
-      const P* row = px.row(span.row);
-      const float dy = static_cast<float>(span.row) - cy;
-      for (int u0 = span.begin; u0 < span.end; u0 += kBlock) {
-        const int u1 = std::min(u0 + kBlock, span.end);
-        if (u1 - u0 == kBlock && u0 + kDarkBlock <= span.end && block_max<P, kDarkBlock>(row + u0) <= level) {
-          u0 += kDarkBlock - kBlock;  // a whole dark stretch at once
-          continue;
-        }
-        if ((u1 - u0 == kBlock ? block_max<P, kBlock>(row + u0) : range_max(row + u0, row + u1)) <= level) continue;
-        int first = u0;
-        while (row[first] <= level) ++first;
-        int last = u1 - 1;
-        while (row[last] <= level) --last;
-        mark(reach_of_run(static_cast<float>(first) - cx, static_cast<float>(last) - cx, dy, rays_total_));
-        if (++bright_blocks > block_budget) break;
-      }
-      if (bright_blocks > block_budget) {
-        sample_every_ray_whole();
-        break;
-      }
-    }
-  }
+  const FanBins fan{slot_.data(), n_fan, rays_total_, samples_, bin_samples_, r_min};
+  scan_candidates(px, spans_, level, cx, cy, fan, tmp);
 
   // 2. Per ray: sample the candidate bins, find the runs above the threshold, select
   //    one and measure its centre of mass.
   for (std::size_t s = 0; s < n_fan; ++s) {
-    std::uint64_t bins = tmp.bins[s];
-    if (bins == 0) continue;
+    if (tmp.bins[s] == 0) continue;
     const RayGeometry& g = geometry_[s];
     RaySamples<P> ray(px, tmp.samples.data(), cx, cy, r_min, g.cos_phi, g.sin_phi, g.k_begin, g.k_end);
-
-    Run best;
-    Run current;
-    int peaks = 0;
-    bool open = false;
-    int gap = 0;
-    bool have_best = false;
-    // A run touching the end of the ray is cut off: its centre cannot be measured.
-    const auto close = [&](const Run& run) {
-      if (run.first <= g.k_begin || run.last >= g.k_end - 1) return;
-      ++peaks;
-      const bool take = !have_best || (options_.selection == PeakSelection::Strongest && run.max > best.max) ||
-                        options_.selection == PeakSelection::Farthest;
-      if (take) {
-        best = run;
-        have_best = true;
-      }
-    };
-    int next = g.k_begin;  // first sample not yet classified
-    while (bins != 0) {
-      // One group of consecutive candidate bins; everything between groups is dark.
-      const int b0 = std::countr_zero(bins);
-      const int b1 = b0 + std::countr_one(bins >> b0);  // one past the group
-      bins = b1 >= 64 ? 0 : bins & (~0ULL << b1);
-      // The outermost groups are trimmed to the nearest and farthest marked sample.
-      const int ka = std::max({b0 * bin, g.k_begin, static_cast<int>(std::ceil(tmp.lo[s]))});
-      const int kb = std::min({b1 * bin, g.k_end, static_cast<int>(std::floor(tmp.hi[s])) + 1}) - 1;
-      if (ka > kb) continue;
-      if (ka > next && open) {
-        gap += ka - next;
-        if (gap >= options_.min_separation) {
-          close(current);
-          open = false;
-          gap = 0;
-        }
-      }
-      ray.ensure(ka, kb);
-      for (int k = ka; k <= kb; ++k) {
-        const float value = ray[k];
-        if (value > threshold) {
-          if (!open) {
-            current = Run{k, k, value, k, k};
-            open = true;
-          } else {
-            current.last = k;
-            if (value > current.max) {
-              current.max = value;
-              current.max_first = current.max_last = k;
-            } else if (value == current.max && current.max_last == k - 1 && gap == 0) {
-              current.max_last = k;
-            }
-          }
-          gap = 0;
-        } else if (open && ++gap >= options_.min_separation) {
-          close(current);
-          open = false;
-          gap = 0;
-        }
-      }
-      next = kb + 1;
-    }
-    if (open) close(current);
-    if (!have_best) continue;
+    const RunChoice choice = choose_run(ray, tmp.bins[s], tmp.lo[s], tmp.hi[s], bin_samples_, threshold, options_,
+                                        RunChoice{g.k_begin, g.k_end, options_.selection});
+    if (!choice.have_best) continue;
 
     Peak peak;
     peak.ray = rays_[s];
-    peak.ambiguous = peaks > 1;
-    if (measure(ray, best, threshold, options_, max_value, r_min, peak)) out.peaks.push_back(peak);
+    peak.ambiguous = choice.peaks > 1;
+    if (measure(ray, choice.best, threshold, options_, max_value, r_min, peak)) out.peaks.push_back(peak);
   }
 }
 

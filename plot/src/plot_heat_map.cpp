@@ -86,9 +86,15 @@ std::vector<Segment> contour_segments(const HeatMap& m, double level) {
   return out;
 }
 
-}  // namespace
+// The colour range of the values, and whether any cell is masked.
+struct ValueRange {
+  double min = 0;
+  double max = 0;
+  bool log = false;
+  bool masked = false;
+};
 
-RgbImage render_heat_map(const HeatMap& m) {
+void check_grid(const HeatMap& m) {
   check_centres(m.x_centres, "x_centres");
   check_centres(m.y_centres, "y_centres");
   const std::size_t nx = m.x_centres.size(), ny = m.y_centres.size();
@@ -96,40 +102,33 @@ RgbImage render_heat_map(const HeatMap& m) {
     throw ConfigError("values", "holds " + std::to_string(m.values.size()) + " values, the grid has " +
                                     std::to_string(nx) + " x " + std::to_string(ny));
   }
+}
+
+ValueRange value_range(const HeatMap& m) {
   const auto inf = std::numeric_limits<double>::infinity();
   double lo = inf, hi = -inf;
-  bool masked = false;
+  ValueRange r;
+  r.log = m.scale == ColorScale::Log;
   for (double v : m.values) {
     if (!std::isfinite(v)) {
-      masked = true;
+      r.masked = true;
       continue;
     }
-    if (m.scale == ColorScale::Log && !(v > 0)) continue;
+    if (r.log && !(v > 0)) continue;
     lo = std::min(lo, v);
     hi = std::max(hi, v);
   }
-  const double vmin = m.value_min.value_or(lo), vmax = m.value_max.value_or(hi);
-  if (!std::isfinite(vmin) || !std::isfinite(vmax)) {
+  r.min = m.value_min.value_or(lo);
+  r.max = m.value_max.value_or(hi);
+  if (!std::isfinite(r.min) || !std::isfinite(r.max)) {
     throw ConfigError("values", "every cell is masked and no value_min/value_max is given");
   }
-  if (!(vmax > vmin)) throw ConfigError("value_max", "the colour range is empty");
-  const bool log = m.scale == ColorScale::Log;
-  if (log && !(vmin > 0)) throw ConfigError("value_min", "a log colour scale needs positive values");
+  if (!(r.max > r.min)) throw ConfigError("value_max", "the colour range is empty");
+  if (r.log && !(r.min > 0)) throw ConfigError("value_min", "a log colour scale needs positive values");
+  return r;
+}
 
-  const auto xe = cell_edges(m.x_centres), ye = cell_edges(m.y_centres);
-  PlotAxis xa = m.x, ya = m.y;
-  xa.min = m.x.min.value_or(xe.front());
-  xa.max = m.x.max.value_or(xe.back());
-  ya.min = m.y.min.value_or(ye.front());
-  ya.max = m.y.max.value_or(ye.back());
-  double xl = 0, xh = 0, yl = 0, yh = 0;
-  resolve_range(xa, xe.front(), xe.back(), "x", xl, xh);
-  resolve_range(ya, ye.front(), ye.back(), "y", yl, yh);
-
-  const Fonts fonts = fonts_for(m.figure);
-  const Ticks xt = linear_ticks(xl, xh, m.x.tick_step.value_or(0));
-  const Ticks yt = linear_ticks(yl, yh, m.y.tick_step.value_or(0));
-
+std::vector<LegendEntry> heat_map_legend(const HeatMap& m, bool masked) {
   std::vector<LegendEntry> legend;
   if (masked && !m.mask_label.empty()) {
     LegendEntry e;
@@ -158,35 +157,23 @@ RgbImage render_heat_map(const HeatMap& m) {
     e.width = 3;
     legend.push_back(e);
   }
+  return legend;
+}
 
-  const int w = m.figure.width, h = m.figure.height;
-  const int bar_w = std::max(14, w / 40);
-  const int top = title_height(m.figure.title, fonts, w);
-  const int left = left_margin(yt, m.y.title, fonts);
-  int bottom = bottom_margin(m.x.title, fonts);
-  const bool below = m.legend == LegendPosition::Below && !legend.empty();
-  if (below) bottom += legend_size(legend, fonts, legend_row_fits(legend, fonts, w)).height + fonts.pad;
-  const int bar_gap = fonts.pad * 3;
-  const int right = bar_gap + color_bar_extent(bar_w, log, vmin, vmax, m.color_bar_label, fonts) + fonts.pad;
-  const cv::Rect area(left, top, w - left - right, h - top - bottom);
-  if (area.width < 20 || area.height < 20) throw ConfigError("figure", "too small for its labels");
-
-  cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
-  draw_title(img, m.figure.title, fonts);
-  const ScaleMap xs{xl, xh, static_cast<double>(area.x), static_cast<double>(area.x + area.width)};
-  const ScaleMap ys{yl, yh, static_cast<double>(area.y + area.height), static_cast<double>(area.y)};
-
-  // Cell colours once, then one lookup per pixel of the plot.
+// Cell colours once, then one lookup per pixel of the plot area.
+void paint_cells(cv::Mat& img, const cv::Rect& area, const HeatMap& m, const ValueRange& range,
+                 const std::vector<double>& xe, const std::vector<double>& ye, const ScaleMap& xs, const ScaleMap& ys) {
+  const std::size_t nx = m.x_centres.size();
   std::vector<cv::Vec3b> cell(m.values.size());
   const cv::Vec3b mask(m.mask_color.b, m.mask_color.g, m.mask_color.r);
-  const ScaleMap unit{vmin, vmax, 0.0, 1.0, log};
+  const ScaleMap unit{range.min, range.max, 0.0, 1.0, range.log};
   for (std::size_t i = 0; i < m.values.size(); ++i) {
     const double v = m.values[i];
     if (!std::isfinite(v)) {
       cell[i] = mask;
       continue;
     }
-    const Rgb c = color_at(m.color_map, v > 0 || !log ? unit(v) : 0.0);
+    const Rgb c = color_at(m.color_map, v > 0 || !range.log ? unit(v) : 0.0);
     cell[i] = {c.b, c.g, c.r};
   }
   std::vector<int> col(area.width), row(area.height);
@@ -198,7 +185,11 @@ RgbImage render_heat_map(const HeatMap& m) {
       if (row[y] >= 0 && col[x] >= 0) out[x] = cell[static_cast<std::size_t>(row[y]) * nx + col[x]];
     }
   }
+}
 
+// Contour lines and marks over the cells, clipped to the plot area.
+void draw_contours_and_marks(cv::Mat& img, const cv::Rect& area, const HeatMap& m, const ScaleMap& xs,
+                             const ScaleMap& ys) {
   cv::Mat roi = img(area);
   const cv::Point2d off(area.x, area.y);
   const auto to_px = [&](cv::Point2d p) { return cv::Point2d(xs(p.x), ys(p.y)) - off; };
@@ -213,9 +204,50 @@ RgbImage render_heat_map(const HeatMap& m) {
     draw_marker(roi, at, p.marker, p.size + 2, cv::Scalar(255, 255, 255), 6);
     draw_marker(roi, at, p.marker, p.size, bgr(p.color), 3);
   }
+}
+
+}  // namespace
+
+RgbImage render_heat_map(const HeatMap& m) {
+  check_grid(m);
+  const ValueRange range = value_range(m);
+  const auto xe = cell_edges(m.x_centres), ye = cell_edges(m.y_centres);
+  PlotAxis xa = m.x, ya = m.y;
+  xa.min = m.x.min.value_or(xe.front());
+  xa.max = m.x.max.value_or(xe.back());
+  ya.min = m.y.min.value_or(ye.front());
+  ya.max = m.y.max.value_or(ye.back());
+  double xl = 0, xh = 0, yl = 0, yh = 0;
+  resolve_range(xa, xe.front(), xe.back(), "x", xl, xh);
+  resolve_range(ya, ye.front(), ye.back(), "y", yl, yh);
+
+  const Fonts fonts = fonts_for(m.figure);
+  const Ticks xt = linear_ticks(xl, xh, m.x.tick_step.value_or(0));
+  const Ticks yt = linear_ticks(yl, yh, m.y.tick_step.value_or(0));
+  const std::vector<LegendEntry> legend = heat_map_legend(m, range.masked);
+
+  const int w = m.figure.width, h = m.figure.height;
+  const int bar_w = std::max(14, w / 40);
+  const int top = title_height(m.figure.title, fonts, w);
+  const int left = left_margin(yt, m.y.title, fonts);
+  int bottom = bottom_margin(m.x.title, fonts);
+  const bool below = m.legend == LegendPosition::Below && !legend.empty();
+  if (below) bottom += legend_size(legend, fonts, legend_row_fits(legend, fonts, w)).height + fonts.pad;
+  const int bar_gap = fonts.pad * 3;
+  const int right =
+      bar_gap + color_bar_extent(bar_w, range.log, range.min, range.max, m.color_bar_label, fonts) + fonts.pad;
+  const cv::Rect area(left, top, w - left - right, h - top - bottom);
+  if (area.width < 20 || area.height < 20) throw ConfigError("figure", "too small for its labels");
+
+  cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+  draw_title(img, m.figure.title, fonts);
+  const ScaleMap xs{xl, xh, static_cast<double>(area.x), static_cast<double>(area.x + area.width)};
+  const ScaleMap ys{yl, yh, static_cast<double>(area.y + area.height), static_cast<double>(area.y)};
+  paint_cells(img, area, m, range, xe, ye, xs, ys);
+  draw_contours_and_marks(img, area, m, xs, ys);
   draw_axes(img, area, xs, ys, xt, yt, m.x.title, m.y.title, false, fonts);
   const cv::Rect bar(area.x + area.width + bar_gap, area.y, bar_w, area.height);
-  draw_color_bar(img, bar, m.color_map, log, vmin, vmax, m.color_bar_label, fonts);
+  draw_color_bar(img, bar, m.color_map, range.log, range.min, range.max, m.color_bar_label, fonts);
   draw_legend(img, legend, area, m.legend, {w / 2, area.y + area.height + bottom_margin(m.x.title, fonts)}, fonts);
   return to_rgb_image(img);
 }
