@@ -9,7 +9,7 @@ packages=(
   clang-format clang-tidy
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   nlohmann-json3-dev libyaml-cpp-dev libfmt-dev libeigen3-dev libcli11-dev libhwy-dev
-  libopencv-dev libceres-dev
+  libopencv-dev libopencv-contrib-dev fonts-dejavu-core libceres-dev
   libglib2.0-dev libusb-1.0-0-dev libaravis-dev aravis-tools
   libboost-dev libboost-system-dev
   python3 python3-dev python3-numpy python3-pytest python3-matplotlib pybind11-dev

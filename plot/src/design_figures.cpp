@@ -11,7 +11,7 @@ namespace omniprof {
 namespace {
 
 std::string spec_text(const DesignSpec& s) {
-  return fmt::format("M = {:g}, {} x {} px, {:g} um pixels", s.magnification, s.width, s.height, s.pixel_size * 1e6);
+  return fmt::format("M = {:g}, {} x {} px, {:g} µm pixels", s.magnification, s.width, s.height, s.pixel_size * 1e6);
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <opencv2/freetype.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "omniprof/core/errors.hpp"
@@ -11,14 +13,38 @@
 namespace omniprof::plot_detail {
 namespace {
 
-constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
-constexpr double kFontCapHeight = 22.0;  // Hershey simplex cap height at scale 1
+// Labels carry Unicode (µm, ρ, φ), which the Hershey fonts cannot draw: TrueType through
+// OpenCV's freetype module, from the Debian package fonts-dejavu-core.
+constexpr const char* kFontPath = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+constexpr double kCapHeightEm = 0.729;  // DejaVu Sans cap height, in em
 constexpr int kShift = 4;                // sub-pixel bits for cv drawing
 constexpr double kSub = 1 << kShift;
 const cv::Scalar kBlack{0, 0, 0};
 const cv::Scalar kGridGrey{228, 228, 228};
 
-double font_scale(const TextStyle& s) { return s.px / kFontCapHeight; }
+// The em size in pixels that gives the style's cap height.
+int font_height(const TextStyle& s) { return std::max(1, static_cast<int>(std::lround(s.px / kCapHeightEm))); }
+
+// FreeType2 is not thread-safe: one loaded face per drawing thread.
+cv::freetype::FreeType2& font() {
+  thread_local const cv::Ptr<cv::freetype::FreeType2> face = [] {
+    if (!std::filesystem::exists(kFontPath)) {
+      throw IoError(fmt::format("the plot font {} is missing: install the Debian package fonts-dejavu-core "
+                                "(scripts/install-deps.sh)",
+                                kFontPath));
+    }
+    cv::Ptr<cv::freetype::FreeType2> f = cv::freetype::createFreeType2();
+    f->loadFontData(kFontPath, 0);
+    return f;
+  }();
+  return *face;
+}
+
+// Draws UTF-8 `text` with its baseline starting at `origin`.
+void draw_text(cv::Mat& img, const std::string& text, cv::Point origin, const TextStyle& style,
+               const cv::Scalar& color) {
+  font().putText(img, text, origin, font_height(style), color, cv::FILLED, cv::LINE_AA, true);
+}
 
 cv::Point sub(cv::Point2d p) {
   return {static_cast<int>(std::lround(p.x * kSub)), static_cast<int>(std::lround(p.y * kSub))};
@@ -58,8 +84,9 @@ Fonts fonts_for(const FigureStyle& style) {
 
 cv::Size text_size(const std::string& text, const TextStyle& style) {
   int baseline = 0;
-  cv::Size s = cv::getTextSize(text, kFont, font_scale(style), style.thickness, &baseline);
-  return s;
+  const cv::Size s = font().getTextSize(text, font_height(style), cv::FILLED, &baseline);
+  // The height is the cap height whatever the letters, so that labels align on one line.
+  return {s.width, static_cast<int>(std::lround(style.px))};
 }
 
 void put_text(cv::Mat& img, const std::string& text, cv::Point anchor, const TextStyle& style, const cv::Scalar& color,
@@ -70,17 +97,18 @@ void put_text(cv::Mat& img, const std::string& text, cv::Point anchor, const Tex
   if (h == HAlign::Right) origin.x -= s.width;
   if (v == VAlign::Top) origin.y += s.height;
   if (v == VAlign::Middle) origin.y += s.height / 2;
-  cv::putText(img, text, origin, kFont, font_scale(style), color, style.thickness, cv::LINE_AA);
+  draw_text(img, text, origin, style, color);
 }
 
 void put_text_vertical(cv::Mat& img, const std::string& text, cv::Point centre, const TextStyle& style,
                        const cv::Scalar& color) {
-  int baseline = 0;
-  const cv::Size s = cv::getTextSize(text, kFont, font_scale(style), style.thickness, &baseline);
-  const int margin = style.thickness + 2;
-  cv::Mat mask = cv::Mat::zeros(s.height + baseline + 2 * margin, s.width + 2 * margin, CV_8UC1);
-  cv::putText(mask, text, {margin, margin + s.height}, kFont, font_scale(style), cv::Scalar(255),
-              style.thickness, cv::LINE_AA);
+  const cv::Size s = text_size(text, style);
+  const int descent = static_cast<int>(std::ceil(0.3 * font_height(style)));  // below the baseline
+  const int margin = 3;
+  cv::Mat canvas = cv::Mat::zeros(s.height + descent + 2 * margin, s.width + 2 * margin, CV_8UC3);
+  draw_text(canvas, text, {margin, margin + s.height}, style, cv::Scalar(255, 255, 255));
+  cv::Mat mask;
+  cv::extractChannel(canvas, mask, 0);
   cv::Mat turned;
   cv::rotate(mask, turned, cv::ROTATE_90_COUNTERCLOCKWISE);
   // Blend through the rendered coverage so the text sits on any background.

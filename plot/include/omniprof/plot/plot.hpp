@@ -1,7 +1,7 @@
 #pragma once
 // Small, dependency-light figures: line plots and heat maps rendered to an
-// RgbImage (write it with write_png). Text uses OpenCV's Hershey fonts, so
-// labels must be ASCII: write "deg", "um", "rho", "1/m".
+// RgbImage (write it with write_png). Labels are UTF-8 ("µm", "ρ", "φ"), drawn in
+// DejaVu Sans (docs/plotting.md); IoError when the font is not installed.
 #include <optional>
 #include <string>
 #include <vector>
