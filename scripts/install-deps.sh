@@ -8,7 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git ca-certificates
   clang-format clang-tidy
   libgtest-dev libgmock-dev googletest libbenchmark-dev
-  nlohmann-json3-dev libyaml-cpp-dev libfmt-dev libeigen3-dev libcli11-dev libhwy-dev
+  nlohmann-json3-dev libyaml-cpp-dev libfmt-dev libeigen3-dev libcli11-dev
   libopencv-dev libopencv-contrib-dev fonts-dejavu-core libceres-dev
   libglib2.0-dev libusb-1.0-0-dev libaravis-dev aravis-tools
   libboost-dev libboost-system-dev

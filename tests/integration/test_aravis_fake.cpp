@@ -173,12 +173,23 @@ TEST(AravisFake, SoftwareTriggerFiresAtTheRequestedRate) {
   EXPECT_EQ(camera.read_register(ARV_FAKE_CAMERA_REGISTER_TRIGGER_MODE), 1u);
   EXPECT_EQ(camera.read_register(ARV_FAKE_CAMERA_REGISTER_TRIGGER_SOURCE), 1u);
   source.start();
-  for (int i = 0; i < 5; ++i) {
+  constexpr int kFrames = 9;
+  std::int64_t first_ns = 0;
+  std::int64_t last_ns = 0;
+  for (int i = 0; i < kFrames; ++i) {
     Frame f = next_frame(source);
     ASSERT_FALSE(f.empty());
     if (f.info().status == FrameStatus::Ok) EXPECT_EQ(mismatches(f, camera.pattern(), f.info().index, 0, 0), 0);
+    (i == 0 ? first_ns : last_ns) = f.info().host_timestamp_ns;
   }
-  EXPECT_EQ(source.counters().completed + source.counters().incomplete, 5u);
+  EXPECT_EQ(source.counters().completed + source.counters().incomplete, static_cast<std::uint64_t>(kFrames));
+  // One trigger per 25 ms and never a burst: the frames cannot come faster than 40 a second
+  // (10 ms of slack for the fake's 2 ms trigger polling and delivery); a loaded host may make
+  // them slower, but not by much more than the period itself.
+  const double span_ms = static_cast<double>(last_ns - first_ns) / 1e6;
+  const double period_ms = 1e3 / *c.frame_rate;
+  EXPECT_GE(span_ms, (kFrames - 1) * period_ms - 10) << "frames came faster than the requested rate";
+  EXPECT_LE(span_ms, (kFrames - 1) * period_ms * 3 + 200) << "frames came far slower than the requested rate";
 }
 
 // The fake camera has no trigger input; what can be checked is that the encoder line, its

@@ -146,15 +146,17 @@ class Ticker:
     def __enter__(self):
         self.ticks = 0
         self.done = threading.Event()
+        self.counting = threading.Event()
         self.thread = threading.Thread(target=self.run)
         self.thread.start()
-        time.sleep(0.05)
+        assert self.counting.wait(10), "the counting thread never started"
         self.start = self.ticks
         return self
 
     def run(self):
         while not self.done.is_set():
             self.ticks += 1
+            self.counting.set()
             time.sleep(0.005)
 
     def __exit__(self, *exc):

@@ -233,15 +233,17 @@ def test_observe_target_releases_the_gil(board_dataset):
     finder = omniprof.TargetEdgeFinder(reader.sensor)
     ticks = []
     done = threading.Event()
+    counting = threading.Event()
 
     def tick():
         while not done.is_set():
             ticks.append(1)
+            counting.set()
             time.sleep(0.001)
 
     t = threading.Thread(target=tick)
     t.start()
-    time.sleep(0.01)
+    assert counting.wait(10), "the counting thread never started"
     before = len(ticks)
     omniprof.observe_target(str(board_dataset), finder, SIDE)  # by path, too
     during = len(ticks) - before
