@@ -25,7 +25,7 @@ target_link_libraries(bench_odometry PRIVATE omniprof::odometry)
 if(TARGET omniprof::aravis)
   add_executable(aravis_grab aravis_grab.cpp)
   omniprof_program_settings(aravis_grab)
-  target_link_libraries(aravis_grab PRIVATE PkgConfig::ARAVIS fmt::fmt)
+  target_link_libraries(aravis_grab PRIVATE omniprof::core PkgConfig::ARAVIS fmt::fmt)
 endif()
 
 # The live server's cost to the producer with several clients (run in a network namespace).
