@@ -16,7 +16,12 @@ packages=(
   python3-dask python3-distributed
   util-linux iproute2
   clang libclang-rt-14-dev
-  nodejs npm chromium
+  chromium
 )
 $SUDO apt-get update
 $SUDO apt-get install -y --no-install-recommends "${packages[@]}"
+# Node.js and npm for the Node reader tests (tests/node): Debian's, unless a Node.js that
+# brings its own npm is installed already (Debian's npm package conflicts with that one).
+if ! command -v npm >/dev/null; then
+  $SUDO apt-get install -y --no-install-recommends nodejs npm
+fi
