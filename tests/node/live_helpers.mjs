@@ -25,7 +25,8 @@ export function serve(args) {
   const child = spawn(OMNIPROF, ["serve", ...args, "--json"], { stdio: ["ignore", "pipe", "pipe"] });
   let stdout = "", stderr = "";
   child.stdout.on("data", (d) => { stdout += d; });
-  const exited = new Promise((resolve) => child.on("exit", (code) => resolve(code)));
+  // "close", not "exit": only then has all of the child's stdout been read.
+  const exited = new Promise((resolve) => child.on("close", (code) => resolve(code)));
   const ready = new Promise((resolve, reject) => {
     child.stderr.on("data", (d) => {
       stderr += d;

@@ -160,7 +160,7 @@ test("capture --serve publishes while it records and records every frame", { tim
                       { stdio: ["ignore", "pipe", "pipe"] });
   let stdout = "", stderr = "";
   child.stdout.on("data", (d) => { stdout += d; });
-  const exited = new Promise((resolve) => child.on("exit", resolve));
+  const exited = new Promise((resolve) => child.on("close", resolve));  // stdout fully read
   const address = await new Promise((resolve, reject) => {
     child.stderr.on("data", (d) => {
       stderr += d;
