@@ -2,7 +2,9 @@
 #include <fmt/format.h>
 
 #include <bit>
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 #include "cloud_formats.hpp"
@@ -80,6 +82,17 @@ std::unique_ptr<CloudWriter> detail::make_ply_writer(const std::filesystem::path
   return std::make_unique<PlyWriter>(path);
 }
 
+// An index property (ray, frame) must be an integer its field can hold: anything else is a
+// damaged file, not a value to convert (out-of-range float-to-int conversion is undefined).
+template <typename T>
+T index_field(double value, const std::filesystem::path& path, const char* name, std::uint64_t vertex) {
+  if (!(value >= static_cast<double>(std::numeric_limits<T>::min()) &&
+        value <= static_cast<double>(std::numeric_limits<T>::max()) && value == std::floor(value))) {
+    throw FormatError(fmt::format("{}: vertex {}: {} = {} is not a valid index", path.string(), vertex, name, value));
+  }
+  return static_cast<T>(value);
+}
+
 std::vector<CloudPoint> read_ply(const std::filesystem::path& path) {
   const std::string data = read_text_file(path);
   const auto fail = [&](const std::string& what) -> void { throw FormatError(path.string() + ": " + what); };
@@ -145,8 +158,8 @@ std::vector<CloudPoint> read_ply(const std::filesystem::path& path) {
     pt.y = static_cast<float>(read_scalar(rec + y->offset, y->type));
     pt.z = static_cast<float>(read_scalar(rec + z->offset, z->type));
     if (intensity) pt.intensity = static_cast<float>(read_scalar(rec + intensity->offset, intensity->type));
-    if (ray) pt.ray = static_cast<std::int32_t>(read_scalar(rec + ray->offset, ray->type));
-    if (frame) pt.frame = static_cast<std::uint32_t>(read_scalar(rec + frame->offset, frame->type));
+    if (ray) pt.ray = index_field<std::int32_t>(read_scalar(rec + ray->offset, ray->type), path, "ray", i);
+    if (frame) pt.frame = index_field<std::uint32_t>(read_scalar(rec + frame->offset, frame->type), path, "frame", i);
     if (sigma) pt.range_sigma = static_cast<float>(read_scalar(rec + sigma->offset, sigma->type));
   }
   return points;

@@ -1,5 +1,7 @@
 #include "config_document.hpp"
 
+#include <cmath>
+
 #include <yaml-cpp/yaml.h>
 
 #include "omniprof/core/errors.hpp"
@@ -29,7 +31,11 @@ json yaml_to_json(const YAML::Node& node) {
           std::size_t used = 0;
           const double value = std::stod(text, &used);
           if (used == text.size()) {
-            if (text.find_first_of(".eEnN") == std::string::npos) return static_cast<long long>(value);
+            // An integer only where one fits: a larger one stays a number, and the key's
+            // own check reports it out of range (casting it is undefined).
+            if (text.find_first_of(".eEnN") == std::string::npos && std::abs(value) < 9.2e18) {
+              return static_cast<long long>(value);
+            }
             return value;
           }
         } catch (const std::exception&) {
