@@ -76,12 +76,6 @@ double read_scalar(const std::uint8_t* p, const std::string& t) {
   return get(double{});
 }
 
-}  // namespace
-
-std::unique_ptr<CloudWriter> detail::make_ply_writer(const std::filesystem::path& path) {
-  return std::make_unique<PlyWriter>(path);
-}
-
 // An index property (ray, frame) must be an integer its field can hold: anything else is a
 // damaged file, not a value to convert (out-of-range float-to-int conversion is undefined).
 template <typename T>
@@ -91,6 +85,12 @@ T index_field(double value, const std::filesystem::path& path, const char* name,
     throw FormatError(fmt::format("{}: vertex {}: {} = {} is not a valid index", path.string(), vertex, name, value));
   }
   return static_cast<T>(value);
+}
+
+}  // namespace
+
+std::unique_ptr<CloudWriter> detail::make_ply_writer(const std::filesystem::path& path) {
+  return std::make_unique<PlyWriter>(path);
 }
 
 std::vector<CloudPoint> read_ply(const std::filesystem::path& path) {
