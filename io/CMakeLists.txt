@@ -6,6 +6,7 @@ omniprof_add_library(NAME omniprof_io EXPORT_NAME io SOURCES
   src/cloud_ply.cpp
   src/cloud_writer.cpp
   src/config_document.cpp
+  src/config_reader.cpp
   src/csv.cpp
   src/dataset_reader.cpp
   src/dataset_writer.cpp

@@ -14,4 +14,4 @@ omniprof_add_library(NAME omniprof_sim EXPORT_NAME sim SOURCES
 )
 target_link_libraries(omniprof_sim
   PUBLIC omniprof::core omniprof::io
-  PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE $<BUILD_INTERFACE:omniprof_io_internal> nlohmann_json::nlohmann_json Threads::Threads)

@@ -8,12 +8,34 @@
 
 namespace omniprof {
 
+namespace {
+
+// The file stores the mount as translation and unit quaternion: only a rigid motion
+// survives the round trip.
+void validate_mount(const Eigen::Isometry3d& mount) {
+  if (!mount.translation().allFinite()) throw ConfigError("mount.translation", "must be finite");
+  const Eigen::Matrix3d r = mount.linear();
+  if (!r.allFinite()) throw ConfigError("mount.rotation", "must be finite");
+  if ((r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6 || r.determinant() < 0) {
+    throw ConfigError("mount.rotation", "must be a rotation (orthonormal, no scale, shear or reflection)");
+  }
+}
+
+}  // namespace
+
 void validate(const SensorConfig& c) {
   const auto positive = [](double value, const char* key) {
     if (!std::isfinite(value) || value <= 0) throw ConfigError(key, "must be a positive number");
   };
-  if (c.camera.width <= 0) throw ConfigError("camera.width", "must be a positive integer");
-  if (c.camera.height <= 0) throw ConfigError("camera.height", "must be a positive integer");
+  if (c.format != kSensorFormat) {
+    throw ConfigError("format", "'" + c.format + "' is not supported; this version reads " + kSensorFormat);
+  }
+  if (c.camera.width <= 0 || c.camera.width > kMaxImageSide) {
+    throw ConfigError("camera.width", "must be an integer between 1 and " + std::to_string(kMaxImageSide));
+  }
+  if (c.camera.height <= 0 || c.camera.height > kMaxImageSide) {
+    throw ConfigError("camera.height", "must be an integer between 1 and " + std::to_string(kMaxImageSide));
+  }
   positive(c.camera.pixel_size, "camera.pixel_size");
   if (c.camera.bit_depth != 0 && (c.camera.bit_depth < 8 || c.camera.bit_depth > 16)) {
     throw ConfigError("camera.bit_depth", "must be between 8 and 16");
@@ -45,6 +67,7 @@ void validate(const SensorConfig& c) {
   if (!std::isfinite(c.extraction.r_max) || c.extraction.r_max <= c.extraction.r_min) {
     throw ConfigError("extraction.r_max", "must be greater than extraction.r_min");
   }
+  validate_mount(c.mount);
 }
 
 SensorConfig default_sensor_config(int width, int height) {

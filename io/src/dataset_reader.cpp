@@ -1,21 +1,22 @@
-#include "omniprof/io/sensor_file.hpp"
 #include "omniprof/io/dataset_reader.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
-#include <unordered_set>
-#include <fmt/format.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <unordered_set>
 
+#include "config_reader.hpp"
 #include "csv.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/io/odometry.hpp"
+#include "omniprof/io/sensor_file.hpp"
 
 namespace omniprof {
 namespace fs = std::filesystem;
@@ -285,8 +286,11 @@ void DatasetReader::release(void* buffer) noexcept {
 
 void register_replay_source() {
   register_source_scheme("replay", [](const std::string& rest, const SourceOptions& options) {
+    const nlohmann::json doc = ConfigNode::options_document(options);
+    const ConfigNode query(doc, "", ConfigNode::Scalars::Text);
+    query.expect_keys({"sensor"}, "replay: option");
     DatasetReaderOptions o;
-    if (const auto it = options.find("sensor"); it != options.end()) o.sensor = it->second;
+    if (const auto sensor = query.find("sensor")) o.sensor = sensor->string();
     return std::make_unique<DatasetReader>(rest, o);
   });
 }

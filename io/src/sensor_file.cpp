@@ -1,157 +1,137 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/io/sensor_file.hpp"
 
-#include <array>
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "config_document.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/io/atomic_file.hpp"
+#include "sensor_document.hpp"
 
 namespace omniprof {
 namespace {
 
 using nlohmann::json;
 
-// Walks the document by dotted key so every error names the full key.
-class Reader {
- public:
-  explicit Reader(const json& root) : root_(root) {}
+// The sections OmniProf defines: inside them every key must be known.
+const std::vector<std::string_view> kSections = {"format", "camera",     "lens", "mirror",
+                                                 "laser",  "extraction", "mount"};
+// Sections that other OmniProf readers take from the same file (the capture config).
+const std::vector<std::string_view> kSharedSections = {"acquisition"};
 
-  const json* find(const std::string& key) const {
-    const json* node = &root_;
-    std::size_t start = 0;
-    while (true) {
-      const auto dot = key.find('.', start);
-      const auto part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-      if (!node->is_object()) throw ConfigError(key, "expected an object above this key");
-      const auto it = node->find(part);
-      if (it == node->end()) return nullptr;
-      node = &*it;
-      if (dot == std::string::npos) return node;
-      start = dot + 1;
-    }
+void read_camera(const ConfigNode& camera, CameraGeometry& out) {
+  camera.expect_keys({"width", "height", "pixel_size", "bit_depth"});
+  out.width = static_cast<int>(camera.at("width").integer());
+  out.height = static_cast<int>(camera.at("height").integer());
+  out.pixel_size = camera.at("pixel_size").number();
+  camera.read("bit_depth", out.bit_depth);
+}
+
+void read_mirror(const ConfigNode& mirror, SensorConfig& c) {
+  mirror.expect_keys({"focal_length", "curvature", "center"});
+  const auto focal = mirror.find("focal_length");
+  const auto curvature = mirror.find("curvature");
+  if (focal.has_value() == curvature.has_value()) {
+    throw ConfigError(mirror.key_of("focal_length"), "give exactly one of " + mirror.key_of("focal_length") +
+                                                         " and " + mirror.key_of("curvature"));
   }
-
-  const json& require(const std::string& key) const {
-    const json* node = find(key);
-    if (node == nullptr) throw ConfigError(key, "missing required key");
-    return *node;
+  if (focal) {
+    c.focal_length = focal->number();
+  } else {
+    const double a = curvature->number();
+    if (a <= 0) curvature->fail("must be a positive number (1/m)");
+    c.focal_length = 1.0 / (4.0 * a);
   }
+  const auto center = mirror.at("center").numbers_of<2>();
+  c.center = {center[0], center[1]};
+}
 
-  static double number(const json& node, const std::string& key) {
-    if (!node.is_number()) throw ConfigError(key, "expected a number, got " + type_of(node));
-    const double value = node.get<double>();
-    if (!std::isfinite(value)) throw ConfigError(key, "value is not finite");
-    return value;
-  }
-
-  static int integer(const json& node, const std::string& key) {
-    const double value = number(node, key);
-    if (value != std::floor(value) || std::abs(value) > 1e9) {
-      throw ConfigError(key, "expected an integer, got " + node.dump());
-    }
-    return static_cast<int>(value);
-  }
-
-  template <std::size_t N>
-  static std::array<double, N> array(const json& node, const std::string& key) {
-    if (!node.is_array() || node.size() != N) {
-      throw ConfigError(key, "expected an array of " + std::to_string(N) + " numbers");
-    }
-    std::array<double, N> out{};
-    for (std::size_t i = 0; i < N; ++i) out[i] = number(node[i], key + "[" + std::to_string(i) + "]");
-    return out;
-  }
-
-  double number(const std::string& key) const { return number(require(key), key); }
-  double number_or(const std::string& key, double fallback) const {
-    const json* node = find(key);
-    return node == nullptr ? fallback : number(*node, key);
-  }
-  int integer(const std::string& key) const { return integer(require(key), key); }
-  int integer_or(const std::string& key, int fallback) const {
-    const json* node = find(key);
-    return node == nullptr ? fallback : integer(*node, key);
-  }
-
- private:
-  static std::string type_of(const json& node) {
-    // NaN and Inf are not JSON; nlohmann parses them as null only if written so.
-    return node.type_name();
-  }
-  const json& root_;
-};
-
-}  // namespace
-
-SensorConfig parse_sensor_config(const std::string& text, const std::string& source) {
-  const json doc = parse_config_document(text, source, "sensor file");
-
-  try {
-    const Reader r(doc);
-    SensorConfig c;
-    if (const json* format = r.find("format")) {
-      if (!format->is_string()) throw ConfigError("format", "expected a string");
-      c.format = format->get<std::string>();
-      if (c.format.rfind("omniprof-sensor/", 0) != 0) {
-        throw ConfigError("format", "unknown format '" + c.format + "'");
-      }
-    }
-    c.camera.width = r.integer("camera.width");
-    c.camera.height = r.integer("camera.height");
-    c.camera.pixel_size = r.number("camera.pixel_size");
-    c.camera.bit_depth = r.integer_or("camera.bit_depth", 0);
-    c.magnification = r.number("lens.magnification");
-
-    const json* focal = r.find("mirror.focal_length");
-    const json* curvature = r.find("mirror.curvature");
-    if ((focal == nullptr) == (curvature == nullptr)) {
-      throw ConfigError("mirror.focal_length",
-                        "give exactly one of mirror.focal_length and mirror.curvature");
-    }
-    if (focal != nullptr) {
-      c.focal_length = Reader::number(*focal, "mirror.focal_length");
-    } else {
-      const double a = Reader::number(*curvature, "mirror.curvature");
-      if (a <= 0) throw ConfigError("mirror.curvature", "must be a positive number (1/m)");
-      c.focal_length = 1.0 / (4.0 * a);
-    }
-    const auto center = Reader::array<2>(r.require("mirror.center"), "mirror.center");
-    c.center = {center[0], center[1]};
-    c.baseline = r.number("laser.baseline");
-    if (const json* fan = r.find("laser.fan")) {
-      const auto f = Reader::array<2>(*fan, "laser.fan");
-      c.fan_start_deg = f[0];
-      c.fan_end_deg = f[1];
-    }
-    c.extraction.rays = r.integer_or("extraction.rays", c.extraction.rays);
-    c.extraction.threshold = r.number_or("extraction.threshold", c.extraction.threshold);
-    c.extraction.r_min = r.number_or("extraction.r_min", c.extraction.r_min);
-    c.extraction.r_max = r.number_or("extraction.r_max", c.camera.height / 2.0);
-    if (const json* t = r.find("mount.translation")) {
-      const auto v = Reader::array<3>(*t, "mount.translation");
-      c.mount.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
-    }
-    if (const json* q = r.find("mount.rotation")) {
-      const auto v = Reader::array<4>(*q, "mount.rotation");
-      Eigen::Quaterniond quat(v[0], v[1], v[2], v[3]);
-      const double norm = quat.norm();
-      if (std::abs(norm - 1.0) > 1e-6) {
-        throw ConfigError("mount.rotation", "quaternion [w, x, y, z] must have unit norm (has " +
-                                                std::to_string(norm) + ")");
-      }
-      c.mount.linear() = quat.normalized().toRotationMatrix();
-    }
-    validate(c);
-    return c;
-  } catch (const ConfigError& e) {
-    throw ConfigError(e.key(), source + ": " + std::string(e.what()).substr(e.key().size() + 2));
+void read_laser(const ConfigNode& laser, SensorConfig& c) {
+  laser.expect_keys({"baseline", "fan"});
+  c.baseline = laser.at("baseline").number();
+  if (const auto fan = laser.find("fan")) {
+    const auto f = fan->numbers_of<2>();
+    c.fan_start_deg = f[0];
+    c.fan_end_deg = f[1];
   }
 }
 
+void read_extraction(const ConfigNode& extraction, ExtractionSettings& out) {
+  extraction.expect_keys({"rays", "threshold", "r_min", "r_max"});
+  extraction.read("rays", out.rays);
+  extraction.read("threshold", out.threshold);
+  extraction.read("r_min", out.r_min);
+  extraction.read("r_max", out.r_max);
+}
+
+void read_mount(const ConfigNode& mount, Eigen::Isometry3d& out) {
+  mount.expect_keys({"translation", "rotation"});
+  if (const auto t = mount.find("translation")) {
+    const auto v = t->numbers_of<3>();
+    out.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+  }
+  if (const auto q = mount.find("rotation")) {
+    const auto v = q->numbers_of<4>();
+    const Eigen::Quaterniond quat(v[0], v[1], v[2], v[3]);
+    if (std::abs(quat.norm() - 1.0) > 1e-6) {
+      q->fail("quaternion [w, x, y, z] must have unit norm (has " + std::to_string(quat.norm()) + ")");
+    }
+    out.linear() = quat.normalized().toRotationMatrix();
+  }
+}
+
+bool contains(const std::vector<std::string_view>& names, std::string_view name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+}  // namespace
+
+void check_sensor_sections(const ConfigNode& root) {
+  std::vector<std::string_view> all = kSections;
+  all.insert(all.end(), kSharedSections.begin(), kSharedSections.end());
+  for (const std::string& name : root.keys()) {
+    if (contains(all, name)) continue;
+    if (const auto near = nearest_name(name, all)) {
+      throw ConfigError(root.key_of(name),
+                        "unknown section; did you mean '" + root.key_of(*near) +
+                            "'? (other tools' sections are ignored unless this close to one "
+                            "of OmniProf's)");
+    }
+  }
+}
+
+SensorConfig read_sensor_config(const ConfigNode& root) {
+  check_sensor_sections(root);
+  SensorConfig c;
+  root.read("format", c.format);
+  read_camera(root.at("camera"), c.camera);
+  const ConfigNode lens = root.at("lens");
+  lens.expect_keys({"magnification"});
+  c.magnification = lens.at("magnification").number();
+  read_mirror(root.at("mirror"), c);
+  read_laser(root.at("laser"), c);
+  c.extraction.r_max = c.camera.height / 2.0;
+  if (const auto extraction = root.find("extraction")) read_extraction(*extraction, c.extraction);
+  if (const auto mount = root.find("mount")) read_mount(*mount, c.mount);
+  try {
+    validate(c);
+  } catch (const ConfigError& e) {
+    if (root.key().empty()) throw;
+    throw ConfigError(root.key_of(e.key()), std::string(e.what()).substr(e.key().size() + 2));
+  }
+  return c;
+}
+
+SensorConfig parse_sensor_config(const std::string& text, const std::string& source) {
+  const json doc = parse_config_document(text, source, "sensor file");
+  return with_config_source(source, [&] { return read_sensor_config(ConfigNode(doc, "")); });
+}
+
 SensorConfig load_sensor_config(const std::filesystem::path& path) {
-  return parse_sensor_config(read_text_file(path), path.string());
+  const json doc = load_config_document(path, "sensor file");
+  return with_config_source(path.string(), [&] { return read_sensor_config(ConfigNode(doc, "")); });
 }
 
 std::string to_json(const SensorConfig& c) {

@@ -1,13 +1,17 @@
-#include "omniprof/io/sensor_file.hpp"
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/sim/scene_truth.hpp"
 
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
 
-#include "omniprof/io/atomic_file.hpp"
+#include "config_document.hpp"
+#include "config_reader.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/sensor_model.hpp"
+#include "omniprof/io/sensor_file.hpp"
+#include "sensor_document.hpp"
 #include "truth_document.hpp"
 
 namespace omniprof {
@@ -40,46 +44,100 @@ json end_json(const SegmentEnd& e) {
           {"free", e.free}};
 }
 
-// --- reading: every accessor names the path of what is wrong ---
-
-const json& at(const json& node, const std::string& key, const std::string& where) {
-  if (!node.is_object() || !node.contains(key)) throw FormatError(where + ": missing key '" + key + "'");
-  return node.at(key);
-}
-
-double number(const json& node, const std::string& where) {
-  if (!node.is_number()) throw FormatError(where + ": expected a number");
-  return node.get<double>();
-}
+// --- reading: the config reader names the full key of what is wrong ---
 
 template <int N>
-Eigen::Matrix<double, N, 1> vector(const json& node, const std::string& where) {
-  if (!node.is_array() || node.size() != N) {
-    throw FormatError(where + ": expected an array of " + std::to_string(N) + " numbers");
-  }
+Eigen::Matrix<double, N, 1> vector(const ConfigNode& node) {
+  const auto a = node.numbers_of<N>();
   Eigen::Matrix<double, N, 1> v;
-  for (int i = 0; i < N; ++i) v[i] = number(node[static_cast<std::size_t>(i)], where);
+  for (int i = 0; i < N; ++i) v[i] = a[static_cast<std::size_t>(i)];
   return v;
 }
 
-Eigen::Isometry3d read_pose(const json& node, const std::string& where) {
-  const Eigen::Vector3d t = vector<3>(at(node, "translation", where), where + ".translation");
-  const Eigen::Vector4d q = vector<4>(at(node, "rotation", where), where + ".rotation");
+Eigen::Isometry3d read_pose(const ConfigNode& node) {
+  const Eigen::Vector3d t = vector<3>(node.at("translation"));
+  const Eigen::Vector4d q = vector<4>(node.at("rotation"));
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
   pose.translation() = t;
   return pose;
 }
 
-SegmentEnd read_end(const json& node, const std::string& where) {
+SegmentEnd read_end(const ConfigNode& node) {
+  node.expect_keys({"phi_deg", "range", "pixel", "world", "free"});
   SegmentEnd e;
-  e.phi = number(at(node, "phi_deg", where), where + ".phi_deg") / kDeg;
-  e.range = number(at(node, "range", where), where + ".range");
-  e.pixel = vector<2>(at(node, "pixel", where), where + ".pixel");
-  e.world = vector<3>(at(node, "world", where), where + ".world");
-  const json& f = at(node, "free", where);
-  if (!f.is_boolean()) throw FormatError(where + ".free: expected true or false");
-  e.free = f.get<bool>();
+  e.phi = node.at("phi_deg").number() / kDeg;
+  e.range = node.at("range").number();
+  e.pixel = vector<2>(node.at("pixel"));
+  e.world = vector<3>(node.at("world"));
+  e.free = node.at("free").boolean();
+  return e;
+}
+
+Scene read_scene(const ConfigNode& node) {
+  node.expect_keys({"surfaces"});
+  const ConfigNode surfaces = node.at("surfaces");
+  Scene scene;
+  for (std::size_t j = 0; j < surfaces.size(); ++j) {
+    const ConfigNode s = surfaces[j];
+    s.expect_keys({"name", "kind", "translation", "rotation", "size"});
+    Surface surface;
+    const std::string kind = s.at("kind").choice({"rectangle", "box", "cylinder"});
+    surface.kind = kind == "box"        ? SurfaceKind::Box
+                   : kind == "cylinder" ? SurfaceKind::Cylinder
+                                        : SurfaceKind::Rectangle;
+    s.read("name", surface.name);
+    surface.pose = read_pose(s);
+    surface.size = vector<3>(s.at("size"));
+    scene.add(surface);
+  }
+  return scene;
+}
+
+std::vector<LineSegment> read_segments(const ConfigNode& segments) {
+  std::vector<LineSegment> out;
+  for (std::size_t j = 0; j < segments.size(); ++j) {
+    const ConfigNode s = segments[j];
+    s.expect_keys({"surface", "face", "length", "start", "end"});
+    LineSegment segment;
+    segment.surface = static_cast<int>(s.at("surface").integer({0, std::numeric_limits<int>::max()}));
+    segment.face = static_cast<int>(s.at("face").integer({0, std::numeric_limits<int>::max()}));
+    segment.start = read_end(s.at("start"));
+    segment.end = read_end(s.at("end"));
+    out.push_back(segment);
+  }
+  return out;
+}
+
+FrameTruth read_frame(const ConfigNode& node, std::size_t scene_count) {
+  node.expect_keys({"index", "timestamp_ns", "scene", "base_pose", "sensor_pose", "rays_in_fan",
+                    "rays_visible", "segments", "board"});
+  FrameTruth f;
+  f.index =
+      static_cast<std::uint64_t>(node.at("index").integer({0, std::numeric_limits<std::int64_t>::max()}));
+  f.timestamp_ns =
+      node.at("timestamp_ns")
+          .integer({std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max()});
+  f.scene =
+      static_cast<std::size_t>(node.at("scene").integer({0, static_cast<std::int64_t>(scene_count) - 1}));
+  f.base_pose = read_pose(node.at("base_pose"));
+  f.sensor_pose = read_pose(node.at("sensor_pose"));
+  if (const auto in_fan = node.find("rays_in_fan")) {
+    f.rays_in_fan = static_cast<int>(in_fan->integer({0, std::numeric_limits<int>::max()}));
+    f.rays_visible = static_cast<int>(node.at("rays_visible").integer({0, std::numeric_limits<int>::max()}));
+  }
+  if (const auto segments = node.find("segments")) f.segments = read_segments(*segments);
+  return f;
+}
+
+Ellipse read_mirror_ellipse(const ConfigNode& node) {
+  node.expect_keys({"center", "axes", "semi_axes", "angle_deg", "eccentricity"});
+  Ellipse e;
+  e.center = vector<2>(node.at("center"));
+  const Eigen::Vector2d axes = vector<2>(node.at("axes"));  // full lengths; the rest is derived
+  e.major = axes.x();
+  e.minor = axes.y();
+  e.angle_deg = node.at("angle_deg").number();
   return e;
 }
 
@@ -178,101 +236,39 @@ std::string truth_document(const VirtualSensor& sensor) {
 
 }  // namespace sim
 
-SceneTruth SceneTruth::load(const std::filesystem::path& path) { return parse(read_text_file(path), path.string()); }
+// A truth file is data the simulator wrote: a bad one is a FormatError, still naming the key.
+struct SceneTruthReader {
+  static SceneTruth read(const nlohmann::json& doc, const std::string& source);
+};
+
+SceneTruth SceneTruthReader::read(const nlohmann::json& doc, const std::string& source) {
+  try {
+    const ConfigNode root(doc, "");
+    root.expect_keys({"format", "scene", "seed", "frame_count", "bit_depth", "sensor", "nominal_sensor",
+                      "render", "scenes", "frames", "mirror"});
+    if (root.at("format").string() != kFormat) root.at("format").fail(std::string("is not ") + kFormat);
+    SceneTruth t;
+    t.type_ = root.at("scene").string();
+    t.sensor_ = read_sensor_config(root.at("sensor"));
+    t.nominal_ = read_sensor_config(root.at("nominal_sensor"));
+    const ConfigNode scenes = root.at("scenes");
+    for (std::size_t i = 0; i < scenes.size(); ++i) t.scenes_.push_back(read_scene(scenes[i]));
+    const ConfigNode frames = root.at("frames");
+    for (std::size_t i = 0; i < frames.size(); ++i)
+      t.frames_.push_back(read_frame(frames[i], t.scenes_.size()));
+    if (const auto mirror = root.find("mirror")) t.mirror_ = read_mirror_ellipse(*mirror);
+    return t;
+  } catch (const ConfigError& e) {
+    throw FormatError(source + ": " + e.what());
+  }
+}
+
+SceneTruth SceneTruth::load(const std::filesystem::path& path) {
+  return SceneTruthReader::read(load_config_document(path, "truth file"), path.string());
+}
 
 SceneTruth SceneTruth::parse(const std::string& text, const std::string& source) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const std::exception& e) {
-    throw FormatError(source + ": not valid JSON: " + e.what());
-  }
-  SceneTruth t;
-  const json& format = at(doc, "format", source);
-  if (!format.is_string() || format.get<std::string>() != kFormat) {
-    throw FormatError(source + ": format is not " + std::string(kFormat));
-  }
-  const json& type = at(doc, "scene", source);
-  if (!type.is_string()) throw FormatError(source + ": scene: expected a string");
-  t.type_ = type.get<std::string>();
-  try {
-    t.sensor_ = parse_sensor_config(at(doc, "sensor", source).dump(), source + " (sensor)");
-    t.nominal_ = parse_sensor_config(at(doc, "nominal_sensor", source).dump(), source + " (nominal_sensor)");
-  } catch (const ConfigError& e) {
-    throw FormatError(e.what());
-  }
-  const json& scenes = at(doc, "scenes", source);
-  if (!scenes.is_array()) throw FormatError(source + ": scenes: expected an array");
-  for (std::size_t i = 0; i < scenes.size(); ++i) {
-    const std::string where = source + ": scenes[" + std::to_string(i) + "]";
-    const json& surfaces = at(scenes[i], "surfaces", where);
-    if (!surfaces.is_array()) throw FormatError(where + ".surfaces: expected an array");
-    Scene scene;
-    for (std::size_t j = 0; j < surfaces.size(); ++j) {
-      const std::string w = where + ".surfaces[" + std::to_string(j) + "]";
-      const json& node = surfaces[j];
-      Surface s;
-      const json& kind = at(node, "kind", w);
-      const std::string k = kind.is_string() ? kind.get<std::string>() : "";
-      if (k == "rectangle") {
-        s.kind = SurfaceKind::Rectangle;
-      } else if (k == "box") {
-        s.kind = SurfaceKind::Box;
-      } else if (k == "cylinder") {
-        s.kind = SurfaceKind::Cylinder;
-      } else {
-        throw FormatError(w + ".kind: expected rectangle, box or cylinder");
-      }
-      if (node.contains("name") && node["name"].is_string()) s.name = node["name"].get<std::string>();
-      s.pose = read_pose(node, w);
-      s.size = vector<3>(at(node, "size", w), w + ".size");
-      scene.add(s);
-    }
-    t.scenes_.push_back(std::move(scene));
-  }
-  const json& frames = at(doc, "frames", source);
-  if (!frames.is_array()) throw FormatError(source + ": frames: expected an array");
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    const std::string where = source + ": frames[" + std::to_string(i) + "]";
-    const json& node = frames[i];
-    FrameTruth f;
-    f.index = static_cast<std::uint64_t>(number(at(node, "index", where), where + ".index"));
-    f.timestamp_ns = at(node, "timestamp_ns", where).get<std::int64_t>();
-    const double scene = number(at(node, "scene", where), where + ".scene");
-    if (scene < 0 || scene >= static_cast<double>(t.scenes_.size())) throw FormatError(where + ".scene: out of range");
-    f.scene = static_cast<std::size_t>(scene);
-    f.base_pose = read_pose(at(node, "base_pose", where), where + ".base_pose");
-    f.sensor_pose = read_pose(at(node, "sensor_pose", where), where + ".sensor_pose");
-    if (node.contains("rays_in_fan")) {
-      f.rays_in_fan = static_cast<int>(number(node["rays_in_fan"], where + ".rays_in_fan"));
-      f.rays_visible = static_cast<int>(number(at(node, "rays_visible", where), where + ".rays_visible"));
-    }
-    if (node.contains("segments")) {
-      const json& segs = node["segments"];
-      for (std::size_t j = 0; j < segs.size(); ++j) {
-        const std::string w = where + ".segments[" + std::to_string(j) + "]";
-        LineSegment s;
-        s.surface = static_cast<int>(number(at(segs[j], "surface", w), w + ".surface"));
-        s.face = static_cast<int>(number(at(segs[j], "face", w), w + ".face"));
-        s.start = read_end(at(segs[j], "start", w), w + ".start");
-        s.end = read_end(at(segs[j], "end", w), w + ".end");
-        f.segments.push_back(s);
-      }
-    }
-    t.frames_.push_back(std::move(f));
-  }
-  if (doc.contains("mirror")) {
-    const json& m = doc["mirror"];
-    const std::string where = source + ": mirror";
-    Ellipse e;
-    e.center = vector<2>(at(m, "center", where), where + ".center");
-    const Eigen::Vector2d axes = vector<2>(at(m, "axes", where), where + ".axes");
-    e.major = axes.x();
-    e.minor = axes.y();
-    e.angle_deg = number(at(m, "angle_deg", where), where + ".angle_deg");
-    t.mirror_ = e;
-  }
-  return t;
+  return SceneTruthReader::read(parse_config_document(text, source, "truth file"), source);
 }
 
 double SceneTruth::distance(const Eigen::Vector3d& world) const {

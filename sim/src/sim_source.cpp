@@ -1,54 +1,32 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/sim/sim_source.hpp"
 
 #include <cmath>
-#include <set>
 #include <thread>
 
+#include "config_reader.hpp"
 #include "omniprof/core/errors.hpp"
 
 namespace omniprof {
 namespace {
 
-double option_number(const SourceOptions& options, const std::string& key, double fallback) {
-  const auto it = options.find(key);
-  if (it == options.end()) return fallback;
-  try {
-    std::size_t used = 0;
-    const double value = std::stod(it->second, &used);
-    if (used != it->second.size() || !std::isfinite(value)) throw std::invalid_argument(key);
-    return value;
-  } catch (const std::exception&) {
-    throw ConfigError(key, "expected a number, got '" + it->second + "'");
-  }
-}
-
-int option_integer(const SourceOptions& options, const std::string& key, int fallback) {
-  const double value = option_number(options, key, fallback);
-  if (value != std::floor(value) || value < 0 || value > 1e9) {
-    throw ConfigError(key, "expected a non-negative integer");
-  }
-  return static_cast<int>(value);
-}
+const std::vector<std::string_view> kSimOptions = {
+    "frames", "seed", "config", "bit_depth", "read_noise", "line_sigma", "line_peak", "rate", "buffers"};
 
 }  // namespace
 
 SimulationConfig simulation_config_from_options(const std::string& scene, const SourceOptions& options) {
-  static const std::set<std::string> known{"frames", "seed", "config", "bit_depth", "read_noise",
-                                           "line_sigma", "line_peak", "rate", "buffers"};
-  for (const auto& [key, value] : options) {
-    if (known.count(key) == 0) {
-      throw ConfigError(key, "unknown sim: option (known: frames, seed, config, bit_depth, read_noise, line_sigma, "
-                             "line_peak, rate, buffers)");
-    }
-  }
+  const nlohmann::json doc = ConfigNode::options_document(options);
+  const ConfigNode o(doc, "", ConfigNode::Scalars::Text);
+  o.expect_keys(kSimOptions, "sim: option");
   SimulationConfig c = default_simulation_config(scene);
-  if (const auto it = options.find("config"); it != options.end()) c = load_simulation_config(scene, it->second);
-  c.frames = option_integer(options, "frames", c.frames);
-  c.seed = static_cast<std::uint64_t>(option_integer(options, "seed", static_cast<int>(c.seed)));
-  c.render.bit_depth = option_integer(options, "bit_depth", c.render.bit_depth);
-  c.render.read_noise = option_number(options, "read_noise", c.render.read_noise);
-  c.render.line_sigma = option_number(options, "line_sigma", c.render.line_sigma);
-  c.render.line_peak = option_number(options, "line_peak", c.render.line_peak);
+  if (const auto config = o.find("config")) c = load_simulation_config(scene, config->string());
+  o.read("frames", c.frames);
+  o.read("seed", c.seed);
+  o.read("bit_depth", c.render.bit_depth);
+  o.read("read_noise", c.render.read_noise);
+  o.read("line_sigma", c.render.line_sigma);
+  o.read("line_peak", c.render.line_peak);
   validate(c);
   return c;
 }
@@ -145,13 +123,16 @@ SourceCounters SimSource::counters() const {
 std::string SimSource::describe() const { return "sim:" + sensor_.config().scene; }
 
 void register_sim_source() {
-  static const bool once = register_source_scheme("sim", [](const std::string& rest, const SourceOptions& options) {
-    const SimulationConfig config = simulation_config_from_options(rest, options);
-    SimSourceOptions o;
-    o.rate = option_number(options, "rate", 0.0);
-    o.buffers = option_integer(options, "buffers", o.buffers);
-    return std::unique_ptr<FrameSource>(std::make_unique<SimSource>(config, o));
-  });
+  static const bool once =
+      register_source_scheme("sim", [](const std::string& rest, const SourceOptions& options) {
+        const SimulationConfig config = simulation_config_from_options(rest, options);  // checks every key
+        const nlohmann::json doc = ConfigNode::options_document(options);
+        const ConfigNode o(doc, "", ConfigNode::Scalars::Text);
+        SimSourceOptions so;
+        o.read("rate", so.rate);
+        o.read("buffers", so.buffers);
+        return std::unique_ptr<FrameSource>(std::make_unique<SimSource>(config, so));
+      });
   (void)once;
 }
 

@@ -1,201 +1,168 @@
-#include "omniprof/io/sensor_file.hpp"
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/sim/simulation_config.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
-#include <set>
 
-#include "omniprof/io/atomic_file.hpp"
+#include "config_document.hpp"
+#include "config_reader.hpp"
 #include "omniprof/core/errors.hpp"
+#include "sensor_document.hpp"
 
 namespace omniprof {
 namespace {
 
 using nlohmann::json;
 
-// Reads one JSON object section, naming every key in errors and refusing unknown
-// keys (a typo in a scene file would otherwise silently keep a default).
-class Section {
- public:
-  Section(const json& node, std::string prefix, std::set<std::string> known) : prefix_(std::move(prefix)) {
-    if (!node.is_object()) throw ConfigError(prefix_, "expected an object");
-    node_ = &node;
-    for (const auto& [key, value] : node.items()) {
-      if (known.count(key) == 0) throw ConfigError(name(key), "unknown key");
-    }
-  }
-
-  std::string name(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
-  const json* find(const std::string& key) const {
-    const auto it = node_->find(key);
-    return it == node_->end() ? nullptr : &*it;
-  }
-
-  void number(const std::string& key, double& out) const {
-    if (const json* v = find(key)) out = as_number(*v, name(key));
-  }
-  void integer(const std::string& key, int& out) const {
-    if (const json* v = find(key)) {
-      const double d = as_number(*v, name(key));
-      if (d != std::floor(d) || std::abs(d) > 1e9) throw ConfigError(name(key), "expected an integer");
-      out = static_cast<int>(d);
-    }
-  }
-  void boolean(const std::string& key, bool& out) const {
-    if (const json* v = find(key)) {
-      if (!v->is_boolean()) throw ConfigError(name(key), "expected true or false");
-      out = v->get<bool>();
-    }
-  }
-  void numbers(const std::string& key, std::vector<double>& out) const {
-    if (const json* v = find(key)) {
-      if (!v->is_array() || v->empty()) throw ConfigError(name(key), "expected a non-empty array of numbers");
-      out.clear();
-      for (std::size_t i = 0; i < v->size(); ++i) {
-        out.push_back(as_number((*v)[i], name(key) + "[" + std::to_string(i) + "]"));
-      }
-    }
-  }
-  void vector2(const std::string& key, Eigen::Vector2d& out) const {
-    if (const json* v = find(key)) {
-      if (!v->is_array() || v->size() != 2) throw ConfigError(name(key), "expected an array of 2 numbers");
-      out = {as_number((*v)[0], name(key) + "[0]"), as_number((*v)[1], name(key) + "[1]")};
-    }
-  }
-
-  static double as_number(const json& v, const std::string& key) {
-    if (!v.is_number()) throw ConfigError(key, std::string("expected a number, got ") + v.type_name());
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) throw ConfigError(key, "value is not finite");
-    return d;
-  }
-
- private:
-  const json* node_ = nullptr;
-  std::string prefix_;
-};
-
-void apply_truth(SensorConfig& truth, const json& node) {
-  const Section s(node, "truth", {"focal_length", "curvature", "baseline", "center", "magnification", "pixel_size"});
-  if (s.find("focal_length") && s.find("curvature")) {
+void read_truth(const ConfigNode& node, SensorConfig& truth) {
+  node.expect_keys({"focal_length", "curvature", "baseline", "center", "magnification", "pixel_size"});
+  const auto curvature = node.find("curvature");
+  if (curvature && node.has("focal_length")) {
     throw ConfigError("truth.focal_length", "give at most one of truth.focal_length and truth.curvature");
   }
-  s.number("focal_length", truth.focal_length);
-  if (s.find("curvature")) {
-    double a = 0;
-    s.number("curvature", a);
-    if (!(a > 0)) throw ConfigError("truth.curvature", "must be positive (1/m)");
+  node.read("focal_length", truth.focal_length);
+  if (curvature) {
+    const double a = curvature->number();
+    if (!(a > 0)) curvature->fail("must be positive (1/m)");
     truth.focal_length = 1.0 / (4.0 * a);
   }
-  s.number("baseline", truth.baseline);
-  s.vector2("center", truth.center);
-  s.number("magnification", truth.magnification);
-  s.number("pixel_size", truth.camera.pixel_size);
+  node.read("baseline", truth.baseline);
+  if (const auto center = node.find("center")) {
+    const auto v = center->numbers_of<2>();
+    truth.center = {v[0], v[1]};
+  }
+  node.read("magnification", truth.magnification);
+  node.read("pixel_size", truth.camera.pixel_size);
 }
 
-void apply_sections(SimulationConfig& c, const json& doc, const std::string& source) {
-  const Section top(doc, "", {"scene", "seed", "frames", "frame_rate", "sensor", "truth", "render", "drive",
-                              "corridor", "pipe", "board", "strips", "mirror"});
-  if (const json* seed = top.find("seed")) {
-    if (!seed->is_number_unsigned() && !(seed->is_number_integer() && seed->get<long long>() >= 0)) {
-      throw ConfigError("seed", "expected a non-negative integer");
-    }
-    c.seed = seed->get<std::uint64_t>();
+void read_vector2(const ConfigNode& node, std::string_view name, Eigen::Vector2d& out) {
+  if (const auto v = node.find(name)) {
+    const auto a = v->numbers_of<2>();
+    out = {a[0], a[1]};
   }
-  top.integer("frames", c.frames);
-  top.number("frame_rate", c.frame_rate);
-  if (const json* sensor = top.find("sensor")) {
-    // A full sensor file; the truth follows it except where "truth" says otherwise.
-    const SensorConfig nominal = parse_sensor_config(sensor->dump(), source + " (sensor)");
-    const bool same = c.truth.focal_length == c.sensor.focal_length && c.truth.baseline == c.sensor.baseline;
-    SensorConfig truth = nominal;
-    if (!same) {
-      truth.focal_length = c.truth.focal_length;
-      truth.baseline = c.truth.baseline;
-    }
-    c.sensor = nominal;
-    c.truth = truth;
+}
+
+void read_sensor(const ConfigNode& node, SimulationConfig& c) {
+  // A full sensor file; the truth follows it except where "truth" says otherwise.
+  const SensorConfig nominal = read_sensor_config(node);
+  const bool same = c.truth.focal_length == c.sensor.focal_length && c.truth.baseline == c.sensor.baseline;
+  SensorConfig truth = nominal;
+  if (!same) {
+    truth.focal_length = c.truth.focal_length;
+    truth.baseline = c.truth.baseline;
   }
-  if (const json* truth = top.find("truth")) apply_truth(c.truth, *truth);
-  if (const json* node = top.find("render")) {
-    const Section s(*node, "render", {"bit_depth", "line_sigma", "line_peak", "ambient", "outside_level",
-                                      "read_noise", "lens_radius", "lens_level", "rim_radius", "edge_blur",
-                                      "focus_radius", "defocus_rate", "occlusion"});
-    auto& r = c.render;
-    s.integer("bit_depth", r.bit_depth);
-    s.number("line_sigma", r.line_sigma);
-    s.number("line_peak", r.line_peak);
-    s.number("ambient", r.ambient);
-    s.number("outside_level", r.outside_level);
-    s.number("read_noise", r.read_noise);
-    s.number("lens_radius", r.lens_radius);
-    s.number("lens_level", r.lens_level);
-    s.number("rim_radius", r.rim_radius);
-    s.number("edge_blur", r.edge_blur);
-    s.number("focus_radius", r.focus_radius);
-    s.number("defocus_rate", r.defocus_rate);
-    s.boolean("occlusion", r.occlusion);
-  }
-  if (const json* node = top.find("drive")) {
-    const Section s(*node, "drive", {"speed", "frame_spacing", "wander_amplitude", "wander_wavelength",
-                                     "odometry_rate", "start_x", "sensor_height", "sensor_forward"});
-    auto& d = c.drive;
-    s.number("speed", d.speed);
-    s.number("frame_spacing", d.frame_spacing);
-    s.number("wander_amplitude", d.wander_amplitude);
-    s.number("wander_wavelength", d.wander_wavelength);
-    s.number("odometry_rate", d.odometry_rate);
-    s.number("start_x", d.start_x);
-    s.number("sensor_height", d.sensor_height);
-    s.number("sensor_forward", d.sensor_forward);
-  }
-  if (const json* node = top.find("corridor")) {
-    const Section s(*node, "corridor", {"width", "height", "objects"});
-    s.number("width", c.corridor.width);
-    s.number("height", c.corridor.height);
-    s.boolean("objects", c.corridor.objects);
-  }
-  if (const json* node = top.find("pipe")) {
-    const Section s(*node, "pipe", {"radius", "axis_offset"});
-    s.number("radius", c.pipe.radius);
-    s.vector2("axis_offset", c.pipe.axis_offset);
-  }
-  if (const json* node = top.find("board")) {
-    const Section s(*node, "board", {"side", "distances", "alphas_deg", "tilt_deg", "offset"});
-    s.number("side", c.board.side);
-    s.numbers("distances", c.board.distances);
-    s.numbers("alphas_deg", c.board.alphas_deg);
-    s.number("tilt_deg", c.board.tilt_deg);
-    s.number("offset", c.board.offset);
-  }
-  if (const json* node = top.find("strips")) {
-    const Section s(*node, "strips", {"thickness", "depth", "length", "laths", "positions", "step"});
-    s.number("thickness", c.strips.thickness);
-    s.number("depth", c.strips.depth);
-    s.number("length", c.strips.length);
-    s.integer("positions", c.strips.positions);
-    s.number("step", c.strips.step);
-    if (const json* laths = s.find("laths")) {
-      if (!laths->is_array() || laths->empty()) throw ConfigError("strips.laths", "expected a non-empty array");
-      c.strips.laths.clear();
-      for (std::size_t i = 0; i < laths->size(); ++i) {
-        const Section l((*laths)[i], "strips.laths[" + std::to_string(i) + "]", {"distance", "phi_deg"});
-        Lath lath;
-        l.number("distance", lath.distance);
-        l.number("phi_deg", lath.phi_deg);
-        c.strips.laths.push_back(lath);
-      }
+  c.sensor = nominal;
+  c.truth = truth;
+}
+
+void read_render(const ConfigNode& s, RenderSettings& r) {
+  s.expect_keys({"bit_depth", "line_sigma", "line_peak", "ambient", "outside_level", "read_noise",
+                 "lens_radius", "lens_level", "rim_radius", "edge_blur", "focus_radius", "defocus_rate",
+                 "occlusion"});
+  s.read("bit_depth", r.bit_depth);
+  s.read("line_sigma", r.line_sigma);
+  s.read("line_peak", r.line_peak);
+  s.read("ambient", r.ambient);
+  s.read("outside_level", r.outside_level);
+  s.read("read_noise", r.read_noise);
+  s.read("lens_radius", r.lens_radius);
+  s.read("lens_level", r.lens_level);
+  s.read("rim_radius", r.rim_radius);
+  s.read("edge_blur", r.edge_blur);
+  s.read("focus_radius", r.focus_radius);
+  s.read("defocus_rate", r.defocus_rate);
+  s.read("occlusion", r.occlusion);
+}
+
+void read_drive(const ConfigNode& s, DriveSettings& d) {
+  s.expect_keys({"speed", "frame_spacing", "wander_amplitude", "wander_wavelength", "odometry_rate",
+                 "start_x", "sensor_height", "sensor_forward"});
+  s.read("speed", d.speed);
+  s.read("frame_spacing", d.frame_spacing);
+  s.read("wander_amplitude", d.wander_amplitude);
+  s.read("wander_wavelength", d.wander_wavelength);
+  s.read("odometry_rate", d.odometry_rate);
+  s.read("start_x", d.start_x);
+  s.read("sensor_height", d.sensor_height);
+  s.read("sensor_forward", d.sensor_forward);
+}
+
+void read_strips(const ConfigNode& s, StripsSettings& strips) {
+  s.expect_keys({"thickness", "depth", "length", "laths", "positions", "step"});
+  s.read("thickness", strips.thickness);
+  s.read("depth", strips.depth);
+  s.read("length", strips.length);
+  s.read("positions", strips.positions);
+  s.read("step", strips.step);
+  if (const auto laths = s.find("laths")) {
+    if (laths->size() == 0) laths->fail("expected a non-empty array");
+    strips.laths.clear();
+    for (std::size_t i = 0; i < laths->size(); ++i) {
+      const ConfigNode l = (*laths)[i];
+      l.expect_keys({"distance", "phi_deg"});
+      Lath lath;
+      l.read("distance", lath.distance);
+      l.read("phi_deg", lath.phi_deg);
+      strips.laths.push_back(lath);
     }
   }
-  if (const json* node = top.find("mirror")) {
-    const Section s(*node, "mirror", {"center_offset", "radius", "tilt_deg", "angle_deg", "level"});
-    s.vector2("center_offset", c.mirror.center_offset);
-    s.number("radius", c.mirror.radius);
-    s.number("tilt_deg", c.mirror.tilt_deg);
-    s.number("angle_deg", c.mirror.angle_deg);
-    s.number("level", c.mirror.level);
+}
+
+void read_scene_shapes(const ConfigNode& top, SimulationConfig& c) {
+  if (const auto s = top.find("corridor")) {
+    s->expect_keys({"width", "height", "objects"});
+    s->read("width", c.corridor.width);
+    s->read("height", c.corridor.height);
+    s->read("objects", c.corridor.objects);
   }
+  if (const auto s = top.find("pipe")) {
+    s->expect_keys({"radius", "axis_offset"});
+    s->read("radius", c.pipe.radius);
+    read_vector2(*s, "axis_offset", c.pipe.axis_offset);
+  }
+  if (const auto s = top.find("board")) {
+    s->expect_keys({"side", "distances", "alphas_deg", "tilt_deg", "offset"});
+    s->read("side", c.board.side);
+    s->read("distances", c.board.distances);
+    s->read("alphas_deg", c.board.alphas_deg);
+    s->read("tilt_deg", c.board.tilt_deg);
+    s->read("offset", c.board.offset);
+  }
+  if (const auto s = top.find("strips")) read_strips(*s, c.strips);
+  if (const auto s = top.find("mirror")) {
+    s->expect_keys({"center_offset", "radius", "tilt_deg", "angle_deg", "level"});
+    read_vector2(*s, "center_offset", c.mirror.center_offset);
+    s->read("radius", c.mirror.radius);
+    s->read("tilt_deg", c.mirror.tilt_deg);
+    s->read("angle_deg", c.mirror.angle_deg);
+    s->read("level", c.mirror.level);
+  }
+}
+
+void read_sections(const ConfigNode& top, SimulationConfig& c) {
+  top.expect_keys({"scene", "seed", "frames", "frame_rate", "sensor", "truth", "render", "drive", "corridor",
+                   "pipe", "board", "strips", "mirror"});
+  top.read("seed", c.seed);
+  top.read("frames", c.frames);
+  top.read("frame_rate", c.frame_rate);
+  if (const auto sensor = top.find("sensor")) read_sensor(*sensor, c);
+  if (const auto truth = top.find("truth")) read_truth(*truth, c.truth);
+  if (const auto render = top.find("render")) read_render(*render, c.render);
+  if (const auto drive = top.find("drive")) read_drive(*drive, c.drive);
+  read_scene_shapes(top, c);
+}
+
+void apply_simulation_document(SimulationConfig& config, const json& doc, const std::string& source) {
+  with_config_source(source, [&] {
+    const ConfigNode top(doc, "");
+    if (const auto scene = top.find("scene")) {
+      const std::string name = scene->choice({simulation_scenes().begin(), simulation_scenes().end()});
+      if (name != config.scene) config = default_simulation_config(name);
+    }
+    read_sections(top, config);
+    validate(config);
+  });
 }
 
 void require(bool ok, const std::string& key, const std::string& message) {
@@ -229,28 +196,12 @@ SimulationConfig default_simulation_config(const std::string& scene) {
 }
 
 void apply_simulation_json(SimulationConfig& config, const std::string& json_text, const std::string& source) {
-  json doc;
-  try {
-    doc = json::parse(json_text);
-  } catch (const std::exception& e) {
-    throw FormatError(source + ": not valid JSON: " + e.what());
-  }
-  if (!doc.is_object()) throw FormatError(source + ": a scene file must be a JSON object");
-  try {
-    if (const auto it = doc.find("scene"); it != doc.end()) {
-      if (!it->is_string()) throw ConfigError("scene", "expected a string");
-      if (it->get<std::string>() != config.scene) config = default_simulation_config(it->get<std::string>());
-    }
-    apply_sections(config, doc, source);
-  } catch (const ConfigError& e) {
-    throw ConfigError(e.key(), source + ": " + e.what());
-  }
-  validate(config);
+  apply_simulation_document(config, parse_config_document(json_text, source, "scene file"), source);
 }
 
 SimulationConfig load_simulation_config(const std::string& scene, const std::string& json_path) {
   SimulationConfig config = default_simulation_config(scene);
-  apply_simulation_json(config, read_text_file(json_path), json_path);
+  apply_simulation_document(config, load_config_document(json_path, "scene file"), json_path);
   return config;
 }
 

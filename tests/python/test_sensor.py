@@ -170,3 +170,75 @@ def test_design_fields_and_sweep_arrays():
     assert np.nanmin(grid) < 0.01 < np.nanmax(grid)
     assert sw["theta_deg"].shape == sw["angle_error_deg"].shape
     assert isinstance(sw["design"], omniprof.Design)
+
+
+def test_typo_inside_a_section_is_named_with_a_suggestion():
+    doc = json.loads(omniprof.default_sensor().to_json())
+    doc["extraction"]["treshold"] = doc["extraction"].pop("threshold")
+    with pytest.raises(omniprof.ConfigError) as info:
+        omniprof.parse_sensor(json.dumps(doc), "mine.json")
+    assert info.value.key == "extraction.treshold"
+    assert "did you mean 'extraction.threshold'?" in str(info.value)
+
+
+def test_top_level_near_miss_is_an_error_other_sections_are_ignored():
+    doc = json.loads(omniprof.default_sensor().to_json())
+    doc["other_tool"] = {"anything": 1}
+    omniprof.parse_sensor(json.dumps(doc))
+    doc["extration"] = {}
+    with pytest.raises(omniprof.ConfigError) as info:
+        omniprof.parse_sensor(json.dumps(doc))
+    assert info.value.key == "extration"
+
+
+def test_unsupported_format_names_the_supported_one():
+    doc = json.loads(omniprof.default_sensor().to_json())
+    doc["format"] = "omniprof-sensor/99"
+    with pytest.raises(omniprof.ConfigError, match="omniprof-sensor/1") as info:
+        omniprof.parse_sensor(json.dumps(doc))
+    assert info.value.key == "format"
+
+
+def test_scaled_or_nan_mount_is_refused_and_never_saved(tmp_path):
+    c = omniprof.default_sensor(640, 480)
+    c.mount = np.diag([2.0, 2.0, 2.0, 1.0])
+    with pytest.raises(omniprof.ConfigError) as info:
+        c.validate()
+    assert info.value.key == "mount.rotation"
+    with pytest.raises(omniprof.ConfigError):
+        c.save(tmp_path / "sensor.json")
+    assert not (tmp_path / "sensor.json").exists()
+    m = np.eye(4)
+    m[0, 3] = np.nan
+    c.mount = m
+    with pytest.raises(omniprof.ConfigError) as info:
+        c.validate()
+    assert info.value.key == "mount.translation"
+
+
+def test_yaml_alias_bomb_fails_fast(tmp_path):
+    lines = ["a0: &a0 [1, 1]"]
+    lines += [f"a{i}: &a{i} [*a{i - 1}, *a{i - 1}]" for i in range(1, 41)]
+    path = tmp_path / "bomb.yaml"
+    path.write_text("\n".join(lines) + "\n")
+    with pytest.raises(omniprof.Error, match="alias"):
+        omniprof.load_sensor(path)
+
+
+def test_unknown_uri_options_are_named(tmp_path):
+    with pytest.raises(omniprof.ConfigError) as info:
+        omniprof.open("sim:corridor?speeed=1")
+    assert info.value.key == "speeed"
+    c = omniprof.default_sensor(320, 240)
+    with omniprof.DatasetWriter(tmp_path / "ds", c) as w:
+        w.write_frame(np.zeros((240, 320), dtype=np.uint8), index=0, timestamp_ns=0)
+    with pytest.raises(omniprof.ConfigError) as info:
+        omniprof.open("replay:" + str(tmp_path / "ds") + "?bogus=1")
+    assert info.value.key == "bogus"
+
+
+def test_scene_config_key_is_named_once():
+    with pytest.raises(omniprof.ConfigError) as info:
+        omniprof.VirtualSensor("corridor", config={"rendr": {}})
+    assert info.value.key == "rendr"
+    assert str(info.value).count("rendr") == 1

@@ -67,5 +67,17 @@ TEST(AcquisitionOptions, BadFilesAreErrorsThatNameTheProblem) {
   for (const auto& p : {broken, nested, scalar}) fs::remove(p);
 }
 
+TEST(AcquisitionOptions, AMisspeltSectionIsAnErrorNotNoOptions) {
+  const auto path = write_file("typo.yaml", "acquisiton:\n  exposure_us: 500\n");
+  try {
+    load_acquisition_options(path);
+    FAIL() << "the misspelt section read as no options";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "acquisiton");
+    EXPECT_NE(std::string(e.what()).find("did you mean 'acquisition'?"), std::string::npos) << e.what();
+  }
+  fs::remove(path);
+}
+
 }  // namespace
 }  // namespace omniprof

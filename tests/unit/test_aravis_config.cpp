@@ -51,3 +51,16 @@ TEST(AravisConfig, BadValuesNameTheirKey) {
   EXPECT_THROW(aravis_config_from_options("", {}), ConfigError);
   EXPECT_EQ(parse_trigger_mode(to_string(TriggerMode::Software)), TriggerMode::Software);
 }
+
+TEST(AravisConfig, RangesAndSuggestionsComeFromTheReader) {
+  EXPECT_EQ(key_of({{"width", "70000"}}), "width");
+  EXPECT_EQ(key_of({{"width", "99999999999999999999"}}), "width");
+  EXPECT_EQ(key_of({{"exposure_us", "-1"}}), "exposure_us");
+  EXPECT_EQ(key_of({{"frame_rate", "0"}}), "frame_rate");
+  try {
+    aravis_config_from_options("cam", {{"exposure", "3"}});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'exposure_us'?"), std::string::npos) << e.what();
+  }
+}

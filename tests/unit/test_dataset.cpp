@@ -119,6 +119,26 @@ TEST_P(DatasetRoundTrip, PixelsAndFrameInfoSurvive) {
   EXPECT_EQ(reader.ignored_tail(), 0u);
 }
 
+TEST(DatasetReader, ReplayRefusesUnknownOptions) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Pgm, 8, 2);
+  try {
+    open_source("replay:" + tmp.path().string() + "?bogus=1");
+    FAIL() << "replay: opened with an unknown option";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "bogus");
+    EXPECT_NE(std::string(e.what()).find("replay:"), std::string::npos) << e.what();
+  }
+  try {
+    open_source("replay:" + tmp.path().string() + "?sensr=x.json");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'sensor'?"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(
+      open_source("replay:" + tmp.path().string() + "?sensor=" + (tmp.path() / "sensor.json").string()));
+}
+
 INSTANTIATE_TEST_SUITE_P(Layouts, DatasetRoundTrip,
                          ::testing::Values(Layout{ImageFormat::Png, 8}, Layout{ImageFormat::Png, 12},
                                            Layout{ImageFormat::Pgm, 8}, Layout{ImageFormat::Pgm, 16},

@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "omniprof/io/sensor_file.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/sensor_config.hpp"
+#include "omniprof/io/sensor_file.hpp"
 
 using namespace omniprof;
 using nlohmann::json;
@@ -203,4 +205,137 @@ TEST(SensorConfig, GarbageIsAFormatError) {
   EXPECT_THROW(parse_sensor_config("{\"camera\": ", "x.json"), FormatError);
   EXPECT_THROW(parse_sensor_config("[1, 2]", "x.json"), FormatError);
   EXPECT_THROW(parse_sensor_config("{\"format\": \"other/2\"}", "x.json"), ConfigError);
+}
+
+TEST(SensorConfig, UnknownKeysInsideSectionsAreErrorsWithASuggestion) {
+  auto doc = contract_example();
+  doc["extraction"].erase("threshold");
+  doc["extraction"]["treshold"] = 5;
+  expect_key_error(doc, "extraction.treshold");
+  try {
+    parse_sensor_config(doc.dump(), "sensor.json");
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'extraction.threshold'?"), std::string::npos)
+        << e.what();
+  }
+  for (const std::string section : {"camera", "lens", "mirror", "laser", "mount"}) {
+    doc = contract_example();
+    doc[section]["colour"] = 1;
+    expect_key_error(doc, section + ".colour");
+  }
+}
+
+TEST(SensorConfig, TopLevelNearMissesAreErrorsOtherKeysAreIgnored) {
+  for (const std::string typo : {"extration", "camra", "mirrors", "lense", "formt", "acquisiton"}) {
+    auto doc = contract_example();
+    doc[typo] = json::object();
+    expect_key_error(doc, typo);
+  }
+  auto doc = contract_example();
+  doc["odometry_tool"] = {{"port", 5}};  // another tool's section
+  doc["acquisition"] = {{"exposure_us", 500}};
+  doc["notes"] = "mounted on the left";
+  EXPECT_NO_THROW(parse_sensor_config(doc.dump(), "x.json"));
+}
+
+TEST(SensorConfig, FormatMustBeTheSupportedVersion) {
+  auto doc = contract_example();
+  doc["format"] = "omniprof-sensor/99";
+  expect_key_error(doc, "format");
+  try {
+    parse_sensor_config(doc.dump(), "sensor.json");
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("omniprof-sensor/1"), std::string::npos) << e.what();
+  }
+  doc["format"] = 1;
+  expect_key_error(doc, "format");
+  SensorConfig c = default_sensor_config();
+  c.format = "omniprof-sensor/2";
+  EXPECT_THROW(validate(c), ConfigError);
+}
+
+TEST(SensorConfig, ImageSidesAreBounded) {
+  auto doc = contract_example();
+  doc["camera"]["width"] = 100000;
+  expect_key_error(doc, "camera.width");
+  doc["camera"]["width"] = 1e20;  // out of range, not "not an integer"
+  try {
+    parse_sensor_config(doc.dump(), "sensor.json");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).find("expected an integer"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SensorConfig, ValidateRefusesNanOrScaledMounts) {
+  SensorConfig c = default_sensor_config();
+  c.mount.translation().x() = std::nan("");
+  try {
+    validate(c);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "mount.translation");
+  }
+  c = default_sensor_config();
+  c.mount.linear() *= 2.0;  // scaled
+  try {
+    validate(c);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "mount.rotation");
+  }
+  c = default_sensor_config();
+  c.mount.linear() = Eigen::Vector3d(1, 1, -1).asDiagonal();  // a reflection
+  EXPECT_THROW(validate(c), ConfigError);
+  c = default_sensor_config();
+  c.mount.linear()(0, 1) = std::nan("");
+  EXPECT_THROW(validate(c), ConfigError);
+}
+
+TEST(SensorConfig, SaveNeverWritesWhatLoadRefuses) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("omniprof_round_trip_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::vector<SensorConfig> configs;
+  configs.push_back(default_sensor_config());
+  configs.push_back(default_sensor_config(64, 48));
+  SensorConfig c = default_sensor_config(640, 480);
+  c.camera.bit_depth = 12;
+  c.fan_start_deg = 10;
+  c.fan_end_deg = 10;
+  c.extraction.r_max = 5000;
+  c.mount.translation() = Eigen::Vector3d(1e-9, -2.5, 1e3);
+  c.mount.linear() = Eigen::AngleAxisd(3.1, Eigen::Vector3d(0.2, -1, 0.4).normalized()).toRotationMatrix();
+  configs.push_back(c);
+  for (const SensorConfig& config : configs) {
+    save_sensor_config(config, dir / "sensor.json");
+    const SensorConfig back = load_sensor_config(dir / "sensor.json");
+    EXPECT_EQ(to_json(back), to_json(config));
+  }
+  // What validate() refuses is never written: the previous file stays.
+  SensorConfig bad = default_sensor_config();
+  bad.mount.linear() *= 1.5;
+  EXPECT_THROW(save_sensor_config(bad, dir / "sensor.json"), ConfigError);
+  EXPECT_NO_THROW(load_sensor_config(dir / "sensor.json"));
+  bad = default_sensor_config();
+  bad.format = "omniprof-sensor/99";
+  EXPECT_THROW(save_sensor_config(bad, dir / "other.json"), ConfigError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "other.json"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SensorConfig, HostileFilesFailFastNamingTheFile) {
+  std::string bomb = "a0: &a0 [1, 1]\n";
+  for (int i = 1; i <= 40; ++i) {
+    bomb += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [*a" + std::to_string(i - 1) + ", *a" +
+            std::to_string(i - 1) + "]\n";
+  }
+  bomb += "camera: {width: 64, height: 48, pixel_size: 7.0e-6}\n";
+  try {
+    parse_sensor_config(bomb, "bomb.yaml");
+    FAIL();
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("bomb.yaml"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(load_sensor_config(std::filesystem::temp_directory_path()), IoError);
 }

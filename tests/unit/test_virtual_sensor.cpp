@@ -5,8 +5,9 @@
 #include <vector>
 
 #include "omniprof/core/errors.hpp"
-#include "omniprof/sim/scene_truth.hpp"
 #include "omniprof/core/sensor_model.hpp"
+#include "omniprof/io/sensor_file.hpp"
+#include "omniprof/sim/scene_truth.hpp"
 #include "omniprof/sim/sim_source.hpp"
 #include "omniprof/sim/virtual_sensor.hpp"
 
@@ -540,4 +541,67 @@ TEST(SimulationConfig, JsonOverridesAndErrorsNameTheKey) {
   EXPECT_EQ(key_of(R"({"board": {"side": "big"}})"), "board.side");
   EXPECT_EQ(key_of(R"({"strips": {"laths": [{"distance": 0.01}]}})"), "strips.laths");
   EXPECT_THROW(apply_simulation_json(c, "{", "scene.json"), FormatError);
+}
+
+TEST(SimulationConfig, SceneFileKeysAreNamedInFullWithSuggestions) {
+  const auto error_of = [](const std::string& text, const std::string& source = "scene.json") {
+    SimulationConfig x = default_simulation_config("corridor");
+    try {
+      apply_simulation_json(x, text, source);
+    } catch (const ConfigError& e) {
+      return std::pair<std::string, std::string>(e.key(), e.what());
+    }
+    return std::pair<std::string, std::string>("none", "");
+  };
+  const auto [key, what] = error_of(R"({"render": {"line_sgma": 2}})");
+  EXPECT_EQ(key, "render.line_sgma");
+  EXPECT_NE(what.find("did you mean 'render.line_sigma'?"), std::string::npos) << what;
+  EXPECT_NE(what.find("scene.json"), std::string::npos) << what;
+  EXPECT_EQ(error_of(R"({"rendr": {}})").first, "rendr");
+  EXPECT_EQ(error_of(R"({"strips": {"laths": [{"distance": 1}, {"distanse": 1}]}})").first,
+            "strips.laths[1].distanse");
+  EXPECT_EQ(error_of(R"({"scene": "coridor"})").first, "scene");
+  EXPECT_EQ(error_of(R"({"seed": -1})").first, "seed");
+  EXPECT_EQ(error_of(R"({"frames": 1e12})").first, "frames");
+  EXPECT_EQ(error_of(R"({"pipe": {"axis_offset": [1]}})").first, "pipe.axis_offset");
+  // The embedded sensor file's keys are named under "sensor".
+  std::string sensor = to_json(default_sensor_config());
+  const auto nested =
+      error_of(R"({"sensor": )" + sensor.replace(sensor.find("\"rays\""), 6, "\"rais\"") + "}");
+  EXPECT_EQ(nested.first, "sensor.extraction.rais");
+  SensorConfig bad = default_sensor_config();
+  const std::string wide = to_json(bad).replace(to_json(bad).find("2320"), 4, "0");
+  EXPECT_EQ(error_of(R"({"sensor": )" + wide + "}").first, "sensor.camera.width");
+}
+
+TEST(SimulationConfig, SceneFileInYaml) {
+  SimulationConfig c = default_simulation_config("corridor");
+  apply_simulation_json(
+      c, "scene: board\nboard: {distances: [1.0, 2.0], alphas_deg: [10]}\nrender:\n  bit_depth: 12\n",
+      "scene.yaml");
+  EXPECT_EQ(c.scene, "board");
+  EXPECT_EQ(c.render.bit_depth, 12);
+}
+
+TEST(SimSource, OptionValuesAreCheckedByTheReader) {
+  const auto key_of = [](const std::string& uri) {
+    try {
+      open_source(uri);
+    } catch (const ConfigError& e) {
+      return e.key();
+    }
+    return std::string("none");
+  };
+  EXPECT_EQ(key_of("sim:corridor?frames=99999999999"), "frames");
+  EXPECT_EQ(key_of("sim:corridor?frames=2.5"), "frames");
+  EXPECT_EQ(key_of("sim:corridor?seed=-4"), "seed");
+  EXPECT_EQ(key_of("sim:corridor?read_noise=nan"), "read_noise");
+  EXPECT_EQ(key_of("sim:corridor?rate=fast"), "rate");
+  EXPECT_EQ(key_of("sim:corridor?buffers=0"), "buffers");
+  try {
+    open_source("sim:corridor?frame=3");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'frames'?"), std::string::npos) << e.what();
+  }
 }

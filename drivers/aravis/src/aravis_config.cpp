@@ -1,43 +1,52 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/aravis/aravis_config.hpp"
 
-#include <charconv>
-#include <cmath>
-#include <functional>
-#include <map>
-
+#include "config_reader.hpp"
 #include "omniprof/core/errors.hpp"
 
 namespace omniprof {
 namespace {
 
-long long parse_int(const std::string& key, const std::string& text, long long lo, long long hi) {
-  long long v = 0;
-  const auto* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
-  if (ec != std::errc() || ptr != end) throw ConfigError(key, "'" + text + "' is not an integer");
-  if (v < lo || v > hi) {
-    throw ConfigError(key, text + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  }
-  return v;
+const std::vector<std::string_view> kOptions = {
+    "pixel_format",       "width",        "height",           "offset_x",         "offset_y",
+    "exposure_us",        "gain",         "frame_rate",       "trigger",          "trigger_source",
+    "trigger_activation", "strobe_line",  "packet_size",      "socket_buffer",    "packet_resend",
+    "packet_socket",      "buffer_count", "reconnect_min_ms", "reconnect_max_ms", "sensor"};
+
+constexpr IntRange kPixels{0, 65535};
+
+template <class T, class Read>
+void read_optional(const ConfigNode& o, std::string_view name, std::optional<T>& out, Read read) {
+  if (const auto node = o.find(name)) out = read(*node);
 }
 
-double parse_double(const std::string& key, const std::string& text, double lo) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v)) throw ConfigError(key, "'" + text + "' is not a number");
-  if (v < lo) throw ConfigError(key, text + " is below " + std::to_string(lo));
-  return v;
+void read_geometry(const ConfigNode& o, AravisConfig& c) {
+  o.read("width", c.width, kPixels);
+  o.read("height", c.height, kPixels);
+  const auto pixels = [](const ConfigNode& n) { return static_cast<int>(n.integer(kPixels)); };
+  read_optional(o, "offset_x", c.offset_x, pixels);
+  read_optional(o, "offset_y", c.offset_y, pixels);
 }
 
-bool parse_bool(const std::string& key, const std::string& text) {
-  if (text == "1" || text == "true" || text == "on" || text == "yes") return true;
-  if (text == "0" || text == "false" || text == "off" || text == "no") return false;
-  throw ConfigError(key, "'" + text + "' is not a boolean (true/false)");
+void read_exposure(const ConfigNode& o, AravisConfig& c) {
+  read_optional(o, "exposure_us", c.exposure_us, [](const ConfigNode& n) { return n.number({0.0}); });
+  read_optional(o, "gain", c.gain, [](const ConfigNode& n) { return n.number({-1e9, 1e9}); });
+  read_optional(o, "frame_rate", c.frame_rate, [](const ConfigNode& n) { return n.number({1e-3}); });
+  if (const auto trigger = o.find("trigger")) c.trigger = parse_trigger_mode(trigger->string());
+  o.read("trigger_source", c.trigger_source);
+  o.read("trigger_activation", c.trigger_activation);
+  o.read("strobe_line", c.strobe_line);
+}
+
+void read_transport(const ConfigNode& o, AravisConfig& c) {
+  o.read("packet_size", c.packet_size, kPixels);
+  o.read("socket_buffer", c.socket_buffer, {0, 1 << 30});
+  o.read("packet_resend", c.packet_resend);
+  o.read("packet_socket", c.packet_socket);
+  o.read("buffer_count", c.buffer_count, {2, 4096});
+  const auto ms = [](const ConfigNode& n) { return std::chrono::milliseconds(n.integer({1, 600000})); };
+  if (const auto n = o.find("reconnect_min_ms")) c.reconnect_min = ms(*n);
+  if (const auto n = o.find("reconnect_max_ms")) c.reconnect_max = ms(*n);
 }
 
 }  // namespace
@@ -59,42 +68,16 @@ std::string to_string(TriggerMode mode) {
 }
 
 AravisConfig aravis_config_from_options(const std::string& device, const SourceOptions& options) {
+  const nlohmann::json doc = ConfigNode::options_document(options);
+  const ConfigNode o(doc, "", ConfigNode::Scalars::Text);
+  o.expect_keys(kOptions, "aravis: option");
   AravisConfig c;
   c.device = device;
-  using Setter = std::function<void(const std::string& key, const std::string& value)>;
-  const std::map<std::string, Setter> setters = {
-      {"pixel_format", [&](auto&, auto& v) { c.pixel_format = v; }},
-      {"width", [&](auto& k, auto& v) { c.width = static_cast<int>(parse_int(k, v, 0, 65535)); }},
-      {"height", [&](auto& k, auto& v) { c.height = static_cast<int>(parse_int(k, v, 0, 65535)); }},
-      {"offset_x", [&](auto& k, auto& v) { c.offset_x = static_cast<int>(parse_int(k, v, 0, 65535)); }},
-      {"offset_y", [&](auto& k, auto& v) { c.offset_y = static_cast<int>(parse_int(k, v, 0, 65535)); }},
-      {"exposure_us", [&](auto& k, auto& v) { c.exposure_us = parse_double(k, v, 0.0); }},
-      {"gain", [&](auto& k, auto& v) { c.gain = parse_double(k, v, -1e9); }},
-      {"frame_rate", [&](auto& k, auto& v) { c.frame_rate = parse_double(k, v, 1e-3); }},
-      {"trigger", [&](auto&, auto& v) { c.trigger = parse_trigger_mode(v); }},
-      {"trigger_source", [&](auto&, auto& v) { c.trigger_source = v; }},
-      {"trigger_activation", [&](auto&, auto& v) { c.trigger_activation = v; }},
-      {"strobe_line", [&](auto&, auto& v) { c.strobe_line = v; }},
-      {"packet_size", [&](auto& k, auto& v) { c.packet_size = static_cast<int>(parse_int(k, v, 0, 65535)); }},
-      {"socket_buffer", [&](auto& k, auto& v) { c.socket_buffer = static_cast<int>(parse_int(k, v, 0, 1LL << 30)); }},
-      {"packet_resend", [&](auto& k, auto& v) { c.packet_resend = parse_bool(k, v); }},
-      {"packet_socket", [&](auto& k, auto& v) { c.packet_socket = parse_bool(k, v); }},
-      {"buffer_count", [&](auto& k, auto& v) { c.buffer_count = static_cast<int>(parse_int(k, v, 2, 4096)); }},
-      {"reconnect_min_ms",
-       [&](auto& k, auto& v) { c.reconnect_min = std::chrono::milliseconds(parse_int(k, v, 1, 600000)); }},
-      {"reconnect_max_ms",
-       [&](auto& k, auto& v) { c.reconnect_max = std::chrono::milliseconds(parse_int(k, v, 1, 600000)); }},
-      {"sensor", [&](auto&, auto& v) { c.sensor_file = v; }},
-  };
-  for (const auto& [key, value] : options) {
-    const auto it = setters.find(key);
-    if (it == setters.end()) {
-      std::string known;
-      for (const auto& [name, s] : setters) known += (known.empty() ? "" : ", ") + name;
-      throw ConfigError(key, "unknown aravis option (known: " + known + ")");
-    }
-    it->second(key, value);
-  }
+  o.read("pixel_format", c.pixel_format);
+  read_geometry(o, c);
+  read_exposure(o, c);
+  read_transport(o, c);
+  if (const auto sensor = o.find("sensor")) c.sensor_file = sensor->string();
   if (c.reconnect_max < c.reconnect_min) throw ConfigError("reconnect_max_ms", "is below reconnect_min_ms");
   if (c.device.empty()) throw ConfigError("source", "aravis: needs a device id, serial number or IP address");
   return c;

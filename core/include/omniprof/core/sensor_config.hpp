@@ -20,8 +20,14 @@ struct ExtractionSettings {
   double r_max = 0;        ///< pixels; 0 in a config means "height / 2" until validated
 };
 
+/// The one sensor-file version this build reads and writes.
+inline constexpr const char* kSensorFormat = "omniprof-sensor/1";
+/// The largest image side a sensor file may state, pixels (bounds what a file can make
+/// a reader allocate).
+inline constexpr int kMaxImageSide = 1 << 16;
+
 struct SensorConfig {
-  std::string format = "omniprof-sensor/1";
+  std::string format = kSensorFormat;
   CameraGeometry camera;
   double magnification = 0;         ///< telecentric lens M
   double focal_length = 0;          ///< mirror focus F, metres (curvature a = 1 / 4F)
@@ -35,7 +41,7 @@ struct SensorConfig {
   double curvature() const { return 1.0 / (4.0 * focal_length); }
 };
 
-/// Throws ConfigError naming the first invalid key.
+/// Throws ConfigError naming the first invalid key; what passes, the sensor file can hold.
 void validate(const SensorConfig& config);
 
 /// The paper's design (Table 4 curvature and baseline, M = 0.75, 7 um pixels) for a

@@ -44,6 +44,8 @@ class SceneTruth {
   double distance(const Eigen::Vector3d& world, std::size_t index) const;
 
  private:
+  friend struct SceneTruthReader;  // sim/src/scene_truth.cpp fills the members
+
   std::string type_;
   SensorConfig sensor_;
   SensorConfig nominal_;
