@@ -10,6 +10,7 @@ omniprof_add_library(NAME omniprof_core EXPORT_NAME core SOURCES
   src/frame_range.cpp
   src/frame_source.cpp
   src/image_format.cpp
+  src/known_names.cpp
   src/pose.cpp
   src/reconstruction.cpp
   src/sensor_config.cpp

@@ -24,4 +24,4 @@ omniprof_add_library(NAME omniprof_io EXPORT_NAME io SOURCES
 )
 target_link_libraries(omniprof_io
   PUBLIC omniprof::core
-  PRIVATE nlohmann_json::nlohmann_json yaml-cpp fmt::fmt ${OpenCV_LIBS})
+  PRIVATE $<BUILD_INTERFACE:omniprof_core_internal> nlohmann_json::nlohmann_json yaml-cpp fmt::fmt ${OpenCV_LIBS})

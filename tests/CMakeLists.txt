@@ -27,7 +27,7 @@ set_tests_properties(cli_extract PROPERTIES LABELS cli)
 
 omniprof_unit_test(test_sensor_config unit/test_sensor_config.cpp)
 omniprof_unit_test(test_config_reader unit/test_config_reader.cpp)
-target_link_libraries(test_config_reader PRIVATE omniprof_io_internal nlohmann_json::nlohmann_json)
+target_link_libraries(test_config_reader PRIVATE omniprof_io_internal omniprof_core_internal nlohmann_json::nlohmann_json)
 omniprof_unit_test(test_sensor_model unit/test_sensor_model.cpp)
 omniprof_unit_test(test_design unit/test_design.cpp)
 omniprof_unit_test(test_design_sweep unit/test_design_sweep.cpp)

@@ -1,5 +1,9 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/core/uri.hpp"
 
+#include <algorithm>
+
+#include "known_names.hpp"
 #include "omniprof/core/errors.hpp"
 
 namespace omniprof {
@@ -28,6 +32,13 @@ Uri parse_uri(const std::string& text, const std::string& key) {
     }
   }
   return uri;
+}
+
+void expect_options(const Uri& uri, const std::vector<std::string_view>& known, const std::string& key) {
+  for (const auto& [name, value] : uri.options) {
+    if (std::find(known.begin(), known.end(), name) != known.end()) continue;
+    throw ConfigError(key + "." + name, unknown_name_message(name, known, uri.scheme + ": option", key));
+  }
 }
 
 }  // namespace omniprof

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "config_reader.hpp"
 
+#include "known_names.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -32,15 +34,6 @@ std::optional<double> parse_number(const std::string& text) {
   return value;
 }
 
-// A near miss, or a known name that `name` begins (a unit suffix left out: exposure_us).
-std::optional<std::string> suggestion(std::string_view name, const std::vector<std::string_view>& known) {
-  if (auto near = nearest_name(name, known)) return near;
-  for (const auto& k : known) {
-    if (name.size() >= 3 && k.substr(0, name.size()) == name) return std::string(k);
-  }
-  return std::nullopt;
-}
-
 std::string join(const std::vector<std::string_view>& names) {
   std::string out;
   for (const auto& n : names) out += (out.empty() ? "" : ", ") + std::string(n);
@@ -48,35 +41,6 @@ std::string join(const std::vector<std::string_view>& names) {
 }
 
 }  // namespace
-
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
-std::optional<std::string> nearest_name(std::string_view name, const std::vector<std::string_view>& known,
-                                        std::size_t max_distance) {
-  std::optional<std::string> best;
-  std::size_t best_distance = max_distance + 1;
-  for (const auto& k : known) {
-    const std::size_t d = edit_distance(name, k);
-    if (d < best_distance) {
-      best_distance = d;
-      best = std::string(k);
-    }
-  }
-  return best;
-}
 
 ConfigNode::ConfigNode(const json& value, std::string key, Scalars scalars)
     : value_(&value), key_(std::move(key)), scalars_(scalars) {}
@@ -107,10 +71,7 @@ void ConfigNode::expect_keys(const std::vector<std::string_view>& known, std::st
   if (!value_->is_object()) return;
   for (const auto& [name, value] : value_->items()) {
     if (std::find(known.begin(), known.end(), name) != known.end()) continue;
-    const auto near = suggestion(name, known);
-    throw ConfigError(key_of(name),
-                      fmt::format("unknown {}; {}", what,
-                                  near ? "did you mean '" + key_of(*near) + "'?" : "known: " + join(known)));
+    throw ConfigError(key_of(name), unknown_name_message(name, known, what, key_));
   }
 }
 

@@ -32,13 +32,6 @@ struct IntRange {
   std::int64_t max = std::numeric_limits<int>::max();
 };
 
-/// Levenshtein distance, for "did you mean ...?".
-std::size_t edit_distance(std::string_view a, std::string_view b);
-
-/// The entry of `known` nearest to `name` if within `max_distance` edits.
-std::optional<std::string> nearest_name(std::string_view name, const std::vector<std::string_view>& known,
-                                        std::size_t max_distance = 2);
-
 /// One value of a settings document and its full key.
 class ConfigNode {
  public:

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "config_document.hpp"
+#include "known_names.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/io/atomic_file.hpp"
 #include "sensor_document.hpp"

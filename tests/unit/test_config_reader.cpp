@@ -8,6 +8,7 @@
 
 #include "config_document.hpp"
 #include "config_reader.hpp"
+#include "known_names.hpp"
 #include "omniprof/core/errors.hpp"
 
 namespace omniprof {

@@ -149,4 +149,18 @@ TEST(OpenOdometry, RejectsBadUris) {
   EXPECT_THROW(open_odometry("tcp://127.0.0.1:5000?sync_ms=soon"), ConfigError);
   EXPECT_THROW(open_odometry("carrier-pigeon:coop"), ConfigError);
   EXPECT_THROW(open_odometry("odometry"), ConfigError);
+  EXPECT_THROW(open_odometry("serial:/dev/ttyS99?mm_per_tick=1&baud=-9600"), ConfigError);
+}
+
+TEST(OpenOdometry, UnknownOptionIsNamedWithTheNearestKnownOne) {
+  try {
+    open_odometry("tcp://127.0.0.1:5000?sync_msec=4");
+    FAIL() << "an unknown option opened";
+  } catch (const ConfigError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("odometry.sync_msec"), std::string::npos) << message;
+    EXPECT_NE(message.find("did you mean 'odometry.sync_ms'"), std::string::npos) << message;
+  }
+  // An option of another scheme is unknown here too.
+  EXPECT_THROW(open_odometry("tcp://127.0.0.1:5000?baud=9600"), ConfigError);
 }

@@ -32,6 +32,7 @@ std::string option_text(const Uri& uri, const std::string& key, const std::strin
 
 std::unique_ptr<LaserController> open_serial(const Uri& uri, const LaserContext&) {
   if (uri.target.empty()) throw ConfigError("laser", "serial: needs a device path (serial:/dev/ttyUSB0?protocol=cube)");
+  expect_options(uri, {"protocol", "baud", "stop_bits", "parity", "flow", "timeout_ms", "power_mw"}, "laser");
   const std::string protocol = option_text(uri, "protocol", "");
   if (protocol != "cube" && protocol != "obis") {
     throw ConfigError("laser.protocol", "'" + protocol + "': use protocol=cube or protocol=obis");
@@ -64,6 +65,7 @@ std::unique_ptr<LaserController> open_serial(const Uri& uri, const LaserContext&
 }
 
 std::unique_ptr<LaserController> open_usb(const Uri& uri, const LaserContext&) {
+  expect_options(uri, {"serial", "line", "interlock"}, "laser");
   UsbEnableLaserConfig config;
   const auto [vid, pid] = parse_usb_ids(uri.target, "laser");
   config.board.vendor_id = vid;

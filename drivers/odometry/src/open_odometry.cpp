@@ -44,6 +44,9 @@ std::pair<std::string, std::uint16_t> host_port(const std::string& target, const
 
 std::unique_ptr<OdometrySource> open_odometry(const std::string& text, OdometryConfig config) {
   const Uri uri = parse_uri(text, "odometry");
+  std::vector<std::string_view> known = {"format", "clock", "sync_ms", "max_gap_ms", "capacity"};
+  if (uri.scheme == "serial") known.insert(known.end(), {"baud", "mm_per_tick", "axis"});
+  expect_options(uri, known, "odometry");
   if (const auto it = uri.options.find("format"); it != uri.options.end()) {
     if (it->second == "line") config.format = PoseWireFormat::Line;
     else if (it->second == "binary") config.format = PoseWireFormat::Binary;
@@ -76,7 +79,9 @@ std::unique_ptr<OdometrySource> open_odometry(const std::string& text, OdometryC
     SerialEncoderConfig encoder;
     encoder.line.path = uri.target;
     if (encoder.line.path.empty()) throw ConfigError("odometry", "serial: needs a device path");
-    encoder.line.baud = static_cast<unsigned>(option_number(uri, "baud", 115200));
+    const double baud = option_number(uri, "baud", 115200);
+    if (baud < 50 || baud > 4e6) throw ConfigError("odometry.baud", "must be between 50 and 4000000");
+    encoder.line.baud = static_cast<unsigned>(baud);
     encoder.mm_per_tick = option_number(uri, "mm_per_tick", 0);
     const std::string axis = uri.options.contains("axis") ? uri.options.at("axis") : "x";
     const double sign = axis.starts_with('-') ? -1.0 : 1.0;
