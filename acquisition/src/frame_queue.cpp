@@ -29,9 +29,15 @@ void FrameQueue::put(Frame* frame, const SpilledFrame* spilled) {
   behind_high_water_ = std::max(behind_high_water_, count_);
 }
 
+void FrameQueue::wait_for_room(std::unique_lock<std::mutex>& lock, bool spilled) {
+  ++waiting_;
+  not_full_.wait(lock, [&] { return closed_ || has_room(spilled); });
+  --waiting_;
+}
+
 bool FrameQueue::push(Frame& frame) {
   std::unique_lock lock(mutex_);
-  not_full_.wait(lock, [this] { return closed_ || has_room(false); });
+  wait_for_room(lock, false);
   if (closed_) return false;
   put(&frame, nullptr);
   lock.unlock();
@@ -51,7 +57,7 @@ bool FrameQueue::try_push(Frame& frame) {
 bool FrameQueue::push(const SpilledFrame& frame) {
   std::unique_lock lock(mutex_);
   if (spill_capacity_ == 0) return false;
-  not_full_.wait(lock, [this] { return closed_ || has_room(true); });
+  wait_for_room(lock, true);
   if (closed_) return false;
   put(nullptr, &frame);
   lock.unlock();
@@ -111,6 +117,11 @@ std::size_t FrameQueue::high_water() const {
 std::size_t FrameQueue::behind_high_water() const {
   const std::lock_guard lock(mutex_);
   return behind_high_water_;
+}
+
+std::size_t FrameQueue::waiting_producers() const {
+  const std::lock_guard lock(mutex_);
+  return waiting_;
 }
 
 }  // namespace omniprof

@@ -48,6 +48,8 @@ class FrameQueue {
   std::size_t high_water() const;
   /// The most entries of both kinds queued at once: how far the consumer fell behind.
   std::size_t behind_high_water() const;
+  /// Producers blocked in push() for want of room (tests wait on it instead of sleeping).
+  std::size_t waiting_producers() const;
 
  private:
   struct Slot {
@@ -57,6 +59,7 @@ class FrameQueue {
   };
   bool has_room(bool spilled) const;
   void put(Frame* frame, const SpilledFrame* spilled);
+  void wait_for_room(std::unique_lock<std::mutex>& lock, bool spilled);
 
   mutable std::mutex mutex_;
   std::condition_variable not_full_;
@@ -69,6 +72,7 @@ class FrameQueue {
   std::size_t holding_ = 0;  // of those, frames holding a buffer
   std::size_t high_water_ = 0;
   std::size_t behind_high_water_ = 0;
+  std::size_t waiting_ = 0;
   bool closed_ = false;
 };
 

@@ -123,7 +123,7 @@ TEST(FrameQueue, DiscardGivesEveryBufferBackAndWakesAWaitingProducer) {
     Frame f = make_frame(owner, pixels, 2);
     refused = !queue.push(f);  // blocks: the queue is full
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  while (queue.waiting_producers() == 0) std::this_thread::yield();
   queue.discard();
   producer.join();
   EXPECT_TRUE(refused.load());
@@ -180,7 +180,7 @@ TEST(FrameQueue, AFullSpillWaitsForTheConsumerAndANoSpillQueueRefuses) {
   ASSERT_TRUE(queue.push(spilled_frame(0)));
   std::atomic<bool> queued{false};
   std::thread producer([&] { queued = queue.push(spilled_frame(1)); });  // waits: no room
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  while (queue.waiting_producers() == 0) std::this_thread::yield();
   EXPECT_FALSE(queued.load());
   Frame f;
   std::optional<SpilledFrame> s;
