@@ -1,8 +1,11 @@
-# Capture: sessions, the frame queue, recording.
+# Capture: sessions, the frame queue, recording, the Instrument.
 omniprof_add_library(NAME omniprof_acquisition EXPORT_NAME acquisition SOURCES
   src/acquisition_options.cpp
   src/capture_session.cpp
   src/frame_queue.cpp
+  src/instrument.cpp
+  src/instrument_files.cpp
+  src/instrument_health.cpp
   COMPONENTS core io
   PACKAGES "fmt" "nlohmann_json 3" "Threads"
   PKGCONFIG fmt

@@ -14,9 +14,7 @@ add_executable(omniprof
   omniprof/cmd_bench.cpp
   omniprof/image_input.cpp
   omniprof/cmd_capture.cpp
-  omniprof/capture_lasers.cpp
   omniprof/capture_live.cpp
-  omniprof/capture_odometry.cpp
   omniprof/cmd_simulate.cpp
   omniprof/cmd_evaluate.cpp
   omniprof/cmd_process.cpp

@@ -12,6 +12,7 @@ omniprof_add_library(NAME omniprof_core EXPORT_NAME core SOURCES
   src/image_format.cpp
   src/known_names.cpp
   src/pose.cpp
+  src/pose_match.cpp
   src/reconstruction.cpp
   src/sensor_config.cpp
   src/sensor_model.cpp

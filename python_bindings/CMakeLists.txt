@@ -18,6 +18,7 @@ pybind11_add_module(omniprof_python MODULE NO_EXTRAS
   src/bind_simulation.cpp
   src/bind_calibration.cpp
   src/bind_process.cpp
+  src/bind_instrument.cpp
 )
 # A package: the compiled part is omniprof._omniprof, re-exported by omniprof/__init__.py
 # beside the pure-Python parts (omniprof.distributed).
@@ -25,7 +26,7 @@ set_target_properties(omniprof_python PROPERTIES OUTPUT_NAME _omniprof
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/omniprof)
 target_compile_features(omniprof_python PRIVATE cxx_std_20)
 target_link_libraries(omniprof_python PRIVATE omniprof::core omniprof::io omniprof::sim omniprof::plot
-  omniprof::acquisition omniprof::calibration omniprof::aravis)
+  omniprof::acquisition omniprof::calibration omniprof::aravis omniprof::laser omniprof::odometry)
 if(OMNIPROF_SANITIZE)
   message(FATAL_ERROR "the Python module is not built with sanitizers: pass -DOMNIPROF_BUILD_PYTHON=OFF")
 endif()

@@ -65,6 +65,8 @@ target_link_libraries(test_process PRIVATE omniprof_ring_dataset)
 omniprof_unit_test(test_corridor unit/test_corridor.cpp)
 omniprof_unit_test(test_capture_session unit/test_capture_session.cpp)
 target_link_libraries(test_capture_session PRIVATE omniprof_acquisition_internal)
+omniprof_unit_test(test_instrument unit/test_instrument.cpp)
+target_link_libraries(test_instrument PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
 omniprof_unit_test(test_acquisition_options unit/test_acquisition_options.cpp)
 
 # The CLI as a user runs it.

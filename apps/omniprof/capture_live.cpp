@@ -31,10 +31,6 @@ void CaptureLive::attach(CaptureOptions& o) {
                            const std::optional<Eigen::Isometry3d>& pose) {
     publisher_.publish_frame(view, p, pose);
   };
-  o.progress = [this, inner = std::move(o.progress)](const CaptureStats& s) {
-    if (inner) inner(s);
-    status(s);
-  };
 }
 
 void CaptureLive::status(const CaptureStats& s) {

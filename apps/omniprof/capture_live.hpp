@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
-// `capture --serve`: the live view fed from the capture's processing thread and progress.
+// `capture --serve`: the live view fed from the capture's processing thread and progress
+// (the Instrument's progress report calls status()).
 #include <optional>
 #include <string>
 
@@ -13,13 +14,13 @@ class CaptureLive {
  public:
   /// Listens on `listen` ([ADDR:]PORT); throws IoError when the port cannot be had.
   CaptureLive(const std::string& listen, const SensorConfig& sensor, bool lasers);
-  /// Hooks into `o`: its profile_ready, and its progress (the existing one still runs).
+  /// Hooks into `o`: its profile_ready.
   void attach(CaptureOptions& o);
+  /// The capture's progress, for the page's status line.
+  void status(const CaptureStats& s);
   std::string url() const;
 
  private:
-  void status(const CaptureStats& s);
-
   LiveServer server_;
   LivePublisher publisher_;
   bool lasers_;

@@ -1,27 +1,27 @@
-// `omniprof capture SOURCE --output DATASET`: live acquisition into a dataset with
-// extraction (and optionally the cloud) while recording. docs/capture.md.
+// `omniprof capture SOURCE --output DATASET`: the command line over the Instrument
+// (acquisition): options parsed, the parts composed, the progress and report printed.
+// docs/capture.md.
 #include <fmt/format.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <csignal>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "capture_lasers.hpp"
 #include "capture_live.hpp"
-#include "capture_odometry.hpp"
 #include "commands.hpp"
 #include "listen_option.hpp"
 #include "omniprof/acquisition/acquisition_options.hpp"
-#include "omniprof/aravis/aravis_source.hpp"
+#include "omniprof/acquisition/instrument.hpp"
 #include "omniprof/aravis/camera_line_laser.hpp"
-#include "omniprof/acquisition/capture_session.hpp"
 #include "omniprof/core/errors.hpp"
+#include "omniprof/laser/laser_group_switch.hpp"
 #include "omniprof/laser/shutdown_signals.hpp"
-#include "omniprof/sim/sim_source.hpp"
+#include "omniprof/odometry/odometry_pose_feed.hpp"
 
 namespace omniprof::cli {
 namespace {
@@ -51,46 +51,15 @@ struct CaptureArgs {
 /// Splits the URI's scheme; open_source() merges the options after '?' over `options`.
 std::string scheme_of(const std::string& uri) { return uri.substr(0, uri.find(':')); }
 
-std::string progress_line(const CaptureStats& s, const CaptureStats& last, double dt) {
-  const double fps = dt > 0 ? static_cast<double>(s.frames - last.frames) / dt : 0;
-  const double mbps = dt > 0 ? static_cast<double>(s.bytes - last.bytes) / dt / 1e6 : 0;
-  return fmt::format("{:.1f} fps  {} frames  {} profiles  {} points  dropped {}  incomplete {}  underruns {}  "
-                     "disk {:.1f} MB/s{}",
-                     fps, s.frames, s.profiles, s.points, s.source.dropped, s.incomplete, s.source.underruns, mbps,
-                     s.gaps.empty() || s.gaps.back().resumed_host_ns != 0 ? "" : "  CAMERA LOST, reconnecting");
-}
-
-int run(const CaptureArgs& a) {
-  // A file-size limit must fail the write, not kill the process.
-  std::signal(SIGXFSZ, SIG_IGN);
-  if (!a.odometry.empty() && a.no_extract) {
-    throw ConfigError("--odometry", "frames are matched to odometry as they are extracted (drop --no-extract)");
-  }
-  // Declared before the signal watcher, so that they outlive it: the watcher's action may be
-  // switching the lasers off when the watcher is torn down.
-  std::unique_ptr<FrameSource> source;
-  std::optional<CaptureLasers> lasers;
-  std::optional<CaptureOdometry> odometry;
-  std::atomic<CaptureLasers*> lasers_to_stop{nullptr};
-  std::atomic<bool> stop{false};
-  // SIGINT/SIGTERM: lasers off at once (on the watcher thread), then an orderly stop.
-  // Installed first: opening a source can take a while.
-  ShutdownSignals signals([&](int signal) {
-    if (CaptureLasers* l = lasers_to_stop.load()) l->emergency_off(signal == SIGINT ? "SIGINT" : "SIGTERM");
-    stop.store(true);
-  });
-  register_camera_line_laser();
-  const std::string scheme = scheme_of(a.source);
+/// --set, --mode and --rate as source options (the config file's come under them).
+SourceOptions source_overrides(const CaptureArgs& a) {
   SourceOptions options;
-  if (!a.config.empty()) {
-    options = load_acquisition_options(a.config);
-    if (scheme == "aravis") options["sensor"] = a.config;  // the sensor keys live in the same file
-  }
   for (const std::string& kv : a.sets) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) throw ConfigError("--set", "'" + kv + "' is not KEY=VALUE");
     options[kv.substr(0, eq)] = kv.substr(eq + 1);
   }
+  const std::string scheme = scheme_of(a.source);
   if (scheme == "aravis") {
     if (!a.mode.empty()) options["trigger"] = a.mode;
     if (a.rate > 0) options["frame_rate"] = fmt::format("{}", a.rate);
@@ -103,8 +72,48 @@ int run(const CaptureArgs& a) {
       options["rate"] = fmt::format("{}", a.rate);
     }
   }
+  return options;
+}
 
-  CaptureOptions co;
+std::string laser_text(const LaserSwitchStatus& s) {
+  if (s.lasers == 0) return {};
+  if (!s.error.empty()) return fmt::format("laser ERROR ({})", s.error);
+  std::string text = s.emitting == 0 ? "laser off" : fmt::format("laser ON {}/{}", s.emitting, s.lasers);
+  if (s.faults > 0) text += fmt::format(" FAULT {}/{}", s.faults, s.lasers);
+  if (s.interlocks_open > 0) text += fmt::format(" INTERLOCK OPEN {}/{}", s.interlocks_open, s.lasers);
+  return text;
+}
+
+std::string odometry_text(const OdometryFeedHealth& now, const std::optional<OdometryFeedHealth>& last) {
+  const PoseFeedHealth& h = now.feed;
+  const double rate = last && now.at_ns > last->at_ns ? static_cast<double>(h.samples - last->feed.samples) *
+                                                            1e9 / static_cast<double>(now.at_ns - last->at_ns)
+                                                      : 0.0;
+  const std::string age = h.last_receive_ns
+                              ? fmt::format("{} ms", (now.at_ns - *h.last_receive_ns) / 1'000'000)
+                              : std::string("-");
+  return fmt::format("odom {:.1f} Hz  age {}  matched {}  unmatched {}  gaps {}{}", rate, age, h.matched,
+                     h.unmatched, h.gaps, h.connected ? "" : "  ODOMETRY DOWN");
+}
+
+std::string progress_line(const InstrumentHealth& now, const InstrumentHealth& last) {
+  const CaptureStats& s = now.capture;
+  const double dt = s.elapsed_s - last.capture.elapsed_s;
+  const double fps = dt > 0 ? static_cast<double>(s.frames - last.capture.frames) / dt : 0;
+  const double mbps = dt > 0 ? static_cast<double>(s.bytes - last.capture.bytes) / dt / 1e6 : 0;
+  std::string line = fmt::format(
+      "{:.1f} fps  {} frames  {} profiles  {} points  dropped {}  incomplete {}  underruns {}  disk {:.1f} "
+      "MB/s{}",
+      fps, s.frames, s.profiles, s.points, s.source.dropped, s.incomplete, s.source.underruns, mbps,
+      s.gaps.empty() || s.gaps.back().resumed_host_ns != 0 ? "" : "  CAMERA LOST, reconnecting");
+  if (now.laser) line += "  " + laser_text(now.laser->status);
+  if (now.odometry) line += "  " + odometry_text(*now.odometry, last.odometry);
+  return line;
+}
+
+InstrumentOptions instrument_options(const CaptureArgs& a) {
+  InstrumentOptions o;
+  CaptureOptions& co = o.capture;
   co.output = a.output;
   co.format = parse_image_format(a.format);
   co.overwrite = a.overwrite;
@@ -115,108 +124,38 @@ int run(const CaptureArgs& a) {
     if (a.no_extract) throw ConfigError("--cloud", "needs extraction (drop --no-extract)");
     co.cloud = a.cloud;
   }
-  co.stop = &stop;
   co.max_lost_s = a.lost_timeout;
+  if (!a.quiet)
+    o.warning = [](const std::string& message) { fmt::print(stderr, "omniprof: warning: {}\n", message); };
+  return o;
+}
 
-  source = open_source(a.source, options);
-  if (const auto* sim = dynamic_cast<const SimSource*>(source.get())) co.odometry = sim->virtual_sensor().odometry();
-  if (!a.lasers.empty()) {
-    lasers.emplace(a.lasers, source.get());
-    lasers_to_stop.store(&*lasers);
-    co.acquisition_started = [&] {
-      if (!stop.load()) lasers->start();  // a signal while opening: the capture ends at once, lasers off
-    };
-    co.acquisition_stopped = [&] { lasers->stop(); };
-  }
-  if (!a.odometry.empty()) {
-    odometry.emplace(a.odometry, std::chrono::milliseconds(a.odometry_latency_ms));
-    // Frames before the link is synchronised could only be flagged: give it a moment.
-    if (!odometry->wait_ready(std::chrono::seconds(3)) && !a.quiet) {
-      fmt::print(stderr, "omniprof: warning: no synchronised odometry from {} yet ({}); frames are flagged "
-                         "until it comes\n", odometry->source().describe(), odometry->progress_text());
-    }
-    co.pose_for_frame = [&](const FrameInfo& info) { return odometry->pose_for(info); };
-  }
-
+/// The progress line on stderr: rewritten in place on a terminal, one line each otherwise.
+std::function<void(const InstrumentHealth&)> progress_printer() {
   const bool tty = isatty(STDERR_FILENO) != 0;
-  CaptureStats last;
-  if (!a.quiet) {
-    co.progress = [&](const CaptureStats& s) {
-      std::string line = progress_line(s, last, s.elapsed_s - last.elapsed_s);
-      if (lasers) line += "  " + lasers->progress_text();
-      if (odometry) line += "  " + odometry->progress_text();
-      if (tty) {
-        fmt::print(stderr, "\r{:<180}", line);
-      } else {
-        fmt::print(stderr, "{}\n", line);
-      }
-      std::fflush(stderr);
-      last = s;
-    };
-  }
-  std::optional<CaptureLive> live;
-  if (!a.serve.empty()) {
-    if (a.no_extract) throw ConfigError("--serve", "the live view shows extracted profiles (drop --no-extract)");
-    live.emplace(a.serve, source->sensor(), !a.lasers.empty());
-    live->attach(co);
-    if (!a.quiet) fmt::print(stderr, "omniprof: live view at {}\n", live->url());
-  }
-  CaptureStats s = run_capture(*source, co);
-  if (!a.quiet && tty) fmt::print(stderr, "\n");
-  // What the devices did goes into the dataset too, whatever ended the capture.
-  const auto keep_error = [&s](const std::string& message) {
-    if (s.error.empty()) s.error = message;
+  auto last = std::make_shared<InstrumentHealth>();
+  return [tty, last](const InstrumentHealth& h) {
+    const std::string line = progress_line(h, *last);
+    if (tty) {
+      fmt::print(stderr, "\r{:<180}", line);
+    } else {
+      fmt::print(stderr, "{}\n", line);
+    }
+    std::fflush(stderr);
+    *last = h;
   };
-  if (lasers) {
-    if (!lasers->error().empty()) keep_error(lasers->error());
-    try {
-      lasers->write(a.output);
-    } catch (const Error& e) {
-      keep_error(e.what());
-    }
-  }
-  if (odometry) {
-    try {
-      odometry->write(a.output);
-    } catch (const Error& e) {
-      keep_error(e.what());
-    }
-  }
+}
 
-  const double fps = s.elapsed_s > 0 && s.frames > 1 ? static_cast<double>(s.frames - 1) / s.elapsed_s : 0;
+int report(const CaptureArgs& a, const InstrumentHealth& h) {
+  const CaptureStats& s = h.capture;
   if (a.json) {
-    nlohmann::json gaps = nlohmann::json::array();
-    for (const SourceGap& g : s.gaps) {
-      gaps.push_back({{"lost_host_ns", g.lost_host_ns}, {"resumed_host_ns", g.resumed_host_ns},
-                      {"last_index", g.last_index}, {"next_index", g.next_index}});
-    }
-    nlohmann::json doc = {{"frames", s.frames},
-                          {"dropped", s.source.dropped},
-                          {"incomplete", s.incomplete},
-                          {"profiles", s.profiles},
-                          {"points", s.points},
-                          {"fps", fps},
-                          {"elapsed_s", s.elapsed_s},
-                          {"bytes", s.bytes},
-                          {"completed", s.source.completed},
-                          {"missing_packets", s.source.missing_packets},
-                          {"underruns", s.source.underruns},
-                          {"reconnects", s.source.reconnects},
-                          {"unposed", s.unposed},
-                          {"queue_high_water", s.queue_high_water},
-                          {"spilled", s.spilled},
-                          {"behind_high_water", s.behind_high_water},
-                          {"gaps", gaps},
-                          {"stopped", s.stopped},
-                          {"source", source->describe()},
-                          {"output", a.output}};
-    if (lasers) doc["laser"] = lasers->json();
-    if (odometry) doc["odometry"] = odometry->json();
-    if (!s.error.empty()) doc["error"] = s.error;
-    print_json(doc);
+    print_json(nlohmann::json::parse(health_json(h)));
   } else if (!a.quiet) {
-    fmt::print(stderr, "{} frames ({} incomplete, {} dropped) in {:.1f} s, {:.1f} fps, {} profiles, {} points -> {}\n",
-               s.frames, s.incomplete, s.source.dropped, s.elapsed_s, fps, s.profiles, s.points, a.output);
+    fmt::print(
+        stderr,
+        "{} frames ({} incomplete, {} dropped) in {:.1f} s, {:.1f} fps, {} profiles, {} points -> {}\n",
+        s.frames, s.incomplete, s.source.dropped, s.elapsed_s, capture_fps(s), s.profiles, s.points,
+        a.output);
   }
   if (!s.error.empty()) {
     std::cerr << "omniprof: error: recording stopped: " << s.error << "; the " << s.frames
@@ -226,12 +165,65 @@ int run(const CaptureArgs& a) {
   return 0;
 }
 
+int run(const CaptureArgs& a) {
+  // A file-size limit must fail the write, not kill the process.
+  std::signal(SIGXFSZ, SIG_IGN);
+  if (!a.odometry.empty() && a.no_extract) {
+    throw ConfigError("--odometry",
+                      "frames are matched to odometry as they are extracted (drop --no-extract)");
+  }
+  InstrumentOptions options = instrument_options(a);
+  // Declared before the signal watcher, so that it outlives it: the watcher's action may be
+  // switching the lasers off when the watcher is torn down.
+  std::unique_ptr<Instrument> instrument;
+  std::atomic<Instrument*> to_stop{nullptr};
+  std::atomic<int> signalled{0};
+  // SIGINT/SIGTERM: lasers off at once (on the watcher thread), then an orderly stop.
+  // Installed first: opening a source can take a while.
+  ShutdownSignals signals([&](int signal) {
+    signalled.store(signal);
+    if (Instrument* i = to_stop.load()) i->request_stop(signal == SIGINT ? "SIGINT" : "SIGTERM");
+  });
+  register_camera_line_laser();
+  std::unique_ptr<FrameSource> source = open_capture_source(a.source, a.config, source_overrides(a));
+  std::unique_ptr<LaserSwitch> lasers;
+  if (!a.lasers.empty()) lasers = std::make_unique<LaserGroupSwitch>(a.lasers, source.get());
+  std::unique_ptr<PoseFeed> odometry;
+  if (!a.odometry.empty()) {
+    odometry =
+        std::make_unique<OdometryPoseFeed>(a.odometry, std::chrono::milliseconds(a.odometry_latency_ms));
+  }
+  instrument = std::make_unique<Instrument>(std::move(source), std::move(lasers), std::move(odometry));
+  to_stop.store(instrument.get());
+  // A signal while opening: the capture ends at once, lasers never on.
+  if (const int signal = signalled.load()) instrument->request_stop(signal == SIGINT ? "SIGINT" : "SIGTERM");
+  std::optional<CaptureLive> live;
+  if (!a.serve.empty()) {
+    if (a.no_extract) throw ConfigError("--serve", "the live view shows extracted profiles (drop --no-extract)");
+    live.emplace(a.serve, instrument->source().sensor(), !a.lasers.empty());
+    live->attach(options.capture);
+    if (!a.quiet) fmt::print(stderr, "omniprof: live view at {}\n", live->url());
+  }
+  std::function<void(const InstrumentHealth&)> print;
+  if (!a.quiet) print = progress_printer();
+  if (print || live) {
+    options.progress = [&live, print](const InstrumentHealth& h) {
+      if (print) print(h);
+      if (live) live->status(h.capture);
+    };
+  }
+  const InstrumentHealth health = instrument->capture(options);
+  if (!a.quiet && isatty(STDERR_FILENO) != 0) fmt::print(stderr, "\n");
+  return report(a, health);
+}
+
 }  // namespace
 
 void register_capture(CLI::App& app, Action& action) {
   auto a = std::make_shared<CaptureArgs>();
-  auto* cmd = app.add_subcommand("capture", "Record a camera, the virtual sensor or a dataset into a dataset, "
-                                            "extracting profiles live");
+  auto* cmd = app.add_subcommand("capture",
+                                 "Record a camera, the virtual sensor or a dataset into a dataset, "
+                                 "extracting profiles live");
   cmd->add_option("SOURCE", a->source,
                   "aravis:<device id, serial or IP>, sim:<scene>, replay:<dataset>; options after '?' "
                   "(aravis:192.168.10.2?exposure_us=500&pixel_format=Mono12Packed)")
@@ -241,9 +233,11 @@ void register_capture(CLI::App& app, Action& action) {
   cmd->add_option("--duration", a->duration, "Stop after S seconds");
   cmd->add_option("--config", a->config,
                   "Sensor file (JSON or YAML) plus an \"acquisition\" object of source options");
-  cmd->add_option("--mode", a->mode, "Trigger mode (aravis): free-run, software or hardware (encoder on Line1)")
+  cmd->add_option("--mode", a->mode,
+                  "Trigger mode (aravis): free-run, software or hardware (encoder on Line1)")
       ->check(CLI::IsMember({"free-run", "software", "hardware"}));
-  cmd->add_option("--rate", a->rate, "Profiles per second: free-run frame rate, software trigger rate, sim pacing")
+  cmd->add_option("--rate", a->rate,
+                  "Profiles per second: free-run frame rate, software trigger rate, sim pacing")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--format", a->format, "Frame storage: raw (frames.raw, fastest), png, pgm or tiff")
       ->capture_default_str();
@@ -251,9 +245,10 @@ void register_capture(CLI::App& app, Action& action) {
   // Repeatable options take one value per occurrence, so a SOURCE after them stays SOURCE.
   cmd->add_option("--set", a->sets, "Source option KEY=VALUE (repeatable), overriding the config file")
       ->allow_extra_args(false);
-  cmd->add_option("--laser", a->lasers,
-                  "Laser switched on only while acquiring (repeatable: several act as one group): "
-                  "serial:/dev/ttyUSB0?protocol=cube|obis, usb:VID:PID[?line=N], camera-line:Line2[?mode=level]")
+  cmd->add_option(
+         "--laser", a->lasers,
+         "Laser switched on only while acquiring (repeatable: several act as one group): "
+         "serial:/dev/ttyUSB0?protocol=cube|obis, usb:VID:PID[?line=N], camera-line:Line2[?mode=level]")
       ->allow_extra_args(false);
   cmd->add_option("--odometry", a->odometry,
                   "Live odometry the frames are matched to: tcp://HOST:PORT, udp://[ADDR]:PORT, "

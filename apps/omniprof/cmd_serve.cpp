@@ -8,6 +8,7 @@
 #include <chrono>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <thread>
 
 #include "commands.hpp"
@@ -20,7 +21,6 @@
 #include "omniprof/laser/shutdown_signals.hpp"
 #include "omniprof/live/live_assets.hpp"
 #include "omniprof/live/live_publisher.hpp"
-#include "omniprof/sim/sim_source.hpp"
 
 namespace omniprof::cli {
 namespace {
@@ -38,13 +38,6 @@ struct ServeArgs {
 
 std::string uri_of(const std::string& input) {
   return std::filesystem::is_directory(input) ? "replay:" + input : input;
-}
-
-/// T_world_base samples of a source that has them (a dataset's odometry.csv, the simulation).
-std::vector<PoseSample> odometry_of(const FrameSource& source) {
-  if (const auto* d = dynamic_cast<const DatasetReader*>(&source)) return d->odometry();
-  if (const auto* s = dynamic_cast<const SimSource*>(&source)) return s->virtual_sensor().odometry();
-  return {};
 }
 
 /// Paces frames at `rate` Hz, or at their recorded timestamps when `rate` is 0.
@@ -83,7 +76,7 @@ class Replay {
         uri_(uri_of(a.input)),
         source_(open_source(uri_)),
         extractor_(source_->sensor()),
-        odometry_(odometry_of(*source_)),
+        odometry_(source_->odometry()),  // a dataset's odometry.csv, the simulation's trajectory
         publisher_(server, source_->sensor()),
         pacer_(a.rate),
         stop_(stop) {}
@@ -135,6 +128,7 @@ class Replay {
     ++totals_.loops;
     source_->stop();
     source_ = open_source(uri_);
+    odometry_ = source_->odometry();  // the old span died with the old source
     source_->start();
     publisher_.reset_cloud();
     pacer_.restart();
@@ -162,7 +156,7 @@ class Replay {
   std::string uri_;
   std::unique_ptr<FrameSource> source_;
   Extractor extractor_;
-  std::vector<PoseSample> odometry_;
+  std::span<const PoseSample> odometry_;  // the source's own
   LivePublisher publisher_;
   Pacer pacer_;
   const std::atomic<bool>& stop_;

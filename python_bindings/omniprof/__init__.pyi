@@ -1,5 +1,5 @@
 """Type stubs for the omniprof extension module (SI units unless a name says pixels)."""
-from typing import Any, Iterable, Optional, overload
+from typing import Any, Callable, Iterable, Optional, overload
 import os
 import numpy as np
 import numpy.typing as npt
@@ -119,6 +119,18 @@ class Source:
 
 def open(uri: str, options: dict[str, str] = ...) -> Source: ...
 open_source = open
+
+class Instrument:
+    source: str
+    sensor: SensorConfig
+    def __init__(self, source: str, *, lasers: list[str] = ..., odometry: Optional[str] = None,
+                 sensor: Optional[str | os.PathLike[str]] = None, options: dict[str, str] = ...,
+                 odometry_latency_ms: int = 100) -> None: ...
+    def capture(self, output: str | os.PathLike[str], *, frames: int = 0, duration: float = 0.0,
+                cloud: Optional[str | os.PathLike[str]] = None, overwrite: bool = False, format: str = "raw",
+                extract: bool = True, lost_timeout: float = 30.0,
+                progress: Optional[Callable[[dict[str, Any]], None]] = None) -> dict[str, Any]: ...
+    def stop(self) -> None: ...
 
 class DatasetReader(Source):
     def __init__(self, path: str | os.PathLike[str], sensor: Optional[str | os.PathLike[str] | SensorConfig] = None,

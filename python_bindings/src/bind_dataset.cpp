@@ -3,6 +3,8 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <span>
+
 #include "bindings.hpp"
 #include "numpy_util.hpp"
 #include "omniprof/io/dataset_reader.hpp"
@@ -34,7 +36,7 @@ struct OdometryRecord {
 };
 using RecordArray = py::array_t<OdometryRecord, py::array::c_style | py::array::forcecast>;
 
-RecordArray odometry_records(const std::vector<PoseSample>& samples) {
+RecordArray odometry_records(std::span<const PoseSample> samples) {
   RecordArray out(static_cast<py::ssize_t>(samples.size()));
   auto* r = out.mutable_data();
   for (const PoseSample& s : samples) {

@@ -6,18 +6,21 @@
 
 namespace omniprof {
 class FrameSource;
+class Instrument;
 }
 
 namespace omniprof::python {
 
 namespace py = pybind11;
 
-/// Deletes a source with the GIL released: closing a camera that has vanished waits
-/// out its control timeouts (seconds), which must not stop every Python thread.
+/// Deletes a source (or the Instrument holding one) with the GIL released: closing a camera
+/// that has vanished waits out its control timeouts (seconds), which must not stop every
+/// Python thread.
 struct ReleaseGilDelete {
   void operator()(FrameSource* source) const noexcept;
+  void operator()(Instrument* instrument) const noexcept;
 };
-/// The holder of every Source class.
+/// The holder of every Source class and of the Instrument.
 template <typename T>
 using SourceHolder = std::unique_ptr<T, ReleaseGilDelete>;
 
@@ -31,5 +34,6 @@ void bind_extraction(py::module_& m);
 void bind_simulation(py::module_& m);
 void bind_calibration(py::module_& m);
 void bind_process(py::module_& m);
+void bind_instrument(py::module_& m);
 
 }  // namespace omniprof::python

@@ -1,5 +1,6 @@
 #include "bindings.hpp"
 #include "omniprof/aravis/aravis_source.hpp"
+#include "omniprof/aravis/camera_line_laser.hpp"
 #include "omniprof/io/dataset_reader.hpp"
 #include "omniprof/sim/sim_source.hpp"
 #include "omniprof/version.hpp"
@@ -19,7 +20,9 @@ PYBIND11_MODULE(_omniprof, m) {
   omniprof::python::bind_simulation(m);
   omniprof::python::bind_calibration(m);
   omniprof::python::bind_process(m);
+  omniprof::python::bind_instrument(m);
   omniprof::register_aravis_source();
+  omniprof::register_camera_line_laser();
   omniprof::register_replay_source();
   omniprof::register_sim_source();
 }

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <span>
 
 #include "omniprof/core/errors.hpp"
 
@@ -57,7 +58,7 @@ inline DoubleArray require_rows(const py::object& x, py::ssize_t k, const char* 
 namespace omniprof::python {
 
 /// Odometry samples as (N, 8) rows: timestamp_ns, x, y, z (m), qw, qx, qy, qz.
-inline DoubleArray odometry_rows(const std::vector<PoseSample>& samples) {
+inline DoubleArray odometry_rows(std::span<const PoseSample> samples) {
   DoubleArray out({static_cast<py::ssize_t>(samples.size()), py::ssize_t{8}});
   auto w = out.mutable_unchecked<2>();
   for (py::ssize_t i = 0; i < out.shape(0); ++i) {

@@ -32,7 +32,7 @@ SimulationConfig simulation_config_from_options(const std::string& scene, const 
 }
 
 SimSource::SimSource(SimulationConfig config, SimSourceOptions options)
-    : sensor_(std::move(config)), options_(options) {
+    : sensor_(std::move(config)), odometry_(sensor_.odometry()), options_(options) {
   if (!(options_.rate >= 0) || !std::isfinite(options_.rate)) throw ConfigError("rate", "must be >= 0 frames/s");
   if (options_.buffers < 1 || options_.buffers > 64) throw ConfigError("buffers", "must be between 1 and 64");
   const std::size_t stride = static_cast<std::size_t>(sensor_.sensor().camera.width) * (sensor_.bit_depth() == 8 ? 1U : 2U);

@@ -250,3 +250,22 @@ def test_refused_and_unknown_settings_are_config_errors(tmp_path):
 def test_unknown_device_is_a_device_error():
     with pytest.raises(omniprof.DeviceError, match="127.0.0.2"):
         omniprof.open("aravis:127.0.0.2?packet_socket=false")
+
+
+def test_instrument_captures_the_fake_camera_into_a_complete_dataset(camera, truth_frames, tmp_path):
+    vs, _ = truth_frames
+    # The sensor file of the instrument, with acquisition options, as for `capture --config`.
+    config = json.loads(vs.sensor.to_json())
+    config["acquisition"] = {"packet_socket": "false", "width": 320, "height": 240, "frame_rate": 30}
+    (tmp_path / "instrument.json").write_text(json.dumps(config))
+    inst = omniprof.Instrument("aravis:127.0.0.1", sensor=tmp_path / "instrument.json")
+    assert inst.sensor.camera.width == 320
+    report = inst.capture(tmp_path / "d", frames=6, cloud=tmp_path / "d" / "cloud.ply")
+    del inst  # the camera closes while it is still there
+    assert report["frames"] == 6 and report["profiles"] == 6 and report["source"] == "aravis:127.0.0.1"
+    assert report["completed"] + report["incomplete"] >= 6 and "error" not in report
+    d = omniprof.DatasetReader(tmp_path / "d")
+    assert len(d) == 6 and d.sensor.camera.width == 320
+    assert (tmp_path / "d" / "cloud.ply").stat().st_size > 0
+    # A camera has no odometry of its own: none is made up.
+    assert len(d.odometry) == 0

@@ -6,16 +6,6 @@
 
 namespace omniprof {
 
-const char* to_string(MatchStatus status) {
-  switch (status) {
-    case MatchStatus::Matched: return "matched";
-    case MatchStatus::Unsynchronised: return "unsynchronised";
-    case MatchStatus::NotYet: return "not yet";
-    case MatchStatus::TooOld: return "too old";
-  }
-  return "?";
-}
-
 PoseBuffer::PoseBuffer(PoseBufferConfig config) : config_(config) {
   if (config_.capacity < 2) throw ConfigError("odometry.capacity", "must be at least 2");
   if (config_.max_gap_ns <= 0) throw ConfigError("odometry.max_gap", "must be positive");

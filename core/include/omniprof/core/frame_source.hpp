@@ -8,9 +8,11 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "omniprof/core/frame.hpp"
+#include "omniprof/core/pose.hpp"
 #include "omniprof/core/sensor_config.hpp"
 
 namespace omniprof {
@@ -61,6 +63,10 @@ class FrameSource {
   virtual SourceCounters counters() const = 0;
   /// Human-readable description ("replay:/data/run1", "aravis:127.0.0.1").
   virtual std::string describe() const = 0;
+  /// T_world_base samples the source itself has for its frames (device clock): the
+  /// simulation's trajectory, a replayed dataset's odometry.csv. Empty for a camera, whose
+  /// odometry comes from a live link. Valid while the source lives.
+  virtual std::span<const PoseSample> odometry() const { return {}; }
 
   /// Range-for over frames until EndOfStream; Timeout and Lost are waited through.
   class Iterator {

@@ -54,7 +54,7 @@ class DatasetReader final : public FrameSource, private FrameBufferOwner {
   /// The file frame k comes from (an image, or frames.raw).
   std::filesystem::path frame_file(std::size_t k) const;
   /// T_world_base samples from odometry.csv; empty when the dataset has none.
-  const std::vector<PoseSample>& odometry() const { return odometry_; }
+  std::span<const PoseSample> odometry() const override { return odometry_; }
   bool raw_container() const { return raw_ != nullptr; }
   /// True for a frame the live odometry did not match during capture (frame_poses.csv,
   /// docs/formats.md): it has no pose, whatever odometry.csv interpolates around it.

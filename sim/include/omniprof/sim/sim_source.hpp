@@ -28,6 +28,8 @@ class SimSource final : public FrameSource, private FrameBufferOwner {
   FetchResult next(std::chrono::milliseconds timeout) override;
   SourceCounters counters() const override;
   std::string describe() const override;
+  /// The simulated robot's trajectory (VirtualSensor::odometry()).
+  std::span<const PoseSample> odometry() const override { return odometry_; }
 
   const VirtualSensor& virtual_sensor() const { return sensor_; }
 
@@ -35,6 +37,7 @@ class SimSource final : public FrameSource, private FrameBufferOwner {
   void release(void* buffer) noexcept override;
 
   VirtualSensor sensor_;
+  std::vector<PoseSample> odometry_;
   SimSourceOptions options_;
   std::vector<std::vector<std::uint8_t>> buffers_;
   mutable std::mutex mutex_;

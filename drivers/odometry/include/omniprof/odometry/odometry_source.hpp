@@ -53,6 +53,9 @@ class OdometrySource {
 
   /// "tcp://127.0.0.1:5000", "udp://127.0.0.1:5001", "serial:/dev/ttyUSB1", "csv:run/odometry.csv".
   virtual std::string describe() const = 0;
+  /// The (fractional) count of a track encoder at a position, for a source that counts
+  /// ticks (frame_poses.csv's encoder_ticks); nullopt for the others.
+  virtual std::optional<double> encoder_ticks_at(const Eigen::Vector3d& /*position*/) const { return std::nullopt; }
 
   OdometryHealth health() const;
   /// The pose at host monotonic time `host_ns`, via the current clock offset and

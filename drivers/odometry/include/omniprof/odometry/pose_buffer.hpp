@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "omniprof/core/pose.hpp"
+#include "omniprof/core/pose_match.hpp"
 
 namespace omniprof {
 
@@ -22,22 +23,6 @@ struct PoseBufferConfig {
 };
 
 enum class PushResult : std::uint8_t { Accepted, Duplicate, OutOfOrder, Invalid };
-
-enum class MatchStatus : std::uint8_t {
-  Matched,        ///< `pose` interpolated between samples within T_s
-  Unsynchronised, ///< inside the span, but a neighbouring sample is farther than T_s
-  NotYet,         ///< after the newest sample: odometry has not arrived yet
-  TooOld,         ///< before the oldest sample kept (or no samples at all)
-};
-
-const char* to_string(MatchStatus status);
-
-struct PoseMatch {
-  MatchStatus status = MatchStatus::TooOld;
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< valid when Matched
-  std::int64_t before_ns = -1;  ///< frame time minus the sample before (-1: none)
-  std::int64_t after_ns = -1;   ///< the sample after minus frame time (-1: none)
-};
 
 struct PoseBufferCounters {
   std::uint64_t accepted = 0;

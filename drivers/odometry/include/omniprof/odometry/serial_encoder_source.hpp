@@ -45,6 +45,7 @@ class SerialEncoderSource final : public OdometrySource {
   /// The (fractional) count at a position on the track: the inverse of pose_for(), for an
   /// interpolated pose (the count of a frame between two readings).
   double ticks_at(const Eigen::Vector3d& position) const;
+  std::optional<double> encoder_ticks_at(const Eigen::Vector3d& position) const override { return ticks_at(position); }
 
  private:
   void run();
