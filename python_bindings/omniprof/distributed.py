@@ -161,8 +161,7 @@ class _Job:
 
     def submit(self, client, frames_per_task, first_priority):
         shipment = self.shipment
-        # Every worker gets a copy: a worker lost mid-run must not take the only one with it.
-        scattered = client.scatter(shipment, broadcast=True, hash=False)
+        scattered = _scatter_to_all(client, shipment)
         ranges = _omniprof.split_frames(self.frames, frames_per_task)
         # Earlier frames first, so that results arrive about in the order they are merged.
         self.futures = [
@@ -201,6 +200,21 @@ class _Job:
         summary["outputs"] = self.outputs
         summary["dataset"] = self.dataset
         return summary
+
+
+def _scatter_to_all(client, shipment, attempts=5):
+    """Every worker gets a copy: a worker lost mid-run must not take the only one with it.
+
+    A worker that dies while the copies go out closes its stream; the scheduler drops it
+    within moments, so the broadcast is tried again to the workers that are left.
+    """
+    for attempt in range(attempts):
+        try:
+            return client.scatter(shipment, broadcast=True, hash=False)
+        except OSError:  # distributed's CommClosedError and StreamClosedError among them
+            if attempt == attempts - 1:
+                raise
+            time.sleep(0.5 * (attempt + 1))
 
 
 def _check_outputs(outputs):
