@@ -102,7 +102,7 @@ CaptureOptions Instrument::compose(const InstrumentOptions& options) {
 
 InstrumentHealth Instrument::health(const CaptureStats& stats, const std::filesystem::path& output,
                                     bool poll_lasers) {
-  InstrumentHealth h{stats, source_->describe(), output, std::nullopt, std::nullopt};
+  InstrumentHealth h{stats, source_->describe(), output, std::nullopt, std::nullopt, source_->camera_state()};
   if (lasers_) {
     LaserHealth l;
     l.devices = lasers_->devices();

@@ -8,7 +8,8 @@
 namespace omniprof {
 namespace {
 
-nlohmann::json optional_json(const std::optional<std::int64_t>& value) {
+template <class T>
+nlohmann::json optional_json(const std::optional<T>& value) {
   return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
 }
 
@@ -84,6 +85,9 @@ std::string health_json(const InstrumentHealth& health) {
                         {"stopped", s.stopped},
                         {"source", health.source},
                         {"output", health.output.string()}};
+  doc["camera"] = {{"exposure_us", optional_json(health.camera.exposure_us)},
+                   {"gain", optional_json(health.camera.gain)},
+                   {"temperature_c", optional_json(health.camera.temperature_c)}};
   if (health.laser) doc["laser"] = laser_json(*health.laser);
   if (health.odometry) doc["odometry"] = odometry_json(*health.odometry);
   if (!s.error.empty()) doc["error"] = s.error;

@@ -17,8 +17,8 @@ LiveServerOptions server_options(const std::string& listen) {
 
 }  // namespace
 
-CaptureLive::CaptureLive(const std::string& listen, const SensorConfig& sensor, bool lasers)
-    : server_(server_options(listen)), publisher_(server_, sensor), lasers_(lasers) {}
+CaptureLive::CaptureLive(const std::string& listen, const SensorConfig& sensor)
+    : server_(server_options(listen)), publisher_(server_, sensor) {}
 
 std::string CaptureLive::url() const {
   const ListenAddress a = server_.local_address();
@@ -33,7 +33,8 @@ void CaptureLive::attach(CaptureOptions& o) {
   };
 }
 
-void CaptureLive::status(const CaptureStats& s) {
+void CaptureLive::status(const InstrumentHealth& h) {
+  const CaptureStats& s = h.capture;
   const double dt = s.elapsed_s - last_.elapsed_s;
   LiveStatus st;
   st.fps = dt > 0 ? static_cast<double>(s.frames - last_.frames) / dt : 0;
@@ -41,9 +42,14 @@ void CaptureLive::status(const CaptureStats& s) {
   st.dropped = s.source.dropped;
   st.incomplete = s.incomplete;
   st.queue_depth = s.frames - s.profiles;
-  st.laser = lasers_ ? "on" : "unknown";  // lasers are on exactly while acquiring
+  if (h.laser) st.laser = h.laser->on ? "on" : "off";
   st.camera_lost = !s.gaps.empty() && s.gaps.back().resumed_host_ns == 0;
-  st.odometry_lost = s.unposed > last_.unposed;
+  st.odometry_lost = s.unposed > last_.unposed || (h.odometry && !h.odometry->feed.connected);
+  if (h.odometry && h.odometry->feed.last_receive_ns) {
+    st.odometry_lag_s = static_cast<double>(h.odometry->at_ns - *h.odometry->feed.last_receive_ns) / 1e9;
+  }
+  st.exposure_us = h.camera.exposure_us;
+  st.camera_temperature_c = h.camera.temperature_c;
   st.disk_mb_s = dt > 0 ? static_cast<double>(s.bytes - last_.bytes) / dt / 1e6 : 0;
   std::error_code ec;
   const auto space = std::filesystem::space(output_, ec);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "omniprof/acquisition/capture_session.hpp"
+#include "omniprof/acquisition/instrument_health.hpp"
 #include "omniprof/live/live_publisher.hpp"
 
 namespace omniprof::cli {
@@ -13,17 +14,16 @@ namespace omniprof::cli {
 class CaptureLive {
  public:
   /// Listens on `listen` ([ADDR:]PORT); throws IoError when the port cannot be had.
-  CaptureLive(const std::string& listen, const SensorConfig& sensor, bool lasers);
+  CaptureLive(const std::string& listen, const SensorConfig& sensor);
   /// Hooks into `o`: its profile_ready.
   void attach(CaptureOptions& o);
   /// The capture's progress, for the page's status line.
-  void status(const CaptureStats& s);
+  void status(const InstrumentHealth& h);
   std::string url() const;
 
  private:
   LiveServer server_;
   LivePublisher publisher_;
-  bool lasers_;
   std::filesystem::path output_;
   CaptureStats last_;
 };

@@ -200,7 +200,7 @@ int run(const CaptureArgs& a) {
   std::optional<CaptureLive> live;
   if (!a.serve.empty()) {
     if (a.no_extract) throw ConfigError("--serve", "the live view shows extracted profiles (drop --no-extract)");
-    live.emplace(a.serve, instrument->source().sensor(), !a.lasers.empty());
+    live.emplace(a.serve, instrument->source().sensor());
     live->attach(options.capture);
     if (!a.quiet) fmt::print(stderr, "omniprof: live view at {}\n", live->url());
   }
@@ -209,7 +209,7 @@ int run(const CaptureArgs& a) {
   if (print || live) {
     options.progress = [&live, print](const InstrumentHealth& h) {
       if (print) print(h);
-      if (live) live->status(h.capture);
+      if (live) live->status(h);
     };
   }
   const InstrumentHealth health = instrument->capture(options);

@@ -76,6 +76,9 @@ fake)
   [ "$(json_get out.json profiles)" = 6 ] || fail "profiles"
   [ "$(rows d)" = 6 ] || fail "frames.csv rows"
   [ "$(json_get out.json source)" = "aravis:127.0.0.1" ] || fail "source"
+  # What the camera reports about itself: its DeviceTemperature and the exposure it runs at.
+  camera=$(python3 -c "import json; c=json.load(open('out.json'))['camera']; print(c['temperature_c'], c['exposure_us'] is not None)")
+  [ "$camera" = "41.5 True" ] || fail "camera state: $camera"
   ;;
 *) fail "unknown case" ;;
 esac

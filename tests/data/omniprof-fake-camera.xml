@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="utf-8"?>
 <!-- OmniProf test camera: the register map of Aravis's fake GigE Vision camera described
      with the SFNC features of a profilometer camera (Mono10/12 packed and unpacked,
-     ExposureTime, Gain, Line1 trigger, laser strobe lines, user outputs). -->
+     ExposureTime, Gain, DeviceTemperature, Line1 trigger, laser strobe lines, user outputs). -->
 <RegisterDescription ModelName="OmniProfFake" VendorName="OmniProf" StandardNameSpace="None"
     SchemaMajorVersion="1" SchemaMinorVersion="0" SchemaSubMinorVersion="1"
     MajorVersion="1" MinorVersion="0" SubMinorVersion="0" ToolTip="OmniProf test camera"
@@ -29,6 +29,7 @@
     <pFeature>TriggerSoftware</pFeature>
     <pFeature>ExposureTime</pFeature>
     <pFeature>Gain</pFeature>
+    <pFeature>DeviceTemperature</pFeature>
     <pFeature>LineSelector</pFeature>
     <pFeature>LineMode</pFeature>
     <pFeature>LineSource</pFeature>
@@ -309,6 +310,13 @@
     <Sign>Unsigned</Sign>
     <Endianess>BigEndian</Endianess>
   </IntReg>
+  <!-- A constant, so tests can see the temperature reach the capture report and the live view. -->
+  <Float Name="DeviceTemperature" NameSpace="Standard">
+    <Value>41.5</Value>
+    <Min>-40.0</Min>
+    <Max>125.0</Max>
+    <Unit>C</Unit>
+  </Float>
   <Enumeration Name="LineSelector" NameSpace="Standard">
     <EnumEntry Name="Line1" NameSpace="Standard"><Value>1</Value></EnumEntry>
     <EnumEntry Name="Line2" NameSpace="Standard"><Value>2</Value></EnumEntry>

@@ -423,6 +423,32 @@ CameraIdentity AravisSource::identity() {
   return id;
 }
 
+namespace {
+
+std::optional<double> read_float(ArvCamera* cam, const genicam::CameraFloat& f) {
+  genicam::ErrorSlot err;
+  if (f.available(cam, err.out()) == FALSE || err.failed()) return std::nullopt;
+  const double v = f.get(cam, err.out());
+  return err.failed() ? std::nullopt : std::optional<double>(v);
+}
+
+}  // namespace
+
+CameraState AravisSource::camera_state() const {
+  const std::lock_guard control(control_mutex_);
+  CameraState state;
+  if (!device_ || lost_.load()) return state;
+  ArvCamera* cam = device_->camera;
+  state.exposure_us = read_float(cam, genicam::kExposureTime);
+  state.gain = read_float(cam, genicam::kGain);
+  if (genicam::available(cam, "DeviceTemperature")) {
+    genicam::ErrorSlot err;
+    const double t = arv_camera_get_float(cam, "DeviceTemperature", err.out());
+    if (!err.failed()) state.temperature_c = t;
+  }
+  return state;
+}
+
 FetchResult AravisSource::handle_loss(std::chrono::milliseconds timeout) {
   const std::int64_t now = monotonic_now_ns();
   if (device_) {

@@ -37,6 +37,7 @@ struct InstrumentHealth {
   std::filesystem::path output;
   std::optional<LaserHealth> laser;
   std::optional<OdometryFeedHealth> odometry;
+  CameraState camera;  ///< FrameSource::camera_state() when the report was made
 };
 
 /// Frames per second over the capture (first to last frame); 0 below two frames.

@@ -48,6 +48,13 @@ struct SourceGap {
   std::uint64_t next_index = 0;      ///< index of the first frame after it
 };
 
+/// What a camera reports about itself besides frames; empty where it reports nothing.
+struct CameraState {
+  std::optional<double> exposure_us;    ///< as the camera has it now
+  std::optional<double> gain;           ///< in the camera's unit (usually dB)
+  std::optional<double> temperature_c;  ///< DeviceTemperature, where the camera has one
+};
+
 class FrameSource {
  public:
   virtual ~FrameSource() = default;
@@ -61,6 +68,9 @@ class FrameSource {
   /// Waits up to `timeout` for the next frame.
   virtual FetchResult next(std::chrono::milliseconds timeout) = 0;
   virtual SourceCounters counters() const = 0;
+  /// The camera's settings and condition now; may ask the device, so call it about once a
+  /// second (progress reports), not per frame. Sources without a camera report nothing.
+  virtual CameraState camera_state() const { return {}; }
   /// Human-readable description ("replay:/data/run1", "aravis:127.0.0.1").
   virtual std::string describe() const = 0;
   /// T_world_base samples the source itself has for its frames (device clock): the

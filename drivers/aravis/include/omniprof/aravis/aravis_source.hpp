@@ -49,6 +49,8 @@ class AravisSource final : public FrameSource, private FrameBufferOwner {
   FetchResult next(std::chrono::milliseconds timeout) override;
   SourceCounters counters() const override;
   std::string describe() const override;
+  /// Exposure, gain and DeviceTemperature read from the camera; empty while it is lost.
+  CameraState camera_state() const override;
 
   /// The settings as the camera accepted them (read back after writing).
   const AravisConfig& applied() const { return applied_; }
@@ -87,7 +89,7 @@ class AravisSource final : public FrameSource, private FrameBufferOwner {
   // Serialises GenICam control between the acquisition thread (trigger, start/stop,
   // reconnection) and output-line drives from any thread (a laser switched off by a
   // signal watcher); taken before mutex_.
-  std::mutex control_mutex_;
+  mutable std::mutex control_mutex_;
   std::vector<OutputLineDrive> line_drives_;  // reapplied after every reconnection
   std::atomic<bool> lost_{false};
   bool started_ = false;
