@@ -205,13 +205,15 @@ class _Job:
 def _scatter_to_all(client, shipment, attempts=5):
     """Every worker gets a copy: a worker lost mid-run must not take the only one with it.
 
-    A worker that dies while the copies go out closes its stream; the scheduler drops it
-    within moments, so the broadcast is tried again to the workers that are left.
+    A worker that dies while the copies go out closes its stream (OSError), or leaves the
+    scheduler's replication one worker short ("Sample larger than population", a
+    ValueError from distributed's replicate); the scheduler drops it within moments, so the
+    broadcast is tried again to the workers that are left.
     """
     for attempt in range(attempts):
         try:
             return client.scatter(shipment, broadcast=True, hash=False)
-        except OSError:  # distributed's CommClosedError and StreamClosedError among them
+        except (OSError, ValueError):  # OSError: distributed's CommClosedError, StreamClosedError
             if attempt == attempts - 1:
                 raise
             time.sleep(0.5 * (attempt + 1))
