@@ -3,7 +3,6 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs freetype)
 omniprof_add_library(NAME omniprof_plot EXPORT_NAME plot SOURCES
   src/cloud_view.cpp
-  src/color_map.cpp
   src/design_figures.cpp
   src/plot_canvas.cpp
   src/plot_heat_map.cpp

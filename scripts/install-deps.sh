@@ -9,7 +9,7 @@ packages=(
   clang-format clang-tidy
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   nlohmann-json3-dev libyaml-cpp-dev libfmt-dev libeigen3-dev libcli11-dev
-  libopencv-dev libopencv-contrib-dev fonts-dejavu-core libceres-dev
+  libopencv-dev libopencv-contrib-dev fonts-dejavu-core libceres-dev libproj-dev
   libglib2.0-dev libusb-1.0-0-dev libaravis-dev aravis-tools
   libboost-dev libboost-system-dev
   python3 python3-dev python3-numpy python3-pytest python3-matplotlib pybind11-dev
@@ -17,6 +17,7 @@ packages=(
   util-linux iproute2
   clang libclang-rt-14-dev
   chromium
+  python3-open3d pcl-tools
 )
 $SUDO apt-get update
 $SUDO apt-get install -y --no-install-recommends "${packages[@]}"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs the live-view tests' npm packages (tests/node/package-lock.json, exact versions)
+# Installs the Node tests' npm packages (tests/node/package-lock.json, exact versions)
 # into BUILD_DIR/node/node_modules. Usage: scripts/install-npm.sh BUILD_DIR
 # Idempotent: nothing is fetched again while the lock file is unchanged.
 # Lifecycle scripts are off: puppeteer-core never downloads a browser (Debian's chromium is used).

@@ -127,6 +127,21 @@ if(OMNIPROF_BUILD_PYTHON)
     ENVIRONMENT "OMNIPROF_PYTHONPATH=${CMAKE_BINARY_DIR}/python_bindings;OMNIPROF_BIN=$<TARGET_FILE:omniprof>")
 endif()
 
+# Clouds read by tools nobody here wrote (docs/formats.md): Open3D and PCL from Debian,
+# npm's MCAP, ROS 2 CDR, PLY and LAS readers (installed into the build tree).
+set(OMNIPROF_CLOUDS ${CMAKE_CURRENT_BINARY_DIR}/formats_clouds)
+add_test(NAME formats_clouds
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/formats/make_clouds.sh $<TARGET_FILE:omniprof> ${OMNIPROF_CLOUDS})
+set_tests_properties(formats_clouds PROPERTIES LABELS formats FIXTURES_SETUP formats_clouds)
+if(OMNIPROF_BUILD_PYTHON)
+  foreach(reader open3d pcl)
+    add_test(NAME formats_${reader}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/formats/test_${reader}.py)
+    set_tests_properties(formats_${reader} PROPERTIES LABELS "formats;python" FIXTURES_REQUIRED formats_clouds
+      ENVIRONMENT "OMNIPROF_PYTHONPATH=${CMAKE_BINARY_DIR}/python_bindings;OMNIPROF_CLOUDS=${OMNIPROF_CLOUDS}")
+  endforeach()
+endif()
 # Device drivers against simulated devices (pseudo-terminals; no network).
 add_library(omniprof_test_support STATIC support/laser_simulator.cpp)
 omniprof_program_settings(omniprof_test_support)
@@ -230,20 +245,27 @@ target_link_libraries(test_live_server PRIVATE omniprof::live Boost::headers nlo
 add_test(NAME live_server COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh $<TARGET_FILE:test_live_server>)
 set_tests_properties(live_server PROPERTIES LABELS integration TIMEOUT 300)
 
-# The live view against real clients: the Foxglove reference client (Node) and Debian's
-# headless chromium. The npm packages (tests/node/package-lock.json) are installed into the
-# build tree by a fixture; the tests run in a network namespace of their own.
+# Real clients nobody here wrote: the Foxglove reference client and Debian's headless chromium
+# against the live view, npm's MCAP, ROS 2 CDR, PLY and LAS readers against our files. The npm
+# packages (tests/node/package-lock.json) are installed into the build tree by one fixture;
+# the live tests run in a network namespace of their own.
 find_program(NODE_EXECUTABLE node)
 find_program(NPM_EXECUTABLE npm)
 if(NODE_EXECUTABLE AND NPM_EXECUTABLE)
-  add_test(NAME live_npm_install COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/install-npm.sh ${CMAKE_BINARY_DIR})
-  set_tests_properties(live_npm_install PROPERTIES FIXTURES_SETUP live_npm LABELS "node;browser" TIMEOUT 600)
+  add_test(NAME npm_install COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/install-npm.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(npm_install PROPERTIES FIXTURES_SETUP npm LABELS "node;browser;formats" TIMEOUT 600)
   foreach(case protocol page)
     add_test(NAME live_${case} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh
              sh ${CMAKE_CURRENT_SOURCE_DIR}/node/run.sh ${CMAKE_BINARY_DIR}/node live_${case}.test.mjs)
-    set_tests_properties(live_${case} PROPERTIES FIXTURES_REQUIRED live_npm TIMEOUT 300
+    set_tests_properties(live_${case} PROPERTIES FIXTURES_REQUIRED npm TIMEOUT 300
       ENVIRONMENT "OMNIPROF=$<TARGET_FILE:omniprof>;WORK=${CMAKE_CURRENT_BINARY_DIR}/live_${case}")
   endforeach()
   set_tests_properties(live_protocol PROPERTIES LABELS node)
   set_tests_properties(live_page PROPERTIES LABELS browser)
+  foreach(reader mcap las)
+    add_test(NAME formats_node_${reader}
+             COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/node/run.sh ${CMAKE_BINARY_DIR}/node formats_${reader}.test.mjs)
+    set_tests_properties(formats_node_${reader} PROPERTIES LABELS "formats;node" TIMEOUT 300
+      FIXTURES_REQUIRED "formats_clouds;npm" ENVIRONMENT "OMNIPROF_CLOUDS=${OMNIPROF_CLOUDS}")
+  endforeach()
 endif()

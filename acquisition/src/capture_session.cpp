@@ -37,10 +37,10 @@ class Processing {
  public:
   Processing(const SensorConfig& sensor, const CaptureOptions& o, std::optional<std::filesystem::path> raw)
       : options_(o), extractor_(sensor), queue_(o.queue_depth, raw ? o.spill_depth : 0), raw_path_(std::move(raw)) {
-    if (o.cloud) {
-      reconstructor_.emplace(sensor);
-      cloud_ = open_cloud_writer(*o.cloud);
+    for (const auto& path : {o.cloud, o.mcap}) {
+      if (path) clouds_.push_back(open_cloud_writer(*path, {.rays = sensor.extraction.rays, .base_sensor = sensor.mount}));
     }
+    if (!clouds_.empty()) reconstructor_.emplace(sensor);
     thread_ = std::thread([this] { run(); });
   }
   ~Processing() {
@@ -69,12 +69,12 @@ class Processing {
   std::string finish() {
     queue_.close();
     thread_.join();
-    if (cloud_ && error().empty()) {
-      try {
-        cloud_->commit();
-      } catch (const IoError& e) {
-        fail(e.what());
+    try {
+      for (auto& cloud : clouds_) {
+        if (error().empty()) cloud->commit();
       }
+    } catch (const IoError& e) {
+      fail(e.what());
     }
     return error();
   }
@@ -135,18 +135,21 @@ class Processing {
     if (options_.pose_for_frame) {
       // Asked for every extracted frame, cloud or not: the caller records each frame's match.
       world_base = options_.pose_for_frame(info);
-    } else if (!options_.odometry.empty() && (cloud_ || options_.profile_ready)) {
+    } else if (!options_.odometry.empty() && (!clouds_.empty() || options_.profile_ready)) {
       world_base = pose_at(options_.odometry, info.device_timestamp_ns);  // never extrapolated
     }
     if (options_.profile_ready) options_.profile_ready(view, profile, world_base);
     if (!world_base) {
-      if (options_.pose_for_frame || cloud_) unposed_.fetch_add(1);
+      if (options_.pose_for_frame || !clouds_.empty()) unposed_.fetch_add(1);
       return;
     }
-    if (!cloud_) return;
+    if (clouds_.empty()) return;
     points.clear();
     points_.fetch_add(reconstructor_->to_world(profile, *world_base, points).points);
-    cloud_->write(points);
+    for (auto& cloud : clouds_) {
+      cloud->begin_frame({info.index, info.device_timestamp_ns, *world_base});
+      cloud->write(points);
+    }
   }
 
   void fail(const std::string& message) {
@@ -157,7 +160,7 @@ class Processing {
   const CaptureOptions& options_;
   Extractor extractor_;
   std::optional<Reconstructor> reconstructor_;
-  std::unique_ptr<CloudWriter> cloud_;
+  std::vector<std::unique_ptr<CloudWriter>> clouds_;  // --cloud, --mcap
   FrameQueue queue_;
   std::optional<std::filesystem::path> raw_path_;
   std::atomic<std::uint64_t> profiles_{0};
@@ -181,6 +184,11 @@ void write_gaps(const std::filesystem::path& path, const std::vector<SourceGap>&
 }  // namespace
 
 CaptureStats run_capture(FrameSource& source, const CaptureOptions& o) {
+  // Wrong file names fail before the dataset folder is made.
+  if (o.cloud) cloud_format_for(*o.cloud);
+  if (o.mcap && cloud_format_for(*o.mcap) != CloudFormat::Mcap) {
+    throw ConfigError("mcap", "'" + o.mcap->string() + "': a ROS 2 recording is an .mcap file");
+  }
   const SensorConfig& sensor = source.sensor();
   DatasetWriterOptions wo;
   wo.format = o.format;
@@ -188,7 +196,7 @@ CaptureStats run_capture(FrameSource& source, const CaptureOptions& o) {
   DatasetWriter writer(o.output, sensor, wo);
   if (!o.odometry.empty()) writer.write_odometry(o.odometry);
   std::optional<Processing> processing;  // after the writer: the cloud may go into the dataset folder
-  if (o.extract || o.cloud) {
+  if (o.extract || o.cloud || o.mcap) {
     processing.emplace(sensor, o, o.format == ImageFormat::Raw ? std::optional(writer.raw_path()) : std::nullopt);
   }
 

@@ -36,6 +36,7 @@ struct CaptureArgs {
   double rate = 0;
   std::string format = "raw";
   std::string cloud;
+  std::string mcap;
   std::vector<std::string> sets;
   bool no_extract = false;
   bool overwrite = false;
@@ -123,6 +124,10 @@ InstrumentOptions instrument_options(const CaptureArgs& a) {
   if (!a.cloud.empty()) {
     if (a.no_extract) throw ConfigError("--cloud", "needs extraction (drop --no-extract)");
     co.cloud = a.cloud;
+  }
+  if (!a.mcap.empty()) {
+    if (a.no_extract) throw ConfigError("--mcap", "needs extraction (drop --no-extract)");
+    co.mcap = a.mcap;
   }
   co.max_lost_s = a.lost_timeout;
   if (!a.quiet)
@@ -241,7 +246,8 @@ void register_capture(CLI::App& app, Action& action) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--format", a->format, "Frame storage: raw (frames.raw, fastest), png, pgm or tiff")
       ->capture_default_str();
-  cmd->add_option("--cloud", a->cloud, "Also write the point cloud (.obj, .ply or .pcd)");
+  cmd->add_option("--cloud", a->cloud, "Also write the point cloud (.obj, .ply, .pcd, .las or .mcap for ROS 2)");
+  cmd->add_option("--mcap", a->mcap, "Also record for ROS 2: an .mcap of PointCloud2 profiles and TF (docs/formats.md)");
   // Repeatable options take one value per occurrence, so a SOURCE after them stays SOURCE.
   cmd->add_option("--set", a->sets, "Source option KEY=VALUE (repeatable), overriding the config file")
       ->allow_extra_args(false);

@@ -15,6 +15,9 @@ struct ProcessArgs {
   std::string dataset;
   std::vector<std::string> outputs;
   std::string sensor;
+  std::string color = "none";
+  bool organized = false;
+  std::string crs;
   double max_range_sigma = 0;
   int threads = 0;
   bool json = false;
@@ -45,6 +48,9 @@ int run(const ProcessArgs& args, bool sigma_given) {
   if (!args.sensor.empty()) options.sensor = args.sensor;
   if (sigma_given) options.reconstruction.max_range_sigma = args.max_range_sigma;
   options.threads = args.threads;
+  options.cloud.color = parse_cloud_color(args.color);
+  options.cloud.organized = args.organized;
+  options.cloud.crs = args.crs;
   if (::isatty(STDERR_FILENO) != 0) options.progress = ProgressLine();
   const ProcessSummary s = process_dataset(options);
   if (args.json) {
@@ -77,7 +83,7 @@ int run(const ProcessArgs& args, bool sigma_given) {
 
 void register_process(CLI::App& app, Action& action) {
   auto args = std::make_shared<ProcessArgs>();
-  auto* cmd = app.add_subcommand("process", "Frames of a dataset to a world-frame point cloud (.obj, .ply, .pcd)");
+  auto* cmd = app.add_subcommand("process", "Frames of a dataset to a world-frame point cloud (.obj, .ply, .pcd, .las, .mcap)");
   cmd->add_option("DATASET", args->dataset, "Dataset folder (docs/formats.md)")->required();
   cmd->add_option("--output,-o", args->outputs,
                   "Point-cloud file; the extension picks the format (repeat for several)")
@@ -85,6 +91,12 @@ void register_process(CLI::App& app, Action& action) {
       ->take_all()
       ->allow_extra_args(false);  // one file per --output, so a DATASET after it stays DATASET
   cmd->add_option("--sensor", args->sensor, "Sensor file to use instead of DATASET/sensor.json");
+  cmd->add_option("--color", args->color,
+                  "PLY colour: none, height, intensity or range_sigma (viridis over the cloud's range)")
+      ->check(CLI::IsMember({"none", "height", "intensity", "range_sigma"}))
+      ->capture_default_str();
+  cmd->add_flag("--organized", args->organized, "PCD: organised, width = rays, height = frames (NaN where no peak)");
+  cmd->add_option("--crs", args->crs, "LAS: the world frame's coordinate reference system (EPSG:25832), as WKT");
   auto* sigma = cmd->add_option("--max-range-sigma", args->max_range_sigma,
                                 "Drop points whose predicted 1-sigma range error exceeds this, metres");
   cmd->add_option("--threads", args->threads, "Worker threads (0: one per core)")->capture_default_str();

@@ -54,7 +54,7 @@ ReconstructionCounts Reconstructor::transform(const Profile& profile, const Eige
     }
     const Eigen::Vector3d world = r * Eigen::Vector3d(rho * cos_[peak.ray], rho * sin_[peak.ray], -b) + t;
     out.push_back({static_cast<float>(world.x()), static_cast<float>(world.y()), static_cast<float>(world.z()),
-                   peak.intensity, peak.ray, frame, static_cast<float>(sigma)});
+                   peak.intensity, peak.ray, frame, static_cast<float>(sigma), profile.frame.device_timestamp_ns});
     ++counts.points;
   }
   return counts;

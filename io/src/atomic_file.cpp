@@ -23,7 +23,7 @@ AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)
   name += target_.filename().string();
   name += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
   temp_ = dir / name;
-  file_ = std::fopen(temp_.c_str(), "wb");
+  file_ = std::fopen(temp_.c_str(), "w+b");  // readable too: a writer may make a pass over what it wrote
   if (file_ == nullptr) {
     throw IoError("cannot write " + target_.string() + ": " + errno_text());
   }

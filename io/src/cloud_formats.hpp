@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "omniprof/io/atomic_file.hpp"
 #include "omniprof/io/cloud_writer.hpp"
@@ -12,29 +13,40 @@
 namespace omniprof::detail {
 
 std::unique_ptr<CloudWriter> make_obj_writer(const std::filesystem::path& path);
-std::unique_ptr<CloudWriter> make_ply_writer(const std::filesystem::path& path);
-std::unique_ptr<CloudWriter> make_pcd_writer(const std::filesystem::path& path);
+std::unique_ptr<CloudWriter> make_ply_writer(const std::filesystem::path& path,
+                                             const CloudWriterOptions& options);
+std::unique_ptr<CloudWriter> make_pcd_writer(const std::filesystem::path& path,
+                                             const CloudWriterOptions& options);
+std::unique_ptr<CloudWriter> make_las_writer(const std::filesystem::path& path,
+                                             const CloudWriterOptions& options);
+std::unique_ptr<CloudWriter> make_mcap_writer(const std::filesystem::path& path,
+                                              const CloudWriterOptions& options);
 
-/// The layout of a binary format's header, which carries the point count.
-struct CloudHeader {
-  std::size_t size = 0;        ///< bytes reserved for it at the start of the file
-  const char* comment = "";    ///< its comment line (ending in '\n'), lengthened to fill `size`
-  std::string (*text)(std::uint64_t points) = nullptr;  ///< the header for a point count, unpadded
-};
-
-/// A binary cloud writer: the header is written with a count of 0 first and rewritten
-/// in place with the real count on commit(), so the points never move.
+/// A binary cloud writer whose header carries counts known only at the end: `size`
+/// bytes are reserved first and the header is written over them on commit(), so the
+/// points never move.
 class FixedHeaderWriter : public CloudWriter {
  public:
-  FixedHeaderWriter(const std::filesystem::path& path, const CloudHeader& header);
+  /// A text header is padded to `size` with spaces inserted before the end of its
+  /// line `comment` (which ends in '\n'); a binary one (`comment` empty) must fit exactly.
+  FixedHeaderWriter(const std::filesystem::path& path, std::size_t size, std::string comment);
   void commit() final;
 
  protected:
+  /// Last writes before the header (a pending row, a pass over the points).
+  virtual void finish() {}
+  /// The header for what has been written.
+  virtual std::string header() const = 0;
+  /// Packs and writes points in bounded chunks, `extra` zero bytes after each record.
+  void write_packed(std::span<const CloudPoint> points, std::size_t extra = 0);
+
   AtomicFile file_;
+  std::size_t header_size_;
 
  private:
   std::string padded_header() const;
-  CloudHeader header_;
+  std::string comment_;
+  std::vector<std::uint8_t> buffer_;
 };
 
 }  // namespace omniprof::detail

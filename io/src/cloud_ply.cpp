@@ -1,167 +1,267 @@
-// Binary little-endian PLY: the CloudPoint record as the vertex element.
+// PLY: binary little-endian, the fields of cloud_fields.hpp as the vertex element,
+// optionally coloured. The reader takes ASCII and binary PLY as PCL and Open3D write them.
 #include <fmt/format.h>
 
-#include <bit>
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <sstream>
 
+#include "cloud_fields.hpp"
 #include "cloud_formats.hpp"
 #include "omniprof/io/cloud_reader.hpp"
+#include "omniprof/io/color_map.hpp"
 #include "omniprof/core/errors.hpp"
 
 namespace omniprof {
 namespace {
 
-static_assert(std::endian::native == std::endian::little, "PLY records are written as they lie in memory");
+using detail::ScalarType;
 
 constexpr const char* kComment = "comment written by OmniProf\n";
 
-std::string ply_header(std::uint64_t count) {
-  return fmt::format("ply\n"
-                     "format binary_little_endian 1.0\n"
-                     "{}"
-                     "comment world frame, metres; range_sigma: predicted 1-sigma range error\n"
-                     "element vertex {}\n"
-                     "property float x\n"
-                     "property float y\n"
-                     "property float z\n"
-                     "property float intensity\n"
-                     "property int ray\n"
-                     "property uint frame\n"
-                     "property float range_sigma\n"
-                     "end_header\n",
-                     kComment, count);
+const char* ply_type_name(ScalarType t) {
+  switch (t) {
+    case ScalarType::I32:
+      return "int";
+    case ScalarType::F32:
+      return "float";
+    case ScalarType::F64:
+      return "double";
+    default:
+      return "uchar";
+  }
+}
+
+std::optional<ScalarType> ply_type(const std::string& t) {
+  if (t == "char" || t == "int8") return ScalarType::I8;
+  if (t == "uchar" || t == "uint8") return ScalarType::U8;
+  if (t == "short" || t == "int16") return ScalarType::I16;
+  if (t == "ushort" || t == "uint16") return ScalarType::U16;
+  if (t == "int" || t == "int32") return ScalarType::I32;
+  if (t == "uint" || t == "uint32") return ScalarType::U32;
+  if (t == "float" || t == "float32") return ScalarType::F32;
+  if (t == "double" || t == "float64") return ScalarType::F64;
+  return std::nullopt;
 }
 
 class PlyWriter final : public detail::FixedHeaderWriter {
  public:
-  explicit PlyWriter(const std::filesystem::path& path)
-      : FixedHeaderWriter(path, {.size = 384, .comment = kComment, .text = ply_header}) {}
+  PlyWriter(const std::filesystem::path& path, CloudColor color)
+      : FixedHeaderWriter(path, 512, kComment), color_(color) {}
+
   void write(std::span<const CloudPoint> points) override {
-    file_.write(points.data(), points.size_bytes());
-    points_ += points.size();
+    if (color_ != CloudColor::None) {
+      for (const CloudPoint& p : points) {
+        const float v = colored_value(p);
+        low_ = std::min(low_, v);
+        high_ = std::max(high_, v);
+      }
+    }
+    write_packed(points, color_ == CloudColor::None ? 0 : 3);
   }
+
+ private:
+  float colored_value(const CloudPoint& p) const {
+    return color_ == CloudColor::Height ? p.z : color_ == CloudColor::Intensity ? p.intensity : p.range_sigma;
+  }
+
+  std::string header() const override {
+    std::string text = fmt::format(
+        "ply\nformat binary_little_endian 1.0\n{}"
+        "comment world frame, metres; range_sigma: predicted 1-sigma range error, m; time: frame timestamp, "
+        "s\n"
+        "element vertex {}\n",
+        kComment, points_);
+    for (const auto& f : detail::written_fields())
+      text += fmt::format("property {} {}\n", ply_type_name(f.type), f.name);
+    if (color_ != CloudColor::None) text += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+    return text + "end_header\n";
+  }
+
+  // The colour scale is the cloud's own range, known only now: one pass over the
+  // records written, in bounded chunks, fills in their colour bytes.
+  void finish() override {
+    if (color_ == CloudColor::None || points_ == 0) return;
+    constexpr std::size_t kRecord = detail::kPackedPointSize + 3;
+    constexpr std::size_t kChunk = 8192;
+    std::vector<std::uint8_t> chunk(kChunk * kRecord);
+    const float span = high_ > low_ ? high_ - low_ : 1.0f;
+    const auto& field = detail::written_fields()[color_ == CloudColor::Height      ? 2
+                                                 : color_ == CloudColor::Intensity ? 3
+                                                                                   : 6];
+    std::FILE* f = file_.handle();
+    for (std::uint64_t start = 0; start < points_; start += kChunk) {
+      const std::size_t n = std::min<std::uint64_t>(kChunk, points_ - start);
+      const auto at = static_cast<long>(header_size_ + start * kRecord);
+      if (std::fseek(f, at, SEEK_SET) != 0 || std::fread(chunk.data(), kRecord, n, f) != n) {
+        throw IoError("cannot colour " + file_.target().string() + ": read-back failed");
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        std::uint8_t* rec = chunk.data() + i * kRecord;
+        const double v = detail::read_scalar(rec + field.offset, field.type, false);
+        const Rgb c = color_at(ColorMap::Viridis, (v - low_) / span);
+        rec[detail::kPackedPointSize] = c.r;
+        rec[detail::kPackedPointSize + 1] = c.g;
+        rec[detail::kPackedPointSize + 2] = c.b;
+      }
+      if (std::fseek(f, at, SEEK_SET) != 0) throw IoError("cannot colour " + file_.target().string());
+      file_.write(chunk.data(), n * kRecord);
+    }
+  }
+
+  CloudColor color_;
+  float low_ = std::numeric_limits<float>::infinity();
+  float high_ = -std::numeric_limits<float>::infinity();
 };
 
-struct Property {
+struct PlyElement {
   std::string name;
-  std::string type;
-  std::size_t offset = 0;
-  std::size_t size = 0;
+  std::uint64_t count = 0;
+  std::vector<detail::CloudField> properties;
+  std::size_t stride = 0;
+  bool has_list = false;
 };
 
-std::size_t type_size(const std::string& t) {
-  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
-  if (t == "double" || t == "float64") return 8;
-  return 0;
-}
+enum class PlyEncoding { Ascii, Little, Big };
 
-double read_scalar(const std::uint8_t* p, const std::string& t) {
-  const auto get = [p]<typename T>(T) {
-    T v;
-    std::memcpy(&v, p, sizeof v);
-    return static_cast<double>(v);
-  };
-  if (t == "char" || t == "int8") return get(std::int8_t{});
-  if (t == "uchar" || t == "uint8") return get(std::uint8_t{});
-  if (t == "short" || t == "int16") return get(std::int16_t{});
-  if (t == "ushort" || t == "uint16") return get(std::uint16_t{});
-  if (t == "int" || t == "int32") return get(std::int32_t{});
-  if (t == "uint" || t == "uint32") return get(std::uint32_t{});
-  if (t == "float" || t == "float32") return get(float{});
-  return get(double{});
-}
+struct PlyHeader {
+  PlyEncoding encoding = PlyEncoding::Ascii;
+  std::vector<PlyElement> elements;
+  std::size_t body = 0;  // offset of the data
+};
 
-// An index property (ray, frame) must be an integer its field can hold: anything else is a
-// damaged file, not a value to convert (out-of-range float-to-int conversion is undefined).
-template <typename T>
-T index_field(double value, const std::filesystem::path& path, const char* name, std::uint64_t vertex) {
-  if (!(value >= static_cast<double>(std::numeric_limits<T>::min()) &&
-        value <= static_cast<double>(std::numeric_limits<T>::max()) && value == std::floor(value))) {
-    throw FormatError(fmt::format("{}: vertex {}: {} = {} is not a valid index", path.string(), vertex, name, value));
+PlyHeader parse_ply_header(const std::string& data, const std::string& file) {
+  const auto fail = [&](const std::string& what) { return FormatError(file + ": " + what); };
+  if (data.rfind("ply", 0) != 0) throw fail("not a PLY file (no 'ply' magic)");
+  PlyHeader h;
+  std::size_t pos = 0;
+  bool format_seen = false;
+  for (int line_no = 1;; ++line_no) {
+    const auto eol = data.find('\n', pos);
+    if (eol == std::string::npos) throw fail("header has no end_header line");
+    std::string line = data.substr(pos, eol - pos);
+    pos = eol + 1;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::string word;
+    words >> word;
+    if (word == "end_header") break;
+    if (word == "format") {
+      std::string kind;
+      words >> kind;
+      if (kind == "ascii")
+        h.encoding = PlyEncoding::Ascii;
+      else if (kind == "binary_little_endian")
+        h.encoding = PlyEncoding::Little;
+      else if (kind == "binary_big_endian")
+        h.encoding = PlyEncoding::Big;
+      else
+        throw fail(fmt::format("line {}: unknown format '{}'", line_no, kind));
+      format_seen = true;
+    } else if (word == "element") {
+      PlyElement e;
+      if (!(words >> e.name >> e.count))
+        throw fail(fmt::format("line {}: bad element line '{}'", line_no, line));
+      h.elements.push_back(e);
+    } else if (word == "property") {
+      if (h.elements.empty()) throw fail(fmt::format("line {}: property before any element", line_no));
+      PlyElement& e = h.elements.back();
+      std::string type, name;
+      words >> type >> name;
+      if (type == "list") {
+        e.has_list = true;
+        continue;
+      }
+      const auto t = ply_type(type);
+      if (!t || name.empty()) throw fail(fmt::format("line {}: unsupported property '{}'", line_no, line));
+      e.properties.push_back({name, *t, e.stride});
+      e.stride += detail::scalar_size(*t);
+    }
   }
-  return static_cast<T>(value);
+  if (!format_seen) throw fail("header has no format line");
+  h.body = pos;
+  return h;
+}
+
+// Splits the ASCII body into lines, handing each line's numbers to `row`.
+template <typename Row>
+void for_ascii_rows(const std::string& data, std::size_t& pos, std::uint64_t rows, const std::string& file,
+                    Row&& row) {
+  std::vector<double> values;
+  for (std::uint64_t r = 0; r < rows; ++r) {
+    if (pos >= data.size())
+      throw FormatError(fmt::format("{}: truncated: {} rows expected, {} found", file, rows, r));
+    auto eol = data.find('\n', pos);
+    if (eol == std::string::npos) eol = data.size();
+    const char* p = data.data() + pos;
+    const char* end = data.data() + eol;
+    pos = eol + 1;
+    values.clear();
+    while (true) {
+      while (p < end && (*p == ' ' || *p == '\t' || *p == '\r')) ++p;
+      if (p == end) break;
+      double v = 0;
+      const auto [next, ec] = std::from_chars(p, end, v);
+      if (ec != std::errc()) throw FormatError(fmt::format("{}: data row {}: not a number", file, r + 1));
+      values.push_back(v);
+      p = next;
+    }
+    row(values, r);
+  }
 }
 
 }  // namespace
 
-std::unique_ptr<CloudWriter> detail::make_ply_writer(const std::filesystem::path& path) {
-  return std::make_unique<PlyWriter>(path);
+std::unique_ptr<CloudWriter> detail::make_ply_writer(const std::filesystem::path& path,
+                                                     const CloudWriterOptions& options) {
+  return std::make_unique<PlyWriter>(path, options.color);
 }
 
 std::vector<CloudPoint> read_ply(const std::filesystem::path& path) {
+  const std::string file = path.string();
   const std::string data = read_text_file(path);
-  const auto fail = [&](const std::string& what) -> void { throw FormatError(path.string() + ": " + what); };
-  const auto end = data.find("end_header\n");
-  if (data.rfind("ply\n", 0) != 0 || end == std::string::npos) fail("not a PLY file");
-  std::istringstream header(data.substr(0, end));
-  std::string line;
-  std::uint64_t count = 0;
-  bool in_vertex = false, binary = false;
-  std::size_t stride = 0;
-  std::vector<Property> props;
-  int line_no = 0;
-  while (std::getline(header, line)) {
-    ++line_no;
-    std::istringstream words(line);
-    std::string word;
-    words >> word;
-    if (word == "format") {
-      std::string kind;
-      words >> kind;
-      binary = kind == "binary_little_endian";
-    } else if (word == "element") {
-      std::string name;
-      words >> name >> count;
-      if (in_vertex || name != "vertex") fail("only a single vertex element is supported");
-      in_vertex = true;
-    } else if (word == "property") {
-      Property p;
-      words >> p.type >> p.name;
-      p.size = type_size(p.type);
-      if (p.size == 0) fail(fmt::format("line {}: unsupported property '{}'", line_no, line));
-      p.offset = stride;
-      stride += p.size;
-      props.push_back(p);
+  const PlyHeader h = parse_ply_header(data, file);
+  const auto vertex =
+      std::find_if(h.elements.begin(), h.elements.end(), [](const auto& e) { return e.name == "vertex"; });
+  if (vertex == h.elements.end()) throw FormatError(file + ": no vertex element");
+  if (vertex->has_list) throw FormatError(file + ": list properties in the vertex element are not supported");
+  const detail::PointLayout layout(vertex->properties, file, "vertex");
+  std::vector<CloudPoint> points;
+  std::size_t pos = h.body;
+  if (h.encoding == PlyEncoding::Ascii) {
+    for (auto e = h.elements.begin(); e != vertex; ++e)
+      for_ascii_rows(data, pos, e->count, file, [](auto&, auto) {});
+    points.reserve(std::min<std::uint64_t>(vertex->count, data.size() / 2));
+    for_ascii_rows(data, pos, vertex->count, file, [&](const std::vector<double>& v, std::uint64_t r) {
+      if (v.size() != vertex->properties.size()) {
+        throw FormatError(fmt::format("{}: vertex {}: {} values for {} properties", file, r, v.size(),
+                                      vertex->properties.size()));
+      }
+      points.push_back(layout.decode(v, r));
+    });
+    return points;
+  }
+  for (auto e = h.elements.begin(); e != vertex; ++e) {
+    if (e->has_list) throw FormatError(file + ": an element with list properties precedes the vertices");
+    if (e->stride > 0 && e->count > (data.size() - std::min(pos, data.size())) / e->stride) {
+      throw FormatError(fmt::format("{}: truncated: element '{}' runs past the end", file, e->name));
     }
+    pos += e->count * e->stride;
   }
-  if (!binary) fail("only binary_little_endian PLY is supported");
-  const std::size_t body = end + std::strlen("end_header\n");
-  if (stride == 0 || data.size() - body < count * stride) {
-    fail(fmt::format("truncated: {} vertices of {} bytes need {} bytes, the file holds {}", count, stride,
-                     count * stride, data.size() - body));
+  const std::size_t have = data.size() > pos ? data.size() - pos : 0;
+  if (vertex->stride == 0 || have / vertex->stride < vertex->count) {
+    throw FormatError(fmt::format("{}: truncated: {} vertices of {} bytes need {} bytes, the file holds {}",
+                                  file, vertex->count, vertex->stride, vertex->count * vertex->stride, have));
   }
-  const auto find = [&](const char* name) -> const Property* {
-    for (const auto& p : props) {
-      if (p.name == name) return &p;
-    }
-    return nullptr;
-  };
-  const Property* x = find("x");
-  const Property* y = find("y");
-  const Property* z = find("z");
-  if (x == nullptr || y == nullptr || z == nullptr) fail("vertices have no x, y, z");
-  const Property* intensity = find("intensity");
-  const Property* ray = find("ray");
-  const Property* frame = find("frame");
-  const Property* sigma = find("range_sigma");
-  std::vector<CloudPoint> points(count);
-  const auto* base = reinterpret_cast<const std::uint8_t*>(data.data()) + body;
-  for (std::uint64_t i = 0; i < count; ++i) {
-    const std::uint8_t* rec = base + i * stride;
-    auto& pt = points[i];
-    pt.x = static_cast<float>(read_scalar(rec + x->offset, x->type));
-    pt.y = static_cast<float>(read_scalar(rec + y->offset, y->type));
-    pt.z = static_cast<float>(read_scalar(rec + z->offset, z->type));
-    if (intensity) pt.intensity = static_cast<float>(read_scalar(rec + intensity->offset, intensity->type));
-    if (ray) pt.ray = index_field<std::int32_t>(read_scalar(rec + ray->offset, ray->type), path, "ray", i);
-    if (frame) pt.frame = index_field<std::uint32_t>(read_scalar(rec + frame->offset, frame->type), path, "frame", i);
-    if (sigma) pt.range_sigma = static_cast<float>(read_scalar(rec + sigma->offset, sigma->type));
-  }
+  points.resize(vertex->count);
+  const auto* base = reinterpret_cast<const std::uint8_t*>(data.data()) + pos;
+  const bool swap = h.encoding == PlyEncoding::Big;
+  for (std::uint64_t i = 0; i < vertex->count; ++i)
+    points[i] = layout.decode(base + i * vertex->stride, swap, i);
   return points;
 }
 

@@ -26,6 +26,7 @@ struct Slot {
   bool skipped = false;
   bool incomplete = false;
   std::vector<CloudPoint> points;  // capacity kept from frame to frame
+  CloudFrame frame;
   ReconstructionCounts counts;
   int rays_in_fan = 0;
   int rays_with_peak = 0;
@@ -96,7 +97,10 @@ class Pipeline {
         slot->counts = {};
         slot->skipped = false;
         slot->incomplete = info.status != FrameStatus::Ok;
-        Eigen::Isometry3d world_base = Eigen::Isometry3d::Identity();
+        Eigen::Isometry3d& world_base = slot->frame.world_base;
+        world_base = Eigen::Isometry3d::Identity();
+        slot->frame.index = info.index;
+        slot->frame.timestamp_ns = info.device_timestamp_ns;
         if (reader_.pose_flagged(k)) {
           slot->skipped = true;  // the live odometry had no synchronised pose for it
         } else if (!odometry.empty()) {
@@ -130,10 +134,13 @@ class Pipeline {
         changed_.wait(lock, [&] { return error_ || slot.ready; });
         if (error_) return;
       }
-      for (auto& writer : writers_) writer->write(slot.points);
       if (slot.skipped) {
         ++s.skipped_frames;
       } else {
+        for (auto& writer : writers_) {
+          writer->begin_frame(slot.frame);
+          writer->write(slot.points);
+        }
         ++s.processed_frames;
         s.incomplete_frames += slot.incomplete ? 1 : 0;
         s.points += slot.counts.points;
@@ -201,10 +208,13 @@ ProcessSummary process_dataset(const ProcessOptions& options) {
   DatasetReaderOptions reader_options;
   reader_options.sensor = options.sensor;
   const DatasetReader reader(options.dataset, reader_options);
+  CloudWriterOptions cloud = options.cloud;
+  cloud.rays = reader.sensor().extraction.rays;
+  cloud.base_sensor = reader.sensor().mount;
   std::vector<std::unique_ptr<CloudWriter>> writers;
   std::vector<CloudWriter*> sinks;
   for (const auto& output : options.outputs) {
-    writers.push_back(open_cloud_writer(output));
+    writers.push_back(open_cloud_writer(output, cloud));
     sinks.push_back(writers.back().get());
   }
   ProcessSummary summary = process_frames(reader, options, sinks);

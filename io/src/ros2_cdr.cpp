@@ -53,4 +53,11 @@ void CdrWriter::write_bytes(std::span<const std::uint8_t> bytes) {
   out_.insert(out_.end(), bytes.begin(), bytes.end());
 }
 
+std::span<std::uint8_t> CdrWriter::write_bytes(std::size_t n) {
+  write_sequence_length(n);
+  const std::size_t at = out_.size();
+  out_.resize(at + n);
+  return {out_.data() + at, n};
+}
+
 }  // namespace omniprof

@@ -3,7 +3,9 @@
 
 #include <array>
 #include <cstddef>
+#include <vector>
 
+#include "cloud_fields.hpp"
 #include "omniprof/io/ros2_cdr.hpp"
 
 namespace omniprof {
@@ -71,15 +73,18 @@ constexpr std::string_view kTfMessageText =
 #undef OMNIPROF_HEADER_DEPS
 #undef OMNIPROF_MSG_SEPARATOR
 
-constexpr std::array kCloudPointFields{
-    PointFieldSpec{"x", offsetof(CloudPoint, x), PointFieldType::Float32},
-    PointFieldSpec{"y", offsetof(CloudPoint, y), PointFieldType::Float32},
-    PointFieldSpec{"z", offsetof(CloudPoint, z), PointFieldType::Float32},
-    PointFieldSpec{"intensity", offsetof(CloudPoint, intensity), PointFieldType::Float32},
-    PointFieldSpec{"ray", offsetof(CloudPoint, ray), PointFieldType::Int32},
-    PointFieldSpec{"frame", offsetof(CloudPoint, frame), PointFieldType::Uint32},
-    PointFieldSpec{"range_sigma", offsetof(CloudPoint, range_sigma), PointFieldType::Float32},
-};
+PointFieldType point_field_type(detail::ScalarType type) {
+  switch (type) {
+    case detail::ScalarType::I32:
+      return PointFieldType::Int32;
+    case detail::ScalarType::U32:
+      return PointFieldType::Uint32;
+    case detail::ScalarType::F64:
+      return PointFieldType::Float64;
+    default:
+      return PointFieldType::Float32;
+  }
+}
 
 void write_header(CdrWriter& w, const Ros2Header& h) {
   // builtin_interfaces/Time: floor division, so that nanosec stays in [0, 1e9).
@@ -100,7 +105,19 @@ const Ros2MessageType kPointCloud2Type{"sensor_msgs/msg/PointCloud2", kPointClou
 const Ros2MessageType kCompressedImageType{"sensor_msgs/msg/CompressedImage", kCompressedImageText};
 const Ros2MessageType kTfMessageType{"tf2_msgs/msg/TFMessage", kTfMessageText};
 
-std::span<const PointFieldSpec> cloud_point_fields() { return kCloudPointFields; }
+std::span<const PointFieldSpec> cloud_point_fields() {
+  // The file formats' record, so that a message's data is the bytes a PLY vertex holds.
+  static const std::vector<PointFieldSpec> fields = [] {
+    std::vector<PointFieldSpec> out;
+    for (const detail::CloudField& f : detail::written_fields()) {
+      out.push_back({f.name, static_cast<std::uint32_t>(f.offset), point_field_type(f.type)});
+    }
+    return out;
+  }();
+  return fields;
+}
+
+std::uint32_t cloud_point_step() { return detail::kPackedPointSize; }
 
 void encode_point_cloud2(std::vector<std::uint8_t>& out, const Ros2Header& header,
                          std::span<const CloudPoint> points) {
@@ -108,17 +125,19 @@ void encode_point_cloud2(std::vector<std::uint8_t>& out, const Ros2Header& heade
   write_header(w, header);
   w.write_u32(1);
   w.write_u32(static_cast<std::uint32_t>(points.size()));
-  w.write_sequence_length(kCloudPointFields.size());
-  for (const PointFieldSpec& f : kCloudPointFields) {
+  const auto fields = cloud_point_fields();
+  w.write_sequence_length(fields.size());
+  for (const PointFieldSpec& f : fields) {
     w.write_string(f.name);
     w.write_u32(f.offset);
     w.write_u8(static_cast<std::uint8_t>(f.datatype));
     w.write_u32(1);
   }
   w.write_bool(false);
-  w.write_u32(sizeof(CloudPoint));
-  w.write_u32(static_cast<std::uint32_t>(points.size() * sizeof(CloudPoint)));
-  w.write_bytes(std::span(reinterpret_cast<const std::uint8_t*>(points.data()), points.size_bytes()));
+  const std::size_t bytes = points.size() * detail::kPackedPointSize;
+  w.write_u32(cloud_point_step());
+  w.write_u32(static_cast<std::uint32_t>(bytes));
+  detail::pack_points(points, w.write_bytes(bytes).data());
   w.write_bool(true);
 }
 

@@ -222,6 +222,9 @@ def _scatter_to_all(client, shipment, attempts=5):
 def _check_outputs(outputs):
     # A bad extension or an unwritable folder fails before any work (the writers' own checks).
     for output in outputs:
+        # The merge writes points, not frames with their poses, which an MCAP recording needs.
+        if os.fspath(output).lower().endswith(".mcap"):
+            raise ValueError(f"{output}: process-many does not write .mcap; use omniprof process for it")
         _omniprof.open_cloud_writer(output).discard()
 
 
@@ -264,7 +267,7 @@ def process_many(datasets, sensor=None, outputs=None, client=None, frames_per_ta
     keys of `omniprof process --json`, plus dataset and outputs).
 
     outputs: one entry per dataset, a cloud path or a list of them (.obj, .ply, .pcd, ...:
-    every format `omniprof process` writes). sensor: a sensor file for every dataset
+    every format `omniprof process` writes but .mcap). sensor: a sensor file for every dataset
     instead of each one's sensor.json. client: a distributed.Client; None starts a
     LocalCluster (one worker per core) for the call. progress: Dask's progress bar
     (default: when stdout is a terminal).

@@ -58,7 +58,7 @@ struct WriterHandle {
 }  // namespace
 
 void bind_cloud(py::module_& m) {
-  PYBIND11_NUMPY_DTYPE(CloudPoint, x, y, z, intensity, ray, frame, range_sigma);
+  PYBIND11_NUMPY_DTYPE(CloudPoint, x, y, z, intensity, ray, frame, range_sigma, time_ns);
   PYBIND11_NUMPY_DTYPE(Peak, ray, radius, intensity, width, sum, sigma, saturated, ambiguous);
   m.attr("point_dtype") = py::dtype::of<CloudPoint>();
   m.attr("peak_dtype") = py::dtype::of<Peak>();
@@ -136,7 +136,8 @@ Nothing appears under the requested name until commit() (or a clean exit of the
     w->commit();
   }, py::arg("path"), py::arg("points"), "Writes a whole cloud (.obj, .ply, .pcd) atomically.");
   m.def("read_cloud", [](const std::filesystem::path& p) { return points_array(read_cloud(p)); }, py::arg("path"),
-        "Reads an OBJ/PLY/PCD cloud into a point_dtype structured array.");
+        "Reads an OBJ, PLY or PCD cloud (ASCII or binary, as OmniProf, PCL and Open3D write them)\n"
+        "into a point_dtype structured array (time_ns: the frame's timestamp).");
 }
 
 }  // namespace omniprof::python

@@ -24,6 +24,9 @@ sim)
   "$omniprof" capture "replay:d" --output r --format pgm --json --quiet > replay.json || fail "replay failed"
   [ "$(json_get replay.json frames)" = 12 ] || fail "replayed frames"
   [ "$(ls r/frames | wc -l)" = 12 ] || fail "replayed images"
+  "$omniprof" capture "sim:board?frames=2" --output badmcap --mcap x.ply 2>err.txt && fail "--mcap x.ply accepted"
+  grep -q "mcap" err.txt || fail "error does not name mcap: $(cat err.txt)"
+  [ ! -e badmcap ] && [ ! -e x.ply ] || fail "a refused --mcap left files behind"
   "$omniprof" capture "sim:board" --output bad --mode hardware 2>err.txt && fail "hardware mode on sim accepted"
   grep -q -- "--mode" err.txt || fail "error does not name --mode: $(cat err.txt)"
   # A YAML capture config: its acquisition options reach the source, a --set overrides one.

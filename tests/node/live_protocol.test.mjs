@@ -44,7 +44,8 @@ function cloudPoints(msg) {
   for (let i = 0; i < msg.width * msg.height; i++) {
     const b = i * msg.point_step;
     pts.push({ x: dv.getFloat32(b + off.x, true), y: dv.getFloat32(b + off.y, true), z: dv.getFloat32(b + off.z, true),
-               ray: dv.getInt32(b + off.ray, true), frame: dv.getUint32(b + off.frame, true) });
+               ray: dv.getInt32(b + off.ray, true), frame: dv.getInt32(b + off.frame, true),
+               time: dv.getFloat64(b + off.time, true) });
   }
   return pts;
 }
@@ -105,6 +106,9 @@ test("omniprof serve speaks the Foxglove WebSocket protocol", { timeout: 120_000
   const pts = cloudPoints(profile);
   assert.ok(pts.length > 500, `${pts.length} points`);
   const frame = pts[0].frame;
+  // Every point carries its frame's time (seconds, float64), the header's stamp.
+  const stamp = profile.header.stamp.sec + profile.header.stamp.nanosec * 1e-9;
+  for (const p of pts) assert.ok(Math.abs(p.time - stamp) < 1e-6, `point time ${p.time} vs stamp ${stamp}`);
   const expected = extractPoints(dataset, frame);
   assert.equal(pts.length, expected.size);
   for (const p of pts) {

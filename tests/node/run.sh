@@ -1,5 +1,5 @@
 #!/bin/sh
-# Runs one live-view Node test from NODE_DIR (BUILD_DIR/node, where scripts/install-npm.sh put
+# Runs one Node test (live view, formats) from NODE_DIR (BUILD_DIR/node, where scripts/install-npm.sh put
 # node_modules): ES modules resolve packages from their own folder, so the test files are
 # copied there first. Usage: run.sh NODE_DIR TEST.mjs  (OMNIPROF and WORK in the environment)
 set -eu

@@ -59,18 +59,33 @@ TEST(Ros2Messages, NegativeStampsKeepNanosecondsInRange) {
   EXPECT_EQ(nsec, 999'999'999U);
 }
 
-TEST(Ros2Messages, PointCloud2CarriesCloudPointsAsTheyAre) {
+TEST(Ros2Messages, PointCloud2CarriesTheFilesRecord) {
   std::vector<omniprof::CloudPoint> pts(2);
   pts[1].x = 1.5F;
   pts[1].ray = 77;
+  pts[1].time_ns = 2'500'000'000;
   std::vector<std::uint8_t> out;
   omniprof::encode_point_cloud2(out, {0, "sensor"}, pts);
+  const std::uint32_t step = omniprof::cloud_point_step();
+  EXPECT_EQ(step, 36U);  // x y z intensity ray frame range_sigma (4 bytes each), time (8)
   // The data sequence ends 1 byte (is_dense) before the message end.
-  ASSERT_GT(out.size(), 2 * sizeof(omniprof::CloudPoint) + 1);
-  const std::uint8_t* data = out.data() + out.size() - 1 - 2 * sizeof(omniprof::CloudPoint);
-  EXPECT_EQ(std::memcmp(data, pts.data(), 2 * sizeof(omniprof::CloudPoint)), 0);
+  ASSERT_GT(out.size(), 2 * step + 1);
+  const std::uint8_t* second = out.data() + out.size() - 1 - step;
+  float x = 0;
+  std::int32_t ray = 0;
+  double time = 0;
+  std::memcpy(&x, second, 4);
+  std::memcpy(&ray, second + 16, 4);
+  std::memcpy(&time, second + 28, 8);
+  EXPECT_EQ(x, 1.5F);
+  EXPECT_EQ(ray, 77);
+  EXPECT_EQ(time, 2.5);
   EXPECT_EQ(out.back(), 1);  // is_dense
-  EXPECT_EQ(omniprof::cloud_point_fields().size(), 7U);
+  const auto fields = omniprof::cloud_point_fields();
+  ASSERT_EQ(fields.size(), 8U);
+  EXPECT_EQ(fields[7].name, "time");
+  EXPECT_EQ(fields[7].offset, 28U);
+  EXPECT_EQ(fields[7].datatype, omniprof::PointFieldType::Float64);
   EXPECT_NE(omniprof::kPointCloud2Type.definition.find("MSG: sensor_msgs/PointField"),
             std::string_view::npos);
   EXPECT_EQ(omniprof::kTfMessageType.name, "tf2_msgs/msg/TFMessage");

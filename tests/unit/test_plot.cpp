@@ -8,7 +8,7 @@
 #include <unistd.h>
 
 #include "omniprof/io/atomic_file.hpp"
-#include "omniprof/plot/color_map.hpp"
+#include "omniprof/io/color_map.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/plot/plot.hpp"
 #include "omniprof/io/rgb_image.hpp"

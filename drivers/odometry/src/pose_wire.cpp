@@ -103,21 +103,6 @@ std::string format_pose_line(const PoseSample& s) {
   return fmt::format("{},{},{},{},{},{},{},{}\n", s.timestamp_ns, p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z());
 }
 
-std::uint32_t crc32(std::span<const std::uint8_t> data) {
-  static const auto table = [] {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t i = 0; i < 256; ++i) {
-      std::uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1U) != 0 ? 0xEDB88320U ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  std::uint32_t crc = 0xFFFFFFFFU;
-  for (const std::uint8_t b : data) crc = table[(crc ^ b) & 0xFFU] ^ (crc >> 8);
-  return crc ^ 0xFFFFFFFFU;
-}
-
 std::array<std::uint8_t, pose_packet::kSize> encode_pose_packet(const PoseSample& s) {
   using namespace pose_packet;
   std::array<std::uint8_t, kSize> out{};

@@ -44,6 +44,9 @@ struct CaptureOptions {
   double max_duration_s = 0;              ///< 0: no limit
   bool extract = true;                    ///< live peak extraction
   std::optional<std::filesystem::path> cloud;  ///< point cloud to write (needs extraction)
+  /// ROS 2 recording (.mcap): a PointCloud2 a profile and the transforms, as `cloud` writes
+  /// an .mcap (docs/formats.md); besides `cloud`, with extraction.
+  std::optional<std::filesystem::path> mcap;
   /// T_world_base samples for the cloud and odometry.csv; empty: identity (sensor frame + mount).
   std::vector<PoseSample> odometry;
   /// Live odometry: T_world_base of a frame, or nullopt to flag it and keep it out of the

@@ -12,10 +12,10 @@
 #include "omniprof/core/extractor.hpp"
 #include "omniprof/core/frame_range.hpp"
 #include "omniprof/core/reconstruction.hpp"
+#include "omniprof/io/cloud_writer.hpp"
 
 namespace omniprof {
 
-class CloudWriter;
 class DatasetReader;
 
 struct ProcessProgress {
@@ -28,8 +28,10 @@ struct ProcessProgress {
 
 struct ProcessOptions {
   std::filesystem::path dataset;
-  /// One or more clouds (.obj, .ply, .pcd), written together from the same points.
+  /// One or more clouds (.obj, .ply, .pcd, .las, .mcap), written together from the same points.
   std::vector<std::filesystem::path> outputs;
+  /// Format options; `rays` and `base_sensor` are taken from the sensor file.
+  CloudWriterOptions cloud;
   std::optional<std::filesystem::path> sensor;  ///< instead of DATASET/sensor.json
   ExtractorOptions extraction;
   ReconstructionOptions reconstruction;

@@ -31,6 +31,9 @@ class CdrWriter {
   void write_sequence_length(std::size_t n);
   /// A uint8[] (or byte[]) sequence: the count and the bytes.
   void write_bytes(std::span<const std::uint8_t> bytes);
+  /// A uint8[] sequence of `n` bytes the caller fills in (packed records): the count is
+  /// written and the bytes appended, zeroed; valid until the next write.
+  std::span<std::uint8_t> write_bytes(std::size_t n);
 
   std::size_t size() const { return out_.size(); }
 

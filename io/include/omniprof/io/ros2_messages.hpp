@@ -25,7 +25,7 @@ extern const Ros2MessageType kCompressedImageType;
 extern const Ros2MessageType kTfMessageType;
 
 /// sensor_msgs/PointField datatypes.
-enum class PointFieldType : std::uint8_t { Int32 = 5, Uint32 = 6, Float32 = 7 };
+enum class PointFieldType : std::uint8_t { Int32 = 5, Uint32 = 6, Float32 = 7, Float64 = 8 };
 
 struct PointFieldSpec {
   std::string_view name;
@@ -33,9 +33,11 @@ struct PointFieldSpec {
   PointFieldType datatype = PointFieldType::Float32;
 };
 
-/// The CloudPoint record as PointCloud2 fields (x, y, z, intensity, ray, frame, range_sigma;
-/// point_step 28): a std::vector<CloudPoint> is the message's data as it is.
+/// The PointCloud2 fields of a point: the record of the PLY and PCD files (docs/formats.md),
+/// x y z intensity (FLOAT32), ray frame (INT32), range_sigma (FLOAT32), time (FLOAT64, the
+/// frame's timestamp in seconds); point_step cloud_point_step().
 std::span<const PointFieldSpec> cloud_point_fields();
+std::uint32_t cloud_point_step();
 
 /// One header: stamp (ns since the epoch of the data's clock) and frame id.
 struct Ros2Header {

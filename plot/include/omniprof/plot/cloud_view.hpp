@@ -8,7 +8,7 @@
 #include <span>
 #include <string>
 
-#include "omniprof/plot/color_map.hpp"
+#include "omniprof/io/color_map.hpp"
 #include "omniprof/plot/plot.hpp"
 #include "omniprof/io/rgb_image.hpp"
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "omniprof/plot/color_map.hpp"
+#include "omniprof/io/color_map.hpp"
 #include "omniprof/io/rgb_image.hpp"
 
 namespace omniprof {

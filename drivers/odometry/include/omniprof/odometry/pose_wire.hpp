@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "omniprof/core/pose.hpp"
+#include "omniprof/io/crc32.hpp"  // the packets' checksum
 
 namespace omniprof {
 
@@ -46,8 +47,6 @@ inline constexpr std::size_t kCrcSize = 4;
 inline constexpr std::size_t kSize = kHeaderSize + kPayloadSize + kCrcSize;
 }  // namespace pose_packet
 
-/// CRC-32 (IEEE 802.3, reflected, as zlib's crc32()).
-std::uint32_t crc32(std::span<const std::uint8_t> data);
 std::array<std::uint8_t, pose_packet::kSize> encode_pose_packet(const PoseSample& sample);
 /// Exactly one packet.
 PoseParseResult decode_pose_packet(std::span<const std::uint8_t> packet);

@@ -1,5 +1,5 @@
 #pragma once
-// Perceptual colour maps for figures and point-cloud views.
+// Perceptual colour maps for figures, point-cloud views (plot) and coloured PLY clouds.
 #include "omniprof/io/rgb_image.hpp"
 
 namespace omniprof {

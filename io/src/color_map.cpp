@@ -1,4 +1,4 @@
-#include "omniprof/plot/color_map.hpp"
+#include "omniprof/io/color_map.hpp"
 
 #include <array>
 #include <cmath>
