@@ -3,6 +3,7 @@
 // Private: the per-point fields OmniProf writes (one table for PLY and PCD), and the
 // mapping of any reader's field set (what PCL and Open3D write) onto CloudPoint.
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -33,6 +34,12 @@ constexpr std::size_t kPackedPointSize = 36;
 void pack_points(std::span<const CloudPoint> points, std::uint8_t* out);
 /// A packed record whose coordinates are NaN (no peak on that ray of an organised cloud).
 void pack_empty_point(std::uint8_t* out);
+
+/// False for a point with a NaN or infinite coordinate: no point (an organised cloud's
+/// empty cell, as OmniProf's PCD and Open3D's PLY and PCD hold them); readers leave it out.
+inline bool finite_xyz(const CloudPoint& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
 
 /// Which field of a file fills which CloudPoint member; x, y and z are required, the
 /// others are optional (zero when absent), fields of other names are ignored.

@@ -11,8 +11,8 @@
 
 #include "cloud_fields.hpp"
 #include "cloud_formats.hpp"
-#include "omniprof/io/cloud_reader.hpp"
 #include "omniprof/core/errors.hpp"
+#include "omniprof/io/cloud_reader.hpp"
 
 namespace omniprof {
 namespace {
@@ -204,10 +204,6 @@ PcdHeader parse_pcd_header(const std::string& data, const std::string& file) {
   return h;
 }
 
-bool finite_xyz(const CloudPoint& p) {
-  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
-}
-
 }  // namespace
 
 std::unique_ptr<CloudWriter> detail::make_pcd_writer(const std::filesystem::path& path,
@@ -231,7 +227,7 @@ std::vector<CloudPoint> read_pcd(const std::filesystem::path& path) {
     const auto* base = reinterpret_cast<const std::uint8_t*>(data.data()) + h.body;
     for (std::uint64_t i = 0; i < h.points; ++i) {
       const CloudPoint p = layout.decode(base + i * h.stride, false, i);
-      if (finite_xyz(p)) points.push_back(p);
+      if (detail::finite_xyz(p)) points.push_back(p);
     }
     return points;
   }
@@ -258,7 +254,7 @@ std::vector<CloudPoint> read_pcd(const std::filesystem::path& path) {
       }
     }
     const CloudPoint point = layout.decode(values, i);
-    if (finite_xyz(point)) points.push_back(point);
+    if (detail::finite_xyz(point)) points.push_back(point);
   }
   return points;
 }

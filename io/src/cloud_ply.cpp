@@ -12,9 +12,9 @@
 
 #include "cloud_fields.hpp"
 #include "cloud_formats.hpp"
+#include "omniprof/core/errors.hpp"
 #include "omniprof/io/cloud_reader.hpp"
 #include "omniprof/io/color_map.hpp"
-#include "omniprof/core/errors.hpp"
 
 namespace omniprof {
 namespace {
@@ -241,7 +241,8 @@ std::vector<CloudPoint> read_ply(const std::filesystem::path& path) {
         throw FormatError(fmt::format("{}: vertex {}: {} values for {} properties", file, r, v.size(),
                                       vertex->properties.size()));
       }
-      points.push_back(layout.decode(v, r));
+      const CloudPoint p = layout.decode(v, r);
+      if (detail::finite_xyz(p)) points.push_back(p);
     });
     return points;
   }
@@ -257,11 +258,13 @@ std::vector<CloudPoint> read_ply(const std::filesystem::path& path) {
     throw FormatError(fmt::format("{}: truncated: {} vertices of {} bytes need {} bytes, the file holds {}",
                                   file, vertex->count, vertex->stride, vertex->count * vertex->stride, have));
   }
-  points.resize(vertex->count);
+  points.reserve(vertex->count);
   const auto* base = reinterpret_cast<const std::uint8_t*>(data.data()) + pos;
   const bool swap = h.encoding == PlyEncoding::Big;
-  for (std::uint64_t i = 0; i < vertex->count; ++i)
-    points[i] = layout.decode(base + i * vertex->stride, swap, i);
+  for (std::uint64_t i = 0; i < vertex->count; ++i) {
+    const CloudPoint p = layout.decode(base + i * vertex->stride, swap, i);
+    if (detail::finite_xyz(p)) points.push_back(p);
+  }
   return points;
 }
 

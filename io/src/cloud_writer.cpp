@@ -5,8 +5,8 @@
 
 #include "cloud_fields.hpp"
 #include "cloud_formats.hpp"
-#include "omniprof/io/cloud_reader.hpp"
 #include "omniprof/core/errors.hpp"
+#include "omniprof/io/cloud_reader.hpp"
 
 namespace omniprof {
 

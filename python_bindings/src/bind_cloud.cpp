@@ -29,8 +29,10 @@ py::array_t<CloudPoint> points_array(const std::vector<CloudPoint>& points) {
 
 // A structured CloudPoint array, or an (N, 3) array of coordinates with the other fields zero.
 std::vector<CloudPoint> points_from(const py::array& a) {
-  // Equal, not identical: points that crossed a process boundary carry an unpickled dtype.
-  if (a.dtype().attr("__eq__")(py::dtype::of<CloudPoint>()).cast<bool>()) {
+  // The same fields, not the identical dtype: points that crossed a process boundary carry an
+  // unpickled dtype, and numpy's concatenate packs the padding before time_ns away.
+  const py::dtype point = py::dtype::of<CloudPoint>();
+  if (!a.dtype().attr("names").is_none() && a.dtype().attr("names").equal(point.attr("names"))) {
     const auto typed = py::array_t<CloudPoint, py::array::c_style | py::array::forcecast>::ensure(a);
     return {typed.data(), typed.data() + typed.size()};
   }

@@ -43,9 +43,10 @@ def test_legacy_readers_open_ply_and_pcd(clouds):
 
 
 def test_obj_opens_as_vertices(clouds):
-    mesh = o3d.io.read_triangle_mesh(str(clouds / "c.obj"))
+    # The tensor reader: the legacy o3d.io.read_triangle_mesh skips an OBJ without faces.
+    mesh = o3d.t.io.read_triangle_mesh(str(clouds / "c.obj"))
     mine = ours(clouds / "c.ply")
-    v = np.asarray(mesh.vertices)
+    v = mesh.vertex["positions"].numpy()
     assert v.shape == (len(mine), 3)
     np.testing.assert_allclose(v, np.stack([mine["x"], mine["y"], mine["z"]], 1), rtol=0, atol=1e-6)
 

@@ -13,10 +13,13 @@ def pcl(*args):
     subprocess.run(args, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
 
 
-def assert_same(a, b, fields=ALL):
+def assert_same(a, b, fields=ALL, rtol=0.0):
     assert len(a) == len(b) > 1000
     for f in fields:
-        np.testing.assert_array_equal(a[f], b[f], err_msg=f)
+        if rtol and a[f].dtype.kind in "fi" and f not in ("ray", "frame"):
+            np.testing.assert_allclose(a[f], b[f], rtol=rtol, atol=0, err_msg=f)
+        else:
+            np.testing.assert_array_equal(a[f], b[f], err_msg=f)
 
 
 def test_ply_to_pcd(clouds, tmp_path):
@@ -32,7 +35,9 @@ def test_pcd_to_ply(clouds, tmp_path):
 @pytest.mark.parametrize("mode", [0, 1])  # 0 ascii, 1 binary
 def test_pcd_ascii_and_binary(clouds, tmp_path, mode):
     pcl("pcl_convert_pcd_ascii_binary", str(clouds / "c.pcd"), str(tmp_path / "m.pcd"), str(mode))
-    assert_same(omniprof.read_cloud(tmp_path / "m.pcd"), omniprof.read_cloud(clouds / "c.pcd"))
+    # PCL's ASCII writer prints 7 significant digits; float32 needs 9 to be exact.
+    assert_same(omniprof.read_cloud(tmp_path / "m.pcd"), omniprof.read_cloud(clouds / "c.pcd"),
+                rtol=1e-6 if mode == 0 else 0.0)
 
 
 def test_compressed_pcd_is_a_clear_error(clouds, tmp_path):
