@@ -2,7 +2,7 @@
 """omniprof.distributed throughput on a LocalCluster of 1 and 2 single-threaded worker
 processes, and the cost of one task (docs/performance.md, "Distributed processing").
 
-    PYTHONPATH=build/python_bindings python3 benchmarks/bench_distributed.py [--frames 160] [--format raw]
+    PYTHONPATH=build/python_bindings /usr/bin/python3 benchmarks/bench_distributed.py [--frames 640] [--frames-per-task 64] [--format raw]
 """
 import argparse
 import os
@@ -45,9 +45,9 @@ def timed(client, dataset, out, frames_per_task, repeats):
 
 def main():
     p = argparse.ArgumentParser()
-    p.add_argument("--frames", type=int, default=160)
+    p.add_argument("--frames", type=int, default=640)
     p.add_argument("--format", default="raw")
-    p.add_argument("--frames-per-task", type=int, default=16)
+    p.add_argument("--frames-per-task", type=int, default=64)
     p.add_argument("--repeats", type=int, default=3)
     args = p.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
