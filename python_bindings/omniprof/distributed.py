@@ -2,10 +2,12 @@
 """Processing datasets on a Dask distributed cluster (docs/distributed.md).
 
 A dataset is split into frame ranges (whole frames.raw records or image files); each
-range is one Dask task running the C++ `process` pipeline with the GIL released. The
-client merges the ranges' points in frame order, as they arrive, into each dataset's
-outputs through the C++ cloud writers: the files equal `omniprof process` of the
-dataset byte for byte, and appear under their names only once complete.
+range is one Dask task running the C++ `process` pipeline with the GIL released; it
+returns its points and its frames (index, timestamp, pose, point count). The client
+merges them in frame order, as they arrive, into each dataset's outputs through the C++
+cloud writers opened with the options `process` gives them (the sensor's rays and mount),
+beginning each frame before its points: the files equal `omniprof process` of the
+dataset byte for byte in every format, and appear under their names only once complete.
 
     python3 -m omniprof.distributed DATASET... --output-dir DIR [--format ply] ...
 
@@ -31,7 +33,7 @@ from . import _omniprof
 REFINEMENT_ISSUE = "issue 16 (drift-free reconstruction)"
 DEFAULT_FRAMES_PER_TASK = 64
 
-__all__ = ["process_dataset", "process_many", "outputs_in", "RangeError", "DatasetFailed", "ProcessManyError",
+__all__ = ["process_dataset", "process_many", "outputs_in", "CloudOptions", "RangeError", "DatasetFailed", "ProcessManyError",
            "REFINEMENT_ISSUE", "DEFAULT_FRAMES_PER_TASK"]
 
 
@@ -65,6 +67,18 @@ class ProcessManyError(Exception):
         failed = [r for r in results if isinstance(r, DatasetFailed)]
         super().__init__("\n".join(str(f) for f in failed))
         self.results = results
+
+
+@dataclasses.dataclass(frozen=True)
+class CloudOptions:
+    """The writers' options of `omniprof process`: --organized (PCD), --color (PLY), --crs (LAS)."""
+    organized: bool = False
+    color: str = "none"
+    crs: str = ""
+
+    def open(self, path, sensor=None):
+        return _omniprof.open_cloud_writer(path, sensor=sensor, organized=self.organized, color=self.color,
+                                           crs=self.crs)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -128,7 +142,7 @@ def _worker_name():
 
 
 def _process_range(shipment, begin, end):
-    """The task: frames [begin, end) -> (points, summary)."""
+    """The task: frames [begin, end) -> (points, frames, summary)."""
     try:
         return _omniprof.process_frames(_reader(shipment), begin, end, shipment.max_range_sigma, threads=1)
     except _omniprof.Error as e:
@@ -153,10 +167,11 @@ def _add(total, part):
 class _Job:
     """One dataset: its ranges as futures, merged into its outputs in order."""
 
-    def __init__(self, dataset, outputs, sensor, max_range_sigma):
+    def __init__(self, dataset, outputs, sensor, max_range_sigma, cloud):
         self.dataset = os.fspath(dataset)
         self.outputs = [os.fspath(o) for o in outputs]
         self.shipment, self.frames = _shipment(dataset, sensor, max_range_sigma)
+        self.cloud = cloud
         self.futures, self.scattered = [], None
 
     def submit(self, client, frames_per_task, first_priority):
@@ -173,12 +188,14 @@ class _Job:
 
     def merge(self):
         """Writes the outputs; returns the summary or a DatasetFailed (outputs discarded)."""
-        writers = [_omniprof.open_cloud_writer(o) for o in self.outputs]
+        # The sensor the workers parse: its rays and mount go into the files as with `process`.
+        sensor = _omniprof.parse_sensor(self.shipment.sensor_text, self.shipment.sensor_source)
+        writers = [self.cloud.open(o, sensor) for o in self.outputs]
         summary, errors = None, []
         try:
             for future in self.futures:
                 try:
-                    points, part = future.result()
+                    points, frames, part = future.result()
                 except (RangeError, KilledWorker) as e:  # KilledWorker: the range killed every worker it met
                     errors.append(e)
                     continue
@@ -186,9 +203,9 @@ class _Job:
                     future.release()
                 if not errors:
                     for writer in writers:
-                        writer.write(points)
+                        writer.write_frames(points, frames)
                     summary = _add(summary, part)
-                del points
+                del points, frames
             if errors:
                 return DatasetFailed(self.dataset, errors)
             for writer in writers:
@@ -219,13 +236,10 @@ def _scatter_to_all(client, shipment, attempts=5):
             time.sleep(0.5 * (attempt + 1))
 
 
-def _check_outputs(outputs):
-    # A bad extension or an unwritable folder fails before any work (the writers' own checks).
+def _check_outputs(outputs, cloud):
+    # A bad extension, option or an unwritable folder fails before any work (the writers' own checks).
     for output in outputs:
-        # The merge writes points, not frames with their poses, which an MCAP recording needs.
-        if os.fspath(output).lower().endswith(".mcap"):
-            raise ValueError(f"{output}: process-many does not write .mcap; use omniprof process for it")
-        _omniprof.open_cloud_writer(output).discard()
+        cloud.open(output).discard()
 
 
 def _progress(jobs):
@@ -262,12 +276,13 @@ def _refine_unavailable():
 
 
 def process_many(datasets, sensor=None, outputs=None, client=None, frames_per_task=DEFAULT_FRAMES_PER_TASK,
-                 refine=False, max_range_sigma=None, progress=None):
+                 refine=False, max_range_sigma=None, progress=None, cloud=CloudOptions()):
     """Processes datasets on a Dask cluster; returns one summary dict per dataset (the
     keys of `omniprof process --json`, plus dataset and outputs).
 
-    outputs: one entry per dataset, a cloud path or a list of them (.obj, .ply, .pcd, ...:
-    every format `omniprof process` writes but .mcap). sensor: a sensor file for every dataset
+    outputs: one entry per dataset, a cloud path or a list of them (.obj, .ply, .pcd, .las,
+    .mcap: every format `omniprof process` writes). cloud: CloudOptions, the writers' options
+    of `process` (organised PCD, PLY colour, LAS CRS). sensor: a sensor file for every dataset
     instead of each one's sensor.json. client: a distributed.Client; None starts a
     LocalCluster (one worker per core) for the call. progress: Dask's progress bar
     (default: when stdout is a terminal).
@@ -283,12 +298,12 @@ def process_many(datasets, sensor=None, outputs=None, client=None, frames_per_ta
     if outputs is None or len(outputs) != len(datasets):
         raise ValueError("outputs: give one output (a path or a list of paths) for each dataset")
     outputs = [[o] if isinstance(o, (str, os.PathLike)) else list(o) for o in outputs]
-    _check_outputs([o for per in outputs for o in per])
+    _check_outputs([o for per in outputs for o in per], cloud)
     own_client = client is None
     if own_client:
         client = _local_client(None)
     try:
-        return _run(client, datasets, outputs, sensor, frames_per_task, max_range_sigma, progress)
+        return _run(client, datasets, outputs, sensor, frames_per_task, max_range_sigma, progress, cloud)
     finally:
         if own_client:
             cluster = client.cluster
@@ -296,10 +311,10 @@ def process_many(datasets, sensor=None, outputs=None, client=None, frames_per_ta
             cluster.close()
 
 
-def _run(client, datasets, outputs, sensor, frames_per_task, max_range_sigma, progress):
+def _run(client, datasets, outputs, sensor, frames_per_task, max_range_sigma, progress, cloud):
     start = time.monotonic()
     # Every dataset is opened before any work: a missing one fails the call at once.
-    jobs = [_Job(dataset, outs, sensor, max_range_sigma) for dataset, outs in zip(datasets, outputs)]
+    jobs = [_Job(dataset, outs, sensor, max_range_sigma, cloud) for dataset, outs in zip(datasets, outputs)]
     priority = 0
     for job in jobs:
         job.submit(client, frames_per_task, priority)
@@ -322,12 +337,12 @@ def _run(client, datasets, outputs, sensor, frames_per_task, max_range_sigma, pr
 
 
 def process_dataset(dataset, output, sensor=None, client=None, frames_per_task=DEFAULT_FRAMES_PER_TASK,
-                    refine=False, max_range_sigma=None, progress=None):
+                    refine=False, max_range_sigma=None, progress=None, cloud=CloudOptions()):
     """One dataset on the cluster: process_many([dataset], ...)[0]; a failure raises its
     DatasetFailed."""
     try:
         return process_many([dataset], sensor, [output], client, frames_per_task, refine, max_range_sigma,
-                            progress)[0]
+                            progress, cloud)[0]
     except ProcessManyError as e:
         raise e.results[0] from None
 
@@ -352,7 +367,12 @@ def _parser():
                     "`omniprof process` of each (docs/distributed.md).")
     p.add_argument("datasets", nargs="+", metavar="DATASET")
     p.add_argument("--output-dir", required=True, metavar="DIR")
-    p.add_argument("--format", default="ply", metavar="EXT", help="cloud format by extension (default ply)")
+    p.add_argument("--format", default="ply", metavar="EXT",
+                   help="cloud format by extension: obj, ply, pcd, las, mcap (default ply)")
+    p.add_argument("--color", default="none", choices=["none", "height", "intensity", "range_sigma"],
+                   help="PLY colour, as omniprof process --color")
+    p.add_argument("--organized", action="store_true", help="PCD: organised, as omniprof process --organized")
+    p.add_argument("--crs", default="", metavar="CRS", help="LAS: the world frame's CRS, as omniprof process --crs")
     p.add_argument("--scheduler", metavar="ADDR", help="Dask scheduler (tcp://HOST:PORT or a scheduler file)")
     p.add_argument("--workers", type=int, metavar="N", help="local cluster size without --scheduler (default: cores)")
     p.add_argument("--sensor", metavar="FILE", help="sensor file for every dataset instead of its sensor.json")
@@ -394,14 +414,15 @@ def main(argv=None):
             _refine_unavailable()
         os.makedirs(args.output_dir, exist_ok=True)
         outputs = outputs_in(args.output_dir, args.datasets, args.format)
-        _check_outputs(outputs)
+        cloud = CloudOptions(args.organized, args.color, args.crs)
+        _check_outputs(outputs, cloud)
         client = _connect(args)
     except (NotImplementedError, ValueError, OSError, _omniprof.Error) as e:
         print(f"omniprof: error: {e}", file=sys.stderr)
         return 1
     try:
         results = _run(client, args.datasets, [[o] for o in outputs], args.sensor, args.frames_per_task,
-                       args.max_range_sigma, None if not args.json else False)
+                       args.max_range_sigma, None if not args.json else False, cloud)
         failed = []
     except ProcessManyError as e:
         results = e.results

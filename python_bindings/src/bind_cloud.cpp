@@ -5,11 +5,13 @@
 #include <pybind11/stl/filesystem.h>
 
 #include "bindings.hpp"
+#include "frame_record.hpp"
 #include "numpy_util.hpp"
 #include "omniprof/io/cloud_reader.hpp"
 #include "omniprof/io/cloud_writer.hpp"
 #include "omniprof/core/profile.hpp"
 #include "omniprof/core/reconstruction.hpp"
+#include "omniprof/core/sensor_config.hpp"
 
 namespace omniprof::python {
 
@@ -48,6 +50,39 @@ std::vector<CloudPoint> points_from(const py::array& a) {
   return out;
 }
 
+std::vector<FrameRecord> frames_from(const py::array& a) {
+  const py::dtype frame = py::dtype::of<FrameRecord>();
+  if (a.dtype().attr("names").is_none() || !a.dtype().attr("names").equal(frame.attr("names")))
+    throw py::value_error("frames: a frame_dtype structured array is needed");
+  const auto typed = py::array_t<FrameRecord, py::array::c_style | py::array::forcecast>::ensure(a);
+  return {typed.data(), typed.data() + typed.size()};
+}
+
+// Each frame begun before its points, as `process` writes them: per-frame formats need it.
+void write_frames(CloudWriter& w, std::span<const CloudPoint> points, std::span<const FrameRecord> frames) {
+  std::size_t at = 0;
+  for (const FrameRecord& f : frames) {
+    w.begin_frame(cloud_frame(f));
+    w.write(points.subspan(at, f.points));
+    at += f.points;
+  }
+}
+
+// The options `process` opens its writers with: rays and mount from the sensor.
+CloudWriterOptions writer_options(const py::object& sensor, bool organized, const std::string& color,
+                                  const std::string& crs) {
+  CloudWriterOptions o;
+  if (!sensor.is_none()) {
+    const auto& config = sensor.cast<const SensorConfig&>();
+    o.rays = config.extraction.rays;
+    o.base_sensor = config.mount;
+  }
+  o.organized = organized;
+  o.color = parse_cloud_color(color);
+  o.crs = crs;
+  return o;
+}
+
 // Lets Python end a writer (commit or discard) before the object is collected.
 struct WriterHandle {
   std::unique_ptr<CloudWriter> writer;
@@ -64,6 +99,8 @@ void bind_cloud(py::module_& m) {
   PYBIND11_NUMPY_DTYPE(Peak, ray, radius, intensity, width, sum, sigma, saturated, ambiguous);
   m.attr("point_dtype") = py::dtype::of<CloudPoint>();
   m.attr("peak_dtype") = py::dtype::of<Peak>();
+  PYBIND11_NUMPY_DTYPE(FrameRecord, index, timestamp_ns, world_base, points);
+  m.attr("frame_dtype") = py::dtype::of<FrameRecord>();
 
   py::class_<Profile>(m, "Profile", R"(One frame's peaks, at most one per ray.
 
@@ -108,7 +145,7 @@ max_range_sigma (m) drops points whose predicted range uncertainty exceeds it.)"
           py::arg("profile"), py::arg("world_base") = Eigen::Matrix4d::Identity(),
           "World points through T_world_base (4 x 4) and the sensor's mount.");
 
-  py::class_<WriterHandle>(m, "CloudWriter", R"(Streaming OBJ/PLY/PCD writer chosen by extension.
+  py::class_<WriterHandle>(m, "CloudWriter", R"(Streaming OBJ/PLY/PCD/LAS/MCAP writer chosen by extension.
 
 Nothing appears under the requested name until commit() (or a clean exit of the
 `with` block); an exception in the block, or discard(), removes the temporary file.)")
@@ -118,6 +155,20 @@ Nothing appears under the requested name until commit() (or a clean exit of the
         py::gil_scoped_release release;
         w.write(pts);
       }, py::arg("points"), "Appends a point_dtype structured array or (N, 3) coordinates (m); GIL released.")
+      .def("write_frames", [](WriterHandle& h, const py::array& points, const py::array& frames) {
+        const auto pts = points_from(points);
+        const auto records = frames_from(frames);
+        std::uint64_t total = 0;
+        for (const auto& f : records) total += f.points;
+        if (total != pts.size())
+          throw py::value_error("frames hold " + std::to_string(total) + " points, points has " +
+                                std::to_string(pts.size()));
+        CloudWriter& w = h.get();
+        py::gil_scoped_release release;
+        write_frames(w, pts, records);
+      }, py::arg("points"), py::arg("frames"),
+           "Appends frames (a frame_dtype array, as process_frames returns) and their points, each frame begun "
+           "before its points as `process` does (MCAP messages, organised PCD rows); GIL released.")
       .def("commit", [](WriterHandle& h) {
         h.get().commit();
         h.writer.reset();
@@ -129,8 +180,18 @@ Nothing appears under the requested name until commit() (or a clean exit of the
         if (type.is_none() && h.writer) h.writer->commit();
         h.writer.reset();
       });
-  m.def("open_cloud_writer", [](const std::filesystem::path& p) { return WriterHandle{open_cloud_writer(p)}; },
-        py::arg("path"), "A streaming CloudWriter for path; .obj, .ply (binary) or .pcd by extension.");
+  m.def(
+      "open_cloud_writer",
+      [](const std::filesystem::path& p, const py::object& sensor, bool organized, const std::string& color,
+         const std::string& crs) {
+        return WriterHandle{open_cloud_writer(p, writer_options(sensor, organized, color, crs))};
+      },
+      py::arg("path"), py::arg("sensor") = py::none(), py::arg("organized") = false, py::arg("color") = "none",
+      py::arg("crs") = "",
+      "A streaming CloudWriter for path (.obj, .ply, .pcd, .las, .mcap by extension). sensor: a SensorConfig "
+      "whose rays (LAS scan angle, organised PCD width) and mount (MCAP /tf_static) the file takes, as `omniprof "
+      "process` does; organized (PCD), color (PLY: none, height, intensity, range_sigma), crs (LAS) as its "
+      "options.");
   m.def("write_cloud", [](const std::filesystem::path& path, const py::array& points) {
     const auto pts = points_from(points);
     auto w = open_cloud_writer(path);

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "bindings.hpp"
+#include "frame_record.hpp"
 #include "omniprof/core/cloud_point.hpp"
 #include "omniprof/io/cloud_writer.hpp"
 #include "omniprof/io/dataset_reader.hpp"
@@ -16,25 +17,30 @@
 namespace omniprof::python {
 namespace {
 
-// Collects a range's points for the caller, in the order the pipeline writes them.
+// Collects a range's points and frames for the caller, in the order the pipeline writes them.
 class VectorWriter final : public CloudWriter {
  public:
+  void begin_frame(const CloudFrame& frame) override { frames_.push_back(frame_record(frame)); }
   void write(std::span<const CloudPoint> points) override {
     points_.insert(points_.end(), points.begin(), points.end());
+    frames_.back().points += points.size();  // the pipeline begins every frame it writes
     CloudWriter::points_ += points.size();
   }
   void commit() override {}
-  std::vector<CloudPoint> take() { return std::move(points_); }
+  std::vector<CloudPoint> take_points() { return std::move(points_); }
+  std::vector<FrameRecord> take_frames() { return std::move(frames_); }
 
  private:
   std::vector<CloudPoint> points_;
+  std::vector<FrameRecord> frames_;
 };
 
-// The vector becomes the array's memory: a range's points are not copied again.
-py::array_t<CloudPoint> adopt(std::vector<CloudPoint> points) {
-  auto* owned = new std::vector<CloudPoint>(std::move(points));
-  const py::capsule free(owned, [](void* p) { delete static_cast<std::vector<CloudPoint>*>(p); });
-  return py::array_t<CloudPoint>(static_cast<py::ssize_t>(owned->size()), owned->data(), free);
+// The vector becomes the array's memory: a range's results are not copied again.
+template <typename T>
+py::array_t<T> adopt(std::vector<T> items) {
+  auto* owned = new std::vector<T>(std::move(items));
+  const py::capsule free(owned, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+  return py::array_t<T>(static_cast<py::ssize_t>(owned->size()), owned->data(), free);
 }
 
 // The keys of `omniprof process --json` (docs/cli.md).
@@ -70,11 +76,15 @@ void bind_process(py::module_& m) {
   m.def(
       "process",
       [](const std::filesystem::path& dataset, const std::vector<std::filesystem::path>& outputs,
-         std::optional<std::filesystem::path> sensor, std::optional<double> max_range_sigma, int threads) {
+         std::optional<std::filesystem::path> sensor, std::optional<double> max_range_sigma, int threads,
+         bool organized, const std::string& color, const std::string& crs) {
         ProcessOptions o = pipeline_options(max_range_sigma, threads);
         o.dataset = dataset;
         o.outputs = outputs;
         o.sensor = std::move(sensor);
+        o.cloud.organized = organized;
+        o.cloud.color = parse_cloud_color(color);
+        o.cloud.crs = crs;
         ProcessSummary s;
         {
           py::gil_scoped_release release;
@@ -83,9 +93,11 @@ void bind_process(py::module_& m) {
         return summary_dict(s);
       },
       py::arg("dataset"), py::arg("outputs"), py::arg("sensor") = py::none(),
-      py::arg("max_range_sigma") = py::none(), py::arg("threads") = 0,
-      "`omniprof process`: a dataset to clouds (.obj, .ply, .pcd by extension), committed atomically; "
-      "returns the summary of `process --json`. The GIL is released.");
+      py::arg("max_range_sigma") = py::none(), py::arg("threads") = 0, py::arg("organized") = false,
+      py::arg("color") = "none", py::arg("crs") = "",
+      "`omniprof process`: a dataset to clouds (.obj, .ply, .pcd, .las, .mcap by extension), committed "
+      "atomically, with its --organized, --color and --crs; returns the summary of `process --json`. The GIL is "
+      "released.");
   m.def(
       "process_frames",
       [](const DatasetReader& reader, std::size_t begin, std::size_t end,
@@ -99,12 +111,13 @@ void bind_process(py::module_& m) {
           py::gil_scoped_release release;
           s = process_frames(reader, o, sinks);
         }
-        return py::make_tuple(adopt(sink.take()), summary_dict(s));
+        return py::make_tuple(adopt(sink.take_points()), adopt(sink.take_frames()), summary_dict(s));
       },
       py::arg("reader"), py::arg("begin"), py::arg("end"), py::arg("max_range_sigma") = py::none(),
       py::arg("threads") = 1,
-      "Frames [begin, end) of a DatasetReader through the process pipeline -> (point_dtype array, summary): "
-      "exactly the points `process` writes for those frames, in its order. The GIL is released.");
+      "Frames [begin, end) of a DatasetReader through the process pipeline -> (point_dtype array, frame_dtype "
+      "array, summary): exactly the points `process` writes for those frames, in its order, and the frames it "
+      "begins (index, timestamp_ns, world_base, points: skipped frames have none). The GIL is released.");
   m.def(
       "split_frames",
       [](std::size_t frames, std::size_t frames_per_task) {

@@ -1,8 +1,10 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """`omniprof process-many` against a real Dask cluster on loopback: dask-scheduler and two
 dask-worker processes, started here (run in a network namespace of its own by CTest), on
-three simulated corridors. Outputs must equal `omniprof process` byte for byte, also when
-a worker is SIGKILLed halfway."""
+three simulated corridors (one with a sensor of 1000 rays, not the default 2048). Outputs
+must equal `omniprof process` byte for byte, as MCAP (per-frame poses) and LAS (the scan
+angle from the rays), also when a worker is SIGKILLed halfway."""
+import json
 import os
 import signal
 import subprocess
@@ -34,7 +36,12 @@ def datasets(tmp_path_factory):
     out = []
     for name, seed, fmt in [("alpha", 1, "raw"), ("beta", 2, "png"), ("gamma", 3, "raw")]:
         run("simulate", "corridor", "--frames", 12, "--seed", seed, "--format", fmt, "--output", root / name)
-        run("process", root / name, "--output", root / f"{name}.ply", "--threads", 2)
+        if name == "gamma":
+            sensor = json.loads((root / name / "sensor.json").read_text())
+            sensor["extraction"]["rays"] = 1000
+            (root / name / "sensor.json").write_text(json.dumps(sensor))
+        run("process", root / name, "--output", root / f"{name}.mcap", "--output", root / f"{name}.las",
+            "--threads", 2)
         out.append(root / name)
     return out
 
@@ -67,24 +74,24 @@ def cluster(tmp_path_factory):
             p.wait()
 
 
-def same_as_process(datasets, out_dir):
+def same_as_process(datasets, out_dir, ext):
     for ds in datasets:
-        assert (out_dir / f"{ds.name}.ply").read_bytes() == (ds.parent / f"{ds.name}.ply").read_bytes(), ds.name
+        assert (out_dir / f"{ds.name}.{ext}").read_bytes() == (ds.parent / f"{ds.name}.{ext}").read_bytes(), ds.name
 
 
 def test_three_datasets_equal_process(tmp_path, datasets, cluster):
     out = run("process-many", *datasets, "--output-dir", tmp_path / "out", "--scheduler", cluster["address"],
-              "--frames-per-task", 5, "--json", timeout=300)
+              "--frames-per-task", 5, "--format", "mcap", "--json", timeout=300)
     assert '"failed": 0' in out.stdout
-    same_as_process(datasets, tmp_path / "out")
-    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["alpha.ply", "beta.ply", "gamma.ply"]
+    same_as_process(datasets, tmp_path / "out", "mcap")
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["alpha.mcap", "beta.mcap", "gamma.mcap"]
 
 
 def test_a_worker_killed_halfway_changes_nothing(tmp_path, datasets, cluster):
     (cluster["work"] / "arm").touch()
     held = cluster["work"] / "held"
     job = subprocess.Popen([OMNIPROF, "process-many", *map(str, datasets), "--output-dir", str(tmp_path / "out"),
-                            "--scheduler", cluster["address"], "--frames-per-task", "2"],
+                            "--scheduler", cluster["address"], "--frames-per-task", "2", "--format", "las"],
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         wait_for(lambda: held.exists() or job.poll() is not None, "the held worker's third range")
@@ -94,4 +101,4 @@ def test_a_worker_killed_halfway_changes_nothing(tmp_path, datasets, cluster):
     finally:
         job.kill()
     assert job.returncode == 0, stderr
-    same_as_process(datasets, tmp_path / "out")
+    same_as_process(datasets, tmp_path / "out", "las")

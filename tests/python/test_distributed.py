@@ -14,9 +14,12 @@ distributed = pytest.importorskip("distributed")
 from omniprof import distributed as od  # noqa: E402
 
 
-def write_corridor(path, frames, seed, fmt):
+def write_corridor(path, frames, seed, fmt, rays=None):
     vs = omniprof.VirtualSensor("corridor", frames=frames, seed=seed)
-    with omniprof.DatasetWriter(path, vs.sensor, format=fmt) as w:
+    sensor = vs.sensor
+    if rays is not None:  # the LAS scan angle and the organised PCD width follow the sensor's rays
+        sensor.extraction.rays = rays
+    with omniprof.DatasetWriter(path, sensor, format=fmt) as w:
         for k in range(len(vs)):
             w.write_frame(vs.render(k), index=k, timestamp_ns=vs.timestamp_ns(k))
         # The odometry (at its own rate) ends short of the first and the last frame: both skipped.
@@ -29,7 +32,8 @@ def write_corridor(path, frames, seed, fmt):
 @pytest.fixture(scope="module")
 def datasets(tmp_path_factory):
     root = tmp_path_factory.mktemp("datasets")
-    return [write_corridor(root / "raw_a", 7, 1, "raw"), write_corridor(root / "png_b", 5, 2, "png")]
+    return [write_corridor(root / "raw_a", 7, 1, "raw"), write_corridor(root / "png_b", 5, 2, "png"),
+            write_corridor(root / "raw_c", 5, 3, "raw", rays=1000)]
 
 
 @pytest.fixture(scope="module")
@@ -39,8 +43,8 @@ def client():
         yield c
 
 
-def reference(dataset, out):
-    omniprof.process(dataset, [out], threads=2)
+def reference(dataset, out, cloud=od.CloudOptions()):
+    omniprof.process(dataset, [out], threads=2, organized=cloud.organized, color=cloud.color, crs=cloud.crs)
     return out.read_bytes()
 
 
@@ -61,11 +65,17 @@ def test_frame_ranges_concatenate_to_the_whole_run(tmp_path, datasets):
     whole = reference(ds, tmp_path / "whole.ply")
     reader = omniprof.DatasetReader(ds, sensor=omniprof.load_sensor(ds / "sensor.json"),
                                     odometry=omniprof.DatasetReader(ds).odometry_records)
-    parts = [omniprof.process_frames(reader, b, e)[0] for b, e in omniprof.split_frames(len(reader), 3)]
-    assert sum(omniprof.process_frames(reader, b, e)[1]["skipped_frames"]
-               for b, e in omniprof.split_frames(len(reader), 3)) == 2
-    omniprof.write_cloud(tmp_path / "parts.ply", np.concatenate(parts))
+    results = [omniprof.process_frames(reader, b, e) for b, e in omniprof.split_frames(len(reader), 3)]
+    assert sum(summary["skipped_frames"] for _, _, summary in results) == 2
+    omniprof.write_cloud(tmp_path / "parts.ply", np.concatenate([points for points, _, _ in results]))
     assert (tmp_path / "parts.ply").read_bytes() == whole
+    # The frames begun: all but the two outside the odometry span, each with its points and pose.
+    frames = np.concatenate([f for _, f, _ in results])
+    assert frames.dtype == omniprof.frame_dtype and frames["index"].tolist() == list(range(1, len(reader) - 1))
+    assert frames["points"].tolist() == [np.count_nonzero(np.concatenate([p for p, _, _ in results])["frame"] == k)
+                                         for k in frames["index"]]
+    assert frames["timestamp_ns"].tolist() == [reader.timestamp_ns(k) for k in frames["index"]]
+    assert not np.allclose(frames["world_base"][0], frames["world_base"][-1])
     with pytest.raises(omniprof.ConfigError, match="outside the dataset"):
         omniprof.process_frames(reader, 5, 9)
 
@@ -82,7 +92,7 @@ def test_odometry_records_keep_nanoseconds(tmp_path):
     assert again["timestamp_ns"].tolist() == [t]
 
 
-@pytest.mark.parametrize("ext", ["ply", "obj", "pcd"])
+@pytest.mark.parametrize("ext", ["ply", "obj", "pcd", "las", "mcap"])
 def test_process_many_equals_process(tmp_path, datasets, client, ext):
     outputs = od.outputs_in(tmp_path, datasets, ext)
     results = od.process_many(datasets, outputs=outputs, client=client, frames_per_task=2, progress=False)
@@ -98,6 +108,27 @@ def test_process_dataset_writes_several_formats(tmp_path, datasets, client):
     assert (tmp_path / "c.ply").read_bytes() == reference(ds, tmp_path / "r.ply")
     assert (tmp_path / "c.obj").read_bytes() == reference(ds, tmp_path / "r.obj")
     assert result["points"] == len(omniprof.read_cloud(tmp_path / "c.ply"))
+
+
+@pytest.mark.parametrize("ext, cloud", [("pcd", od.CloudOptions(organized=True)),
+                                        ("ply", od.CloudOptions(color="intensity")),
+                                        ("las", od.CloudOptions(crs="EPSG:25832"))])
+def test_process_many_takes_the_writer_options_of_process(tmp_path, datasets, client, ext, cloud):
+    ds = datasets[2]  # 1000 rays: the organised PCD's width
+    od.process_dataset(ds, tmp_path / f"c.{ext}", client=client, frames_per_task=2, cloud=cloud)
+    assert (tmp_path / f"c.{ext}").read_bytes() == reference(ds, tmp_path / f"r.{ext}", cloud)
+
+
+def test_write_frames_checks_the_point_count(tmp_path, datasets):
+    reader = omniprof.DatasetReader(datasets[0])
+    points, frames, _ = omniprof.process_frames(reader, 1, 3)
+    with omniprof.open_cloud_writer(tmp_path / "x.mcap", sensor=reader.sensor) as w:
+        with pytest.raises(ValueError, match="points"):
+            w.write_frames(points[:-1], frames)
+        with pytest.raises(ValueError, match="frame_dtype"):
+            w.write_frames(points, np.zeros(2))
+        w.discard()
+    assert os.listdir(tmp_path) == []
 
 
 def test_a_corrupt_frame_fails_its_dataset_alone(tmp_path, datasets, client):
