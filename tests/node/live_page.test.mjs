@@ -17,7 +17,9 @@ const MIN_POINTS = 5000;
 
 test("the live page shows the swath, the camera and the counters", { timeout: 180_000 }, async () => {
   const dataset = makeDataset();
-  const server = serve([dataset, "--listen", "127.0.0.1:8770", "--rate", "10", "--loop"]);
+  // 2 Hz: the swath passes MIN_POINTS after 4 of the 20 frames, so the checks below have the
+  // rest of the 10 s loop before --loop restarts it and clears the swath.
+  const server = serve([dataset, "--listen", "127.0.0.1:8770", "--rate", "2", "--loop"]);
   const address = await server.ready;
   const profileDir = fs.mkdtempSync(path.join(os.tmpdir(), "omniprof-chromium-"));
   const browser = await puppeteer.launch({
@@ -75,8 +77,7 @@ test("the live page shows the swath, the camera and the counters", { timeout: 18
       return n / (d.length / 4);
     }, Buffer.from(png).toString("base64"), box);
     assert.ok(fs.statSync(shot).size > 10_000);
-    // A blank canvas is 0 %; a full swath about 1 %. Under load a --loop restart may clear the
-    // cloud between the wait above and the screenshot, so anything clearly drawn passes.
+    // A blank canvas is 0 %; a swath of MIN_POINTS about 0.5-1 %.
     assert.ok(lit > 0.001, `only ${(100 * lit).toFixed(2)} % of the swath is lit in the screenshot`);
     assert.deepEqual(errors, []);
   } finally {
