@@ -59,7 +59,7 @@ void ConfigNode::fail(const std::string& message) const { throw ConfigError(key_
 
 std::string ConfigNode::describe() const {
   return scalars_ == Scalars::Text && value_->is_string() ? "'" + value_->get<std::string>() + "'"
-                                                          : value_->dump();
+                                                          : value_->dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 const json& ConfigNode::object() const {
