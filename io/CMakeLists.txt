@@ -17,6 +17,7 @@ omniprof_add_library(NAME omniprof_io EXPORT_NAME io SOURCES
   src/csv.cpp
   src/dataset_reader.cpp
   src/dataset_writer.cpp
+  src/image_decode.cpp
   src/image_file.cpp
   src/mcap_writer.cpp
   src/odometry.cpp

@@ -1,18 +1,14 @@
 #include "omniprof/io/dataset_reader.hpp"
 
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cstring>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <unordered_set>
 
 #include "config_reader.hpp"
+#include "image_decode.hpp"
 #include "csv.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/io/odometry.hpp"
@@ -38,27 +34,6 @@ bool is_image_name(const fs::path& p) {
   std::string ext = p.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   return ext == ".png" || ext == ".pgm" || ext == ".tif" || ext == ".tiff";
-}
-
-// Reads a whole file into `bytes`, reusing its capacity.
-void read_file(const fs::path& path, std::vector<unsigned char>& bytes) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw IoError("cannot open " + path.string() + ": " + std::strerror(errno));
-  struct stat st {};
-  if (::fstat(fd, &st) != 0) {
-    ::close(fd);
-    throw IoError("cannot stat " + path.string() + ": " + std::strerror(errno));
-  }
-  bytes.resize(static_cast<std::size_t>(st.st_size));
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::read(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    done += static_cast<std::size_t>(n);
-  }
-  ::close(fd);
-  bytes.resize(done);
 }
 
 SensorConfig load_dataset_sensor(const fs::path& dir, const DatasetReaderOptions& options) {
@@ -205,24 +180,11 @@ FrameView DatasetReader::read(std::size_t k, DecodeBuffer& buffer) const {
   } else {
     const fs::path& path = images_[k];
     name = path.string();
-    read_file(path, b.bytes);
-    if (b.bytes.empty()) throw FormatError(name + ": empty image file");
-    const cv::Mat encoded(1, static_cast<int>(b.bytes.size()), CV_8UC1, b.bytes.data());
-    // A fresh matrix each time: imdecode leaves a destination it could not decode
-    // into untouched, so reusing one would pass the previous frame off as this one.
-    // (glibc serves the repeated equal-sized allocation from its heap.)
-    b.image.release();
-    try {
-      b.image = cv::imdecode(encoded, cv::IMREAD_UNCHANGED);
-    } catch (const cv::Exception& e) {
-      throw FormatError(name + ": cannot decode the image: " + e.what());
-    }
-    if (b.image.empty()) throw FormatError(name + ": not a readable image (corrupt or truncated)");
-    if (b.image.channels() != 1) {
-      throw FormatError(fmt::format("{}: is not a grey image ({} channels)", name, b.image.channels()));
-    }
+    image_decode::read_file(path, b.bytes);
+    image_decode::decode_grey(name, b.bytes, b.image,
+                              image_decode::ImageSize{static_cast<std::uint32_t>(cam.width),
+                                                      static_cast<std::uint32_t>(cam.height)});
     const bool eight = b.image.depth() == CV_8U;
-    if (!eight && b.image.depth() != CV_16U) throw FormatError(name + ": pixels are neither 8 nor 16 bit");
     if (eight && recorded_depth > 8) {
       throw FormatError(fmt::format("{}: is an 8-bit image but frames.csv gives bit_depth {}", name, recorded_depth));
     }

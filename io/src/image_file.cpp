@@ -2,9 +2,9 @@
 
 #include <cstring>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <string>
 
+#include "image_decode.hpp"
 #include "omniprof/core/errors.hpp"
 
 namespace omniprof {
@@ -13,18 +13,11 @@ Frame read_image(const std::filesystem::path& path, int bit_depth_16) {
   const std::string name = path.string();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw IoError(name + ": no such image file");
+  std::vector<unsigned char> bytes;
+  image_decode::read_file(path, bytes);
   cv::Mat image;
-  try {
-    image = cv::imread(name, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    throw FormatError(name + ": cannot decode the image: " + e.what());
-  }
-  if (image.empty()) throw FormatError(name + ": not a readable image (corrupt, truncated or unknown format)");
-  if (image.channels() != 1) {
-    throw FormatError(name + ": is not a grey image (" + std::to_string(image.channels()) + " channels)");
-  }
+  image_decode::decode_grey(name, bytes, image);
   const bool eight = image.depth() == CV_8U;
-  if (!eight && image.depth() != CV_16U) throw FormatError(name + ": pixels are neither 8 nor 16 bit");
   if (!eight && (bit_depth_16 < 9 || bit_depth_16 > 16)) {
     throw ConfigError("bit_depth", "a 16-bit image holds 9 to 16 significant bits");
   }

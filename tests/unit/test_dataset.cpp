@@ -11,6 +11,7 @@
 #include "omniprof/io/dataset_reader.hpp"
 #include "omniprof/io/dataset_writer.hpp"
 #include "omniprof/core/errors.hpp"
+#include "omniprof/io/image_file.hpp"
 #include "omniprof/io/raw_frames.hpp"
 
 namespace fs = std::filesystem;
@@ -282,6 +283,38 @@ TEST(DatasetReader, ImageSizeMustMatchTheSensorFile) {
   DecodeBuffer buffer;
   EXPECT_THAT(error_of([&] { reader.read(0, buffer); }),
               ::testing::AllOf(HasSubstr("00000000.png"), HasSubstr("64 x 48"), HasSubstr("80 x 48")));
+}
+
+// The header is checked before OpenCV allocates: 60000 x 60000 at 16 bit would be 7 GB.
+TEST(DatasetReader, HeaderClaimingAHugeImageIsRefusedBeforeDecoding) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Png, 16, 1);
+  const auto file = tmp.path() / "frames/00000000.png";
+  std::fstream png(file, std::ios::in | std::ios::out | std::ios::binary);
+  png.seekp(16);
+  png.write("\x00\x00\xea\x60\x00\x00\xea\x60", 8);  // IHDR width and height 60000
+  png.close();
+  DatasetReader reader(tmp.path());
+  DecodeBuffer buffer;
+  EXPECT_THAT(error_of([&] { reader.read(0, buffer); }),
+              ::testing::AllOf(HasSubstr("00000000.png"), HasSubstr("60000 x 60000")));
+}
+
+TEST(ImageFile, TiffHeaderBeyondThePixelLimitIsAFormatErrorNamingTheFile) {
+  TempDir tmp;
+  // Classic little-endian TIFF, one directory: ImageWidth = ImageLength = 40000 (LONG).
+  std::string tiff("II*\0\x08\0\0\0\x02\0", 10);
+  const auto entry = [&](char tag) {
+    tiff += std::string{tag, '\x01', '\x04', '\0', '\x01', '\0', '\0', '\0', '\x40', '\x9c', '\0', '\0'};
+  };
+  entry('\0');
+  entry('\x01');
+  tiff += std::string(4, '\0');
+  write_text(tmp.path() / "big.tiff", tiff);
+  EXPECT_THAT(error_of([&] { (void)read_image(tmp.path() / "big.tiff"); }),
+              ::testing::AllOf(HasSubstr("big.tiff"), HasSubstr("40000 x 40000")));
+  write_text(tmp.path() / "frame.png", "GIF89a not one of ours");
+  EXPECT_THAT(error_of([&] { (void)read_image(tmp.path() / "frame.png"); }), HasSubstr("not a PGM, PNG or TIFF"));
 }
 
 TEST(DatasetReader, BitDepthMustMatchTheSensorFile) {
