@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // aravis_grab: the bare Aravis grab loop that `omniprof capture` is measured against
 // (benchmarks/capture_speed.sh). It sets the camera and stream up as AravisSource does
 // (Mono8 ROI, fixed GVSP packet size, packet socket choice, resend, automatic socket
@@ -34,13 +35,20 @@ struct Options {
 
 std::string status_name(ArvBufferStatus status) {
   switch (status) {
-    case ARV_BUFFER_STATUS_MISSING_PACKETS: return "missing_packets";
-    case ARV_BUFFER_STATUS_TIMEOUT: return "timeout";
-    case ARV_BUFFER_STATUS_SIZE_MISMATCH: return "size_mismatch";
-    case ARV_BUFFER_STATUS_FILLING: return "filling";
-    case ARV_BUFFER_STATUS_ABORTED: return "aborted";
-    case ARV_BUFFER_STATUS_WRONG_PACKET_ID: return "wrong_packet_id";
-    default: return fmt::format("status_{}", static_cast<int>(status));
+    case ARV_BUFFER_STATUS_MISSING_PACKETS:
+      return "missing_packets";
+    case ARV_BUFFER_STATUS_TIMEOUT:
+      return "timeout";
+    case ARV_BUFFER_STATUS_SIZE_MISMATCH:
+      return "size_mismatch";
+    case ARV_BUFFER_STATUS_FILLING:
+      return "filling";
+    case ARV_BUFFER_STATUS_ABORTED:
+      return "aborted";
+    case ARV_BUFFER_STATUS_WRONG_PACKET_ID:
+      return "wrong_packet_id";
+    default:
+      return fmt::format("status_{}", static_cast<int>(status));
   }
 }
 
@@ -51,8 +59,10 @@ std::string status_name(ArvBufferStatus status) {
 
 Options parse(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s ADDRESS --width W --height H --packet-size P --duration S "
-                 "[--frame-rate HZ] [--buffers N] [--packet-socket 0|1]\n", argv[0]);
+    std::fprintf(stderr,
+                 "usage: %s ADDRESS --width W --height H --packet-size P --duration S "
+                 "[--frame-rate HZ] [--buffers N] [--packet-socket 0|1]\n",
+                 argv[0]);
     std::exit(2);
   }
   Options o;
@@ -60,13 +70,20 @@ Options parse(int argc, char** argv) {
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     const char* value = argv[i + 1];
-    if (key == "--width") o.width = std::atoi(value);
-    else if (key == "--height") o.height = std::atoi(value);
-    else if (key == "--packet-size") o.packet_size = std::atoi(value);
-    else if (key == "--duration") o.duration_s = std::atof(value);
-    else if (key == "--frame-rate") o.frame_rate = std::atof(value);
-    else if (key == "--buffers") o.buffers = std::atoi(value);
-    else if (key == "--packet-socket") o.packet_socket = std::atoi(value) != 0;
+    if (key == "--width")
+      o.width = std::atoi(value);
+    else if (key == "--height")
+      o.height = std::atoi(value);
+    else if (key == "--packet-size")
+      o.packet_size = std::atoi(value);
+    else if (key == "--duration")
+      o.duration_s = std::atof(value);
+    else if (key == "--frame-rate")
+      o.frame_rate = std::atof(value);
+    else if (key == "--buffers")
+      o.buffers = std::atoi(value);
+    else if (key == "--packet-socket")
+      o.packet_socket = std::atoi(value) != 0;
     else {
       std::fprintf(stderr, "aravis_grab: unknown option %s\n", key.c_str());
       std::exit(2);
@@ -138,11 +155,14 @@ int main(int argc, char** argv) {
   arv_gv_stream_get_statistics(ARV_GV_STREAM(stream), &resent, &missing);
   const double span_s = static_cast<double>(last_ns - first_ns) * 1e-9;
   std::string by_status;
-  for (const auto& [name, n] : failures) by_status += fmt::format("{}\"{}\": {}", by_status.empty() ? "" : ", ", name, n);
-  fmt::print("{{\"completed\": {}, \"failed\": {}, \"failures\": {{{}}}, \"underruns\": {}, \"missing_packets\": {}, "
-             "\"resent_packets\": {}, \"fps\": {:.3f}, \"duration_s\": {:.3f}}}\n",
-             completed, failed, by_status, n_underruns, missing, resent,
-             completed > 1 && span_s > 0 ? static_cast<double>(completed - 1) / span_s : 0.0, o.duration_s);
+  for (const auto& [name, n] : failures)
+    by_status += fmt::format("{}\"{}\": {}", by_status.empty() ? "" : ", ", name, n);
+  fmt::print(
+      "{{\"completed\": {}, \"failed\": {}, \"failures\": {{{}}}, \"underruns\": {}, \"missing_packets\": "
+      "{}, "
+      "\"resent_packets\": {}, \"fps\": {:.3f}, \"duration_s\": {:.3f}}}\n",
+      completed, failed, by_status, n_underruns, missing, resent,
+      completed > 1 && span_s > 0 ? static_cast<double>(completed - 1) / span_s : 0.0, o.duration_s);
   g_object_unref(stream);
   g_object_unref(camera);
   for (void* m : memory) std::free(m);

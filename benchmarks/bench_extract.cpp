@@ -1,6 +1,8 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Radial peak extraction on a full camera frame (2320 x 1728 Mono8, a 270-degree line):
 // (a) one plain read pass (the memory floor), (b) the OpenCV way done well, (c) the
-// Extractor on one thread (and on a frame lit everywhere), (d) batches on a thread pool. Prints the ratios at the end.
+// Extractor on one thread (and on a frame lit everywhere), (d) batches on a thread pool. Prints the ratios at
+// the end.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -29,7 +31,8 @@ struct Scene {
     const int w = sensor.camera.width, h = sensor.camera.height;
     std::vector<std::uint8_t> ramp(static_cast<std::size_t>(w) * h);
     for (int v = 0; v < h; ++v) {
-      for (int u = 0; u < w; ++u) ramp[static_cast<std::size_t>(v) * w + u] = static_cast<std::uint8_t>((u + v) % 256);
+      for (int u = 0; u < w; ++u)
+        ramp[static_cast<std::size_t>(v) * w + u] = static_cast<std::uint8_t>((u + v) % 256);
     }
     lit = Frame(std::move(ramp), FrameView{nullptr, w, h, w, PixelFormat::Mono8, 8}, {});
     for (std::uint32_t seed = 1; seed <= 4; ++seed) {
@@ -54,7 +57,8 @@ const Scene& scene() {
 
 double mean_abs_error(const Profile& p) {
   double sum = 0;
-  for (const Peak& k : p.peaks) sum += std::abs(k.radius - scene().line.radius(2 * std::numbers::pi * k.ray / p.rays_total));
+  for (const Peak& k : p.peaks)
+    sum += std::abs(k.radius - scene().line.radius(2 * std::numbers::pi * k.ray / p.rays_total));
   return p.peaks.empty() ? 0.0 : sum / p.peaks.size();
 }
 
@@ -129,7 +133,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
       const auto it = run.counters.find("items_per_second");
-      if (it != run.counters.end() && run.run_type == Run::RT_Iteration) fps_[run.benchmark_name()] = it->second;
+      if (it != run.counters.end() && run.run_type == Run::RT_Iteration)
+        fps_[run.benchmark_name()] = it->second;
     }
   }
   void print_ratios() const {
@@ -139,13 +144,16 @@ class RatioReporter : public benchmark::ConsoleReporter {
     };
     const double ours = get("BM_Extractor");
     if (ours <= 0) return;
-    std::printf("\nframes per second: ours %.0f, OpenCV way %.0f, memory floor %.0f\n", ours, get("BM_OpenCvRemap"),
-                get("BM_MemoryFloor"));
-    if (get("BM_OpenCvRemap") > 0) std::printf("ours / OpenCV way: %.2fx faster\n", ours / get("BM_OpenCvRemap"));
-    if (get("BM_MemoryFloor") > 0) std::printf("ours / memory floor: %.2fx the time of one read pass\n", get("BM_MemoryFloor") / ours);
+    std::printf("\nframes per second: ours %.0f, OpenCV way %.0f, memory floor %.0f\n", ours,
+                get("BM_OpenCvRemap"), get("BM_MemoryFloor"));
+    if (get("BM_OpenCvRemap") > 0)
+      std::printf("ours / OpenCV way: %.2fx faster\n", ours / get("BM_OpenCvRemap"));
+    if (get("BM_MemoryFloor") > 0)
+      std::printf("ours / memory floor: %.2fx the time of one read pass\n", get("BM_MemoryFloor") / ours);
     const double t1 = get("BM_ExtractBatch/1/real_time");
     const double t2 = get("BM_ExtractBatch/2/real_time");
-    if (t1 > 0 && t2 > 0) std::printf("batch: 1 thread %.0f fps, 2 threads %.0f fps (%.2fx)\n", t1, t2, t2 / t1);
+    if (t1 > 0 && t2 > 0)
+      std::printf("batch: 1 thread %.0f fps, 2 threads %.0f fps (%.2fx)\n", t1, t2, t2 / t1);
   }
 
  private:

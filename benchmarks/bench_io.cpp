@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Recording and export throughput: the raw frame container (direct I/O where the file
 // system takes it) and the point-cloud writers. Files go to $TMPDIR (default /tmp).
 #include <benchmark/benchmark.h>
@@ -48,16 +49,27 @@ void BM_RawContainerWrite(benchmark::State& state) {
   writer.reset();
   fs::remove(path);
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * w * h);
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_RawContainerWrite)->ArgName("aligned")->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RawContainerWrite)
+    ->ArgName("aligned")
+    ->Arg(0)
+    ->Arg(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 // Batches of one frame's worth of points (2048 rays), like the process pipeline.
 void cloud_write(benchmark::State& state, const char* name) {
   std::vector<CloudPoint> batch(2048);
   for (std::size_t i = 0; i < batch.size(); ++i) {
     const auto f = static_cast<float>(i);
-    batch[i] = {1.234567f + f * 1e-3f, -2.5f + f * 1e-4f, 0.75f - f * 1e-5f, 120.0f, static_cast<std::int32_t>(i), 7,
+    batch[i] = {1.234567f + f * 1e-3f,
+                -2.5f + f * 1e-4f,
+                0.75f - f * 1e-5f,
+                120.0f,
+                static_cast<std::int32_t>(i),
+                7,
                 1e-4f};
   }
   const fs::path path = scratch(name);
@@ -67,8 +79,8 @@ void cloud_write(benchmark::State& state, const char* name) {
     writer->commit();
   }
   fs::remove(path);
-  state.counters["points_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()) * 500 * 2048,
-                                                      benchmark::Counter::kIsRate);
+  state.counters["points_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * 500 * 2048, benchmark::Counter::kIsRate);
 }
 BENCHMARK_CAPTURE(cloud_write, ply, "cloud.ply")->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(cloud_write, obj, "cloud.obj")->UseRealTime()->Unit(benchmark::kMillisecond);

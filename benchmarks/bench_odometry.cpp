@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The per-sample and per-frame costs of live odometry: decoding a stream,
 // pushing into the pose buffer, matching a frame time under the T_s rule.
 #include <benchmark/benchmark.h>
@@ -37,7 +38,8 @@ void decode(benchmark::State& state, PoseWireFormat format) {
   const PoseStreamDecoder::Sink sink = [&](const PoseSample& s) { last = s.timestamp_ns; };
   for (auto _ : state) {
     for (std::size_t pos = 0; pos < stream.size(); pos += 4096) {
-      decoder.feed(std::span<const char>(stream.data() + pos, std::min<std::size_t>(4096, stream.size() - pos)), sink);
+      decoder.feed(
+          std::span<const char>(stream.data() + pos, std::min<std::size_t>(4096, stream.size() - pos)), sink);
     }
     benchmark::DoNotOptimize(last);
   }

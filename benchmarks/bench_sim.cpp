@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Virtual-sensor rendering: full 2320 x 1728 frames of the default scenes.
 #include <benchmark/benchmark.h>
 
@@ -20,7 +21,8 @@ void render_scene(benchmark::State& state, const char* scene, int bit_depth) {
     benchmark::DoNotOptimize(sensor.render(k, buffer.data(), stride));
     k = (k + 1) % sensor.frame_count();
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 void BM_RenderCorridor(benchmark::State& state) { render_scene(state, "corridor", 8); }

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: BSD-3-Clause
 # `omniprof capture` against the bare Aravis grab loop (aravis_grab) over loopback, run
 # the same way in the same session (docs/performance.md, "Capture"):
 #

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Sanitizer flags; a library passes the link flag on to whatever links it (PUBLIC),
 # a program keeps it to itself (PRIVATE).
 function(_omniprof_sanitizer_settings target link_scope)

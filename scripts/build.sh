@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Configures and builds one build tree. Usage: scripts/build.sh [BUILD_DIR] [extra cmake args...]
 # OMNIPROF_TARGET=<target> builds only that target (and what it needs).
 set -euo pipefail

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Builds the libFuzzer targets of tests/fuzz with clang (ASan + UBSan) and runs each for a
 # bounded time on its corpus. Usage: scripts/fuzz.sh [BUILD_DIR] [SECONDS_PER_TARGET]
 # New inputs go to BUILD_DIR/fuzz-corpus (the committed corpus is only read); a crash

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Installs every Debian 12 package OmniProf needs to build, test and run.
 # Idempotent: apt-get skips what is already installed.
 set -euo pipefail

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Installs the Node tests' npm packages (tests/node/package-lock.json, exact versions)
 # into BUILD_DIR/node/node_modules. Usage: scripts/install-npm.sh BUILD_DIR
 # Idempotent: nothing is fetched again while the lock file is unchanged.

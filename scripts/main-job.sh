@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # README command (1): install dependencies, build, run the main job: the sensor design,
 # then a virtual corridor drive of 400 frames processed into corridor.obj, corridor.ply
 # and corridor.png, with the point count, the processing speed and the error against

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # README command (2): install dependencies, build, run the whole test suite.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)

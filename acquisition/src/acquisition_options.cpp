@@ -27,7 +27,8 @@ std::unique_ptr<FrameSource> open_capture_source(const std::string& uri, const s
   SourceOptions options;
   if (!config.empty()) {
     options = load_acquisition_options(config);
-    if (uri.starts_with("aravis:")) options["sensor"] = config.string();  // the sensor keys live in the same file
+    if (uri.starts_with("aravis:"))
+      options["sensor"] = config.string();  // the sensor keys live in the same file
   }
   for (const auto& [key, value] : overrides) options[key] = value;
   return open_source(uri, options);

@@ -1,7 +1,7 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/acquisition/capture_session.hpp"
 
 #include <fmt/format.h>
-
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -11,14 +11,14 @@
 #include <mutex>
 #include <thread>
 
+#include "frame_queue.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/core/extractor.hpp"
+#include "omniprof/core/reconstruction.hpp"
 #include "omniprof/io/atomic_file.hpp"
 #include "omniprof/io/cloud_writer.hpp"
 #include "omniprof/io/dataset_writer.hpp"
-#include "omniprof/core/errors.hpp"
-#include "omniprof/core/extractor.hpp"
-#include "frame_queue.hpp"
 #include "omniprof/io/raw_frames.hpp"
-#include "omniprof/core/reconstruction.hpp"
 
 namespace omniprof {
 namespace {
@@ -36,9 +36,14 @@ Clock::duration seconds(double s) {
 class Processing {
  public:
   Processing(const SensorConfig& sensor, const CaptureOptions& o, std::optional<std::filesystem::path> raw)
-      : options_(o), extractor_(sensor), queue_(o.queue_depth, raw ? o.spill_depth : 0), raw_path_(std::move(raw)) {
+      : options_(o),
+        extractor_(sensor),
+        queue_(o.queue_depth, raw ? o.spill_depth : 0),
+        raw_path_(std::move(raw)) {
     for (const auto& path : {o.cloud, o.mcap}) {
-      if (path) clouds_.push_back(open_cloud_writer(*path, {.rays = sensor.extraction.rays, .base_sensor = sensor.mount}));
+      if (path)
+        clouds_.push_back(
+            open_cloud_writer(*path, {.rays = sensor.extraction.rays, .base_sensor = sensor.mount}));
     }
     if (!clouds_.empty()) reconstructor_.emplace(sensor);
     thread_ = std::thread([this] { run(); });
@@ -57,8 +62,10 @@ class Processing {
     if (!raw_offset || queue_.spill_capacity() == 0) return queue_.push(frame);
     if (queue_.try_push(frame)) return true;
     const FrameView& v = frame.view();
-    const SpilledFrame spilled{frame.info(), {nullptr, v.width, v.height, v.width * v.bytes_per_pixel(), v.format, v.bit_depth},
-                               *raw_offset};
+    const SpilledFrame spilled{
+        frame.info(),
+        {nullptr, v.width, v.height, v.width * v.bytes_per_pixel(), v.format, v.bit_depth},
+        *raw_offset};
     if (!queue_.push(spilled)) return false;
     spilled_.fetch_add(1);
     return true;
@@ -112,7 +119,8 @@ class Processing {
           process(frame.view(), frame.info(), profile, points);
         }
       } catch (const std::exception& e) {
-        fail(fmt::format("processing frame {}: {}", spilled ? spilled->info.index : frame.info().index, e.what()));
+        fail(fmt::format("processing frame {}: {}", spilled ? spilled->info.index : frame.info().index,
+                         e.what()));
         queue_.discard();
       }
       frame.reset();
@@ -128,7 +136,8 @@ class Processing {
     if (errno == 0) ::setpriority(PRIO_PROCESS, tid, std::min(19, now + nice));
   }
 
-  void process(const FrameView& view, const FrameInfo& info, Profile& profile, std::vector<CloudPoint>& points) {
+  void process(const FrameView& view, const FrameInfo& info, Profile& profile,
+               std::vector<CloudPoint>& points) {
     extractor_.extract(view, info, profile);
     profiles_.fetch_add(1);
     std::optional<Eigen::Isometry3d> world_base = Eigen::Isometry3d::Identity();
@@ -197,7 +206,8 @@ CaptureStats run_capture(FrameSource& source, const CaptureOptions& o) {
   if (!o.odometry.empty()) writer.write_odometry(o.odometry);
   std::optional<Processing> processing;  // after the writer: the cloud may go into the dataset folder
   if (o.extract || o.cloud || o.mcap) {
-    processing.emplace(sensor, o, o.format == ImageFormat::Raw ? std::optional(writer.raw_path()) : std::nullopt);
+    processing.emplace(sensor, o,
+                       o.format == ImageFormat::Raw ? std::optional(writer.raw_path()) : std::nullopt);
   }
 
   CaptureStats s;
@@ -221,7 +231,9 @@ CaptureStats run_capture(FrameSource& source, const CaptureOptions& o) {
       break;
     }
     if (o.max_frames > 0 && s.frames >= o.max_frames) break;
-    if (o.max_duration_s > 0 && std::chrono::duration<double>(Clock::now() - began).count() >= o.max_duration_s) break;
+    if (o.max_duration_s > 0 &&
+        std::chrono::duration<double>(Clock::now() - began).count() >= o.max_duration_s)
+      break;
     if (o.progress && Clock::now() >= next_progress) {
       s.elapsed_s = elapsed();
       s.source = source.counters();
@@ -235,8 +247,10 @@ CaptureStats run_capture(FrameSource& source, const CaptureOptions& o) {
     if (r.status == FetchStatus::Lost) {
       if (!in_gap) s.gaps.push_back({monotonic_now_ns(), 0, last_index, 0});
       in_gap = true;
-      if (o.max_lost_s > 0 && static_cast<double>(monotonic_now_ns() - s.gaps.back().lost_host_ns) * 1e-9 >= o.max_lost_s) {
-        s.error = fmt::format("the source has been lost for {:.1f} s, giving up on reconnecting", o.max_lost_s);
+      if (o.max_lost_s > 0 &&
+          static_cast<double>(monotonic_now_ns() - s.gaps.back().lost_host_ns) * 1e-9 >= o.max_lost_s) {
+        s.error =
+            fmt::format("the source has been lost for {:.1f} s, giving up on reconnecting", o.max_lost_s);
         break;
       }
       continue;

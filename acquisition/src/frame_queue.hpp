@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A bounded, ordered hand-off of frames from one thread to another. Two kinds of entry:
 // frames that hold a source buffer (at most `capacity` of them), and recorded-only frames

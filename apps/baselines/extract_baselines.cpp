@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "extract_baselines.hpp"
 
 #include <algorithm>
@@ -46,8 +47,8 @@ RemapExtractor::~RemapExtractor() = default;
 namespace {
 
 template <typename P>
-void rows_to_peaks(const cv::Mat& polar, const std::vector<std::int32_t>& rays, double threshold, double r_min,
-                   int max_width, int max_value, Profile& out) {
+void rows_to_peaks(const cv::Mat& polar, const std::vector<std::int32_t>& rays, double threshold,
+                   double r_min, int max_width, int max_value, Profile& out) {
   const int half = max_width / 2;
   for (int row = 0; row < polar.rows; ++row) {
     const P* p = polar.ptr<P>(row);
@@ -85,13 +86,14 @@ void RemapExtractor::extract(const FrameView& frame, Profile& out) {
     throw ConfigError("camera", "frame size differs from the sensor's camera");
   }
   const bool mono8 = frame.format == PixelFormat::Mono8;
-  const cv::Mat image(frame.height, frame.width, mono8 ? CV_8UC1 : CV_16UC1, const_cast<std::uint8_t*>(frame.data),
-                      static_cast<std::size_t>(frame.stride));
+  const cv::Mat image(frame.height, frame.width, mono8 ? CV_8UC1 : CV_16UC1,
+                      const_cast<std::uint8_t*>(frame.data), static_cast<std::size_t>(frame.stride));
   out.peaks.clear();
   out.rays_total = s.extraction.rays;
   out.rays_in_fan = static_cast<int>(impl_->rays.size());
   if (!impl_->map1.empty()) {
-    cv::remap(image, impl_->polar, impl_->map1, impl_->map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::remap(image, impl_->polar, impl_->map1, impl_->map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+              cv::Scalar(0));
     if (mono8) {
       rows_to_peaks<std::uint8_t>(impl_->polar, impl_->rays, s.extraction.threshold, s.extraction.r_min,
                                   impl_->max_width, frame.max_value(), out);
@@ -102,7 +104,8 @@ void RemapExtractor::extract(const FrameView& frame, Profile& out) {
   }
   out.rays_with_peak = static_cast<int>(out.peaks.size());
   out.rays_without_peak = out.rays_in_fan - out.rays_with_peak;
-  out.saturated = static_cast<int>(std::count_if(out.peaks.begin(), out.peaks.end(), [](const Peak& p) { return p.saturated; }));
+  out.saturated = static_cast<int>(
+      std::count_if(out.peaks.begin(), out.peaks.end(), [](const Peak& p) { return p.saturated; }));
 }
 
 std::uint64_t read_pass(const FrameView& frame) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Yardsticks for the speed of radial extraction (docs/performance.md): the obvious
 // OpenCV way done well, and one plain read pass over the frame (the memory floor).

@@ -1,16 +1,16 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `omniprof bench extract`: peak-extraction speed on one image held in memory, next to
 // the OpenCV way and one plain read pass over the frame (docs/performance.md).
 #include <fmt/format.h>
-
 #include <time.h>
 
 #include <chrono>
 #include <opencv2/core.hpp>
 
 #include "commands.hpp"
+#include "extract_baselines.hpp"
 #include "image_input.hpp"
 #include "omniprof/core/errors.hpp"
-#include "extract_baselines.hpp"
 #include "omniprof/core/extract_batch.hpp"
 
 namespace omniprof::cli {
@@ -113,13 +113,15 @@ void register_bench(CLI::App& app, Action& action) {
       if (opts->json) {
         print_json(doc);
       } else {
-        fmt::print("{} x {}: {:.0f} fps ({:.3f} ms a frame, {:.3f} ms CPU, {} threads), {} peaks\n", view.width,
-                   view.height, doc["fps"].get<double>(), doc["ms_per_frame"].get<double>(),
+        fmt::print("{} x {}: {:.0f} fps ({:.3f} ms a frame, {:.3f} ms CPU, {} threads), {} peaks\n",
+                   view.width, view.height, doc["fps"].get<double>(), doc["ms_per_frame"].get<double>(),
                    doc["cpu_ms_per_frame"].get<double>(), opts->threads, profile.rays_with_peak);
         if (opts->baselines) {
-          fmt::print("OpenCV way {:.0f} fps (CPU time {:.2f}x ours), one read pass {:.0f} fps (ours {:.2f}x its CPU time)\n",
-                     doc["opencv_fps"].get<double>(), doc["speedup_vs_opencv"].get<double>(),
-                     doc["memory_floor_fps"].get<double>(), doc["time_vs_memory_floor"].get<double>());
+          fmt::print(
+              "OpenCV way {:.0f} fps (CPU time {:.2f}x ours), one read pass {:.0f} fps (ours {:.2f}x its CPU "
+              "time)\n",
+              doc["opencv_fps"].get<double>(), doc["speedup_vs_opencv"].get<double>(),
+              doc["memory_floor_fps"].get<double>(), doc["time_vs_memory_floor"].get<double>());
         }
       }
       return 0;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `omniprof calibrate mirror|params`: the mirror centre (from a dataset, or live
 // while the operator turns the stages) and F and b from a target of known width.
 #include <fmt/format.h>
@@ -12,11 +13,11 @@
 #include "omniprof/calibration/overlay.hpp"
 #include "omniprof/calibration/param_estimation.hpp"
 #include "omniprof/calibration/target_observations.hpp"
-#include "omniprof/io/dataset_reader.hpp"
-#include "omniprof/io/sensor_file.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/frame_source.hpp"
 #include "omniprof/core/sensor_config.hpp"
+#include "omniprof/io/dataset_reader.hpp"
+#include "omniprof/io/sensor_file.hpp"
 #include "target_options.hpp"
 
 namespace omniprof::cli {
@@ -33,14 +34,16 @@ bool same_file(const fs::path& a, const fs::path& b) {
 // The sensor file a dataset's frames were read with, and the output that must not replace it.
 fs::path input_sensor_path(const fs::path& dataset, const std::optional<fs::path>& sensor) {
   if (sensor) return *sensor;
-  return fs::exists(dataset / "sensor.yaml") && !fs::exists(dataset / "sensor.json") ? dataset / "sensor.yaml"
-                                                                                      : dataset / "sensor.json";
+  return fs::exists(dataset / "sensor.yaml") && !fs::exists(dataset / "sensor.json")
+             ? dataset / "sensor.yaml"
+             : dataset / "sensor.json";
 }
 
 void refuse_overwrite(const fs::path& output, const fs::path& input) {
   if (same_file(output, input)) {
-    throw ConfigError("output", fmt::format("{} is the input sensor file: write the calibrated sensor to a new file",
-                                            output.string()));
+    throw ConfigError("output",
+                      fmt::format("{} is the input sensor file: write the calibrated sensor to a new file",
+                                  output.string()));
   }
 }
 
@@ -77,7 +80,8 @@ int mirror_from_dataset(const MirrorOptions& o) {
       calibrator.reject(reader.info(k).index, e.what());
       continue;
     }
-    if (calibrator.add(view, reader.info(k).index).status == MirrorFitStatus::Ok && !first_used) first_used = k;
+    if (calibrator.add(view, reader.info(k).index).status == MirrorFitStatus::Ok && !first_used)
+      first_used = k;
   }
   const MirrorCalibration cal = calibrator.result();
   const SensorConfig& sensor = reader.sensor();
@@ -89,7 +93,8 @@ int mirror_from_dataset(const MirrorOptions& o) {
     out.center = cal.ellipse.center;
     save_sensor_config(out, o.output);
   }
-  for (const auto& r : cal.rejected) fmt::print(stderr, "omniprof: frame {} rejected: {}\n", r.frame, r.reason);
+  for (const auto& r : cal.rejected)
+    fmt::print(stderr, "omniprof: frame {} rejected: {}\n", r.frame, r.reason);
   if (o.json) {
     nlohmann::json j = nlohmann::json::parse(ellipse_json(cal.ellipse));
     j["eccentricity"] = cal.eccentricity;
@@ -110,11 +115,11 @@ int mirror_from_dataset(const MirrorOptions& o) {
     fmt::print("Mirror rim from {} frames ({} rejected)\n", cal.frames_used, cal.rejected.size());
     fmt::print("  centre        ({:.3f}, {:.3f}) px   spread ({:.3f}, {:.3f}) px\n", cal.ellipse.center.x(),
                cal.ellipse.center.y(), cal.center_std.x(), cal.center_std.y());
-    fmt::print("  axes          {:.3f} x {:.3f} px   spread {:.3f}, {:.3f} px\n", cal.ellipse.major, cal.ellipse.minor,
-               cal.major_std, cal.minor_std);
+    fmt::print("  axes          {:.3f} x {:.3f} px   spread {:.3f}, {:.3f} px\n", cal.ellipse.major,
+               cal.ellipse.minor, cal.major_std, cal.minor_std);
     fmt::print("  angle         {:.2f} deg\n", cal.ellipse.angle_deg);
-    fmt::print("  eccentricity  {:.4f}   spread {:.4f}  (tilt {:.2f} deg)\n", cal.eccentricity, cal.eccentricity_std,
-               advice.tilt_deg);
+    fmt::print("  eccentricity  {:.4f}   spread {:.4f}  (tilt {:.2f} deg)\n", cal.eccentricity,
+               cal.eccentricity_std, advice.tilt_deg);
     fmt::print("  fit residual  {:.3f} px RMS\n", cal.rms_residual);
     fmt::print("{}\n", advice.text);
   }
@@ -123,7 +128,8 @@ int mirror_from_dataset(const MirrorOptions& o) {
 
 int mirror_live(const MirrorOptions& o) {
   if (o.frames <= 0 && o.duration <= 0) {
-    fmt::print(stderr, "omniprof: live alignment until interrupted (Ctrl-C); --frames or --duration stop it\n");
+    fmt::print(stderr,
+               "omniprof: live alignment until interrupted (Ctrl-C); --frames or --duration stop it\n");
   }
   const auto source = open_source(o.live);
   const SensorConfig& sensor = source->sensor();
@@ -191,15 +197,19 @@ int mirror_live(const MirrorOptions& o) {
 
 void register_mirror(CLI::App* calibrate, Action& action) {
   auto o = std::make_shared<MirrorOptions>();
-  auto* cmd = calibrate->add_subcommand("mirror", "Mirror centre and rim ellipse from frames of the lit mirror");
+  auto* cmd =
+      calibrate->add_subcommand("mirror", "Mirror centre and rim ellipse from frames of the lit mirror");
   cmd->add_option("DATASET", o->dataset, "Dataset of mirror frames (docs/formats.md)");
-  cmd->add_option("--live", o->live,
-                  "Live alignment from a source URI (aravis:ID, sim:mirror, replay:DATASET): prints the offset, "
-                  "eccentricity and which way to move, several times a second");
+  cmd->add_option(
+      "--live", o->live,
+      "Live alignment from a source URI (aravis:ID, sim:mirror, replay:DATASET): prints the offset, "
+      "eccentricity and which way to move, several times a second");
   cmd->add_option("--overlay", o->overlay, "Write the frame with the fitted rim (PNG); live: refreshed");
   cmd->add_option("--output", o->output, "Write the dataset's sensor file with the new mirror.center here");
-  cmd->add_option("--threshold", o->fit.threshold, "Grey level above which a pixel is lit mirror")->capture_default_str();
-  cmd->add_option("--max-residual", o->fit.max_rms_residual, "Reject frames whose rim fits worse (RMS, pixels)")
+  cmd->add_option("--threshold", o->fit.threshold, "Grey level above which a pixel is lit mirror")
+      ->capture_default_str();
+  cmd->add_option("--max-residual", o->fit.max_rms_residual,
+                  "Reject frames whose rim fits worse (RMS, pixels)")
       ->capture_default_str();
   cmd->add_option("--frames", o->frames, "Live: stop after this many frames");
   cmd->add_option("--duration", o->duration, "Live: stop after this many seconds");
@@ -229,22 +239,26 @@ struct ParamsOptions {
 
 int params(const ParamsOptions& o) {
   if (!(o.target_length > 0)) throw ConfigError("target-length", "must be a positive length in metres");
-  const std::optional<fs::path> sensor_file = o.sensor.empty() ? std::nullopt : std::optional<fs::path>(o.sensor);
+  const std::optional<fs::path> sensor_file =
+      o.sensor.empty() ? std::nullopt : std::optional<fs::path>(o.sensor);
   refuse_overwrite(o.output, input_sensor_path(o.dataset, sensor_file));
   DatasetReaderOptions ropts;
   ropts.sensor = sensor_file;
   const DatasetReader reader(o.dataset, ropts);
   const SensorConfig& start = reader.sensor();
-  const TargetObservations obs =
-      observe_segments(reader, o.target, o.target_length, "target",
-                       "capture frames in which the laser crosses the whole target, inside the fan and the image");
-  const CalibrationReport report = calibrate_parameters(start, obs.segments, obs.frames, obs.rejected, o.estimation);
+  const TargetObservations obs = observe_segments(
+      reader, o.target, o.target_length, "target",
+      "capture frames in which the laser crosses the whole target, inside the fan and the image");
+  const CalibrationReport report =
+      calibrate_parameters(start, obs.segments, obs.frames, obs.rejected, o.estimation);
   const ParamEstimate& est = report.estimate;
   const std::vector<FrameRejection>& rejected = report.rejected;
   save_sensor_config(est.sensor, o.output);
   if (est.frames_used < 100) {
-    fmt::print(stderr, "omniprof: warning: only {} frames used; the paper uses more than 100 at many distances and "
-                       "directions\n", est.frames_used);
+    fmt::print(stderr,
+               "omniprof: warning: only {} frames used; the paper uses more than 100 at many distances and "
+               "directions\n",
+               est.frames_used);
   }
   if (o.json) {
     nlohmann::json j = nlohmann::json::parse(calibration_report_json(report));
@@ -255,8 +269,8 @@ int params(const ParamsOptions& o) {
                est.segments_used, est.frames_used, obs.frames, rejected.size(), est.range_min, est.range_max);
     fmt::print("  F  {:10.5f} mm  +- {:.5f}   (start {:.5f}, a = {:.3f} 1/m)\n", est.focal_length * 1e3,
                est.focal_length_sigma * 1e3, start.focal_length * 1e3, 0.25 / est.focal_length);
-    fmt::print("  b  {:10.3f} mm  +- {:.3f}     (start {:.3f})\n", est.baseline * 1e3, est.baseline_sigma * 1e3,
-               start.baseline * 1e3);
+    fmt::print("  b  {:10.3f} mm  +- {:.3f}     (start {:.3f})\n", est.baseline * 1e3,
+               est.baseline_sigma * 1e3, start.baseline * 1e3);
     if (o.estimation.estimate_center) {
       fmt::print("  centre ({:.3f}, {:.3f}) px  +- ({:.3f}, {:.3f})\n", est.center.x(), est.center.y(),
                  est.center_sigma.x(), est.center_sigma.y());
@@ -272,16 +286,20 @@ int params(const ParamsOptions& o) {
 
 void register_params(CLI::App* calibrate, Action& action) {
   auto o = std::make_shared<ParamsOptions>();
-  auto* cmd = calibrate->add_subcommand("params", "F and b from frames of a flat target of known width (Ceres)");
-  cmd->add_option("DATASET", o->dataset, "Dataset of target frames; its sensor.json is the start")->required();
+  auto* cmd =
+      calibrate->add_subcommand("params", "F and b from frames of a flat target of known width (Ceres)");
+  cmd->add_option("DATASET", o->dataset, "Dataset of target frames; its sensor.json is the start")
+      ->required();
   cmd->add_option("--target-length", o->target_length, "The target's width along the laser line, metres")
       ->required();
   cmd->add_option("--output", o->output, "Calibrated sensor file to write (never the input)")->required();
   cmd->add_option("--sensor", o->sensor, "Start from this sensor file instead of DATASET/sensor.json");
   cmd->add_flag("--estimate-center", o->estimation.estimate_center,
                 "Also refine the mirror centre (needs segments in many directions)");
-  cmd->add_option("--min-segments", o->estimation.min_segments, "Fewest usable segments")->capture_default_str();
-  cmd->add_option("--loss-scale", o->estimation.loss_scale, "Huber loss knee, predicted sigmas")->capture_default_str();
+  cmd->add_option("--min-segments", o->estimation.min_segments, "Fewest usable segments")
+      ->capture_default_str();
+  cmd->add_option("--loss-scale", o->estimation.loss_scale, "Huber loss knee, predicted sigmas")
+      ->capture_default_str();
   cmd->add_option("--max-iterations", o->estimation.max_iterations, "Solver iterations before giving up")
       ->capture_default_str();
   add_target_options(cmd, o->target);

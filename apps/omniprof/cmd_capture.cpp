@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `omniprof capture SOURCE --output DATASET`: the command line over the Instrument
 // (acquisition): options parsed, the parts composed, the progress and report printed.
 // docs/capture.md.
@@ -204,7 +205,8 @@ int run(const CaptureArgs& a) {
   if (const int signal = signalled.load()) instrument->request_stop(signal == SIGINT ? "SIGINT" : "SIGTERM");
   std::optional<CaptureLive> live;
   if (!a.serve.empty()) {
-    if (a.no_extract) throw ConfigError("--serve", "the live view shows extracted profiles (drop --no-extract)");
+    if (a.no_extract)
+      throw ConfigError("--serve", "the live view shows extracted profiles (drop --no-extract)");
     live.emplace(a.serve, instrument->source().sensor());
     live->attach(options.capture);
     if (!a.quiet) fmt::print(stderr, "omniprof: live view at {}\n", live->url());
@@ -246,8 +248,10 @@ void register_capture(CLI::App& app, Action& action) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--format", a->format, "Frame storage: raw (frames.raw, fastest), png, pgm or tiff")
       ->capture_default_str();
-  cmd->add_option("--cloud", a->cloud, "Also write the point cloud (.obj, .ply, .pcd, .las or .mcap for ROS 2)");
-  cmd->add_option("--mcap", a->mcap, "Also record for ROS 2: an .mcap of PointCloud2 profiles and TF (docs/formats.md)");
+  cmd->add_option("--cloud", a->cloud,
+                  "Also write the point cloud (.obj, .ply, .pcd, .las or .mcap for ROS 2)");
+  cmd->add_option("--mcap", a->mcap,
+                  "Also record for ROS 2: an .mcap of PointCloud2 profiles and TF (docs/formats.md)");
   // Repeatable options take one value per occurrence, so a SOURCE after them stays SOURCE.
   cmd->add_option("--set", a->sets, "Source option KEY=VALUE (repeatable), overriding the config file")
       ->allow_extra_args(false);
@@ -267,7 +271,8 @@ void register_capture(CLI::App& app, Action& action) {
                   "Give up (error, lasers off) when the camera stays lost this long, s; 0 = never")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  cmd->add_option("--serve", a->serve, "Live view (page and Foxglove WebSocket) on [ADDR:]PORT (docs/live.md)")
+  cmd->add_option("--serve", a->serve,
+                  "Live view (page and Foxglove WebSocket) on [ADDR:]PORT (docs/live.md)")
       ->check(listen_address_validator("--serve"));
   cmd->add_flag("--no-extract", a->no_extract, "Record only, no live extraction");
   cmd->add_flag("--overwrite", a->overwrite, "Replace the frames of an existing dataset in the folder");

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `omniprof design`: mirror curvature and baseline from specifications.
 #include <fmt/format.h>
 
@@ -60,7 +61,8 @@ nlohmann::json to_json(const Design& d) {
 
 void register_design(CLI::App& app, Action& action) {
   auto opts = std::make_shared<DesignOptions>();
-  auto* cmd = app.add_subcommand("design", "Mirror curvature and baseline from specifications (paper eqs. 11-15)");
+  auto* cmd =
+      app.add_subcommand("design", "Mirror curvature and baseline from specifications (paper eqs. 11-15)");
   auto& s = opts->spec;
   cmd->add_option("--max-range", s.max_range, "Maximum range d_MAX, metres")->capture_default_str();
   cmd->add_option("--max-error", s.max_error, "Range error allowed at the maximum range, metres")
@@ -68,7 +70,8 @@ void register_design(CLI::App& app, Action& action) {
   cmd->add_option("--width", s.width, "Camera width, pixels")->capture_default_str();
   cmd->add_option("--height", s.height, "Camera height, pixels")->capture_default_str();
   cmd->add_option("--pixel-size", s.pixel_size, "Pixel size, metres")->capture_default_str();
-  cmd->add_option("--magnification", s.magnification, "Telecentric lens magnification M")->capture_default_str();
+  cmd->add_option("--magnification", s.magnification, "Telecentric lens magnification M")
+      ->capture_default_str();
   cmd->add_option("--rays", s.rays, "Radial directions per frame")->capture_default_str();
   cmd->add_option("--fan", s.fan_deg, "Laser fan, degrees")->capture_default_str();
   auto* rate = cmd->add_option("--frame-rate", opts->frame_rate, "Camera frame rate, frames per second");

@@ -1,11 +1,12 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `omniprof evaluate`: a point cloud against the truth of a simulated dataset.
 #include <fmt/format.h>
 
 #include <filesystem>
 
 #include "commands.hpp"
-#include "omniprof/sim/cloud_error.hpp"
 #include "omniprof/io/cloud_reader.hpp"
+#include "omniprof/sim/cloud_error.hpp"
 
 namespace omniprof::cli {
 namespace {
@@ -48,8 +49,10 @@ int run(const EvaluateArgs& args) {
 
 void register_evaluate(CLI::App& app, Action& action) {
   auto args = std::make_shared<EvaluateArgs>();
-  auto* cmd = app.add_subcommand("evaluate", "A point cloud's error against a simulated dataset's truth.json");
-  cmd->add_option("CLOUD", args->cloud, "Point cloud (.ply keeps the frame of each point; .obj, .pcd)")->required();
+  auto* cmd =
+      app.add_subcommand("evaluate", "A point cloud's error against a simulated dataset's truth.json");
+  cmd->add_option("CLOUD", args->cloud, "Point cloud (.ply keeps the frame of each point; .obj, .pcd)")
+      ->required();
   cmd->add_option("--truth", args->truth, "truth.json, or the simulated dataset holding it")->required();
   cmd->add_flag("--json", args->json, "Print one JSON object on stdout");
   cmd->callback([&action, args] { action = [args] { return run(*args); }; });

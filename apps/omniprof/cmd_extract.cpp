@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `omniprof extract`: one frame's laser peaks to CSV, optionally drawn on the frame.
 #include <fmt/format.h>
 
@@ -7,10 +8,10 @@
 
 #include "commands.hpp"
 #include "image_input.hpp"
-#include "omniprof/io/atomic_file.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/extractor.hpp"
 #include "omniprof/core/sensor_model.hpp"
+#include "omniprof/io/atomic_file.hpp"
 
 namespace omniprof::cli {
 namespace {
@@ -29,18 +30,19 @@ struct ExtractCliOptions {
 std::string to_csv(const Profile& p) {
   std::string text = "ray,radius,intensity,width,sum,sigma,saturated,ambiguous\n";
   for (const Peak& k : p.peaks) {
-    text += fmt::format("{},{:.4f},{:.2f},{:.2f},{:.1f},{:.5f},{},{}\n", k.ray, k.radius, k.intensity, k.width, k.sum,
-                        k.sigma, k.saturated ? 1 : 0, k.ambiguous ? 1 : 0);
+    text += fmt::format("{},{:.4f},{:.2f},{:.2f},{:.1f},{:.5f},{},{}\n", k.ray, k.radius, k.intensity,
+                        k.width, k.sum, k.sigma, k.saturated ? 1 : 0, k.ambiguous ? 1 : 0);
   }
   return text;
 }
 
 // The frame in colour with the search band (r_min, r_max), the fan's edges and one dot a
 // peak: green, orange when ambiguous, red when saturated.
-void write_overlay(const FrameView& frame, const SensorConfig& sensor, const Profile& p, const std::string& path) {
+void write_overlay(const FrameView& frame, const SensorConfig& sensor, const Profile& p,
+                   const std::string& path) {
   const bool mono8 = frame.format == PixelFormat::Mono8;
-  const cv::Mat raw(frame.height, frame.width, mono8 ? CV_8UC1 : CV_16UC1, const_cast<std::uint8_t*>(frame.data),
-                    static_cast<std::size_t>(frame.stride));
+  const cv::Mat raw(frame.height, frame.width, mono8 ? CV_8UC1 : CV_16UC1,
+                    const_cast<std::uint8_t*>(frame.data), static_cast<std::size_t>(frame.stride));
   cv::Mat grey;
   raw.convertTo(grey, CV_8U, 255.0 / frame.max_value());
   cv::Mat img;
@@ -64,16 +66,20 @@ void write_overlay(const FrameView& frame, const SensorConfig& sensor, const Pro
   }
   const int dot = std::max(2, frame.width / 600);
   for (const Peak& k : p.peaks) {
-    const cv::Scalar colour = k.saturated ? cv::Scalar(0, 0, 255) : k.ambiguous ? cv::Scalar(0, 165, 255)
-                                                                                 : cv::Scalar(0, 255, 0);
-    cv::circle(img, at(k.radius, model.ray_angle(k.ray)), dot << shift, colour, cv::FILLED, cv::LINE_AA, shift);
+    const cv::Scalar colour = k.saturated   ? cv::Scalar(0, 0, 255)
+                              : k.ambiguous ? cv::Scalar(0, 165, 255)
+                                            : cv::Scalar(0, 255, 0);
+    cv::circle(img, at(k.radius, model.ray_angle(k.ray)), dot << shift, colour, cv::FILLED, cv::LINE_AA,
+               shift);
   }
   const double font = std::max(0.5, frame.width / 1600.0);
   const int line = static_cast<int>(28 * font);
   const auto label = [&](int row, const std::string& text, const cv::Scalar& colour) {
-    cv::putText(img, text, cv::Point(10, line * (row + 1)), cv::FONT_HERSHEY_SIMPLEX, font, colour, thick, cv::LINE_AA);
+    cv::putText(img, text, cv::Point(10, line * (row + 1)), cv::FONT_HERSHEY_SIMPLEX, font, colour, thick,
+                cv::LINE_AA);
   };
-  label(0, fmt::format("{} peaks on {} rays in the fan", p.rays_with_peak, p.rays_in_fan), cv::Scalar(255, 255, 255));
+  label(0, fmt::format("{} peaks on {} rays in the fan", p.rays_with_peak, p.rays_in_fan),
+        cv::Scalar(255, 255, 255));
   label(1, fmt::format("peak ({})", p.rays_with_peak - p.saturated - p.ambiguous), cv::Scalar(0, 255, 0));
   label(2, fmt::format("saturated ({})", p.saturated), cv::Scalar(0, 0, 255));
   label(3, fmt::format("ambiguous ({})", p.ambiguous), cv::Scalar(0, 165, 255));
@@ -87,14 +93,16 @@ void write_overlay(const FrameView& frame, const SensorConfig& sensor, const Pro
 
 void register_extract(CLI::App& app, Action& action) {
   auto opts = std::make_shared<ExtractCliOptions>();
-  auto* cmd = app.add_subcommand("extract", "One frame's laser peaks along the radial rays (docs/extraction.md)");
+  auto* cmd =
+      app.add_subcommand("extract", "One frame's laser peaks along the radial rays (docs/extraction.md)");
   cmd->add_option("IMAGE", opts->image, "8- or 16-bit grey image (PGM, PNG, TIFF)")->required();
   cmd->add_option("--sensor", opts->sensor, "Sensor file (default: the paper's design for the image's size)");
   cmd->add_option("--output", opts->output, "Profile CSV to write")->required();
   cmd->add_option("--overlay", opts->overlay, "PNG to write with the peaks drawn on the frame");
   cmd->add_option("--selection", opts->selection, "Peak a ray reports: strongest, nearest or farthest")
       ->capture_default_str();
-  cmd->add_option("--max-width", opts->max_width, "Cap on the centre-of-mass window, pixels")->capture_default_str();
+  cmd->add_option("--max-width", opts->max_width, "Cap on the centre-of-mass window, pixels")
+      ->capture_default_str();
   cmd->add_option("--noise-sigma", opts->noise_sigma, "Image noise, grey levels (for the sigma column)")
       ->capture_default_str();
   cmd->add_flag("--json", opts->json, "Print one JSON object on stdout");
@@ -118,8 +126,8 @@ void register_extract(CLI::App& app, Action& action) {
                     {"ambiguous", p.ambiguous},
                     {"output", opts->output}});
       } else {
-        fmt::print("{} peaks on {} in-fan rays ({} saturated, {} ambiguous) -> {}\n", p.rays_with_peak, p.rays_in_fan,
-                   p.saturated, p.ambiguous, opts->output);
+        fmt::print("{} peaks on {} in-fan rays ({} saturated, {} ambiguous) -> {}\n", p.rays_with_peak,
+                   p.rays_in_fan, p.saturated, p.ambiguous, opts->output);
       }
       return 0;
     };

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `omniprof measure board`: the paper's validation (Section 3.3, Table 6, Figure 12):
 // a square board's side measured in every frame with the calibrated model.
 #include <fmt/format.h>
@@ -7,10 +8,10 @@
 #include "commands.hpp"
 #include "omniprof/calibration/board_measurement.hpp"
 #include "omniprof/calibration/target_observations.hpp"
-#include "omniprof/io/dataset_reader.hpp"
 #include "omniprof/core/errors.hpp"
-#include "omniprof/plot/plot.hpp"
+#include "omniprof/io/dataset_reader.hpp"
 #include "omniprof/io/rgb_image.hpp"
+#include "omniprof/plot/plot.hpp"
 #include "target_options.hpp"
 
 namespace omniprof::cli {
@@ -30,8 +31,9 @@ struct BoardOptions {
 // Figure 12 in one panel: the measured side against distance, a series per direction.
 void write_plot(const BoardMeasurement& m, const std::string& png) {
   LinePlot plot;
-  plot.figure.title = fmt::format("Board side against distance (nominal {:.1f} mm): mean {:.3f} mm, std {:.3f} mm",
-                                  m.nominal * 1e3, m.mean * 1e3, m.std * 1e3);
+  plot.figure.title =
+      fmt::format("Board side against distance (nominal {:.1f} mm): mean {:.3f} mm, std {:.3f} mm",
+                  m.nominal * 1e3, m.mean * 1e3, m.std * 1e3);
   plot.x.title = "distance (m)";
   plot.y.title = "measured side (mm)";
   double lo = m.samples.front().distance, hi = lo;
@@ -67,8 +69,8 @@ int board(const BoardOptions& o) {
   if (!o.sensor.empty()) ropts.sensor = o.sensor;
   const DatasetReader reader(o.dataset, ropts);
   const SensorConfig& sensor = reader.sensor();
-  const TargetObservations obs =
-      observe_segments(reader, o.target, o.side, "board", "capture frames in which the laser crosses the whole board");
+  const TargetObservations obs = observe_segments(
+      reader, o.target, o.side, "board", "capture frames in which the laser crosses the whole board");
   BoardMeasurementSettings ms;
   ms.nominal = o.side;
   ms.direction_tolerance = o.direction_tolerance;
@@ -113,24 +115,25 @@ int board(const BoardOptions& o) {
     fmt::print("  {:>9} {:>6} {:>11} {:>9} {:>10} {:>15}\n", "direction", "count", "mean (mm)", "std (mm)",
                "error (mm)", "distance (m)");
     for (const auto& d : m.directions) {
-      fmt::print("  {:>8.2f}d {:>6} {:>11.3f} {:>9.3f} {:>+10.3f} {:>7.2f} - {:<5.2f}\n", d.direction_deg, d.count,
-                 d.mean * 1e3, d.std * 1e3, d.mean_error * 1e3, d.distance_min, d.distance_max);
+      fmt::print("  {:>8.2f}d {:>6} {:>11.3f} {:>9.3f} {:>+10.3f} {:>7.2f} - {:<5.2f}\n", d.direction_deg,
+                 d.count, d.mean * 1e3, d.std * 1e3, d.mean_error * 1e3, d.distance_min, d.distance_max);
     }
-    fmt::print("  {:>9} {:>6} {:>11.3f} {:>9.3f} {:>+10.3f}\n", "all", m.samples.size(), m.mean * 1e3, m.std * 1e3,
-               m.mean_error * 1e3);
+    fmt::print("  {:>9} {:>6} {:>11.3f} {:>9.3f} {:>+10.3f}\n", "all", m.samples.size(), m.mean * 1e3,
+               m.std * 1e3, m.mean_error * 1e3);
     if (o.samples) {
       fmt::print("\n  {:>7} {:>9} {:>12} {:>11} {:>10}\n", "frame", "direction", "distance (m)", "side (mm)",
                  "sigma (mm)");
       for (const auto& d : m.directions) {
         for (std::size_t i : d.samples) {
           const auto& s = m.samples[i];
-          fmt::print("  {:>7} {:>8.2f}d {:>12.3f} {:>11.3f} {:>10.3f}\n", s.frame, s.direction_deg, s.distance,
-                     s.side * 1e3, s.sigma * 1e3);
+          fmt::print("  {:>7} {:>8.2f}d {:>12.3f} {:>11.3f} {:>10.3f}\n", s.frame, s.direction_deg,
+                     s.distance, s.side * 1e3, s.sigma * 1e3);
         }
       }
     }
   }
-  for (const auto& r : rejected) fmt::print(stderr, "omniprof: frame {} not measured: {}\n", r.frame, r.reason);
+  for (const auto& r : rejected)
+    fmt::print(stderr, "omniprof: frame {} not measured: {}\n", r.frame, r.reason);
   return 0;
 }
 
@@ -140,7 +143,8 @@ void register_measure(CLI::App& app, Action& action) {
   auto* measure = app.add_subcommand("measure", "Validation measurements with a calibrated sensor");
   measure->require_subcommand(1);
   auto o = std::make_shared<BoardOptions>();
-  auto* cmd = measure->add_subcommand("board", "A square board's side per frame, per direction and against distance");
+  auto* cmd =
+      measure->add_subcommand("board", "A square board's side per frame, per direction and against distance");
   cmd->add_option("DATASET", o->dataset, "Dataset of board frames")->required();
   cmd->add_option("--sensor", o->sensor, "Calibrated sensor file (default: DATASET/sensor.json)");
   cmd->add_option("--side", o->side, "The board's true side, metres")->capture_default_str();
@@ -148,7 +152,8 @@ void register_measure(CLI::App& app, Action& action) {
                   "Degrees within which measurements form one direction")
       ->capture_default_str();
   cmd->add_flag("--samples", o->samples, "Also list every measurement");
-  cmd->add_option("--plot", o->plot, "Write the side against distance per direction (PNG, like the paper's Figure 12)");
+  cmd->add_option("--plot", o->plot,
+                  "Write the side against distance per direction (PNG, like the paper's Figure 12)");
   add_target_options(cmd, o->target);
   cmd->add_flag("--json", o->json, "Print one JSON object on stdout");
   cmd->callback([&action, o] { action = [o] { return board(*o); }; });

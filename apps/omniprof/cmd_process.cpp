@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `omniprof process`: a dataset's frames to a world-frame point cloud.
 #include <fmt/format.h>
 #include <unistd.h>
@@ -31,8 +32,8 @@ class ProgressLine {
     if (p.frames_done < p.frames_total && now - last_ < std::chrono::milliseconds(250)) return;
     last_ = now;
     const double fps = p.seconds > 0 ? static_cast<double>(p.frames_done) / p.seconds : 0.0;
-    fmt::print(stderr, "\rframes {}/{}  {:.1f} frames/s  points {}  skipped {}   ", p.frames_done, p.frames_total, fps,
-               p.points, p.skipped_frames);
+    fmt::print(stderr, "\rframes {}/{}  {:.1f} frames/s  points {}  skipped {}   ", p.frames_done,
+               p.frames_total, fps, p.points, p.skipped_frames);
     if (p.frames_done == p.frames_total) fmt::print(stderr, "\n");
     std::fflush(stderr);
   }
@@ -70,8 +71,8 @@ int run(const ProcessArgs& args, bool sigma_given) {
                 {"fps", s.fps},
                 {"outputs", args.outputs}});
   } else {
-    fmt::print("{} frames ({} processed, {} outside the odometry span) -> {} points\n", s.frames, s.processed_frames,
-               s.skipped_frames, s.points);
+    fmt::print("{} frames ({} processed, {} outside the odometry span) -> {} points\n", s.frames,
+               s.processed_frames, s.skipped_frames, s.points);
     if (s.filtered_points > 0) fmt::print("{} points above --max-range-sigma dropped\n", s.filtered_points);
     fmt::print("{:.2f} s, {:.1f} frames/s on {} threads\n", s.seconds, s.fps, s.threads);
     for (const auto& output : args.outputs) fmt::print("wrote {}\n", output);
@@ -83,7 +84,8 @@ int run(const ProcessArgs& args, bool sigma_given) {
 
 void register_process(CLI::App& app, Action& action) {
   auto args = std::make_shared<ProcessArgs>();
-  auto* cmd = app.add_subcommand("process", "Frames of a dataset to a world-frame point cloud (.obj, .ply, .pcd, .las, .mcap)");
+  auto* cmd = app.add_subcommand(
+      "process", "Frames of a dataset to a world-frame point cloud (.obj, .ply, .pcd, .las, .mcap)");
   cmd->add_option("DATASET", args->dataset, "Dataset folder (docs/formats.md)")->required();
   cmd->add_option("--output,-o", args->outputs,
                   "Point-cloud file; the extension picks the format (repeat for several)")
@@ -95,13 +97,16 @@ void register_process(CLI::App& app, Action& action) {
                   "PLY colour: none, height, intensity or range_sigma (viridis over the cloud's range)")
       ->check(CLI::IsMember({"none", "height", "intensity", "range_sigma"}))
       ->capture_default_str();
-  cmd->add_flag("--organized", args->organized, "PCD: organised, width = rays, height = frames (NaN where no peak)");
-  cmd->add_option("--crs", args->crs, "LAS: the world frame's coordinate reference system (EPSG:25832), as WKT");
+  cmd->add_flag("--organized", args->organized,
+                "PCD: organised, width = rays, height = frames (NaN where no peak)");
+  cmd->add_option("--crs", args->crs,
+                  "LAS: the world frame's coordinate reference system (EPSG:25832), as WKT");
   auto* sigma = cmd->add_option("--max-range-sigma", args->max_range_sigma,
                                 "Drop points whose predicted 1-sigma range error exceeds this, metres");
   cmd->add_option("--threads", args->threads, "Worker threads (0: one per core)")->capture_default_str();
   cmd->add_flag("--json", args->json, "Print one JSON object on stdout");
-  cmd->callback([&action, args, sigma] { action = [args, sigma] { return run(*args, sigma->count() > 0); }; });
+  cmd->callback(
+      [&action, args, sigma] { action = [args, sigma] { return run(*args, sigma->count() > 0); }; });
 }
 
 }  // namespace omniprof::cli

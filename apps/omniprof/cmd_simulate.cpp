@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `omniprof simulate`: a docs/formats.md dataset (plus truth.json) from the virtual sensor.
 #include <fmt/format.h>
 
@@ -9,9 +10,9 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "omniprof/core/errors.hpp"
 #include "omniprof/io/atomic_file.hpp"
 #include "omniprof/io/dataset_writer.hpp"
-#include "omniprof/core/errors.hpp"
 #include "omniprof/sim/virtual_sensor.hpp"
 
 namespace omniprof::cli {
@@ -125,8 +126,12 @@ int run_simulate(const SimulateOptions& o) {
     const int bpp = sensor.bit_depth() == 8 ? 1 : 2;
     for (std::size_t k = 0; k < sensor.frame_count(); ++k) {
       std::vector<std::uint8_t> pixels = pipeline.take();
-      const FrameView view{pixels.data(),       sensor.sensor().camera.width, sensor.sensor().camera.height,
-                           sensor.sensor().camera.width * bpp, sensor.pixel_format(), sensor.bit_depth()};
+      const FrameView view{pixels.data(),
+                           sensor.sensor().camera.width,
+                           sensor.sensor().camera.height,
+                           sensor.sensor().camera.width * bpp,
+                           sensor.pixel_format(),
+                           sensor.bit_depth()};
       writer.write_frame(view, sensor.frame_info(k));
       pipeline.give_back(std::move(pixels));
     }
@@ -148,8 +153,8 @@ int run_simulate(const SimulateOptions& o) {
                 {"seconds", seconds}});
   } else {
     fmt::print("{}: {} frames of '{}' ({}-bit {}), {} odometry samples, truth in {} ({:.1f} s)\n", o.output,
-               sensor.frame_count(), config.scene, sensor.bit_depth(), o.format, odometry.size(), truth.string(),
-               seconds);
+               sensor.frame_count(), config.scene, sensor.bit_depth(), o.format, odometry.size(),
+               truth.string(), seconds);
   }
   return 0;
 }
@@ -158,15 +163,19 @@ int run_simulate(const SimulateOptions& o) {
 
 void register_simulate(CLI::App& app, Action& action) {
   auto opts = std::make_shared<SimulateOptions>();
-  auto* cmd = app.add_subcommand("simulate", "Write a dataset (and its ground truth) from the virtual sensor");
+  auto* cmd =
+      app.add_subcommand("simulate", "Write a dataset (and its ground truth) from the virtual sensor");
   cmd->add_option("scene", opts->scene, "corridor, pipe, board, strips or mirror")
       ->required()
       ->check(CLI::IsMember(simulation_scenes()));
   cmd->add_option("--output,-o", opts->output, "Dataset folder to create")->required();
-  cmd->add_option("--frames", opts->frames, "Number of frames (default: the scene's own)")->check(CLI::PositiveNumber);
+  cmd->add_option("--frames", opts->frames, "Number of frames (default: the scene's own)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", opts->seed, "Noise seed")->capture_default_str();
   cmd->add_option("--config", opts->config, "Scene JSON file (docs/simulation.md)")->check(CLI::ExistingFile);
-  cmd->add_option("--bit-depth", opts->bit_depth, "8, 12 or 16")->check(CLI::IsMember({8, 12, 16}))->capture_default_str();
+  cmd->add_option("--bit-depth", opts->bit_depth, "8, 12 or 16")
+      ->check(CLI::IsMember({8, 12, 16}))
+      ->capture_default_str();
   cmd->add_option("--format", opts->format, "png, pgm, tiff or raw")
       ->check(CLI::IsMember({"png", "pgm", "tiff", "raw"}))
       ->capture_default_str();

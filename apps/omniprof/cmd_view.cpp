@@ -1,12 +1,13 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `omniprof view`: a PNG picture of a point cloud.
 #include <fmt/format.h>
 
 #include <vector>
 
 #include "commands.hpp"
+#include "omniprof/core/errors.hpp"
 #include "omniprof/io/cloud_reader.hpp"
 #include "omniprof/plot/cloud_view.hpp"
-#include "omniprof/core/errors.hpp"
 
 namespace omniprof::cli {
 namespace {
@@ -65,9 +66,14 @@ void register_view(CLI::App& app, Action& action) {
   cmd->add_option("--output,-o", a->output, "PNG file to write")->required();
   cmd->add_option("--color-by", a->color_by, "none, height, intensity or range_sigma")->capture_default_str();
   cmd->add_option("--title", a->title, "Title (default: the cloud's file name)");
-  cmd->add_option("--width", a->width, "Picture width, pixels")->capture_default_str()->check(CLI::Range(64, 8192));
-  cmd->add_option("--height", a->height, "Picture height, pixels")->capture_default_str()->check(CLI::Range(64, 8192));
-  cmd->add_option("--azimuth", a->azimuth, "Camera azimuth around +Z from +X, degrees")->capture_default_str();
+  cmd->add_option("--width", a->width, "Picture width, pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(64, 8192));
+  cmd->add_option("--height", a->height, "Picture height, pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(64, 8192));
+  cmd->add_option("--azimuth", a->azimuth, "Camera azimuth around +Z from +X, degrees")
+      ->capture_default_str();
   cmd->add_option("--elevation", a->elevation, "Camera elevation, degrees")->capture_default_str();
   auto* cut = cmd->add_option("--cut-above", a->cut_above, "Leave out points above this height z, metres");
   cmd->add_flag("--json", a->json, "Print one JSON object on stdout");

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Each subcommand registers itself on the CLI11 app; main() runs the chosen one.
 #include <CLI/CLI.hpp>

@@ -1,7 +1,8 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "image_input.hpp"
 
-#include "omniprof/io/sensor_file.hpp"
 #include "omniprof/io/image_file.hpp"
+#include "omniprof/io/sensor_file.hpp"
 
 namespace omniprof::cli {
 

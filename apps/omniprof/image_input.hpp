@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The image-plus-sensor input shared by `extract` and `bench extract`.
 #include <filesystem>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The `omniprof` program: thin subcommands over the libraries.
 #include <exception>
 #include <iostream>
@@ -5,9 +6,9 @@
 #include "commands.hpp"
 #include "omniprof/aravis/aravis_source.hpp"
 #include "omniprof/core/errors.hpp"
-#include "omniprof/version.hpp"
 #include "omniprof/io/dataset_reader.hpp"
 #include "omniprof/sim/sim_source.hpp"
+#include "omniprof/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"OmniProf: driver and SDK for the catadioptric laser profilometer", "omniprof"};

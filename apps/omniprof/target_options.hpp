@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Options shared by the commands that find target segments (calibrate params, measure board).
 #include <fmt/format.h>
@@ -9,8 +10,8 @@
 
 #include "omniprof/calibration/target_edges.hpp"
 #include "omniprof/calibration/target_observations.hpp"
-#include "omniprof/io/dataset_reader.hpp"
 #include "omniprof/core/errors.hpp"
+#include "omniprof/io/dataset_reader.hpp"
 
 namespace omniprof::cli {
 
@@ -23,14 +24,18 @@ struct TargetOptions {
 };
 
 inline void add_target_options(CLI::App* cmd, TargetOptions& o) {
-  cmd->add_option("--threshold", o.threshold, "Grey level above which a pixel is laser light (default: the sensor "
-                                              "file's extraction.threshold)");
+  cmd->add_option("--threshold", o.threshold,
+                  "Grey level above which a pixel is laser light (default: the sensor "
+                  "file's extraction.threshold)");
   cmd->add_option("--roi", o.roi, "Region of interest u0 v0 u1 v1 (pixels) around the target")->expected(4);
-  cmd->add_option("--method", o.method, "Segment-end method: polar (along the line's profile) or ellipse (the paper's)")
+  cmd->add_option("--method", o.method,
+                  "Segment-end method: polar (along the line's profile) or ellipse (the paper's)")
       ->check(CLI::IsMember({"polar", "ellipse"}))
       ->capture_default_str();
-  cmd->add_option("--min-length", o.min_length, "Shortest segment used, pixels along the line")->capture_default_str();
-  cmd->add_option("--dilation", o.dilation, "Dilation radius joining a broken line, pixels")->capture_default_str();
+  cmd->add_option("--min-length", o.min_length, "Shortest segment used, pixels along the line")
+      ->capture_default_str();
+  cmd->add_option("--dilation", o.dilation, "Dilation radius joining a broken line, pixels")
+      ->capture_default_str();
 }
 
 inline EdgeSettings edge_settings(const TargetOptions& o, const SensorConfig& sensor) {
@@ -52,7 +57,8 @@ inline TargetObservations observe_segments(const DatasetReader& reader, const Ta
   TargetObservations obs = observe_target(reader, finder, length);
   if (obs.segments.empty()) {
     throw CalibrationError(fmt::format("no {} line in any of the {} frames ({}): {}", name, obs.frames,
-                                       obs.rejected.empty() ? "no frames" : obs.rejected.front().reason, advice));
+                                       obs.rejected.empty() ? "no frames" : obs.rejected.front().reason,
+                                       advice));
   }
   return obs;
 }

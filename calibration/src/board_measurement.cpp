@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/calibration/board_measurement.hpp"
 
 #include <algorithm>
@@ -45,13 +46,15 @@ BoardMeasurement measure_board(const SensorConfig& sensor, std::span<const Segme
     out.samples.push_back(b);
   }
   if (out.samples.empty()) {
-    throw CalibrationError("no board segment could be measured: capture frames in which the laser crosses the whole "
-                           "board inside the fan");
+    throw CalibrationError(
+        "no board segment could be measured: capture frames in which the laser crosses the whole "
+        "board inside the fan");
   }
   std::vector<std::size_t> order(out.samples.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return out.samples[a].direction_deg < out.samples[b].direction_deg; });
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return out.samples[a].direction_deg < out.samples[b].direction_deg;
+  });
   // Groups grow while the next sample stays within the tolerance of the group's mean direction.
   for (std::size_t i : order) {
     const double dir = out.samples[i].direction_deg;
@@ -65,8 +68,9 @@ BoardMeasurement measure_board(const SensorConfig& sensor, std::span<const Segme
   }
   std::vector<double> all;
   for (auto& g : out.directions) {
-    std::sort(g.samples.begin(), g.samples.end(),
-              [&](std::size_t a, std::size_t b) { return out.samples[a].distance < out.samples[b].distance; });
+    std::sort(g.samples.begin(), g.samples.end(), [&](std::size_t a, std::size_t b) {
+      return out.samples[a].distance < out.samples[b].distance;
+    });
     std::vector<double> sides;
     for (std::size_t i : g.samples) sides.push_back(out.samples[i].side);
     g.count = sides.size();

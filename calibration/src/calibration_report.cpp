@@ -27,8 +27,9 @@ nlohmann::json old_errors_object(const ParamEstimate& e) {
 
 }  // namespace
 
-CalibrationReport calibrate_parameters(const SensorConfig& start, std::span<const SegmentObservation> segments,
-                                       std::size_t frames, std::vector<FrameRejection> rejected,
+CalibrationReport calibrate_parameters(const SensorConfig& start,
+                                       std::span<const SegmentObservation> segments, std::size_t frames,
+                                       std::vector<FrameRejection> rejected,
                                        const ParamEstimationSettings& settings) {
   CalibrationReport r;
   r.estimate = estimate_parameters(start, segments, settings);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/calibration/ellipse.hpp"
 
 #include <cmath>
@@ -10,7 +11,8 @@ namespace omniprof {
 
 EllipseFit fit_ellipse(std::span<const Eigen::Vector2d> points) {
   if (points.size() < 6) {
-    throw CalibrationError("an ellipse fit needs at least 6 boundary points, got " + std::to_string(points.size()));
+    throw CalibrationError("an ellipse fit needs at least 6 boundary points, got " +
+                           std::to_string(points.size()));
   }
   // Centring first keeps the float coordinates OpenCV works in exact to ~1e-5 px.
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
@@ -18,7 +20,8 @@ EllipseFit fit_ellipse(std::span<const Eigen::Vector2d> points) {
   mean /= static_cast<double>(points.size());
   std::vector<cv::Point2f> pts;
   pts.reserve(points.size());
-  for (const auto& p : points) pts.emplace_back(static_cast<float>(p.x() - mean.x()), static_cast<float>(p.y() - mean.y()));
+  for (const auto& p : points)
+    pts.emplace_back(static_cast<float>(p.x() - mean.x()), static_cast<float>(p.y() - mean.y()));
   const cv::RotatedRect box = cv::fitEllipseDirect(pts);
   if (!(box.size.width > 0.0f) || !(box.size.height > 0.0f) || !std::isfinite(box.center.x) ||
       !std::isfinite(box.center.y)) {

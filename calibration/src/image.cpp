@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "image.hpp"
 
 #include <cmath>
@@ -8,7 +9,8 @@ namespace omniprof::detail {
 cv::Mat as_mat(const FrameView& view) {
   validate(view);
   const int type = view.format == PixelFormat::Mono8 ? CV_8UC1 : CV_16UC1;
-  return {view.height, view.width, type, const_cast<std::uint8_t*>(view.data), static_cast<std::size_t>(view.stride)};
+  return {view.height, view.width, type, const_cast<std::uint8_t*>(view.data),
+          static_cast<std::size_t>(view.stride)};
 }
 
 double sample_bilinear(const cv::Mat& image, double u, double v) {

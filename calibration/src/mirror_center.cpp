@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/calibration/mirror_center.hpp"
 
 #include <fmt/format.h>
@@ -126,7 +127,8 @@ MirrorFrameFit fit_mirror(const FrameView& frame, const MirrorFitSettings& setti
       refined.clear();
       for (const auto& p : points) {
         Eigen::Vector2d q;
-        if (refine_point(image, p, ef.ellipse.normal(p), settings.edge_window, min_contrast, q)) refined.push_back(q);
+        if (refine_point(image, p, ef.ellipse.normal(p), settings.edge_window, min_contrast, q))
+          refined.push_back(q);
       }
       if (refined.size() < settings.min_boundary) break;
       ef = fit_ellipse(refined);
@@ -164,8 +166,8 @@ const MirrorFrameFit& MirrorCalibrator::add(const FrameView& frame, std::uint64_
 
 MirrorCalibration MirrorCalibrator::result() const {
   if (used_.empty()) {
-    std::string why = rejected_.empty() ? "no frames were given" : "every frame was rejected; first: " +
-                                                                       rejected_.front().reason;
+    std::string why = rejected_.empty() ? "no frames were given"
+                                        : "every frame was rejected; first: " + rejected_.front().reason;
     throw CalibrationError("no usable mirror frame: " + why);
   }
   MirrorCalibration out;
@@ -203,7 +205,8 @@ MirrorCalibration MirrorCalibrator::result() const {
   return out;
 }
 
-AlignmentAdvice alignment_advice(const Ellipse& ellipse, int width, int height, const AlignmentTolerance& tolerance) {
+AlignmentAdvice alignment_advice(const Ellipse& ellipse, int width, int height,
+                                 const AlignmentTolerance& tolerance) {
   AlignmentAdvice a;
   a.offset = ellipse.center - Eigen::Vector2d((width - 1) / 2.0, (height - 1) / 2.0);
   a.eccentricity = ellipse.eccentricity();
@@ -223,12 +226,13 @@ AlignmentAdvice alignment_advice(const Ellipse& ellipse, int width, int height, 
            axis(a.offset.y(), "up (-v)", "down (+v)");
   }
   std::string tilt = a.square ? "square to the axis"
-                              : fmt::format("tilt {:.2f} deg about the axis at {:.1f} deg: turn the tilt stage "
-                                            "that rotates about it until the eccentricity falls",
-                                            a.tilt_deg, a.tilt_axis_deg);
-  a.text = fmt::format("centre ({:.2f}, {:.2f}) px, offset ({:+.2f}, {:+.2f}) px, eccentricity {:.4f}: {}; {}",
-                       ellipse.center.x(), ellipse.center.y(), a.offset.x(), a.offset.y(), a.eccentricity, move,
-                       tilt);
+                              : fmt::format(
+                                    "tilt {:.2f} deg about the axis at {:.1f} deg: turn the tilt stage "
+                                    "that rotates about it until the eccentricity falls",
+                                    a.tilt_deg, a.tilt_axis_deg);
+  a.text = fmt::format(
+      "centre ({:.2f}, {:.2f}) px, offset ({:+.2f}, {:+.2f}) px, eccentricity {:.4f}: {}; {}",
+      ellipse.center.x(), ellipse.center.y(), a.offset.x(), a.offset.y(), a.eccentricity, move, tilt);
   return a;
 }
 

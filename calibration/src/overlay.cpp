@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/calibration/overlay.hpp"
 
 #include <cmath>
@@ -7,8 +8,8 @@
 #include <vector>
 
 #include "image.hpp"
-#include "omniprof/io/atomic_file.hpp"
 #include "omniprof/core/errors.hpp"
+#include "omniprof/io/atomic_file.hpp"
 
 namespace omniprof {
 namespace {
@@ -21,10 +22,10 @@ cv::Point fixed(const Eigen::Vector2d& p) {
 }
 
 void cross(cv::Mat& img, const Eigen::Vector2d& p, double size, const cv::Scalar& colour) {
-  cv::line(img, fixed(p - Eigen::Vector2d(size, 0)), fixed(p + Eigen::Vector2d(size, 0)), colour, 1, cv::LINE_AA,
-           kShift);
-  cv::line(img, fixed(p - Eigen::Vector2d(0, size)), fixed(p + Eigen::Vector2d(0, size)), colour, 1, cv::LINE_AA,
-           kShift);
+  cv::line(img, fixed(p - Eigen::Vector2d(size, 0)), fixed(p + Eigen::Vector2d(size, 0)), colour, 1,
+           cv::LINE_AA, kShift);
+  cv::line(img, fixed(p - Eigen::Vector2d(0, size)), fixed(p + Eigen::Vector2d(0, size)), colour, 1,
+           cv::LINE_AA, kShift);
 }
 
 void write_png(const cv::Mat& img, const std::filesystem::path& png) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/calibration/param_estimation.hpp"
 
 #include <ceres/ceres.h>
@@ -82,7 +83,8 @@ Solution solve(const std::vector<const SegmentObservation*>& subset, const std::
   std::copy(start_center, start_center + 2, sol.center);
   ceres::Problem problem;
   for (std::size_t i = 0; i < subset.size(); ++i) {
-    auto* cost = new ceres::AutoDiffCostFunction<LengthResidual, 1, 2, 2>(new LengthResidual{*subset[i], pixel, sigmas[i]});
+    auto* cost = new ceres::AutoDiffCostFunction<LengthResidual, 1, 2, 2>(
+        new LengthResidual{*subset[i], pixel, sigmas[i]});
     problem.AddResidualBlock(cost, new ceres::HuberLoss(settings.loss_scale), sol.fb_mm, sol.center);
   }
   if (!settings.estimate_center) problem.SetParameterBlockConstant(sol.center);
@@ -110,7 +112,8 @@ Solution solve(const std::vector<const SegmentObservation*>& subset, const std::
     ceres::Covariance covariance(copts);
     std::vector<std::pair<const double*, const double*>> blocks{{sol.fb_mm, sol.fb_mm}};
     if (settings.estimate_center) blocks.emplace_back(sol.center, sol.center);
-    sol.covariance_ok = covariance.Compute(blocks, &problem) && covariance.GetCovarianceBlock(sol.fb_mm, sol.fb_mm, sol.cov_fb);
+    sol.covariance_ok = covariance.Compute(blocks, &problem) &&
+                        covariance.GetCovarianceBlock(sol.fb_mm, sol.fb_mm, sol.cov_fb);
     if (sol.covariance_ok && settings.estimate_center) {
       sol.covariance_ok = covariance.GetCovarianceBlock(sol.center, sol.center, sol.cov_c);
     }
@@ -126,7 +129,8 @@ double median(std::vector<double> x) {
 }
 
 const char* kCaptureAdvice =
-    "capture at least 100 frames of the target at many distances (from about 0.8 m to the far end of the range) "
+    "capture at least 100 frames of the target at many distances (from about 0.8 m to the far end of the "
+    "range) "
     "and in several directions around the sensor";
 
 }  // namespace
@@ -162,7 +166,8 @@ ParamEstimate estimate_parameters(const SensorConfig& initial, std::span<const S
     }
     Eigen::Vector3d p0, p1;
     if (!triangulate(start, s.ends[0], p0) || !triangulate(start, s.ends[1], p1)) {
-      out.rejected.push_back({s.frame, "an end lies outside the model's domain (2ar >= 1) with the starting parameters"});
+      out.rejected.push_back(
+          {s.frame, "an end lies outside the model's domain (2ar >= 1) with the starting parameters"});
       continue;
     }
     const double sigma = predicted_sigma(start, s);
@@ -175,15 +180,16 @@ ParamEstimate estimate_parameters(const SensorConfig& initial, std::span<const S
     ranges.push_back(0.5 * (p0 + p1).head<2>().norm());
   }
   if (usable.size() < settings.min_segments) {
-    throw CalibrationError(fmt::format("only {} usable target segments (at least {} needed): {}", usable.size(),
-                                       settings.min_segments, kCaptureAdvice));
+    throw CalibrationError(fmt::format("only {} usable target segments (at least {} needed): {}",
+                                       usable.size(), settings.min_segments, kCaptureAdvice));
   }
   const auto [lo, hi] = std::minmax_element(ranges.begin(), ranges.end());
   if (*hi < settings.min_range_ratio * *lo) {
-    throw CalibrationError(fmt::format(
-        "degenerate geometry: every segment lies between {:.2f} and {:.2f} m, so F and b cannot be told apart "
-        "(farthest / nearest must be at least {:.1f}); {}",
-        *lo, *hi, settings.min_range_ratio, kCaptureAdvice));
+    throw CalibrationError(
+        fmt::format("degenerate geometry: every segment lies between {:.2f} and {:.2f} m, so F and b cannot "
+                    "be told apart "
+                    "(farthest / nearest must be at least {:.1f}); {}",
+                    *lo, *hi, settings.min_range_ratio, kCaptureAdvice));
   }
 
   const double start_fb[2] = {initial.focal_length / kMm, initial.baseline / kMm};
@@ -201,31 +207,35 @@ ParamEstimate estimate_parameters(const SensorConfig& initial, std::span<const S
         kept.push_back(usable[i]);
         kept_sigmas.push_back(sigmas[i]);
       } else {
-        out.rejected.push_back({usable[i]->frame, fmt::format("length off by {:.1f} mm: an outlier against the "
-                                                              "other segments (wrong edge, occlusion)",
-                                                              sol.metres[i] * 1e3)});
+        out.rejected.push_back(
+            {usable[i]->frame, fmt::format("length off by {:.1f} mm: an outlier against the "
+                                           "other segments (wrong edge, occlusion)",
+                                           sol.metres[i] * 1e3)});
       }
     }
     if (kept.size() == usable.size()) break;
     if (kept.size() < settings.min_segments) {
-      throw CalibrationError(fmt::format(
-          "only {} of {} segments agree with the model: check --target-length (the target's true width) and that "
-          "the frames show only the target; {}",
-          kept.size(), usable.size(), kCaptureAdvice));
+      throw CalibrationError(
+          fmt::format("only {} of {} segments agree with the model: check --target-length (the target's true "
+                      "width) and that "
+                      "the frames show only the target; {}",
+                      kept.size(), usable.size(), kCaptureAdvice));
     }
     usable = std::move(kept);
     sigmas = std::move(kept_sigmas);
     sol = solve(usable, sigmas, sol.fb_mm, sol.center, pixel, settings);
   }
   if (sol.summary.termination_type != ceres::CONVERGENCE) {
-    throw CalibrationError(fmt::format(
-        "the solver did not converge ({} after {} iterations): check that the dataset's sensor.json belongs to "
-        "this instrument and that the mirror centre was calibrated first; {}",
-        sol.summary.message, sol.summary.iterations.size(), kCaptureAdvice));
+    throw CalibrationError(
+        fmt::format("the solver did not converge ({} after {} iterations): check that the dataset's "
+                    "sensor.json belongs to "
+                    "this instrument and that the mirror centre was calibrated first; {}",
+                    sol.summary.message, sol.summary.iterations.size(), kCaptureAdvice));
   }
   if (!sol.covariance_ok) {
     throw CalibrationError(std::string("the parameters are not determined by these segments (singular "
-                                       "covariance): ") + kCaptureAdvice);
+                                       "covariance): ") +
+                           kCaptureAdvice);
   }
 
   // The covariance assumes the predicted sigmas; scale it by the observed scatter
@@ -252,7 +262,8 @@ ParamEstimate estimate_parameters(const SensorConfig& initial, std::span<const S
   if (!(out.focal_length_sigma <= settings.max_relative_sigma * out.focal_length) ||
       !(out.baseline_sigma <= settings.max_relative_sigma * out.baseline)) {
     throw CalibrationError(fmt::format(
-        "the estimate is too uncertain (F = {:.4f} +- {:.4f} mm, b = {:.2f} +- {:.2f} mm; lengths scatter by {:.1f} mm "
+        "the estimate is too uncertain (F = {:.4f} +- {:.4f} mm, b = {:.2f} +- {:.2f} mm; lengths scatter by "
+        "{:.1f} mm "
         "RMS): check --target-length and that the frames show only the target; {}",
         out.focal_length * 1e3, out.focal_length_sigma * 1e3, out.baseline * 1e3, out.baseline_sigma * 1e3,
         std::sqrt(ss / static_cast<double>(usable.size())) * 1e3, kCaptureAdvice));

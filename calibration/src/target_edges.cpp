@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/calibration/target_edges.hpp"
 
 #include <fmt/format.h>
@@ -105,14 +106,15 @@ bool polar_segment(const cv::Mat& image, const cv::Mat& labels, const Component&
   const double r_mean = r_sum / static_cast<double>(comp.pixels.size());
   out.length_px = (hi - lo) * r_mean;
   if (out.length_px < s.min_length) {
-    why = fmt::format("a lit region at {:.1f} deg spans only {:.1f} px along the line", phi0 * 180 / std::numbers::pi,
-                      out.length_px);
+    why = fmt::format("a lit region at {:.1f} deg spans only {:.1f} px along the line",
+                      phi0 * 180 / std::numbers::pi, out.length_px);
     return false;
   }
   if (const double width = static_cast<double>(comp.pixels.size()) / out.length_px; width > s.max_width) {
-    why = fmt::format("a lit region at {:.1f} deg is {:.0f} px wide, not a laser line (ambient light? lower the "
-                      "exposure or raise the threshold)",
-                      phi0 * 180 / std::numbers::pi, width);
+    why = fmt::format(
+        "a lit region at {:.1f} deg is {:.0f} px wide, not a laser line (ambient light? lower the "
+        "exposure or raise the threshold)",
+        phi0 * 180 / std::numbers::pi, width);
     return false;
   }
   const double dphi = s.step / r_mean;
@@ -129,7 +131,8 @@ bool polar_segment(const cv::Mat& image, const cv::Mat& labels, const Component&
     for (double r = r_lo - s.half_width; r <= r_hi + s.half_width; r += kRadialStep) {
       const double u = g.center.x() + r * c, v = g.center.y() + r * sn;
       const int iu = static_cast<int>(std::lround(u)), iv = static_cast<int>(std::lround(v));
-      if (iu < 0 || iv < 0 || iu >= labels.cols || iv >= labels.rows || labels.at<int>(iv, iu) != comp.label) continue;
+      if (iu < 0 || iv < 0 || iu >= labels.cols || iv >= labels.rows || labels.at<int>(iv, iu) != comp.label)
+        continue;
       const double x = detail::sample_bilinear(image, u, v) - s.threshold;
       if (x > 0) {
         w += x;
@@ -219,7 +222,8 @@ bool polar_segment(const cv::Mat& image, const cv::Mat& labels, const Component&
   }
   const double plateau = median(plateau_samples);
   if (!(plateau > 0)) {
-    why = fmt::format("a lit region at {:.1f} deg is no brighter than its surroundings", phi0 * 180 / std::numbers::pi);
+    why = fmt::format("a lit region at {:.1f} deg is no brighter than its surroundings",
+                      phi0 * 180 / std::numbers::pi);
     return false;
   }
   std::vector<double> dev;
@@ -236,11 +240,13 @@ bool polar_segment(const cv::Mat& image, const cv::Mat& labels, const Component&
     while (k >= 0 && k < count && profile[static_cast<std::size_t>(k)] < half) k += step;
     const int outer = k - step;
     if (k < 0 || k >= count || outer < 0 || outer >= count) {
-      why = fmt::format("the line at {:.1f} deg does not fade out at its ends (is it saturated or joined to other light?)",
-                        phi0 * 180 / std::numbers::pi);
+      why = fmt::format(
+          "the line at {:.1f} deg does not fade out at its ends (is it saturated or joined to other light?)",
+          phi0 * 180 / std::numbers::pi);
       return false;
     }
-    const double p_in = profile[static_cast<std::size_t>(k)], p_out = profile[static_cast<std::size_t>(outer)];
+    const double p_in = profile[static_cast<std::size_t>(k)],
+                 p_out = profile[static_cast<std::size_t>(outer)];
     const double f = (half - p_out) / (p_in - p_out);
     const double a = a0 + (outer + f * (k - outer)) * dphi;
     const double phi = phi0 + a;
@@ -265,8 +271,8 @@ bool polar_segment(const cv::Mat& image, const cv::Mat& labels, const Component&
 // The paper's method: the ellipse with the region's second moments (Halcon's
 // elliptic_axis); its major axis' ends. Curvature and the moment normalisation make
 // it long by up to L (2 / sqrt(3) - 1) on a straight line; docs/calibration.md measures it.
-bool ellipse_segment(const Component& comp, const Geometry& g, const SensorModel& model, const EdgeSettings& s,
-                     SegmentEnds& out, std::string& why) {
+bool ellipse_segment(const Component& comp, const Geometry& g, const SensorModel& model,
+                     const EdgeSettings& s, SegmentEnds& out, std::string& why) {
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   for (const auto& p : comp.pixels) mean += p;
   mean /= static_cast<double>(comp.pixels.size());
@@ -289,9 +295,10 @@ bool ellipse_segment(const Component& comp, const Geometry& g, const SensorModel
     return false;
   }
   if (const double width = n / out.length_px; width > s.max_width) {
-    why = fmt::format("a lit region is {:.0f} px wide, not a laser line (ambient light? lower the exposure or raise "
-                      "the threshold)",
-                      width);
+    why = fmt::format(
+        "a lit region is {:.0f} px wide, not a laser line (ambient light? lower the exposure or raise "
+        "the threshold)",
+        width);
     return false;
   }
   const Eigen::Vector2d dir(std::cos(th), std::sin(th));
@@ -339,9 +346,12 @@ struct TargetEdgeFinder::Impl {
     g.bounds.v1 = std::clamp(g.bounds.v1, 0, h);
     if (g.bounds.empty()) throw ConfigError("roi", "the region of interest lies outside the image");
     mask = cv::Mat(h, w, CV_8UC1, cv::Scalar(0));
-    const cv::Point c16(static_cast<int>(std::lround(g.center.x() * 16)), static_cast<int>(std::lround(g.center.y() * 16)));
-    cv::circle(mask, c16, static_cast<int>(std::lround(g.r_max * 16)), cv::Scalar(255), cv::FILLED, cv::LINE_8, 4);
-    cv::circle(mask, c16, static_cast<int>(std::lround(g.r_min * 16)), cv::Scalar(0), cv::FILLED, cv::LINE_8, 4);
+    const cv::Point c16(static_cast<int>(std::lround(g.center.x() * 16)),
+                        static_cast<int>(std::lround(g.center.y() * 16)));
+    cv::circle(mask, c16, static_cast<int>(std::lround(g.r_max * 16)), cv::Scalar(255), cv::FILLED,
+               cv::LINE_8, 4);
+    cv::circle(mask, c16, static_cast<int>(std::lround(g.r_min * 16)), cv::Scalar(0), cv::FILLED, cv::LINE_8,
+               4);
     cv::Mat roi(h, w, CV_8UC1, cv::Scalar(0));
     roi(cv::Rect(g.bounds.u0, g.bounds.v0, g.bounds.u1 - g.bounds.u0, g.bounds.v1 - g.bounds.v0)).setTo(255);
     mask &= roi;
@@ -360,8 +370,9 @@ TargetFrameResult TargetEdgeFinder::find(const FrameView& frame) {
   Impl& m = *impl_;
   const cv::Mat image = detail::as_mat(frame);
   if (frame.width != m.sensor.camera.width || frame.height != m.sensor.camera.height) {
-    throw ConfigError("camera", fmt::format("frame is {} x {} but the sensor's camera is {} x {}", frame.width,
-                                            frame.height, m.sensor.camera.width, m.sensor.camera.height));
+    throw ConfigError("camera",
+                      fmt::format("frame is {} x {} but the sensor's camera is {} x {}", frame.width,
+                                  frame.height, m.sensor.camera.width, m.sensor.camera.height));
   }
   const EdgeSettings& settings = m.settings;
   TargetFrameResult result;
@@ -371,7 +382,8 @@ TargetFrameResult TargetEdgeFinder::find(const FrameView& frame) {
   const int n = cv::connectedComponentsWithStats(m.grown, m.labels, m.stats, m.centroids, 8, CV_32S);
   if (n <= 1) {
     result.reason = fmt::format(
-        "no laser light above the threshold {} on the target: check that the laser is on, the target is inside the "
+        "no laser light above the threshold {} on the target: check that the laser is on, the target is "
+        "inside the "
         "fan and the ROI, and the exposure",
         settings.threshold);
     return result;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/calibration/target_observations.hpp"
 
 #include "omniprof/core/errors.hpp"

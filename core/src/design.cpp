@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/core/design.hpp"
 
 #include <algorithm>
@@ -26,7 +27,9 @@ void check_spec(const DesignSpec& s) {
   if (s.depth_of_field) positive(*s.depth_of_field, "depth-of-field");
 }
 
-SensorModel trial_model(const DesignSpec& s, double a, double b) { return SensorModel(sensor_config_for(s, a, b)); }
+SensorModel trial_model(const DesignSpec& s, double a, double b) {
+  return SensorModel(sensor_config_for(s, a, b));
+}
 
 }  // namespace
 
@@ -45,7 +48,7 @@ SensorConfig sensor_config_for(const DesignSpec& s, double a, double b) {
 
 Design compute_design(const DesignSpec& s) {
   check_spec(s);
-  const double p = s.pixel_size / s.magnification;  // effective pixel p'
+  const double p = s.pixel_size / s.magnification;   // effective pixel p'
   const double h = std::min(s.width, s.height) * p;  // mirror diameter seen by the camera
   const double d = s.max_range;
   const double e = s.max_error;
@@ -55,18 +58,21 @@ Design compute_design(const DesignSpec& s) {
   const double numerator = h * e - diag * d;
   if (numerator <= 0) {
     const double needed = diag * d / h;
-    throw ConfigError("max-error", "no mirror reaches " + std::to_string(e * 1e3) + " mm at " +
-                                       std::to_string(d) + " m with this camera and lens: relax --max-error "
-                                       "above " + std::to_string(needed * 1e3) +
-                                       " mm, shorten --max-range, or use a camera with more pixels (the limit is "
-                                       "sqrt(2) d_MAX / min(W, H), whatever the lens)");
+    throw ConfigError("max-error",
+                      "no mirror reaches " + std::to_string(e * 1e3) + " mm at " + std::to_string(d) +
+                          " m with this camera and lens: relax --max-error "
+                          "above " +
+                          std::to_string(needed * 1e3) +
+                          " mm, shorten --max-range, or use a camera with more pixels (the limit is "
+                          "sqrt(2) d_MAX / min(W, H), whatever the lens)");
   }
   const double a = std::sqrt(numerator / (h * (h + diag) * (h * e + diag * (d + e))));
   // Eq. 14.
   const double b = (2.0 * (1.0 - a * a * h * h) * d - h) / (4.0 * a * h);
   if (!(b > 0)) {
-    throw ConfigError("max-range", "the baseline comes out <= 0: increase --max-range or --max-error, or "
-                                   "use a camera with more pixels");
+    throw ConfigError("max-range",
+                      "the baseline comes out <= 0: increase --max-range or --max-error, or "
+                      "use a camera with more pixels");
   }
 
   Design out;

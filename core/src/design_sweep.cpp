@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/core/design_sweep.hpp"
 
 #include <algorithm>

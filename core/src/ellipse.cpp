@@ -47,7 +47,8 @@ Eigen::Vector2d Ellipse::normal(const Eigen::Vector2d& p) const {
   const Eigen::Vector2d q = to_local(*this, p);
   const Eigen::Vector2d g(q.x() / (0.25 * major * major), q.y() / (0.25 * minor * minor));
   const double th = angle_deg * std::numbers::pi / 180.0;
-  const Eigen::Vector2d n(std::cos(th) * g.x() - std::sin(th) * g.y(), std::sin(th) * g.x() + std::cos(th) * g.y());
+  const Eigen::Vector2d n(std::cos(th) * g.x() - std::sin(th) * g.y(),
+                          std::sin(th) * g.x() + std::cos(th) * g.y());
   const double len = n.norm();
   return len > 0.0 ? Eigen::Vector2d(n / len) : Eigen::Vector2d(1.0, 0.0);
 }

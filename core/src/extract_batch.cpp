@@ -1,10 +1,12 @@
-#include "omniprof/core/errors.hpp"
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/core/extract_batch.hpp"
+
+#include "omniprof/core/errors.hpp"
 
 namespace omniprof {
 
-void extract_batch(const Extractor& extractor, std::span<const FrameView> frames, std::span<const FrameInfo> infos,
-                   std::span<Profile> out, ThreadPool& pool) {
+void extract_batch(const Extractor& extractor, std::span<const FrameView> frames,
+                   std::span<const FrameInfo> infos, std::span<Profile> out, ThreadPool& pool) {
   if (!infos.empty() && infos.size() != frames.size()) {
     throw ConfigError("infos", "must be empty or one per frame");
   }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/core/extractor.hpp"
 
 #include <algorithm>
@@ -132,7 +133,8 @@ Extractor::Extractor(const SensorConfig& sensor, ExtractorOptions options)
   rays_total_ = ex.rays;
 
   // Nothing lies beyond the farthest image corner: that bounds the samples per ray.
-  const double corner = std::max(std::hypot(std::max(cx, width - 1 - cx), std::max(cy, height - 1 - cy)), 0.0) + 2;
+  const double corner =
+      std::max(std::hypot(std::max(cx, width - 1 - cx), std::max(cy, height - 1 - cy)), 0.0) + 2;
   const double r_top = std::min(ex.r_max, ex.r_min + corner);
   samples_ = r_top >= ex.r_min ? static_cast<int>(std::floor(r_top - ex.r_min)) + 1 : 0;
 
@@ -152,8 +154,8 @@ Extractor::Extractor(const SensorConfig& sensor, ExtractorOptions options)
       const float r = static_cast<float>(ex.r_min) + static_cast<float>(k);
       const float u = static_cast<float>(cx) + r * g.cos_phi;
       const float v = static_cast<float>(cy) + r * g.sin_phi;
-      const bool inside = u >= 0.0F && v >= 0.0F && u <= static_cast<float>(width - 1) &&
-                          v <= static_cast<float>(height - 1);
+      const bool inside =
+          u >= 0.0F && v >= 0.0F && u <= static_cast<float>(width - 1) && v <= static_cast<float>(height - 1);
       if (inside && !seen) {
         g.k_begin = k;
         seen = true;
@@ -185,7 +187,8 @@ Extractor::Extractor(const SensorConfig& sensor, ExtractorOptions options)
     const float dy = static_cast<float>(v - cy);
     for (int u0 = 0; u0 < width; u0 += kBlock) {
       const int u1 = std::min(u0 + kBlock, width) - 1;
-      const Reach reach = reach_of_run(static_cast<float>(u0 - cx), static_cast<float>(u1 - cx), dy, rays_total_);
+      const Reach reach =
+          reach_of_run(static_cast<float>(u0 - cx), static_cast<float>(u1 - cx), dy, rays_total_);
       if (reach.r_hi < r_in || reach.r_lo > r_out || !any_in_fan(reach)) continue;
       if (!spans_.empty() && spans_.back().row == v && spans_.back().end == u0) {
         spans_.back().end = u1 + 1;
@@ -205,9 +208,10 @@ Profile Extractor::extract(const FrameView& frame, const FrameInfo& info) const 
 void Extractor::extract(const FrameView& frame, const FrameInfo& info, Profile& out) const {
   validate(frame);
   if (frame.width != sensor_.camera.width || frame.height != sensor_.camera.height) {
-    throw ConfigError("camera", "frame is " + std::to_string(frame.width) + " x " + std::to_string(frame.height) +
-                                    " pixels but the sensor's camera is " + std::to_string(sensor_.camera.width) +
-                                    " x " + std::to_string(sensor_.camera.height));
+    throw ConfigError("camera", "frame is " + std::to_string(frame.width) + " x " +
+                                    std::to_string(frame.height) + " pixels but the sensor's camera is " +
+                                    std::to_string(sensor_.camera.width) + " x " +
+                                    std::to_string(sensor_.camera.height));
   }
   if (sensor_.camera.bit_depth != 0 && frame.bit_depth != sensor_.camera.bit_depth) {
     throw ConfigError("camera.bit_depth", "frame has " + std::to_string(frame.bit_depth) +
@@ -225,8 +229,10 @@ void Extractor::extract(const FrameView& frame, const FrameInfo& info, Profile& 
   }
   out.rays_with_peak = static_cast<int>(out.peaks.size());
   out.rays_without_peak = out.rays_in_fan - out.rays_with_peak;
-  out.saturated = static_cast<int>(std::count_if(out.peaks.begin(), out.peaks.end(), [](const Peak& p) { return p.saturated; }));
-  out.ambiguous = static_cast<int>(std::count_if(out.peaks.begin(), out.peaks.end(), [](const Peak& p) { return p.ambiguous; }));
+  out.saturated = static_cast<int>(
+      std::count_if(out.peaks.begin(), out.peaks.end(), [](const Peak& p) { return p.saturated; }));
+  out.ambiguous = static_cast<int>(
+      std::count_if(out.peaks.begin(), out.peaks.end(), [](const Peak& p) { return p.ambiguous; }));
 }
 
 namespace {
@@ -265,8 +271,8 @@ struct Pixels {
     const int y0 = static_cast<int>(v);
     const int x1 = std::min(x0 + 1, width - 1);
     const int y1 = std::min(y0 + 1, height - 1);
-    return std::max({static_cast<int>(row(y0)[x0]), static_cast<int>(row(y0)[x1]), static_cast<int>(row(y1)[x0]),
-                     static_cast<int>(row(y1)[x1])});
+    return std::max({static_cast<int>(row(y0)[x0]), static_cast<int>(row(y0)[x1]),
+                     static_cast<int>(row(y1)[x0]), static_cast<int>(row(y1)[x1])});
   }
 };
 
@@ -274,9 +280,17 @@ struct Pixels {
 template <typename P>
 class RaySamples {
  public:
-  RaySamples(const Pixels<P>& px, float* buffer, float cx, float cy, float r_min, float c, float s, int k_begin,
-             int k_end)
-      : px_(px), buf_(buffer), cx_(cx), cy_(cy), r_min_(r_min), c_(c), s_(s), k_begin_(k_begin), k_end_(k_end) {
+  RaySamples(const Pixels<P>& px, float* buffer, float cx, float cy, float r_min, float c, float s,
+             int k_begin, int k_end)
+      : px_(px),
+        buf_(buffer),
+        cx_(cx),
+        cy_(cy),
+        r_min_(r_min),
+        c_(c),
+        s_(s),
+        k_begin_(k_begin),
+        k_end_(k_end) {
     // u(k) and v(k) are monotonic in k, so the ray's ends bound every sample.
     const auto inside = [&](int k) {
       return u(k) >= 0.0F && v(k) >= 0.0F && u(k) < static_cast<float>(px.width - 1) &&
@@ -555,13 +569,15 @@ void scan_candidates(const Pixels<P>& px, const Spans& spans, P level, float cx,
         u0 += kDarkBlock - kBlock;  // a whole dark stretch at once
         continue;
       }
-      if ((u1 - u0 == kBlock ? block_max<P, kBlock>(row + u0) : range_max(row + u0, row + u1)) <= level) continue;
+      if ((u1 - u0 == kBlock ? block_max<P, kBlock>(row + u0) : range_max(row + u0, row + u1)) <= level)
+        continue;
       int first = u0;
       while (row[first] <= level) ++first;
       int last = u1 - 1;
       while (row[last] <= level) --last;
-      mark_reach(reach_of_run(static_cast<float>(first) - cx, static_cast<float>(last) - cx, dy, fan.rays_total), fan,
-                 tmp);
+      mark_reach(
+          reach_of_run(static_cast<float>(first) - cx, static_cast<float>(last) - cx, dy, fan.rays_total),
+          fan, tmp);
       if (++bright_blocks > block_budget) break;
     }
     if (bright_blocks > block_budget) {
@@ -654,7 +670,8 @@ void reset_candidates(Scratch& tmp, std::size_t n_fan, int samples) {
     tmp.lo.resize(n_fan);
     tmp.hi.resize(n_fan);
   }
-  if (tmp.samples.size() < static_cast<std::size_t>(samples)) tmp.samples.resize(static_cast<std::size_t>(samples));
+  if (tmp.samples.size() < static_cast<std::size_t>(samples))
+    tmp.samples.resize(static_cast<std::size_t>(samples));
   std::fill_n(tmp.bins.begin(), n_fan, 0);
   std::fill_n(tmp.lo.begin(), n_fan, static_cast<float>(samples));
   std::fill_n(tmp.hi.begin(), n_fan, -1.0F);
@@ -686,8 +703,8 @@ void Extractor::extract_typed(const FrameView& frame, Profile& out) const {
     if (tmp.bins[s] == 0) continue;
     const RayGeometry& g = geometry_[s];
     RaySamples<P> ray(px, tmp.samples.data(), cx, cy, r_min, g.cos_phi, g.sin_phi, g.k_begin, g.k_end);
-    const RunChoice choice = choose_run(ray, tmp.bins[s], tmp.lo[s], tmp.hi[s], bin_samples_, threshold, options_,
-                                        RunChoice{g.k_begin, g.k_end, options_.selection});
+    const RunChoice choice = choose_run(ray, tmp.bins[s], tmp.lo[s], tmp.hi[s], bin_samples_, threshold,
+                                        options_, RunChoice{g.k_begin, g.k_end, options_.selection});
     if (!choice.have_best) continue;
 
     Peak peak;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/core/frame.hpp"
 
 #include <string>
@@ -30,7 +31,10 @@ Frame::Frame(std::vector<std::uint8_t> pixels, FrameView layout, FrameInfo info)
 }
 
 Frame::Frame(Frame&& other) noexcept
-    : view_(other.view_), info_(other.info_), owner_(other.owner_), buffer_(other.buffer_),
+    : view_(other.view_),
+      info_(other.info_),
+      owner_(other.owner_),
+      buffer_(other.buffer_),
       owned_(std::move(other.owned_)) {
   other.view_ = {};
   other.owner_ = nullptr;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/core/frame_source.hpp"
 
 #include <mutex>
@@ -56,7 +57,7 @@ std::unique_ptr<FrameSource> open_source(const std::string& uri, const SourceOpt
       std::string known;
       for (const auto& [name, f] : r.factories) known += (known.empty() ? "" : ", ") + name + ":";
       throw ConfigError("source", "unknown source scheme '" + scheme + ":' (registered: " + known +
-                                     "; a program registers the schemes of the components it links)");
+                                      "; a program registers the schemes of the components it links)");
     }
     factory = it->second;
   }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/core/image_format.hpp"
 
 #include "omniprof/core/errors.hpp"
@@ -14,10 +15,14 @@ ImageFormat parse_image_format(std::string_view name) {
 
 std::string to_string(ImageFormat format) {
   switch (format) {
-    case ImageFormat::Png: return "png";
-    case ImageFormat::Pgm: return "pgm";
-    case ImageFormat::Tiff: return "tiff";
-    case ImageFormat::Raw: return "raw";
+    case ImageFormat::Png:
+      return "png";
+    case ImageFormat::Pgm:
+      return "pgm";
+    case ImageFormat::Tiff:
+      return "tiff";
+    case ImageFormat::Raw:
+      return "raw";
   }
   return "png";
 }

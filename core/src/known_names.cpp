@@ -44,7 +44,9 @@ std::optional<std::string> suggestion(std::string_view name, const std::vector<s
 
 std::string unknown_name_message(std::string_view name, const std::vector<std::string_view>& known,
                                  std::string_view what, const std::string& prefix) {
-  const auto full = [&](std::string_view n) { return prefix.empty() ? std::string(n) : prefix + "." + std::string(n); };
+  const auto full = [&](std::string_view n) {
+    return prefix.empty() ? std::string(n) : prefix + "." + std::string(n);
+  };
   std::string text = "unknown " + std::string(what) + "; ";
   if (const auto near = suggestion(name, known)) return text + "did you mean '" + full(*near) + "'?";
   text += "known: ";

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/core/reconstruction.hpp"
 
 #include <cmath>
@@ -8,7 +9,8 @@ namespace omniprof {
 
 Reconstructor::Reconstructor(const SensorConfig& sensor, ReconstructionOptions options)
     : model_(sensor), options_(options) {
-  if (!(options_.max_range_sigma > 0)) throw ConfigError("max_range_sigma", "must be a positive number of metres");
+  if (!(options_.max_range_sigma > 0))
+    throw ConfigError("max_range_sigma", "must be a positive number of metres");
   const int n = sensor.extraction.rays;
   cos_.resize(n);
   sin_.resize(n);
@@ -53,8 +55,9 @@ ReconstructionCounts Reconstructor::transform(const Profile& profile, const Eige
       continue;
     }
     const Eigen::Vector3d world = r * Eigen::Vector3d(rho * cos_[peak.ray], rho * sin_[peak.ray], -b) + t;
-    out.push_back({static_cast<float>(world.x()), static_cast<float>(world.y()), static_cast<float>(world.z()),
-                   peak.intensity, peak.ray, frame, static_cast<float>(sigma), profile.frame.device_timestamp_ns});
+    out.push_back({static_cast<float>(world.x()), static_cast<float>(world.y()),
+                   static_cast<float>(world.z()), peak.intensity, peak.ray, frame, static_cast<float>(sigma),
+                   profile.frame.device_timestamp_ns});
     ++counts.points;
   }
   return counts;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/core/sensor_model.hpp"
 
 #include <cmath>
@@ -112,7 +113,8 @@ double SensorModel::quantization_range_error_at_range(double rho) const {
 double SensorModel::quantization_angle_error(double r, double theta) const {
   // Eq. 13 with the effective pixel p' (the radius is on the mirror): the sample seen
   // at the pixel's north-west corner.
-  const double dtheta = std::atan2(2.0 * r * std::sin(theta) + pixel_, 2.0 * r * std::cos(theta) - pixel_) - theta;
+  const double dtheta =
+      std::atan2(2.0 * r * std::sin(theta) + pixel_, 2.0 * r * std::cos(theta) - pixel_) - theta;
   return std::remainder(dtheta, 2.0 * std::numbers::pi);
 }
 
@@ -121,9 +123,7 @@ double SensorModel::max_quantization_angle_error(double r) const {
   return std::abs(quantization_angle_error(r, std::numbers::pi / 4.0));
 }
 
-double SensorModel::ray_angle(int i) const {
-  return 2.0 * std::numbers::pi * i / config_.extraction.rays;
-}
+double SensorModel::ray_angle(int i) const { return 2.0 * std::numbers::pi * i / config_.extraction.rays; }
 
 bool SensorModel::in_fan(double phi) const {
   const double deg = phi * 180.0 / std::numbers::pi;

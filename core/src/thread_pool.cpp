@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/core/thread_pool.hpp"
 
 #include <algorithm>

@@ -22,7 +22,8 @@ Uri parse_uri(const std::string& text, const std::string& key) {
     std::size_t start = 0;
     while (start <= query.size()) {
       const auto amp = query.find('&', start);
-      const std::string pair = query.substr(start, amp == std::string::npos ? std::string::npos : amp - start);
+      const std::string pair =
+          query.substr(start, amp == std::string::npos ? std::string::npos : amp - start);
       if (!pair.empty()) {
         const auto eq = pair.find('=');
         uri.options[pair.substr(0, eq)] = eq == std::string::npos ? "" : pair.substr(eq + 1);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Private: the format-specific writers behind open_cloud_writer(), and the
 // fixed-size header trick they share.

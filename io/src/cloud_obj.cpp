@@ -1,12 +1,14 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // OBJ: one `v x y z` line a point, metres with micrometre resolution.
+#include <fmt/format.h>
+
 #include <charconv>
 #include <cmath>
 #include <cstring>
-#include <fmt/format.h>
 
 #include "cloud_formats.hpp"
-#include "omniprof/io/cloud_reader.hpp"
 #include "omniprof/core/errors.hpp"
+#include "omniprof/io/cloud_reader.hpp"
 
 namespace omniprof {
 namespace {

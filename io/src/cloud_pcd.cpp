@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // PCD v0.7: binary, every field of cloud_fields.hpp, optionally organised (one row a
 // frame). The reader takes ASCII and binary PCD with any scalar fields (PCL, Open3D).
 #include <fmt/format.h>

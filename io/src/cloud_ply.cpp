@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // PLY: binary little-endian, the fields of cloud_fields.hpp as the vertex element,
 // optionally coloured. The reader takes ASCII and binary PLY as PCL and Open3D write them.
 #include <fmt/format.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/io/color_map.hpp"
 
 #include <array>
@@ -23,13 +24,26 @@ Table make_table(ColorMap map) {
   }
   int code = cv::COLORMAP_VIRIDIS;
   switch (map) {
-    case ColorMap::Viridis: code = cv::COLORMAP_VIRIDIS; break;
-    case ColorMap::Cividis: code = cv::COLORMAP_CIVIDIS; break;
-    case ColorMap::Inferno: code = cv::COLORMAP_INFERNO; break;
-    case ColorMap::Magma: code = cv::COLORMAP_MAGMA; break;
-    case ColorMap::Plasma: code = cv::COLORMAP_PLASMA; break;
-    case ColorMap::Turbo: code = cv::COLORMAP_TURBO; break;
-    case ColorMap::Grey: break;
+    case ColorMap::Viridis:
+      code = cv::COLORMAP_VIRIDIS;
+      break;
+    case ColorMap::Cividis:
+      code = cv::COLORMAP_CIVIDIS;
+      break;
+    case ColorMap::Inferno:
+      code = cv::COLORMAP_INFERNO;
+      break;
+    case ColorMap::Magma:
+      code = cv::COLORMAP_MAGMA;
+      break;
+    case ColorMap::Plasma:
+      code = cv::COLORMAP_PLASMA;
+      break;
+    case ColorMap::Turbo:
+      code = cv::COLORMAP_TURBO;
+      break;
+    case ColorMap::Grey:
+      break;
   }
   cv::Mat bgr;
   cv::applyColorMap(ramp, bgr, code);

@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "config_reader.hpp"
 
-#include "known_names.hpp"
-
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+
+#include "known_names.hpp"
 
 namespace omniprof {
 namespace {
@@ -58,8 +58,9 @@ std::string ConfigNode::key_of(std::string_view name) const {
 void ConfigNode::fail(const std::string& message) const { throw ConfigError(key_, message); }
 
 std::string ConfigNode::describe() const {
-  return scalars_ == Scalars::Text && value_->is_string() ? "'" + value_->get<std::string>() + "'"
-                                                          : value_->dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return scalars_ == Scalars::Text && value_->is_string()
+             ? "'" + value_->get<std::string>() + "'"
+             : value_->dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 const json& ConfigNode::object() const {

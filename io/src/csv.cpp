@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "csv.hpp"
 
 #include "omniprof/io/atomic_file.hpp"
@@ -27,7 +28,8 @@ bool CsvReader::next(std::vector<std::string_view>& fields) {
     std::size_t start = 0;
     while (true) {
       const auto comma = row.find(',', start);
-      fields.push_back(trim(row.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
+      fields.push_back(
+          trim(row.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
       if (comma == std::string_view::npos) break;
       start = comma + 1;
     }

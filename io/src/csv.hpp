@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Private: the small CSV reader behind frames.csv and odometry.csv. Errors name
 // the file and the 1-based line.

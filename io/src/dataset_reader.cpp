@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/io/dataset_reader.hpp"
 
 #include <fmt/format.h>
@@ -8,8 +9,8 @@
 #include <unordered_set>
 
 #include "config_reader.hpp"
-#include "image_decode.hpp"
 #include "csv.hpp"
+#include "image_decode.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/io/odometry.hpp"
 #include "omniprof/io/sensor_file.hpp"
@@ -68,11 +69,13 @@ DatasetReader::DatasetReader(fs::path dir, DatasetReaderOptions options) : dir_(
     if (fs::is_directory(dir_ / "frames", ec)) {
       for (const auto& entry : fs::directory_iterator(dir_ / "frames")) {
         const auto name = entry.path().filename().string();
-        if (name.empty() || name.front() == '.' || !entry.is_regular_file() || !is_image_name(entry.path())) continue;
+        if (name.empty() || name.front() == '.' || !entry.is_regular_file() || !is_image_name(entry.path()))
+          continue;
         images_.push_back(entry.path());
       }
-      std::sort(images_.begin(), images_.end(),
-                [](const fs::path& a, const fs::path& b) { return a.filename().string() < b.filename().string(); });
+      std::sort(images_.begin(), images_.end(), [](const fs::path& a, const fs::path& b) {
+        return a.filename().string() < b.filename().string();
+      });
     }
     if (fs::exists(dir_ / "frames.csv")) {
       detail::CsvReader csv(dir_ / "frames.csv");
@@ -147,7 +150,8 @@ void DatasetReader::read_frame_poses() {
   const std::size_t columns = f.size();
   std::unordered_set<std::uint64_t> matched;
   while (csv.next(f)) {
-    if (f.size() != columns) csv.fail(fmt::format("expected {} fields like the header, got {}", columns, f.size()));
+    if (f.size() != columns)
+      csv.fail(fmt::format("expected {} fields like the header, got {}", columns, f.size()));
     const auto index = csv.integer(f[0], "index");
     if (index < 0) csv.fail("index must not be negative");
     if (f[3] == "matched") {
@@ -175,8 +179,8 @@ FrameView DatasetReader::read(std::size_t k, DecodeBuffer& buffer) const {
     name = fmt::format("{} (frame {})", raw_->path().string(), k);
     b.raw.resize(r.payload_size);
     raw_->read_pixels(k, b.raw.data());
-    view = {b.raw.data(), r.width, r.height, static_cast<std::ptrdiff_t>(r.payload_size / r.height), r.format,
-            r.bit_depth};
+    view = {b.raw.data(), r.width,    r.height, static_cast<std::ptrdiff_t>(r.payload_size / r.height),
+            r.format,     r.bit_depth};
   } else {
     const fs::path& path = images_[k];
     name = path.string();
@@ -186,22 +190,28 @@ FrameView DatasetReader::read(std::size_t k, DecodeBuffer& buffer) const {
                                                       static_cast<std::uint32_t>(cam.height)});
     const bool eight = b.image.depth() == CV_8U;
     if (eight && recorded_depth > 8) {
-      throw FormatError(fmt::format("{}: is an 8-bit image but frames.csv gives bit_depth {}", name, recorded_depth));
+      throw FormatError(
+          fmt::format("{}: is an 8-bit image but frames.csv gives bit_depth {}", name, recorded_depth));
     }
     if (!eight && recorded_depth == 8) {
       throw FormatError(name + ": is a 16-bit image but frames.csv gives bit_depth 8");
     }
     const int depth = eight ? 8 : (recorded_depth != 0 ? recorded_depth : 16);
-    view = {b.image.data, b.image.cols, b.image.rows, static_cast<std::ptrdiff_t>(b.image.step[0]),
-            eight ? PixelFormat::Mono8 : PixelFormat::Mono16, depth};
+    view = {b.image.data,
+            b.image.cols,
+            b.image.rows,
+            static_cast<std::ptrdiff_t>(b.image.step[0]),
+            eight ? PixelFormat::Mono8 : PixelFormat::Mono16,
+            depth};
   }
   if (view.width != cam.width || view.height != cam.height) {
     throw FormatError(fmt::format("{}: image is {} x {} but the sensor file says {} x {}", name, view.width,
                                   view.height, cam.width, cam.height));
   }
   if (cam.bit_depth != 0 && view.bit_depth != cam.bit_depth) {
-    throw FormatError(fmt::format("{}: image has {} significant bits but the sensor file says camera.bit_depth {}",
-                                  name, view.bit_depth, cam.bit_depth));
+    throw FormatError(
+        fmt::format("{}: image has {} significant bits but the sensor file says camera.bit_depth {}", name,
+                    view.bit_depth, cam.bit_depth));
   }
   if (view.format == PixelFormat::Mono16 && view.bit_depth < 16) {
     const cv::Mat pixels(view.height, view.width, CV_16UC1, const_cast<std::uint8_t*>(view.data),
@@ -209,8 +219,8 @@ FrameView DatasetReader::read(std::size_t k, DecodeBuffer& buffer) const {
     double max_value = 0;
     cv::minMaxLoc(pixels, nullptr, &max_value);
     if (max_value > view.max_value()) {
-      throw FormatError(fmt::format("{}: pixel value {} does not fit its {} significant bits", name, max_value,
-                                    view.bit_depth));
+      throw FormatError(fmt::format("{}: pixel value {} does not fit its {} significant bits", name,
+                                    max_value, view.bit_depth));
     }
   }
   return view;

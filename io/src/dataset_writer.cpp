@@ -1,4 +1,4 @@
-#include "omniprof/io/sensor_file.hpp"
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/io/dataset_writer.hpp"
 
 #include <fmt/format.h>
@@ -7,9 +7,10 @@
 #include <cstring>
 #include <opencv2/imgcodecs.hpp>
 
-#include "omniprof/io/atomic_file.hpp"
 #include "omniprof/core/errors.hpp"
+#include "omniprof/io/atomic_file.hpp"
 #include "omniprof/io/odometry.hpp"
+#include "omniprof/io/sensor_file.hpp"
 
 namespace omniprof {
 namespace {
@@ -18,9 +19,12 @@ namespace fs = std::filesystem;
 
 const char* extension(ImageFormat f) {
   switch (f) {
-    case ImageFormat::Pgm: return ".pgm";
-    case ImageFormat::Tiff: return ".tiff";
-    default: return ".png";
+    case ImageFormat::Pgm:
+      return ".pgm";
+    case ImageFormat::Tiff:
+      return ".tiff";
+    default:
+      return ".png";
   }
 }
 
@@ -46,7 +50,8 @@ DatasetWriter::DatasetWriter(fs::path dir, const SensorConfig& sensor, DatasetWr
     if (!options_.overwrite) {
       throw IoError(dir_.string() + " already holds a dataset (choose another folder or overwrite it)");
     }
-    for (const char* name : {"frames", "frames.csv", "frames.raw", "odometry.csv"}) fs::remove_all(dir_ / name, ec);
+    for (const char* name : {"frames", "frames.csv", "frames.raw", "odometry.csv"})
+      fs::remove_all(dir_ / name, ec);
   }
   save_sensor_config(sensor_, dir_ / "sensor.json");
   if (options_.format == ImageFormat::Raw) {
@@ -56,7 +61,8 @@ DatasetWriter::DatasetWriter(fs::path dir, const SensorConfig& sensor, DatasetWr
     if (ec) throw IoError("cannot create " + (dir_ / "frames").string() + ": " + ec.message());
   }
   csv_ = std::fopen((dir_ / "frames.csv").c_str(), "wb");
-  if (csv_ == nullptr) throw IoError("cannot create " + (dir_ / "frames.csv").string() + ": " + std::strerror(errno));
+  if (csv_ == nullptr)
+    throw IoError("cannot create " + (dir_ / "frames.csv").string() + ": " + std::strerror(errno));
   std::fputs("index,timestamp_ns,host_timestamp_ns,status,bit_depth\n", csv_);
   std::fflush(csv_);
 }
@@ -73,8 +79,9 @@ void DatasetWriter::write_frame(const FrameView& view, const FrameInfo& info) {
   validate(view);
   if (csv_ == nullptr) throw IoError("cannot write to " + dir_.string() + ": the dataset is closed");
   if (view.width != sensor_.camera.width || view.height != sensor_.camera.height) {
-    throw ConfigError("camera.width", fmt::format("frame is {} x {} but the sensor file says {} x {}", view.width,
-                                                  view.height, sensor_.camera.width, sensor_.camera.height));
+    throw ConfigError("camera.width",
+                      fmt::format("frame is {} x {} but the sensor file says {} x {}", view.width,
+                                  view.height, sensor_.camera.width, sensor_.camera.height));
   }
   if (sensor_.camera.bit_depth != 0 && view.bit_depth != sensor_.camera.bit_depth) {
     throw ConfigError("camera.bit_depth", fmt::format("frame has {} bits but the sensor file says {}",
@@ -97,8 +104,8 @@ void DatasetWriter::write_frame(const FrameView& view, const FrameInfo& info) {
   }
   const char* status = info.status == FrameStatus::Ok ? "ok" : "incomplete";
   if (std::fprintf(csv_, "%llu,%lld,%lld,%s,%d\n", static_cast<unsigned long long>(info.index),
-                   static_cast<long long>(info.device_timestamp_ns), static_cast<long long>(info.host_timestamp_ns),
-                   status, view.bit_depth) < 0 ||
+                   static_cast<long long>(info.device_timestamp_ns),
+                   static_cast<long long>(info.host_timestamp_ns), status, view.bit_depth) < 0 ||
       std::fflush(csv_) != 0) {
     throw IoError("cannot write " + (dir_ / "frames.csv").string() + ": " + std::strerror(errno));
   }

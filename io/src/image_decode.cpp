@@ -19,7 +19,8 @@ namespace {
 using Bytes = std::span<const unsigned char>;
 
 std::uint32_t big_endian32(Bytes b, std::size_t at) {
-  return std::uint32_t{b[at]} << 24 | std::uint32_t{b[at + 1]} << 16 | std::uint32_t{b[at + 2]} << 8 | b[at + 3];
+  return std::uint32_t{b[at]} << 24 | std::uint32_t{b[at + 1]} << 16 | std::uint32_t{b[at + 2]} << 8 |
+         b[at + 3];
 }
 
 ImageSize png_size(const std::string& name, Bytes b) {
@@ -45,7 +46,9 @@ ImageSize pnm_size(const std::string& name, Bytes b) {
     while (at < b.size() && std::isdigit(b[at]) && at - start < 12) v = v * 10 + (b[at++] - '0');
     if (at == start) throw FormatError(name + ": PGM header without its width and height");
   }
-  const auto clamp = [](std::uint64_t v) { return static_cast<std::uint32_t>(std::min<std::uint64_t>(v, ~0u)); };
+  const auto clamp = [](std::uint64_t v) {
+    return static_cast<std::uint32_t>(std::min<std::uint64_t>(v, ~0u));
+  };
   return {clamp(value[0]), clamp(value[1])};
 }
 
@@ -56,7 +59,9 @@ ImageSize tiff_size(const std::string& name, Bytes b) {
   const auto u16 = [&](std::size_t at) {
     return static_cast<std::uint32_t>(little ? b[at] | b[at + 1] << 8 : b[at] << 8 | b[at + 1]);
   };
-  const auto u32 = [&](std::size_t at) { return little ? u16(at) | u16(at + 2) << 16 : u16(at) << 16 | u16(at + 2); };
+  const auto u32 = [&](std::size_t at) {
+    return little ? u16(at) | u16(at + 2) << 16 : u16(at) << 16 | u16(at + 2);
+  };
   if (u16(2) != 42) throw FormatError(name + ": TIFF variant not supported (only classic TIFF, not BigTIFF)");
   const std::uint64_t ifd = u32(4);
   if (ifd + 2 > b.size()) throw FormatError(name + ": TIFF directory lies beyond the end of the file");
@@ -79,7 +84,8 @@ ImageSize tiff_size(const std::string& name, Bytes b) {
 ImageSize stated_size(const std::string& name, Bytes b) {
   static constexpr unsigned char kPng[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   if (b.size() >= 8 && std::memcmp(b.data(), kPng, 8) == 0) return png_size(name, b);
-  if (b.size() >= 8 && ((b[0] == 'I' && b[1] == 'I') || (b[0] == 'M' && b[1] == 'M'))) return tiff_size(name, b);
+  if (b.size() >= 8 && ((b[0] == 'I' && b[1] == 'I') || (b[0] == 'M' && b[1] == 'M')))
+    return tiff_size(name, b);
   if (b.size() >= 3 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6') return pnm_size(name, b);
   throw FormatError(name + ": not a PGM, PNG or TIFF image");
 }
@@ -90,8 +96,8 @@ ImageSize header_size(const std::string& name, Bytes bytes) {
   const ImageSize s = stated_size(name, bytes);
   if (s.width == 0 || s.height == 0 || s.width > kMaxSide || s.height > kMaxSide ||
       std::uint64_t{s.width} * s.height > kMaxPixels) {
-    throw FormatError(fmt::format("{}: header states {} x {} pixels (at most {} per side and {} in all)", name,
-                                  s.width, s.height, kMaxSide, kMaxPixels));
+    throw FormatError(fmt::format("{}: header states {} x {} pixels (at most {} per side and {} in all)",
+                                  name, s.width, s.height, kMaxSide, kMaxPixels));
   }
   return s;
 }
@@ -108,7 +114,8 @@ void read_file(const std::filesystem::path& path, std::vector<unsigned char>& by
   constexpr std::uint64_t kMaxBytes = 2 * kMaxPixels + (std::uint64_t{1} << 24);
   if (static_cast<std::uint64_t>(st.st_size) > kMaxBytes) {
     ::close(fd);
-    throw FormatError(fmt::format("{}: {} bytes is larger than any frame image can be", path.string(), st.st_size));
+    throw FormatError(
+        fmt::format("{}: {} bytes is larger than any frame image can be", path.string(), st.st_size));
   }
   bytes.resize(static_cast<std::size_t>(st.st_size));
   std::size_t done = 0;
@@ -137,11 +144,14 @@ void decode_grey(const std::string& name, Bytes bytes, cv::Mat& image, std::opti
     throw FormatError(name + ": cannot decode the image: " + e.what());
   }
   if (image.empty()) throw FormatError(name + ": not a readable image (corrupt or truncated)");
-  if (image.channels() != 1) throw FormatError(fmt::format("{}: is not a grey image ({} channels)", name, image.channels()));
-  if (image.depth() != CV_8U && image.depth() != CV_16U) throw FormatError(name + ": pixels are neither 8 nor 16 bit");
-  if (static_cast<std::uint32_t>(image.cols) != stated.width || static_cast<std::uint32_t>(image.rows) != stated.height) {
-    throw FormatError(fmt::format("{}: decoded {} x {} but the header states {} x {}", name, image.cols, image.rows,
-                                  stated.width, stated.height));
+  if (image.channels() != 1)
+    throw FormatError(fmt::format("{}: is not a grey image ({} channels)", name, image.channels()));
+  if (image.depth() != CV_8U && image.depth() != CV_16U)
+    throw FormatError(name + ": pixels are neither 8 nor 16 bit");
+  if (static_cast<std::uint32_t>(image.cols) != stated.width ||
+      static_cast<std::uint32_t>(image.rows) != stated.height) {
+    throw FormatError(fmt::format("{}: decoded {} x {} but the header states {} x {}", name, image.cols,
+                                  image.rows, stated.width, stated.height));
   }
 }
 

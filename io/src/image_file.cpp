@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/io/image_file.hpp"
 
 #include <cstring>
@@ -31,8 +32,8 @@ Frame read_image(const std::filesystem::path& path, int bit_depth_16) {
     double max_value = 0;
     cv::minMaxLoc(image, nullptr, &max_value);
     if (max_value > layout.max_value()) {
-      throw FormatError(name + ": pixel value " + std::to_string(static_cast<int>(max_value)) + " does not fit " +
-                        std::to_string(bit_depth_16) + " significant bits");
+      throw FormatError(name + ": pixel value " + std::to_string(static_cast<int>(max_value)) +
+                        " does not fit " + std::to_string(bit_depth_16) + " significant bits");
     }
   }
   std::vector<std::uint8_t> pixels(static_cast<std::size_t>(layout.stride) * layout.height);

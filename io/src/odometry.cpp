@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/io/odometry.hpp"
 
 #include <fmt/format.h>
@@ -6,8 +7,8 @@
 #include <cmath>
 
 #include "csv.hpp"
-#include "omniprof/io/atomic_file.hpp"
 #include "omniprof/core/errors.hpp"
+#include "omniprof/io/atomic_file.hpp"
 
 namespace omniprof {
 namespace {
@@ -20,7 +21,8 @@ constexpr double kMaxPosition = 1e7;
 std::vector<PoseSample> read_odometry_csv(const std::filesystem::path& path) {
   detail::CsvReader csv(path);
   std::vector<std::string_view> f;
-  if (!csv.next(f)) throw FormatError(path.string() + ": empty file (expected the header timestamp_ns,x,y,z,qw,qx,qy,qz)");
+  if (!csv.next(f))
+    throw FormatError(path.string() + ": empty file (expected the header timestamp_ns,x,y,z,qw,qx,qy,qz)");
   bool header_ok = f.size() == kColumns.size();
   for (std::size_t i = 0; header_ok && i < f.size(); ++i) header_ok = f[i] == kColumns[i];
   if (!header_ok) csv.fail("header must be timestamp_ns,x,y,z,qw,qx,qy,qz");
@@ -64,8 +66,8 @@ void write_odometry_csv(const std::filesystem::path& path, std::span<const PoseS
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const auto& s = samples[i];
     if (i > 0 && s.timestamp_ns <= samples[i - 1].timestamp_ns) {
-      throw DomainError(fmt::format("odometry sample {} at {} ns does not come after the previous one", i,
-                                    s.timestamp_ns));
+      throw DomainError(
+          fmt::format("odometry sample {} at {} ns does not come after the previous one", i, s.timestamp_ns));
     }
     if (!s.position.allFinite() || !s.rotation.coeffs().allFinite()) {
       throw DomainError(fmt::format("odometry sample {} is not finite", i));

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/io/process.hpp"
 
 #include <fmt/format.h>
@@ -11,9 +12,9 @@
 #include <thread>
 #include <vector>
 
+#include "omniprof/core/errors.hpp"
 #include "omniprof/io/cloud_writer.hpp"
 #include "omniprof/io/dataset_reader.hpp"
-#include "omniprof/core/errors.hpp"
 
 namespace omniprof {
 namespace {

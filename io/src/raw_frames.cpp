@@ -1,6 +1,8 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/io/raw_frames.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/stat.h>
 #include <sys/uio.h>
 #include <unistd.h>
@@ -10,7 +12,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <new>
-#include <fmt/format.h>
 
 #include "omniprof/core/errors.hpp"
 
@@ -36,7 +37,7 @@ struct FileHeader {
 struct RecordHeader {
   std::uint32_t magic;
   std::uint16_t header_size;
-  std::uint8_t format;     // 0 Mono8, 1 Mono16
+  std::uint8_t format;  // 0 Mono8, 1 Mono16
   std::uint8_t bit_depth;
   std::uint64_t index;
   std::int64_t device_timestamp_ns;
@@ -97,13 +98,15 @@ bool aligned(const void* p) { return reinterpret_cast<std::uintptr_t>(p) % kAlig
 // Reads exactly `size` bytes at `offset`; a short read means the file ends there. `what()`
 // names the frame, formatted only for the error.
 template <typename What>
-void read_exact(int fd, std::uint64_t offset, std::uint64_t size, std::uint8_t* dst, const std::filesystem::path& path,
-                const What& what) {
+void read_exact(int fd, std::uint64_t offset, std::uint64_t size, std::uint8_t* dst,
+                const std::filesystem::path& path, const What& what) {
   std::uint64_t done = 0;
   while (done < size) {
     const ssize_t n = ::pread(fd, dst + done, size - done, static_cast<off_t>(offset + done));
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw FormatError(fmt::format("{}: {} is cut short ({} of {} bytes)", path.string(), what(), done, size));
+    if (n <= 0)
+      throw FormatError(
+          fmt::format("{}: {} is cut short ({} of {} bytes)", path.string(), what(), done, size));
     done += static_cast<std::uint64_t>(n);
   }
 }
@@ -222,16 +225,18 @@ RawFrameReader::RawFrameReader(const std::filesystem::path& path) : path_(path) 
   }
   if (fh.header_size < sizeof fh || fh.header_size > file_size) {
     ::close(fd_);
-    throw FormatError(fmt::format("{}: damaged file header (first record at byte {} of a {}-byte file)", path.string(),
-                                  fh.header_size, file_size));
+    throw FormatError(fmt::format("{}: damaged file header (first record at byte {} of a {}-byte file)",
+                                  path.string(), fh.header_size, file_size));
   }
   std::uint64_t offset = fh.header_size;
   while (offset < file_size) {
     RecordHeader h{};
-    const bool whole = file_size - offset >= sizeof h &&
-                       ::pread(fd_, &h, sizeof h, static_cast<off_t>(offset)) == static_cast<ssize_t>(sizeof h);
-    const bool valid = whole && h.magic == kRecordMagic && h.checksum == fnv1a(&h, offsetof(RecordHeader, checksum)) &&
-                       h.format <= 1 && (h.format == 0 ? h.bit_depth == 8 : h.bit_depth > 8 && h.bit_depth <= 16) &&
+    const bool whole =
+        file_size - offset >= sizeof h &&
+        ::pread(fd_, &h, sizeof h, static_cast<off_t>(offset)) == static_cast<ssize_t>(sizeof h);
+    const bool valid = whole && h.magic == kRecordMagic &&
+                       h.checksum == fnv1a(&h, offsetof(RecordHeader, checksum)) && h.format <= 1 &&
+                       (h.format == 0 ? h.bit_depth == 8 : h.bit_depth > 8 && h.bit_depth <= 16) &&
                        h.width > 0 && h.height > 0 && h.width <= kMaxFrameSide && h.height <= kMaxFrameSide &&
                        h.payload_size == std::uint64_t{h.width} * h.height * (h.format + 1u) &&
                        h.header_size >= sizeof h && h.record_size >= h.header_size + h.payload_size;
@@ -284,7 +289,8 @@ RawPixelReader::~RawPixelReader() {
 
 const std::uint8_t* RawPixelReader::read(std::uint64_t offset, std::uint64_t size) {
   if (offset % kAlign != 0) {
-    throw FormatError(fmt::format("{}: pixels at offset {} are not on a record boundary", path_.string(), offset));
+    throw FormatError(
+        fmt::format("{}: pixels at offset {} are not on a record boundary", path_.string(), offset));
   }
   // Whole blocks, as written: the record's padding is on disk.
   const std::size_t blocks = round_up(size);
@@ -292,7 +298,8 @@ const std::uint8_t* RawPixelReader::read(std::uint64_t offset, std::uint64_t siz
     buffer_ = allocate_aligned(blocks);
     buffer_size_ = blocks;
   }
-  read_exact(fd_, offset, blocks, buffer_.get(), path_, [offset] { return fmt::format("the frame at offset {}", offset); });
+  read_exact(fd_, offset, blocks, buffer_.get(), path_,
+             [offset] { return fmt::format("the frame at offset {}", offset); });
   return buffer_.get();
 }
 

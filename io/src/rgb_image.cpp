@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/io/rgb_image.hpp"
 
 #include <opencv2/core.hpp>
@@ -5,14 +6,14 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
-#include "omniprof/io/atomic_file.hpp"
 #include "omniprof/core/errors.hpp"
+#include "omniprof/io/atomic_file.hpp"
 
 namespace omniprof {
 
 RgbImage::RgbImage(int w, int h, Rgb fill) : width(w), height(h) {
-  if (w <= 0 || h <= 0) throw ConfigError("image", "size must be positive, got " + std::to_string(w) + " x " +
-                                                       std::to_string(h));
+  if (w <= 0 || h <= 0)
+    throw ConfigError("image", "size must be positive, got " + std::to_string(w) + " x " + std::to_string(h));
   pixels.resize(static_cast<std::size_t>(w) * h * 3);
   for (std::size_t i = 0; i < pixels.size(); i += 3) {
     pixels[i] = fill.r;

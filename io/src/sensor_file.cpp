@@ -140,7 +140,8 @@ std::string to_json(const SensorConfig& c) {
   const auto& t = c.mount.translation();
   json doc = {
       {"format", c.format},
-      {"camera", {{"width", c.camera.width}, {"height", c.camera.height}, {"pixel_size", c.camera.pixel_size}}},
+      {"camera",
+       {{"width", c.camera.width}, {"height", c.camera.height}, {"pixel_size", c.camera.pixel_size}}},
       {"lens", {{"magnification", c.magnification}}},
       {"mirror", {{"focal_length", c.focal_length}, {"center", {c.center.x(), c.center.y()}}}},
       {"laser", {{"baseline", c.baseline}, {"fan", {c.fan_start_deg, c.fan_end_deg}}}},

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/plot/cloud_view.hpp"
 
 #include <fmt/format.h>
@@ -19,7 +20,8 @@ namespace {
 
 using namespace plot_detail;
 
-void check(std::span<const Eigen::Vector3f> points, std::span<const float> values, const CloudViewOptions& o) {
+void check(std::span<const Eigen::Vector3f> points, std::span<const float> values,
+           const CloudViewOptions& o) {
   if (!values.empty() && values.size() != points.size()) {
     throw ConfigError("values", "holds " + std::to_string(values.size()) + " values for " +
                                     std::to_string(points.size()) + " points");
@@ -31,7 +33,8 @@ void check(std::span<const Eigen::Vector3f> points, std::span<const float> value
     throw ConfigError("elevation_deg", "the view direction needs a finite azimuth and |elevation| <= 90");
   }
   if (!(o.up.norm() > 0) || !o.up.allFinite()) throw ConfigError("up", "must be a non-zero vector");
-  if (!(o.point_radius_px > 0) || o.point_radius_px > 50) throw ConfigError("point_radius_px", "must be in (0, 50]");
+  if (!(o.point_radius_px > 0) || o.point_radius_px > 50)
+    throw ConfigError("point_radius_px", "must be in (0, 50]");
 }
 
 // The value at fraction q of the sorted data (q in [0, 1]); reorders `v`.
@@ -105,8 +108,10 @@ RgbImage render_cloud_view(std::span<const Eigen::Vector3f> points, std::span<co
   e1.normalize();
   const Eigen::Vector3f e2 = up.cross(e1);
   const double az = o.azimuth_deg * std::numbers::pi / 180, el = o.elevation_deg * std::numbers::pi / 180;
-  const Eigen::Vector3f dir = (std::cos(el) * std::cos(az) * e1 + std::cos(el) * std::sin(az) * e2 +
-                               std::sin(el) * up).cast<float>().normalized();
+  const Eigen::Vector3f dir =
+      (std::cos(el) * std::cos(az) * e1 + std::cos(el) * std::sin(az) * e2 + std::sin(el) * up)
+          .cast<float>()
+          .normalized();
   Camera cam;
   cam.perspective = o.projection == CloudProjection::Perspective;
   const double half_fov = o.fov_deg * std::numbers::pi / 360;
@@ -136,15 +141,18 @@ RgbImage render_cloud_view(std::span<const Eigen::Vector3f> points, std::span<co
   const int bar_w = std::max(14, w / 45);
   const int top = title_height(o.figure.title, fonts, w);
   const int right_margin =
-      coloured ? fonts.pad * 3 + color_bar_extent(bar_w, false, vmin, vmax, o.value_label, fonts) : fonts.pad * 2;
+      coloured ? fonts.pad * 3 + color_bar_extent(bar_w, false, vmin, vmax, o.value_label, fonts)
+               : fonts.pad * 2;
   const int bottom = static_cast<int>(fonts.tick.px * 2.5) + fonts.pad * 3;
   const cv::Rect view(fonts.pad * 2, top, w - fonts.pad * 2 - right_margin, h - top - bottom);
-  if (view.width < 40 || view.height < 40) throw ConfigError("figure", "too small for the view and its labels");
+  if (view.width < 40 || view.height < 40)
+    throw ConfigError("figure", "too small for the view and its labels");
 
   // Fit the robust box's projection into the view.
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300, z0 = 1e300, z1 = -1e300;
   for (int c = 0; c < 8; ++c) {
-    const Eigen::Vector3f corner((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
+    const Eigen::Vector3f corner((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(),
+                                 (c & 4) ? hi.z() : lo.z());
     const Eigen::Vector3f k = cam.to_camera(corner);
     const Eigen::Vector2d q = cam.plane(k);
     x0 = std::min(x0, q.x()), x1 = std::max(x1, q.x());
@@ -226,11 +234,13 @@ RgbImage render_cloud_view(std::span<const Eigen::Vector3f> points, std::span<co
       float f = 1.0F;
       if (o.surface_shading) {
         // Surface normal from the depth buffer's slope (metres of depth per metre across).
-        const float zl = depth_at(x - g, y), zr = depth_at(x + g, y), zu = depth_at(x, y - g), zd = depth_at(x, y + g);
+        const float zl = depth_at(x - g, y), zr = depth_at(x + g, y), zu = depth_at(x, y - g),
+                    zd = depth_at(x, y + g);
         const float m_per_px = static_cast<float>(cam.perspective ? z / cam.s : 1.0 / cam.s);
         const float across = 2.0F * static_cast<float>(g) * m_per_px;
         const auto slope = [&](float a, float b) {  // a depth jump is an edge, not a slope
-          return std::isfinite(a) && std::isfinite(b) && std::abs(a - b) < 4.0F * across ? (b - a) / across : 0.0F;
+          return std::isfinite(a) && std::isfinite(b) && std::abs(a - b) < 4.0F * across ? (b - a) / across
+                                                                                         : 0.0F;
         };
         // Normal towards the viewer of the surface z(x, y): (dz/dx, dz/dy, -1).
         const Eigen::Vector3f n = Eigen::Vector3f(slope(zl, zr), slope(zd, zu), -1.0F).normalized();
@@ -258,7 +268,8 @@ RgbImage render_cloud_view(std::span<const Eigen::Vector3f> points, std::span<co
                                                                                   : cv::Scalar(255, 255, 255);
   draw_title(img, o.figure.title, fonts);
   if (coloured) {
-    const cv::Rect bar(view.x + view.width + fonts.pad * 3, view.y + view.height / 8, bar_w, view.height * 3 / 4);
+    const cv::Rect bar(view.x + view.width + fonts.pad * 3, view.y + view.height / 8, bar_w,
+                       view.height * 3 / 4);
     draw_color_bar(img, bar, o.color_map, false, vmin, vmax, o.value_label, fonts);
   }
   const double px_per_m = cam.perspective ? cam.s / distance : cam.s;
@@ -275,7 +286,8 @@ RgbImage render_cloud_view(std::span<const Eigen::Vector3f> points, std::span<co
   const std::string count_text = fmt::format("{} points", count);
   std::string scale_text = length_text(bar_m) + (cam.perspective ? " (at the centre of the view)" : "");
   const auto fits = [&](const std::string& a, const std::string& b) {
-    return text_x + text_size(a, fonts.tick).width + fonts.pad * 2 <= count_right - text_size(b, fonts.tick).width;
+    return text_x + text_size(a, fonts.tick).width + fonts.pad * 2 <=
+           count_right - text_size(b, fonts.tick).width;
   };
   if (!fits(scale_text, count_text)) scale_text = length_text(bar_m);
   put_text(img, scale_text, {text_x, base_y - 2}, fonts.tick, ink, HAlign::Left, VAlign::Middle);
@@ -292,8 +304,8 @@ RgbImage render_cloud_view(std::span<const Eigen::Vector3f> points, std::span<co
     const cv::Point2d tip = origin + cv::Point2d(a.dot(cam.right), -a.dot(cam.up)) * arm;
     cv::arrowedLine(img, origin, tip, axis_colour[k], 2, cv::LINE_AA, 0, 0.25);
     const cv::Point2d label = origin + (tip - origin) * 1.35;
-    put_text(img, axis_name[k], {static_cast<int>(label.x), static_cast<int>(label.y)}, fonts.tick, axis_colour[k],
-             HAlign::Center, VAlign::Middle);
+    put_text(img, axis_name[k], {static_cast<int>(label.x), static_cast<int>(label.y)}, fonts.tick,
+             axis_colour[k], HAlign::Center, VAlign::Middle);
   }
   return to_rgb_image(img);
 }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/plot/design_figures.hpp"
 
 #include <fmt/format.h>
@@ -11,7 +12,8 @@ namespace omniprof {
 namespace {
 
 std::string spec_text(const DesignSpec& s) {
-  return fmt::format("M = {:g}, {} x {} px, {:g} µm pixels", s.magnification, s.width, s.height, s.pixel_size * 1e6);
+  return fmt::format("M = {:g}, {} x {} px, {:g} µm pixels", s.magnification, s.width, s.height,
+                     s.pixel_size * 1e6);
 }
 
 }  // namespace
@@ -56,8 +58,8 @@ RgbImage render_angle_error(const DesignSweep& sweep, FigureStyle style) {
   const Design& d = sweep.design;
   LinePlot p;
   if (style.title.empty()) {
-    style.title = fmt::format("Angular error at d_MAX = {:g} m for a = {:.2f} 1/m, b = {:.1f} mm\n{}", s.max_range,
-                              d.curvature, d.baseline * 1e3, spec_text(s));
+    style.title = fmt::format("Angular error at d_MAX = {:g} m for a = {:.2f} 1/m, b = {:.1f} mm\n{}",
+                              s.max_range, d.curvature, d.baseline * 1e3, spec_text(s));
   }
   p.figure = style;
   p.x.title = "ray angle theta (deg)";

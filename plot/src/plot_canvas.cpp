@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "plot_canvas.hpp"
 
 #include <fmt/format.h>
@@ -17,21 +18,24 @@ namespace {
 // OpenCV's freetype module, from the Debian package fonts-dejavu-core.
 constexpr const char* kFontPath = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 constexpr double kCapHeightEm = 0.729;  // DejaVu Sans cap height, in em
-constexpr int kShift = 4;                // sub-pixel bits for cv drawing
+constexpr int kShift = 4;               // sub-pixel bits for cv drawing
 constexpr double kSub = 1 << kShift;
 const cv::Scalar kBlack{0, 0, 0};
 const cv::Scalar kGridGrey{228, 228, 228};
 
 // The em size in pixels that gives the style's cap height.
-int font_height(const TextStyle& s) { return std::max(1, static_cast<int>(std::lround(s.px / kCapHeightEm))); }
+int font_height(const TextStyle& s) {
+  return std::max(1, static_cast<int>(std::lround(s.px / kCapHeightEm)));
+}
 
 // FreeType2 is not thread-safe: one loaded face per drawing thread.
 cv::freetype::FreeType2& font() {
   thread_local const cv::Ptr<cv::freetype::FreeType2> face = [] {
     if (!std::filesystem::exists(kFontPath)) {
-      throw IoError(fmt::format("the plot font {} is missing: install the Debian package fonts-dejavu-core "
-                                "(scripts/install-deps.sh)",
-                                kFontPath));
+      throw IoError(
+          fmt::format("the plot font {} is missing: install the Debian package fonts-dejavu-core "
+                      "(scripts/install-deps.sh)",
+                      kFontPath));
     }
     cv::Ptr<cv::freetype::FreeType2> f = cv::freetype::createFreeType2();
     f->loadFontData(kFontPath, 0);
@@ -89,8 +93,8 @@ cv::Size text_size(const std::string& text, const TextStyle& style) {
   return {s.width, static_cast<int>(std::lround(style.px))};
 }
 
-void put_text(cv::Mat& img, const std::string& text, cv::Point anchor, const TextStyle& style, const cv::Scalar& color,
-              HAlign h, VAlign v) {
+void put_text(cv::Mat& img, const std::string& text, cv::Point anchor, const TextStyle& style,
+              const cv::Scalar& color, HAlign h, VAlign v) {
   const cv::Size s = text_size(text, style);
   cv::Point origin = anchor;
   if (h == HAlign::Center) origin.x -= s.width / 2;
@@ -165,13 +169,15 @@ void draw_polyline(cv::Mat& img, const std::vector<cv::Point2d>& pts, const cv::
   }
 }
 
-void draw_marker(cv::Mat& img, cv::Point2d at, Marker marker, double size, const cv::Scalar& color, double width) {
+void draw_marker(cv::Mat& img, cv::Point2d at, Marker marker, double size, const cv::Scalar& color,
+                 double width) {
   const double r = size;
   switch (marker) {
     case Marker::None:
       return;
     case Marker::Circle:
-      cv::circle(img, sub(at), static_cast<int>(std::lround(r * kSub)), color, cv::FILLED, cv::LINE_AA, kShift);
+      cv::circle(img, sub(at), static_cast<int>(std::lround(r * kSub)), color, cv::FILLED, cv::LINE_AA,
+                 kShift);
       return;
     case Marker::Square: {
       const std::vector<cv::Point> pts{sub(at + cv::Point2d(-r, -r)), sub(at + cv::Point2d(r, -r)),
@@ -351,14 +357,16 @@ void draw_axes(cv::Mat& img, const cv::Rect& plot, const ScaleMap& xs, const Sca
   for (std::size_t i = 0; i < xt.values.size(); ++i) {
     const double x = xs(xt.values[i]);
     draw_line(img, {x, bottom}, {x, bottom + kTickLength}, kBlack, 1);
-    put_text(img, xt.labels[i], {static_cast<int>(std::lround(x)), static_cast<int>(bottom) + kTickLength + fonts.pad},
+    put_text(img, xt.labels[i],
+             {static_cast<int>(std::lround(x)), static_cast<int>(bottom) + kTickLength + fonts.pad},
              fonts.tick, kBlack, HAlign::Center, VAlign::Top);
   }
   for (std::size_t i = 0; i < yt.values.size(); ++i) {
     const double y = ys(yt.values[i]);
     draw_line(img, {left - kTickLength, y}, {left, y}, kBlack, 1);
-    put_text(img, yt.labels[i], {static_cast<int>(left) - kTickLength - fonts.pad, static_cast<int>(std::lround(y))},
-             fonts.tick, kBlack, HAlign::Right, VAlign::Middle);
+    put_text(img, yt.labels[i],
+             {static_cast<int>(left) - kTickLength - fonts.pad, static_cast<int>(std::lround(y))}, fonts.tick,
+             kBlack, HAlign::Right, VAlign::Middle);
   }
   cv::rectangle(img, plot, kBlack, 1, cv::LINE_8);
   if (!x_title.empty()) {
@@ -409,14 +417,23 @@ void draw_legend(cv::Mat& img, const std::vector<LegendEntry>& entries, const cv
   const int m = fonts.pad * 2;
   cv::Point origin = below;
   switch (position) {
-    case LegendPosition::TopRight: origin = {plot.x + plot.width - size.width - m, plot.y + m}; break;
-    case LegendPosition::TopLeft: origin = {plot.x + m, plot.y + m}; break;
+    case LegendPosition::TopRight:
+      origin = {plot.x + plot.width - size.width - m, plot.y + m};
+      break;
+    case LegendPosition::TopLeft:
+      origin = {plot.x + m, plot.y + m};
+      break;
     case LegendPosition::BottomRight:
       origin = {plot.x + plot.width - size.width - m, plot.y + plot.height - size.height - m};
       break;
-    case LegendPosition::BottomLeft: origin = {plot.x + m, plot.y + plot.height - size.height - m}; break;
-    case LegendPosition::Below: origin = {below.x - size.width / 2, below.y}; break;
-    case LegendPosition::Hidden: return;
+    case LegendPosition::BottomLeft:
+      origin = {plot.x + m, plot.y + plot.height - size.height - m};
+      break;
+    case LegendPosition::Below:
+      origin = {below.x - size.width / 2, below.y};
+      break;
+    case LegendPosition::Hidden:
+      return;
   }
   const cv::Rect box(origin, size);
   if (!row) {
@@ -433,13 +450,16 @@ void draw_legend(cv::Mat& img, const std::vector<LegendEntry>& entries, const cv
       case LegendEntry::Kind::Line:
         if (e.casing) draw_line(img, s0, s1, cv::Scalar(40, 40, 40), e.width + 2);
         if (e.line != LineStyle::None) {
-          draw_polyline(img, {s0, s1}, e.color, e.width, e.line == LineStyle::Dashed ? LineStyle::Solid : e.line);
+          draw_polyline(img, {s0, s1}, e.color, e.width,
+                        e.line == LineStyle::Dashed ? LineStyle::Solid : e.line);
           if (e.line == LineStyle::Dashed) {  // two short dashes read as "dashed" in a short swatch
-            cv::rectangle(img, cv::Rect(at.x + sw / 3, static_cast<int>(cy) - thick(e.width), sw / 6,
-                                        2 * thick(e.width) + 1),
+            cv::rectangle(img,
+                          cv::Rect(at.x + sw / 3, static_cast<int>(cy) - thick(e.width), sw / 6,
+                                   2 * thick(e.width) + 1),
                           cv::Scalar(255, 255, 255), cv::FILLED);
-            cv::rectangle(img, cv::Rect(at.x + 2 * sw / 3, static_cast<int>(cy) - thick(e.width), sw / 6,
-                                        2 * thick(e.width) + 1),
+            cv::rectangle(img,
+                          cv::Rect(at.x + 2 * sw / 3, static_cast<int>(cy) - thick(e.width), sw / 6,
+                                   2 * thick(e.width) + 1),
                           cv::Scalar(255, 255, 255), cv::FILLED);
           }
         }
@@ -457,8 +477,8 @@ void draw_legend(cv::Mat& img, const std::vector<LegendEntry>& entries, const cv
         draw_marker(img, (s0 + s1) / 2, e.marker, e.marker_size, e.color, e.width);
         break;
     }
-    put_text(img, e.label, {at.x + sw + fonts.pad * 2, static_cast<int>(cy)}, fonts.legend, kBlack, HAlign::Left,
-             VAlign::Middle);
+    put_text(img, e.label, {at.x + sw + fonts.pad * 2, static_cast<int>(cy)}, fonts.legend, kBlack,
+             HAlign::Left, VAlign::Middle);
     if (row) {
       at.x += entry_width(e, fonts) + fonts.pad * 3;
     } else {
@@ -484,7 +504,8 @@ void draw_color_bar(cv::Mat& img, const cv::Rect& bar, ColorMap map, bool log, d
                     const std::string& label, const Fonts& fonts) {
   for (int y = 0; y < bar.height; ++y) {
     const double t = 1.0 - (y + 0.5) / bar.height;
-    cv::line(img, {bar.x, bar.y + y}, {bar.x + bar.width - 1, bar.y + y}, bgr(color_at(map, t)), 1, cv::LINE_8);
+    cv::line(img, {bar.x, bar.y + y}, {bar.x + bar.width - 1, bar.y + y}, bgr(color_at(map, t)), 1,
+             cv::LINE_8);
   }
   cv::rectangle(img, bar, kBlack, 1);
   const Ticks ticks = bar_ticks(log, vmin, vmax);
@@ -493,8 +514,8 @@ void draw_color_bar(cv::Mat& img, const cv::Rect& bar, ColorMap map, bool log, d
   for (std::size_t i = 0; i < ticks.values.size(); ++i) {
     const double y = s(ticks.values[i]);
     draw_line(img, {static_cast<double>(right), y}, {static_cast<double>(right + kTickLength), y}, kBlack, 1);
-    put_text(img, ticks.labels[i], {right + kTickLength + fonts.pad, static_cast<int>(std::lround(y))}, fonts.tick,
-             kBlack, HAlign::Left, VAlign::Middle);
+    put_text(img, ticks.labels[i], {right + kTickLength + fonts.pad, static_cast<int>(std::lround(y))},
+             fonts.tick, kBlack, HAlign::Left, VAlign::Middle);
   }
   if (!label.empty()) {
     const int x = right + kTickLength + fonts.pad * 3 + ticks.max_label_width(fonts.tick) +

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Drawing helpers shared by the figure and point-cloud renderers (internal to the SDK).
 #include <opencv2/core.hpp>
@@ -8,7 +9,9 @@
 
 namespace omniprof::plot_detail {
 
-inline cv::Scalar bgr(Rgb c) { return {static_cast<double>(c.b), static_cast<double>(c.g), static_cast<double>(c.r)}; }
+inline cv::Scalar bgr(Rgb c) {
+  return {static_cast<double>(c.b), static_cast<double>(c.g), static_cast<double>(c.r)};
+}
 RgbImage to_rgb_image(const cv::Mat& bgr_image);
 
 /// A text size: cap height in pixels and stroke thickness.
@@ -28,8 +31,8 @@ enum class HAlign { Left, Center, Right };
 enum class VAlign { Top, Middle, Bottom };
 
 cv::Size text_size(const std::string& text, const TextStyle& style);
-void put_text(cv::Mat& img, const std::string& text, cv::Point anchor, const TextStyle& style, const cv::Scalar& color,
-              HAlign h = HAlign::Left, VAlign v = VAlign::Top);
+void put_text(cv::Mat& img, const std::string& text, cv::Point anchor, const TextStyle& style,
+              const cv::Scalar& color, HAlign h = HAlign::Left, VAlign v = VAlign::Top);
 /// Text turned 90 degrees counter-clockwise (reads bottom to top), centred on `centre`.
 void put_text_vertical(cv::Mat& img, const std::string& text, cv::Point centre, const TextStyle& style,
                        const cv::Scalar& color);
@@ -38,7 +41,8 @@ void put_text_vertical(cv::Mat& img, const std::string& text, cv::Point centre, 
 void draw_line(cv::Mat& img, cv::Point2d a, cv::Point2d b, const cv::Scalar& color, double width);
 void draw_polyline(cv::Mat& img, const std::vector<cv::Point2d>& pts, const cv::Scalar& color, double width,
                    LineStyle style);
-void draw_marker(cv::Mat& img, cv::Point2d at, Marker marker, double size, const cv::Scalar& color, double width);
+void draw_marker(cv::Mat& img, cv::Point2d at, Marker marker, double size, const cv::Scalar& color,
+                 double width);
 
 /// Maps data values onto a pixel interval (p0 at lo, p1 at hi; p1 < p0 for a y axis).
 struct ScaleMap {

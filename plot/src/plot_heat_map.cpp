@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -67,19 +68,50 @@ std::vector<Segment> contour_segments(const HeatMap& m, double level) {
       const auto add = [&](int e0, int e1) { out.push_back({edge(e0), edge(e1)}); };
       const bool centre_above = (c[0] + c[1] + c[2] + c[3]) / 4 >= level;
       switch (idx) {
-        case 1: case 14: add(3, 0); break;
-        case 2: case 13: add(0, 1); break;
-        case 3: case 12: add(3, 1); break;
-        case 4: case 11: add(1, 2); break;
-        case 6: case 9: add(0, 2); break;
-        case 7: case 8: add(2, 3); break;
+        case 1:
+        case 14:
+          add(3, 0);
+          break;
+        case 2:
+        case 13:
+          add(0, 1);
+          break;
+        case 3:
+        case 12:
+          add(3, 1);
+          break;
+        case 4:
+        case 11:
+          add(1, 2);
+          break;
+        case 6:
+        case 9:
+          add(0, 2);
+          break;
+        case 7:
+        case 8:
+          add(2, 3);
+          break;
         case 5:
-          if (centre_above) { add(0, 1); add(2, 3); } else { add(3, 0); add(1, 2); }
+          if (centre_above) {
+            add(0, 1);
+            add(2, 3);
+          } else {
+            add(3, 0);
+            add(1, 2);
+          }
           break;
         case 10:
-          if (centre_above) { add(3, 0); add(1, 2); } else { add(0, 1); add(2, 3); }
+          if (centre_above) {
+            add(3, 0);
+            add(1, 2);
+          } else {
+            add(0, 1);
+            add(2, 3);
+          }
           break;
-        default: break;
+        default:
+          break;
       }
     }
   }
@@ -162,7 +194,8 @@ std::vector<LegendEntry> heat_map_legend(const HeatMap& m, bool masked) {
 
 // Cell colours once, then one lookup per pixel of the plot area.
 void paint_cells(cv::Mat& img, const cv::Rect& area, const HeatMap& m, const ValueRange& range,
-                 const std::vector<double>& xe, const std::vector<double>& ye, const ScaleMap& xs, const ScaleMap& ys) {
+                 const std::vector<double>& xe, const std::vector<double>& ye, const ScaleMap& xs,
+                 const ScaleMap& ys) {
   const std::size_t nx = m.x_centres.size();
   std::vector<cv::Vec3b> cell(m.values.size());
   const cv::Vec3b mask(m.mask_color.b, m.mask_color.g, m.mask_color.r);
@@ -196,7 +229,8 @@ void draw_contours_and_marks(cv::Mat& img, const cv::Rect& area, const HeatMap& 
   for (const auto& c : m.contours) {
     const auto segments = contour_segments(m, c.level);
     // A dark casing keeps a light line visible over light colours.
-    for (const auto& s : segments) draw_line(roi, to_px(s.a), to_px(s.b), cv::Scalar(40, 40, 40), c.line_width + 2);
+    for (const auto& s : segments)
+      draw_line(roi, to_px(s.a), to_px(s.b), cv::Scalar(40, 40, 40), c.line_width + 2);
     for (const auto& s : segments) draw_line(roi, to_px(s.a), to_px(s.b), bgr(c.color), c.line_width);
   }
   for (const auto& p : m.marks) {
@@ -234,8 +268,9 @@ RgbImage render_heat_map(const HeatMap& m) {
   const bool below = m.legend == LegendPosition::Below && !legend.empty();
   if (below) bottom += legend_size(legend, fonts, legend_row_fits(legend, fonts, w)).height + fonts.pad;
   const int bar_gap = fonts.pad * 3;
-  const int right =
-      bar_gap + color_bar_extent(bar_w, range.log, range.min, range.max, m.color_bar_label, fonts) + fonts.pad;
+  const int right = bar_gap +
+                    color_bar_extent(bar_w, range.log, range.min, range.max, m.color_bar_label, fonts) +
+                    fonts.pad;
   const cv::Rect area(left, top, w - left - right, h - top - bottom);
   if (area.width < 20 || area.height < 20) throw ConfigError("figure", "too small for its labels");
 
@@ -248,7 +283,8 @@ RgbImage render_heat_map(const HeatMap& m) {
   draw_axes(img, area, xs, ys, xt, yt, m.x.title, m.y.title, false, fonts);
   const cv::Rect bar(area.x + area.width + bar_gap, area.y, bar_w, area.height);
   draw_color_bar(img, bar, m.color_map, range.log, range.min, range.max, m.color_bar_label, fonts);
-  draw_legend(img, legend, area, m.legend, {w / 2, area.y + area.height + bottom_margin(m.x.title, fonts)}, fonts);
+  draw_legend(img, legend, area, m.legend, {w / 2, area.y + area.height + bottom_margin(m.x.title, fonts)},
+              fonts);
   return to_rgb_image(img);
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -25,7 +26,8 @@ void check(const LinePlot& plot) {
     if (!s.y_error.empty() && s.y_error.size() != s.y.size()) {
       throw ConfigError(key, "y_error must be empty or as long as y");
     }
-    if (!(s.line_width > 0) || !(s.marker_size >= 0)) throw ConfigError(key, "line and marker sizes must be positive");
+    if (!(s.line_width > 0) || !(s.marker_size >= 0))
+      throw ConfigError(key, "line and marker sizes must be positive");
   }
 }
 
@@ -72,7 +74,8 @@ RgbImage render_line_plot(const LinePlot& plot) {
   int bottom = bottom_margin(plot.x.title, fonts);
   const bool below = plot.legend == LegendPosition::Below && !legend.empty();
   if (below) bottom += legend_size(legend, fonts, legend_row_fits(legend, fonts, w)).height + fonts.pad;
-  const int right = fonts.pad * 3 + (xt.labels.empty() ? 0 : text_size(xt.labels.back(), fonts.tick).width / 2);
+  const int right =
+      fonts.pad * 3 + (xt.labels.empty() ? 0 : text_size(xt.labels.back(), fonts.tick).width / 2);
   const cv::Rect area(left, top, w - left - right, h - top - bottom);
   if (area.width < 20 || area.height < 20) throw ConfigError("figure", "too small for its labels");
 
@@ -116,7 +119,8 @@ RgbImage render_line_plot(const LinePlot& plot) {
     }
   }
   cv::rectangle(img, area, cv::Scalar(0, 0, 0), 1);
-  draw_legend(img, legend, area, plot.legend, {w / 2, h - bottom + bottom_margin(plot.x.title, fonts)}, fonts);
+  draw_legend(img, legend, area, plot.legend, {w / 2, h - bottom + bottom_margin(plot.x.title, fonts)},
+              fonts);
   return to_rgb_image(img);
 }
 

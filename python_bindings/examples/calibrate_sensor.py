@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Calibrate a sensor: the mirror centre, then F and b from a board, then check the board's side.
 
 usage: calibrate_sensor.py MIRROR_DATASET BOARD_DATASET OUT_SENSOR.json [--side M] [--plot PNG]

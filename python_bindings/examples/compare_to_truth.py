@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Compare a point cloud to the ground truth of a simulated dataset.
 
 usage: compare_to_truth.py CLOUD DATASET [--histogram OUT.png]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Design sweep: the paper's Figure 5 (max range error over (a, b)) and Figure 6a.
 
 usage: design_sweep_plot.py OUTDIR [--magnification M]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Live capture from the virtual sensor with a running point count.
 
 usage: live_sim_capture.py [--frames N] [--rate HZ] [--output cloud.ply]

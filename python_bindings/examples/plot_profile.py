@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Process a dataset and plot range against angle for one frame.
 
 usage: plot_profile.py DATASET OUT.png [--frame K]

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Calibration (paper Section 3.2): the mirror centre, target segment ends, F and b by
 // Ceres, and the board measurement. The long calls run with the GIL released.
 #include <pybind11/eigen.h>
@@ -27,7 +28,8 @@ std::unique_ptr<T> from_kwargs(const py::kwargs& kwargs) {
   py::object self = py::cast(out.get(), py::return_value_policy::reference);
   for (const auto& [key, value] : kwargs) {
     if (!py::hasattr(self, key)) {
-      throw py::type_error(py::str("{}: unknown setting '{}'").format(py::type::of(self).attr("__name__"), key));
+      throw py::type_error(
+          py::str("{}: unknown setting '{}'").format(py::type::of(self).attr("__name__"), key));
     }
     self.attr(key) = value;
   }
@@ -36,7 +38,8 @@ std::unique_ptr<T> from_kwargs(const py::kwargs& kwargs) {
 
 py::list rejections_list(const std::vector<FrameRejection>& rejected) {
   py::list out;
-  for (const auto& r : rejected) out.append(py::dict(py::arg("frame") = r.frame, py::arg("reason") = r.reason));
+  for (const auto& r : rejected)
+    out.append(py::dict(py::arg("frame") = r.frame, py::arg("reason") = r.reason));
   return out;
 }
 
@@ -45,12 +48,18 @@ py::object json_object(const std::string& text) { return py::module_::import("js
 
 const char* status_name(MirrorFitStatus s) {
   switch (s) {
-    case MirrorFitStatus::Ok: return "ok";
-    case MirrorFitStatus::NoMirror: return "no_mirror";
-    case MirrorFitStatus::BoundaryTooShort: return "boundary_too_short";
-    case MirrorFitStatus::TouchesBorder: return "touches_border";
-    case MirrorFitStatus::PoorFit: return "poor_fit";
-    case MirrorFitStatus::TooSmall: return "too_small";
+    case MirrorFitStatus::Ok:
+      return "ok";
+    case MirrorFitStatus::NoMirror:
+      return "no_mirror";
+    case MirrorFitStatus::BoundaryTooShort:
+      return "boundary_too_short";
+    case MirrorFitStatus::TouchesBorder:
+      return "touches_border";
+    case MirrorFitStatus::PoorFit:
+      return "poor_fit";
+    case MirrorFitStatus::TooSmall:
+      return "too_small";
   }
   return "unknown";
 }
@@ -102,7 +111,8 @@ CalibrationReport calibrate(const SensorConfig& initial, const std::vector<Segme
 
 py::list old_errors_list(const ParamEstimate& e) {
   py::list out;
-  for (const auto& r : e.old_errors) out.append(py::dict(py::arg("range") = r.range, py::arg("error") = r.error));
+  for (const auto& r : e.old_errors)
+    out.append(py::dict(py::arg("range") = r.range, py::arg("error") = r.error));
   return out;
 }
 
@@ -156,7 +166,9 @@ direction from +u towards +v, in [0, 180).)")
       .def("major_axis_ends", &Ellipse::major_axis_ends, "The two ends of the major axis, (u, v) each.")
       .def("distance", &Ellipse::distance, py::arg("p"),
            "Signed first-order distance (pixels) of (u, v) from the curve; negative inside.")
-      .def("to_dict", [](const Ellipse& e) { return json_object(ellipse_json(e)); }, "{center, axes, angle_deg, eccentricity}, as `omniprof calibrate mirror --json`.")
+      .def(
+          "to_dict", [](const Ellipse& e) { return json_object(ellipse_json(e)); },
+          "{center, axes, angle_deg, eccentricity}, as `omniprof calibrate mirror --json`.")
       .def("__repr__", [](const Ellipse& e) {
         return py::str("<Ellipse centre ({:.3f}, {:.3f}) axes {:.3f} x {:.3f} px at {:.2f} deg>")
             .format(e.center.x(), e.center.y(), e.major, e.minor, e.angle_deg);
@@ -164,7 +176,8 @@ direction from +u towards +v, in [0, 180).)")
 
   py::class_<EllipseFit>(m, "EllipseFit", "Result of fit_ellipse().")
       .def_readonly("ellipse", &EllipseFit::ellipse)
-      .def_readonly("rms_residual", &EllipseFit::rms_residual, "RMS distance of the points from the curve, pixels");
+      .def_readonly("rms_residual", &EllipseFit::rms_residual,
+                    "RMS distance of the points from the curve, pixels");
   m.def(
       "fit_ellipse",
       [](const py::object& points) {
@@ -241,8 +254,9 @@ Spreads are sample standard deviations: center_std (pixels), major_std, minor_st
       .def_readonly("eccentricity_std", &MirrorCalibration::eccentricity_std)
       .def_readonly("rms_residual", &MirrorCalibration::rms_residual, "mean per-frame fit residual, pixels")
       .def_readonly("frames_used", &MirrorCalibration::frames_used)
-      .def_property_readonly("rejected", [](const MirrorCalibration& c) { return rejections_list(c.rejected); },
-                             "[{frame, reason}] of the frames not used");
+      .def_property_readonly(
+          "rejected", [](const MirrorCalibration& c) { return rejections_list(c.rejected); },
+          "[{frame, reason}] of the frames not used");
 
   py::class_<MirrorCalibrator>(m, "MirrorCalibrator", R"(Accumulates rim fits over frames of the lit mirror.
 
@@ -265,7 +279,8 @@ was usable. Set the sensor file's mirror.center to result().ellipse.center.)")
           "Fits frame `index` and keeps or rejects it; returns its MirrorFrameFit.")
       .def("reject", &MirrorCalibrator::reject, py::arg("index"), py::arg("reason"),
            "Records a frame that could not be read at all.")
-      .def("result", &MirrorCalibrator::result, "The mean rim over the kept frames; CalibrationError if none.");
+      .def("result", &MirrorCalibrator::result,
+           "The mean rim over the kept frames; CalibrationError if none.");
 }
 
 // What to do with the stages, and the overlay.
@@ -274,7 +289,8 @@ void bind_alignment(py::module_& m) {
       .def_readonly("offset", &AlignmentAdvice::offset, "mirror centre minus image centre, pixels")
       .def_readonly("eccentricity", &AlignmentAdvice::eccentricity)
       .def_readonly("tilt_deg", &AlignmentAdvice::tilt_deg, "asin(eccentricity): the rim's tilt, degrees")
-      .def_readonly("tilt_axis_deg", &AlignmentAdvice::tilt_axis_deg, "the tilt is about this direction, degrees")
+      .def_readonly("tilt_axis_deg", &AlignmentAdvice::tilt_axis_deg,
+                    "the tilt is about this direction, degrees")
       .def_readonly("centred", &AlignmentAdvice::centred)
       .def_readonly("square", &AlignmentAdvice::square)
       .def_readonly("text", &AlignmentAdvice::text, "one line for the operator");
@@ -297,35 +313,43 @@ void bind_alignment(py::module_& m) {
         write_mirror_overlay(view, rim, png);
       },
       py::arg("image"), py::arg("rim"), py::arg("png"), py::arg("bit_depth") = 0,
-      "Writes the image with the fitted rim (green), its centre (red cross) and the image centre (blue cross) "
+      "Writes the image with the fitted rim (green), its centre (red cross) and the image centre (blue "
+      "cross) "
       "as a PNG, atomically; IoError when it cannot.");
 }
 
 // How the target's segment ends are found.
 void bind_edge_settings(py::module_& m) {
-  py::class_<EdgeSettings>(m, "EdgeSettings", R"(How the target's segment ends are found (docs/calibration.md).
+  py::class_<EdgeSettings>(m, "EdgeSettings",
+                           R"(How the target's segment ends are found (docs/calibration.md).
 
 EdgeSettings(**fields). method: "polar" (along the line's profile, default) or
 "ellipse" (the paper's region ellipse). roi: (u0, v0, u1, v1) pixels, (0, 0, 0, 0) =
 the whole image. Lengths are pixels, threshold grey levels.)")
       .def(py::init(&from_kwargs<EdgeSettings>))
       .def_property(
-          "method", [](const EdgeSettings& s) { return s.method == EdgeMethod::PolarProfile ? "polar" : "ellipse"; },
+          "method",
+          [](const EdgeSettings& s) { return s.method == EdgeMethod::PolarProfile ? "polar" : "ellipse"; },
           [](EdgeSettings& s, const std::string& v) {
-            if (v != "polar" && v != "ellipse") throw ConfigError("method", "'" + v + "': use polar or ellipse");
+            if (v != "polar" && v != "ellipse")
+              throw ConfigError("method", "'" + v + "': use polar or ellipse");
             s.method = v == "polar" ? EdgeMethod::PolarProfile : EdgeMethod::RegionEllipse;
           })
       .def_readwrite("threshold", &EdgeSettings::threshold, "grey levels above which a pixel is laser light")
       .def_property(
           "roi", [](const EdgeSettings& s) { return py::make_tuple(s.roi.u0, s.roi.v0, s.roi.u1, s.roi.v1); },
-          [](EdgeSettings& s, const std::array<int, 4>& r) { s.roi = {r[0], r[1], r[2], r[3]}; },
+          [](EdgeSettings& s, const std::array<int, 4>& r) {
+            s.roi = {r[0], r[1], r[2], r[3]};
+          },
           "(u0, v0, u1, v1) pixels, u1 and v1 exclusive")
       .def_readwrite("dilation", &EdgeSettings::dilation, "pixels: joins a line broken by speckle")
       .def_readwrite("min_length", &EdgeSettings::min_length, "pixels along the line")
       .def_readwrite("max_width", &EdgeSettings::max_width, "pixels across (area / length)")
       .def_readwrite("step", &EdgeSettings::step, "pixels along the line between profile samples")
-      .def_readwrite("half_width", &EdgeSettings::half_width, "pixels either side of the line summed across it")
-      .def_readwrite("fan_margin_deg", &EdgeSettings::fan_margin_deg, "degrees: an end this close to the fan is cut")
+      .def_readwrite("half_width", &EdgeSettings::half_width,
+                     "pixels either side of the line summed across it")
+      .def_readwrite("fan_margin_deg", &EdgeSettings::fan_margin_deg,
+                     "degrees: an end this close to the fan is cut")
       .def_readwrite("border_margin", &EdgeSettings::border_margin,
                      "pixels: an end this close to the ROI, image or r_min/r_max is cut");
 }
@@ -333,12 +357,15 @@ the whole image. Lengths are pixels, threshold grey levels.)")
 // The segment ends of one frame.
 void bind_target_edges(py::module_& m) {
   py::class_<SegmentEnds>(m, "SegmentEnds", "One complete target segment in a frame.")
-      .def_property_readonly("ends", [](const SegmentEnds& s) { return ends_array(s.ends); },
-                             "(2, 2): the two ends (u, v), pixels")
-      .def_property_readonly("sigma", [](const SegmentEnds& s) { return py::make_tuple(s.sigma[0], s.sigma[1]); },
-                             "1-sigma position of each end, pixels")
-      .def_property_readonly("phi", [](const SegmentEnds& s) { return py::make_tuple(s.phi[0], s.phi[1]); },
-                             "ray angle of each end, radians")
+      .def_property_readonly(
+          "ends", [](const SegmentEnds& s) { return ends_array(s.ends); },
+          "(2, 2): the two ends (u, v), pixels")
+      .def_property_readonly(
+          "sigma", [](const SegmentEnds& s) { return py::make_tuple(s.sigma[0], s.sigma[1]); },
+          "1-sigma position of each end, pixels")
+      .def_property_readonly(
+          "phi", [](const SegmentEnds& s) { return py::make_tuple(s.phi[0], s.phi[1]); },
+          "ray angle of each end, radians")
       .def_readonly("plateau", &SegmentEnds::plateau, "intensity integrated across the line, mid-segment")
       .def_readonly("length_px", &SegmentEnds::length_px, "along the line, pixels")
       .def("observation", &observation_of, py::arg("frame"), py::arg("length"),
@@ -353,7 +380,8 @@ reason: what is wrong with the frame when there is no segment (else empty).)")
       .def_readonly("reason", &TargetFrameResult::reason)
       .def("__len__", [](const TargetFrameResult& r) { return r.segments.size(); });
 
-  py::class_<TargetEdgeFinder>(m, "TargetEdgeFinder", R"(Finds the ends of the target's laser segments, frame after frame.
+  py::class_<TargetEdgeFinder>(m, "TargetEdgeFinder",
+                               R"(Finds the ends of the target's laser segments, frame after frame.
 
 TargetEdgeFinder(sensor, settings=None): the sensor gives the mirror centre, the fan
 and the r_min/r_max annulus. Without settings the threshold is the sensor file's
@@ -366,13 +394,16 @@ SegmentObservation for estimate_parameters().)")
              return std::make_unique<TargetEdgeFinder>(sensor, edge_settings_for(sensor, settings));
            }),
            py::arg("sensor"), py::arg("settings") = py::none())
-      .def_property_readonly("sensor", [](const TargetEdgeFinder& f) { return f.sensor(); }, "a copy")
-      .def_property_readonly("settings", [](const TargetEdgeFinder& f) { return f.settings(); }, "a copy")
+      .def_property_readonly(
+          "sensor", [](const TargetEdgeFinder& f) { return f.sensor(); }, "a copy")
+      .def_property_readonly(
+          "settings", [](const TargetEdgeFinder& f) { return f.settings(); }, "a copy")
       .def(
           "find",
           [](TargetEdgeFinder& f, const py::array& image, int bit_depth) {
             py::array scratch;
-            const FrameView view = image_view(image, bit_depth ? bit_depth : f.sensor().camera.bit_depth, scratch);
+            const FrameView view =
+                image_view(image, bit_depth ? bit_depth : f.sensor().camera.bit_depth, scratch);
             py::gil_scoped_release release;
             return f.find(view);
           },
@@ -381,7 +412,8 @@ SegmentObservation for estimate_parameters().)")
 
   m.def(
       "find_target_segments",
-      [](const py::array& image, const SensorConfig& sensor, std::optional<EdgeSettings> settings, int bit_depth) {
+      [](const py::array& image, const SensorConfig& sensor, std::optional<EdgeSettings> settings,
+         int bit_depth) {
         const EdgeSettings s = edge_settings_for(sensor, settings);
         py::array scratch;
         const FrameView view = image_view(image, bit_depth ? bit_depth : sensor.camera.bit_depth, scratch);
@@ -394,20 +426,23 @@ SegmentObservation for estimate_parameters().)")
 
 // The segments of a dataset, for estimation.
 void bind_target_observations(py::module_& m) {
-  py::class_<SegmentObservation>(m, "SegmentObservation", R"(One target segment seen in one frame, for estimation.
+  py::class_<SegmentObservation>(m, "SegmentObservation",
+                                 R"(One target segment seen in one frame, for estimation.
 
 SegmentObservation(frame, ends, length, sigma=(0.1, 0.1)): ends (2, 2) rows of (u, v)
 pixels, sigma their 1-sigma in pixels, length the true length in metres.)")
-      .def(py::init([](std::uint64_t frame, const py::object& ends, double length, std::array<double, 2> sigma) {
-             SegmentObservation o;
-             o.frame = frame;
-             set_ends(o.ends, ends);
-             o.length = length;
-             o.sigma[0] = sigma[0];
-             o.sigma[1] = sigma[1];
-             return o;
-           }),
-           py::arg("frame"), py::arg("ends"), py::arg("length"), py::arg("sigma") = std::array<double, 2>{0.1, 0.1})
+      .def(py::init(
+               [](std::uint64_t frame, const py::object& ends, double length, std::array<double, 2> sigma) {
+                 SegmentObservation o;
+                 o.frame = frame;
+                 set_ends(o.ends, ends);
+                 o.length = length;
+                 o.sigma[0] = sigma[0];
+                 o.sigma[1] = sigma[1];
+                 return o;
+               }),
+           py::arg("frame"), py::arg("ends"), py::arg("length"),
+           py::arg("sigma") = std::array<double, 2>{0.1, 0.1})
       .def_readwrite("frame", &SegmentObservation::frame)
       .def_property(
           "ends", [](const SegmentObservation& s) { return ends_array(s.ends); },
@@ -426,7 +461,8 @@ pixels, sigma their 1-sigma in pixels, length the true length in metres.)")
 segments: SegmentObservation list, labelled with frame indices; rejected:
 [{frame, reason}] of frames without one; frames: frames read.)")
       .def_readonly("segments", &TargetObservations::segments)
-      .def_property_readonly("rejected", [](const TargetObservations& o) { return rejections_list(o.rejected); })
+      .def_property_readonly("rejected",
+                             [](const TargetObservations& o) { return rejections_list(o.rejected); })
       .def_readonly("frames", &TargetObservations::frames)
       .def("__len__", [](const TargetObservations& o) { return o.segments.size(); });
 
@@ -451,7 +487,8 @@ segments: SegmentObservation list, labelled with frame indices; rejected:
 
 // F and b: the settings and the result.
 void bind_param_estimate(py::module_& m) {
-  py::class_<ParamEstimationSettings>(m, "ParamEstimationSettings", "Settings of estimate_parameters(); **fields.")
+  py::class_<ParamEstimationSettings>(m, "ParamEstimationSettings",
+                                      "Settings of estimate_parameters(); **fields.")
       .def(py::init(&from_kwargs<ParamEstimationSettings>))
       .def_readwrite("estimate_center", &ParamEstimationSettings::estimate_center,
                      "also refine (cx, cy); needs segments in many directions")
@@ -475,30 +512,42 @@ length, m), cost, iterations, frames (read), frames_used, segments_used, rejecte
 baseline}), old_errors ([{range, error}] in m: the starting values' range error at
 1, 2, 3 m). sensor is the starting sensor with the estimates written in.)")
       .def_property_readonly("sensor", [](const CalibrationReport& c) { return c.estimate.sensor; })
-      .def_property_readonly("focal_length", [](const CalibrationReport& c) { return c.estimate.focal_length; })
+      .def_property_readonly("focal_length",
+                             [](const CalibrationReport& c) { return c.estimate.focal_length; })
       .def_property_readonly("baseline", [](const CalibrationReport& c) { return c.estimate.baseline; })
-      .def_property_readonly("curvature", [](const CalibrationReport& c) { return 1.0 / (4.0 * c.estimate.focal_length); })
-      .def_property_readonly("focal_length_sigma", [](const CalibrationReport& c) { return c.estimate.focal_length_sigma; })
-      .def_property_readonly("baseline_sigma", [](const CalibrationReport& c) { return c.estimate.baseline_sigma; })
+      .def_property_readonly("curvature",
+                             [](const CalibrationReport& c) { return 1.0 / (4.0 * c.estimate.focal_length); })
+      .def_property_readonly("focal_length_sigma",
+                             [](const CalibrationReport& c) { return c.estimate.focal_length_sigma; })
+      .def_property_readonly("baseline_sigma",
+                             [](const CalibrationReport& c) { return c.estimate.baseline_sigma; })
       .def_property_readonly("correlation", [](const CalibrationReport& c) { return c.estimate.correlation; })
       .def_property_readonly("center", [](const CalibrationReport& c) { return c.estimate.center; })
-      .def_property_readonly("center_sigma", [](const CalibrationReport& c) { return c.estimate.center_sigma; },
-                             "pixels; zero unless estimate_center")
+      .def_property_readonly(
+          "center_sigma", [](const CalibrationReport& c) { return c.estimate.center_sigma; },
+          "pixels; zero unless estimate_center")
       .def_property_readonly("residual", [](const CalibrationReport& c) { return c.estimate.residual; })
       .def_property_readonly("cost", [](const CalibrationReport& c) { return c.estimate.cost; })
       .def_property_readonly("iterations", [](const CalibrationReport& c) { return c.estimate.iterations; })
       .def_readonly("frames", &CalibrationReport::frames)
       .def_property_readonly("frames_used", [](const CalibrationReport& c) { return c.estimate.frames_used; })
-      .def_property_readonly("segments_used", [](const CalibrationReport& c) { return c.estimate.segments_used; })
+      .def_property_readonly("segments_used",
+                             [](const CalibrationReport& c) { return c.estimate.segments_used; })
       .def_property_readonly("rejected", [](const CalibrationReport& c) { return c.rejected.size(); })
-      .def_property_readonly("rejections", [](const CalibrationReport& c) { return rejections_list(c.rejected); })
+      .def_property_readonly("rejections",
+                             [](const CalibrationReport& c) { return rejections_list(c.rejected); })
       .def_property_readonly("range_min", [](const CalibrationReport& c) { return c.estimate.range_min; })
       .def_property_readonly("range_max", [](const CalibrationReport& c) { return c.estimate.range_max; })
-      .def_property_readonly("start", [](const CalibrationReport& c) {
-        return py::dict(py::arg("focal_length") = c.start.focal_length, py::arg("baseline") = c.start.baseline);
-      })
-      .def_property_readonly("old_errors", [](const CalibrationReport& c) { return old_errors_list(c.estimate); })
-      .def("to_dict", [](const CalibrationReport& c) { return json_object(calibration_report_json(c)); }, "The `omniprof calibrate params --json` object, without \"output\".")
+      .def_property_readonly("start",
+                             [](const CalibrationReport& c) {
+                               return py::dict(py::arg("focal_length") = c.start.focal_length,
+                                               py::arg("baseline") = c.start.baseline);
+                             })
+      .def_property_readonly("old_errors",
+                             [](const CalibrationReport& c) { return old_errors_list(c.estimate); })
+      .def(
+          "to_dict", [](const CalibrationReport& c) { return json_object(calibration_report_json(c)); },
+          "The `omniprof calibrate params --json` object, without \"output\".")
       .def("__repr__", [](const CalibrationReport& c) {
         return py::str("<ParamEstimate F={:.5f} mm b={:.3f} mm from {} segments in {} frames>")
             .format(c.estimate.focal_length * 1e3, c.estimate.baseline * 1e3, c.estimate.segments_used,
@@ -510,8 +559,10 @@ baseline}), old_errors ([{range, error}] in m: the starting values' range error 
 void bind_estimate_parameters(py::module_& m) {
   m.def(
       "estimate_parameters",
-      [](const SensorConfig& initial, const TargetObservations& obs, std::optional<ParamEstimationSettings> s) {
-        return calibrate(initial, obs.segments, obs.frames, obs.rejected, s.value_or(ParamEstimationSettings{}));
+      [](const SensorConfig& initial, const TargetObservations& obs,
+         std::optional<ParamEstimationSettings> s) {
+        return calibrate(initial, obs.segments, obs.frames, obs.rejected,
+                         s.value_or(ParamEstimationSettings{}));
       },
       py::arg("initial"), py::arg("observations"), py::arg("settings") = py::none(),
       R"(F and b (optionally the mirror centre) by robust least squares in Ceres (paper Section 3.2).
@@ -523,7 +574,8 @@ CalibrationError saying what to capture instead when the segments cannot determi
 F and b (too few, one distance, no convergence, poorly conditioned).)");
   m.def(
       "estimate_parameters",
-      [](const SensorConfig& initial, const py::iterable& segments, std::optional<ParamEstimationSettings> s) {
+      [](const SensorConfig& initial, const py::iterable& segments,
+         std::optional<ParamEstimationSettings> s) {
         const auto segs = segments_from(segments);
         return calibrate(initial, segs, distinct_frames(segs), {}, s.value_or(ParamEstimationSettings{}));
       },
@@ -540,7 +592,8 @@ F and b (too few, one distance, no convergence, poorly conditioned).)");
 void bind_board(py::module_& m) {
   PYBIND11_NUMPY_DTYPE(BoardSample, frame, side, sigma, distance, direction_deg);
   m.attr("board_sample_dtype") = py::dtype::of<BoardSample>();
-  py::class_<Board>(m, "BoardMeasurement", R"(The board's side from every segment (paper Section 3.3, Table 6).
+  py::class_<Board>(m, "BoardMeasurement",
+                    R"(The board's side from every segment (paper Section 3.3, Table 6).
 
 Fields as `omniprof measure board --json`: nominal (m), frames, measured, mean, std,
 mean_error (m, over every sample), directions ([{direction_deg, count, mean, std,
@@ -559,19 +612,19 @@ sigma, distance (m), direction_deg), rejected (count), rejections.)")
                                std::copy(b.m.samples.begin(), b.m.samples.end(), out.mutable_data());
                                return out;
                              })
-      .def_property_readonly("directions",
-                             [](const Board& b) {
-                               py::list out;
-                               for (const auto& d : b.m.directions) {
-                                 out.append(py::dict(py::arg("direction_deg") = d.direction_deg,
-                                                     py::arg("count") = d.count, py::arg("mean") = d.mean,
-                                                     py::arg("std") = d.std, py::arg("mean_error") = d.mean_error,
-                                                     py::arg("distance_min") = d.distance_min,
-                                                     py::arg("distance_max") = d.distance_max,
-                                                     py::arg("samples") = d.samples));
-                               }
-                               return out;
-                             })
+      .def_property_readonly(
+          "directions",
+          [](const Board& b) {
+            py::list out;
+            for (const auto& d : b.m.directions) {
+              out.append(py::dict(py::arg("direction_deg") = d.direction_deg, py::arg("count") = d.count,
+                                  py::arg("mean") = d.mean, py::arg("std") = d.std,
+                                  py::arg("mean_error") = d.mean_error,
+                                  py::arg("distance_min") = d.distance_min,
+                                  py::arg("distance_max") = d.distance_max, py::arg("samples") = d.samples));
+            }
+            return out;
+          })
       .def_property_readonly("rejected", [](const Board& b) { return b.rejected.size(); })
       .def_property_readonly("rejections", [](const Board& b) { return rejections_list(b.rejected); });
 

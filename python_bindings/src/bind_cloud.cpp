@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Profiles, reconstruction and point-cloud files as numpy structured arrays.
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
@@ -7,11 +8,11 @@
 #include "bindings.hpp"
 #include "frame_record.hpp"
 #include "numpy_util.hpp"
-#include "omniprof/io/cloud_reader.hpp"
-#include "omniprof/io/cloud_writer.hpp"
 #include "omniprof/core/profile.hpp"
 #include "omniprof/core/reconstruction.hpp"
 #include "omniprof/core/sensor_config.hpp"
+#include "omniprof/io/cloud_reader.hpp"
+#include "omniprof/io/cloud_writer.hpp"
 
 namespace omniprof::python {
 
@@ -110,15 +111,19 @@ saturated, ambiguous).)")
       .def_property_readonly("peaks", &peaks_array)
       .def_property_readonly("index", [](const Profile& p) { return p.frame.index; })
       .def_property_readonly("timestamp_ns", [](const Profile& p) { return p.frame.device_timestamp_ns; })
-      .def_readonly("rays_total", &Profile::rays_total, "rays over 360 degrees (the sensor's extraction.rays)")
+      .def_readonly("rays_total", &Profile::rays_total,
+                    "rays over 360 degrees (the sensor's extraction.rays)")
       .def_readonly("rays_in_fan", &Profile::rays_in_fan, "rays inside the laser fan")
-      .def_readonly("rays_with_peak", &Profile::rays_with_peak, "in-fan rays that found a peak (len(profile))")
+      .def_readonly("rays_with_peak", &Profile::rays_with_peak,
+                    "in-fan rays that found a peak (len(profile))")
       .def_readonly("rays_without_peak", &Profile::rays_without_peak, "in-fan rays without one")
       .def_readonly("saturated", &Profile::saturated, "peaks with a saturated pixel")
-      .def_readonly("ambiguous", &Profile::ambiguous, "rays with more than one peak (one reported, by selection)")
+      .def_readonly("ambiguous", &Profile::ambiguous,
+                    "rays with more than one peak (one reported, by selection)")
       .def("__len__", [](const Profile& p) { return p.peaks.size(); });
 
-  py::class_<Reconstructor>(m, "Reconstructor", R"(Profile -> points (eq. 6, then T_world_base * T_base_sensor).
+  py::class_<Reconstructor>(m, "Reconstructor",
+                            R"(Profile -> points (eq. 6, then T_world_base * T_base_sensor).
 
 max_range_sigma (m) drops points whose predicted range uncertainty exceeds it.)")
       .def(py::init([](const SensorConfig& sensor, double max_range_sigma) {
@@ -149,33 +154,48 @@ max_range_sigma (m) drops points whose predicted range uncertainty exceeds it.)"
 
 Nothing appears under the requested name until commit() (or a clean exit of the
 `with` block); an exception in the block, or discard(), removes the temporary file.)")
-      .def("write", [](WriterHandle& h, const py::array& points) {
-        const auto pts = points_from(points);
-        CloudWriter& w = h.get();
-        py::gil_scoped_release release;
-        w.write(pts);
-      }, py::arg("points"), "Appends a point_dtype structured array or (N, 3) coordinates (m); GIL released.")
-      .def("write_frames", [](WriterHandle& h, const py::array& points, const py::array& frames) {
-        const auto pts = points_from(points);
-        const auto records = frames_from(frames);
-        std::uint64_t total = 0;
-        for (const auto& f : records) total += f.points;
-        if (total != pts.size())
-          throw py::value_error("frames hold " + std::to_string(total) + " points, points has " +
-                                std::to_string(pts.size()));
-        CloudWriter& w = h.get();
-        py::gil_scoped_release release;
-        write_frames(w, pts, records);
-      }, py::arg("points"), py::arg("frames"),
-           "Appends frames (a frame_dtype array, as process_frames returns) and their points, each frame begun "
-           "before its points as `process` does (MCAP messages, organised PCD rows); GIL released.")
-      .def("commit", [](WriterHandle& h) {
-        h.get().commit();
-        h.writer.reset();
-      }, "Finishes the file and gives it its name (atomic rename); the writer is then closed.")
-      .def("discard", [](WriterHandle& h) { h.writer.reset(); }, "Removes the temporary file; nothing is written.")
-      .def_property_readonly("points", [](WriterHandle& h) { return h.get().points(); }, "points written so far")
-      .def("__enter__", [](WriterHandle& h) -> WriterHandle& { return h; }, py::return_value_policy::reference)
+      .def(
+          "write",
+          [](WriterHandle& h, const py::array& points) {
+            const auto pts = points_from(points);
+            CloudWriter& w = h.get();
+            py::gil_scoped_release release;
+            w.write(pts);
+          },
+          py::arg("points"),
+          "Appends a point_dtype structured array or (N, 3) coordinates (m); GIL released.")
+      .def(
+          "write_frames",
+          [](WriterHandle& h, const py::array& points, const py::array& frames) {
+            const auto pts = points_from(points);
+            const auto records = frames_from(frames);
+            std::uint64_t total = 0;
+            for (const auto& f : records) total += f.points;
+            if (total != pts.size())
+              throw py::value_error("frames hold " + std::to_string(total) + " points, points has " +
+                                    std::to_string(pts.size()));
+            CloudWriter& w = h.get();
+            py::gil_scoped_release release;
+            write_frames(w, pts, records);
+          },
+          py::arg("points"), py::arg("frames"),
+          "Appends frames (a frame_dtype array, as process_frames returns) and their points, each frame "
+          "begun "
+          "before its points as `process` does (MCAP messages, organised PCD rows); GIL released.")
+      .def(
+          "commit",
+          [](WriterHandle& h) {
+            h.get().commit();
+            h.writer.reset();
+          },
+          "Finishes the file and gives it its name (atomic rename); the writer is then closed.")
+      .def(
+          "discard", [](WriterHandle& h) { h.writer.reset(); },
+          "Removes the temporary file; nothing is written.")
+      .def_property_readonly(
+          "points", [](WriterHandle& h) { return h.get().points(); }, "points written so far")
+      .def(
+          "__enter__", [](WriterHandle& h) -> WriterHandle& { return h; }, py::return_value_policy::reference)
       .def("__exit__", [](WriterHandle& h, const py::object& type, const py::args&) {
         if (type.is_none() && h.writer) h.writer->commit();
         h.writer.reset();
@@ -186,21 +206,27 @@ Nothing appears under the requested name until commit() (or a clean exit of the
          const std::string& crs) {
         return WriterHandle{open_cloud_writer(p, writer_options(sensor, organized, color, crs))};
       },
-      py::arg("path"), py::arg("sensor") = py::none(), py::arg("organized") = false, py::arg("color") = "none",
-      py::arg("crs") = "",
+      py::arg("path"), py::arg("sensor") = py::none(), py::arg("organized") = false,
+      py::arg("color") = "none", py::arg("crs") = "",
       "A streaming CloudWriter for path (.obj, .ply, .pcd, .las, .mcap by extension). sensor: a SensorConfig "
-      "whose rays (LAS scan angle, organised PCD width) and mount (MCAP /tf_static) the file takes, as `omniprof "
+      "whose rays (LAS scan angle, organised PCD width) and mount (MCAP /tf_static) the file takes, as "
+      "`omniprof "
       "process` does; organized (PCD), color (PLY: none, height, intensity, range_sigma), crs (LAS) as its "
       "options.");
-  m.def("write_cloud", [](const std::filesystem::path& path, const py::array& points) {
-    const auto pts = points_from(points);
-    auto w = open_cloud_writer(path);
-    w->write(pts);
-    w->commit();
-  }, py::arg("path"), py::arg("points"), "Writes a whole cloud (.obj, .ply, .pcd) atomically.");
-  m.def("read_cloud", [](const std::filesystem::path& p) { return points_array(read_cloud(p)); }, py::arg("path"),
-        "Reads an OBJ, PLY or PCD cloud (ASCII or binary, as OmniProf, PCL and Open3D write them)\n"
-        "into a point_dtype structured array (time_ns: the frame's timestamp).");
+  m.def(
+      "write_cloud",
+      [](const std::filesystem::path& path, const py::array& points) {
+        const auto pts = points_from(points);
+        auto w = open_cloud_writer(path);
+        w->write(pts);
+        w->commit();
+      },
+      py::arg("path"), py::arg("points"), "Writes a whole cloud (.obj, .ply, .pcd) atomically.");
+  m.def(
+      "read_cloud", [](const std::filesystem::path& p) { return points_array(read_cloud(p)); },
+      py::arg("path"),
+      "Reads an OBJ, PLY or PCD cloud (ASCII or binary, as OmniProf, PCL and Open3D write them)\n"
+      "into a point_dtype structured array (time_ns: the frame's timestamp).");
 }
 
 }  // namespace omniprof::python

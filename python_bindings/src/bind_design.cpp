@@ -1,10 +1,11 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Sensor design from specifications (paper Section 2.3).
+#include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
 #include "omniprof/core/design.hpp"
 #include "omniprof/core/design_sweep.hpp"
-#include <pybind11/numpy.h>
 
 namespace omniprof::python {
 
@@ -16,20 +17,26 @@ void bind_design(py::module_& m) {
       .def_readonly("mirror_diameter", &Design::mirror_diameter, "D_M, m")
       .def_readonly("mirror_depth", &Design::mirror_depth, "rim sag, m")
       .def_readonly("max_range_error", &Design::max_range_error, "eq. 11 at the maximum range, m")
-      .def_readonly("max_angle_error_deg", &Design::max_angle_error_deg, "eq. 13 worst case over the fan, degrees")
+      .def_readonly("max_angle_error_deg", &Design::max_angle_error_deg,
+                    "eq. 13 worst case over the fan, degrees")
       .def_readonly("samples_per_profile", &Design::samples_per_profile, "rays inside the fan")
       .def_readonly("profiles_per_second", &Design::profiles_per_second, "the frame rate, when given")
       .def_readonly("samples_per_second", &Design::samples_per_second, "samples_per_profile x frame rate")
-      .def_readonly("warnings", &Design::warnings, "what to look at (e.g. a mirror deeper than the lens' depth of field)")
-      .def("to_dict", [](const Design& d) {
-        py::dict out;
-        for (const char* key : {"curvature", "focal_length", "baseline", "mirror_diameter", "mirror_depth",
-                                "max_range_error", "max_angle_error_deg", "samples_per_profile",
-                                "profiles_per_second", "samples_per_second", "warnings"}) {
-          out[key] = py::cast(d).attr(key);
-        }
-        return out;
-      }, "The fields as a dict (the keys of `omniprof design --json`).");
+      .def_readonly("warnings", &Design::warnings,
+                    "what to look at (e.g. a mirror deeper than the lens' depth of field)")
+      .def(
+          "to_dict",
+          [](const Design& d) {
+            py::dict out;
+            for (const char* key :
+                 {"curvature", "focal_length", "baseline", "mirror_diameter", "mirror_depth",
+                  "max_range_error", "max_angle_error_deg", "samples_per_profile", "profiles_per_second",
+                  "samples_per_second", "warnings"}) {
+              out[key] = py::cast(d).attr(key);
+            }
+            return out;
+          },
+          "The fields as a dict (the keys of `omniprof design --json`).");
 
   m.def(
       "design_sweep",

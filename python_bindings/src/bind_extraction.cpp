@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Radial peak extraction on numpy images, with the GIL released while it runs.
 #include <pybind11/stl.h>
 
@@ -46,9 +47,11 @@ while extracting, so threads sharing one Extractor run in parallel.)")
              return std::make_unique<Extractor>(sensor, options.value_or(ExtractorOptions{}));
            }),
            py::arg("sensor"), py::arg("options") = py::none())
-      .def_property_readonly("sensor", [](const Extractor& e) { return e.sensor(); }, "a copy of the sensor file")
-      .def_property_readonly("fan_rays", [](const Extractor& e) { return py::array(py::cast(e.fan_rays())); },
-                             "Indices of the rays inside the laser fan.")
+      .def_property_readonly(
+          "sensor", [](const Extractor& e) { return e.sensor(); }, "a copy of the sensor file")
+      .def_property_readonly(
+          "fan_rays", [](const Extractor& e) { return py::array(py::cast(e.fan_rays())); },
+          "Indices of the rays inside the laser fan.")
       .def(
           "extract",
           [](const Extractor& e, const py::array& image, std::uint64_t index, std::int64_t timestamp_ns,

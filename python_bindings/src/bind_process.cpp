@@ -9,9 +9,9 @@
 #include "bindings.hpp"
 #include "frame_record.hpp"
 #include "omniprof/core/cloud_point.hpp"
+#include "omniprof/core/frame_range.hpp"
 #include "omniprof/io/cloud_writer.hpp"
 #include "omniprof/io/dataset_reader.hpp"
-#include "omniprof/core/frame_range.hpp"
 #include "omniprof/io/process.hpp"
 
 namespace omniprof::python {
@@ -96,7 +96,8 @@ void bind_process(py::module_& m) {
       py::arg("max_range_sigma") = py::none(), py::arg("threads") = 0, py::arg("organized") = false,
       py::arg("color") = "none", py::arg("crs") = "",
       "`omniprof process`: a dataset to clouds (.obj, .ply, .pcd, .las, .mcap by extension), committed "
-      "atomically, with its --organized, --color and --crs; returns the summary of `process --json`. The GIL is "
+      "atomically, with its --organized, --color and --crs; returns the summary of `process --json`. The GIL "
+      "is "
       "released.");
   m.def(
       "process_frames",
@@ -115,8 +116,10 @@ void bind_process(py::module_& m) {
       },
       py::arg("reader"), py::arg("begin"), py::arg("end"), py::arg("max_range_sigma") = py::none(),
       py::arg("threads") = 1,
-      "Frames [begin, end) of a DatasetReader through the process pipeline -> (point_dtype array, frame_dtype "
-      "array, summary): exactly the points `process` writes for those frames, in its order, and the frames it "
+      "Frames [begin, end) of a DatasetReader through the process pipeline -> (point_dtype array, "
+      "frame_dtype "
+      "array, summary): exactly the points `process` writes for those frames, in its order, and the frames "
+      "it "
       "begins (index, timestamp_ns, world_base, points: skipped frames have none). The GIL is released.");
   m.def(
       "split_frames",

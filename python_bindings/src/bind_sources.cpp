@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Frames and FrameSources: the URI-opened sources as iterators and context managers.
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
@@ -6,8 +7,8 @@
 
 #include "bindings.hpp"
 #include "numpy_util.hpp"
-#include "omniprof/io/dataset_reader.hpp"
 #include "omniprof/core/frame_source.hpp"
+#include "omniprof/io/dataset_reader.hpp"
 
 namespace omniprof::python {
 namespace {
@@ -52,37 +53,50 @@ void bind_sources(py::module_& m) {
 
 `image` is a read-only numpy view of the pixels (no copy); it keeps the frame, and
 the frame keeps its source, alive.)")
-      .def_property_readonly("image", [](py::object self) { return view_array(self.cast<Frame&>().view(), self); },
-                             "(height, width) uint8, or uint16 for deeper formats; read-only, no copy")
-      .def_property_readonly("index", [](const Frame& f) { return f.info().index; }, "frame index of the source")
-      .def_property_readonly("device_timestamp_ns", [](const Frame& f) { return f.info().device_timestamp_ns; },
-                             "the camera's timestamp, nanoseconds")
-      .def_property_readonly("host_timestamp_ns", [](const Frame& f) { return f.info().host_timestamp_ns; },
-                             "host CLOCK_MONOTONIC at arrival, nanoseconds")
-      .def_property_readonly("bit_depth", [](const Frame& f) { return f.view().bit_depth; },
-                             "significant bits of a pixel")
-      .def_property_readonly("info", [](const Frame& f) { return info_dict(f.info()); },
-                             "{index, device_timestamp_ns, host_timestamp_ns, status: 'ok' or 'incomplete'}")
+      .def_property_readonly(
+          "image", [](py::object self) { return view_array(self.cast<Frame&>().view(), self); },
+          "(height, width) uint8, or uint16 for deeper formats; read-only, no copy")
+      .def_property_readonly(
+          "index", [](const Frame& f) { return f.info().index; }, "frame index of the source")
+      .def_property_readonly(
+          "device_timestamp_ns", [](const Frame& f) { return f.info().device_timestamp_ns; },
+          "the camera's timestamp, nanoseconds")
+      .def_property_readonly(
+          "host_timestamp_ns", [](const Frame& f) { return f.info().host_timestamp_ns; },
+          "host CLOCK_MONOTONIC at arrival, nanoseconds")
+      .def_property_readonly(
+          "bit_depth", [](const Frame& f) { return f.view().bit_depth; }, "significant bits of a pixel")
+      .def_property_readonly(
+          "info", [](const Frame& f) { return info_dict(f.info()); },
+          "{index, device_timestamp_ns, host_timestamp_ns, status: 'ok' or 'incomplete'}")
       .def("__repr__", [](const Frame& f) {
         return "<Frame " + std::to_string(f.info().index) + " " + std::to_string(f.view().width) + "x" +
                std::to_string(f.view().height) + ">";
       });
 
-  py::class_<FrameSource, SourceHolder<FrameSource>>(m, "Source", R"(A pull-based frame source opened by URI: `replay:DATASET`,
+  py::class_<FrameSource, SourceHolder<FrameSource>>(
+      m, "Source", R"(A pull-based frame source opened by URI: `replay:DATASET`,
 `sim:SCENE?...`, `aravis:ADDRESS`.
 
 Iterate it (`for frame in source`) or call next(timeout). As a context manager it
 starts acquisition on entry and stops it on exit. Blocking waits release the GIL.)")
-      .def_property_readonly("sensor", [](const FrameSource& s) { return s.sensor(); },
-                             "A copy of the sensor file of this source.")
-      .def("start", [](FrameSource& s) {
-        py::gil_scoped_release release;
-        s.start();
-      }, "Starts acquisition (a camera's AcquisitionStart).")
-      .def("stop", [](FrameSource& s) {
-        py::gil_scoped_release release;
-        s.stop();
-      }, "Stops acquisition; frames already received can still be fetched.")
+      .def_property_readonly(
+          "sensor", [](const FrameSource& s) { return s.sensor(); },
+          "A copy of the sensor file of this source.")
+      .def(
+          "start",
+          [](FrameSource& s) {
+            py::gil_scoped_release release;
+            s.start();
+          },
+          "Starts acquisition (a camera's AcquisitionStart).")
+      .def(
+          "stop",
+          [](FrameSource& s) {
+            py::gil_scoped_release release;
+            s.stop();
+          },
+          "Stops acquisition; frames already received can still be fetched.")
       .def(
           "next",
           [](FrameSource& s, double timeout) -> std::unique_ptr<Frame> {
@@ -92,53 +106,65 @@ starts acquisition on entry and stops it on exit. Blocking waits release the GIL
           },
           py::arg("timeout") = 1.0, py::keep_alive<0, 1>(),
           "The next frame, or None after `timeout` seconds or at the end of a finite source.")
-      .def("counters",
-           [](const FrameSource& s) {
-             const auto c = s.counters();
-             py::dict d;
-             d["completed"] = c.completed;
-             d["incomplete"] = c.incomplete;
-             d["missing_packets"] = c.missing_packets;
-             d["underruns"] = c.underruns;
-             d["dropped"] = c.dropped;
-             d["reconnects"] = c.reconnects;
-             return d;
-           }, "{completed, incomplete, missing_packets, underruns, dropped, reconnects} since opening.")
+      .def(
+          "counters",
+          [](const FrameSource& s) {
+            const auto c = s.counters();
+            py::dict d;
+            d["completed"] = c.completed;
+            d["incomplete"] = c.incomplete;
+            d["missing_packets"] = c.missing_packets;
+            d["underruns"] = c.underruns;
+            d["dropped"] = c.dropped;
+            d["reconnects"] = c.reconnects;
+            return d;
+          },
+          "{completed, incomplete, missing_packets, underruns, dropped, reconnects} since opening.")
       .def("__repr__", [](const FrameSource& s) { return "<Source " + s.describe() + ">"; })
-      .def("__enter__", [](FrameSource& s) -> FrameSource& {
-        py::gil_scoped_release release;
-        s.start();
-        return s;
-      }, py::return_value_policy::reference)
-      .def("__exit__", [](FrameSource& s, const py::args&) {
-        py::gil_scoped_release release;
-        s.stop();
-      })
-      .def("__iter__", [](FrameSource& s) -> FrameSource& {
-        py::gil_scoped_release release;
-        s.start();
-        return s;
-      }, py::return_value_policy::reference)
-      .def("__next__", [](FrameSource& s) {
-        while (true) {
-          FetchResult result;
-          {
+      .def(
+          "__enter__",
+          [](FrameSource& s) -> FrameSource& {
             py::gil_scoped_release release;
-            result = s.next(std::chrono::milliseconds(200));
-          }
-          if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C while waiting
-          switch (result.status) {
-            case FetchStatus::Frame:
-              return std::make_unique<Frame>(std::move(result.frame));
-            case FetchStatus::EndOfStream:
-              throw py::stop_iteration();
-            case FetchStatus::Lost:
-              throw DeviceLostError(s.describe() + ": device lost; the source is reconnecting");
-            case FetchStatus::Timeout:
-              break;
-          }
-        }
-      }, py::keep_alive<0, 1>());
+            s.start();
+            return s;
+          },
+          py::return_value_policy::reference)
+      .def("__exit__",
+           [](FrameSource& s, const py::args&) {
+             py::gil_scoped_release release;
+             s.stop();
+           })
+      .def(
+          "__iter__",
+          [](FrameSource& s) -> FrameSource& {
+            py::gil_scoped_release release;
+            s.start();
+            return s;
+          },
+          py::return_value_policy::reference)
+      .def(
+          "__next__",
+          [](FrameSource& s) {
+            while (true) {
+              FetchResult result;
+              {
+                py::gil_scoped_release release;
+                result = s.next(std::chrono::milliseconds(200));
+              }
+              if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C while waiting
+              switch (result.status) {
+                case FetchStatus::Frame:
+                  return std::make_unique<Frame>(std::move(result.frame));
+                case FetchStatus::EndOfStream:
+                  throw py::stop_iteration();
+                case FetchStatus::Lost:
+                  throw DeviceLostError(s.describe() + ": device lost; the source is reconnecting");
+                case FetchStatus::Timeout:
+                  break;
+              }
+            }
+          },
+          py::keep_alive<0, 1>());
 
   m.def(
       "open",

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // One bind function per area; module.cpp calls them in order.
 #include <pybind11/pybind11.h>
@@ -7,7 +8,7 @@
 namespace omniprof {
 class FrameSource;
 class Instrument;
-}
+}  // namespace omniprof
 
 namespace omniprof::python {
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "bindings.hpp"
 #include "omniprof/aravis/aravis_source.hpp"
 #include "omniprof/aravis/camera_line_laser.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Small numpy helpers shared by the binding files.
 #include <pybind11/numpy.h>
@@ -63,8 +64,14 @@ inline DoubleArray odometry_rows(std::span<const PoseSample> samples) {
   auto w = out.mutable_unchecked<2>();
   for (py::ssize_t i = 0; i < out.shape(0); ++i) {
     const auto& s = samples[static_cast<std::size_t>(i)];
-    const double row[8] = {static_cast<double>(s.timestamp_ns), s.position.x(), s.position.y(), s.position.z(),
-                           s.rotation.w(), s.rotation.x(), s.rotation.y(), s.rotation.z()};
+    const double row[8] = {static_cast<double>(s.timestamp_ns),
+                           s.position.x(),
+                           s.position.y(),
+                           s.position.z(),
+                           s.rotation.w(),
+                           s.rotation.x(),
+                           s.rotation.y(),
+                           s.rotation.z()};
     for (py::ssize_t j = 0; j < 8; ++j) w(i, j) = row[j];
   }
   return out;
@@ -107,8 +114,8 @@ inline py::array view_array(const FrameView& view, const py::object& owner) {
   const auto h = static_cast<py::ssize_t>(view.height);
   const auto w = static_cast<py::ssize_t>(view.width);
   const auto item = static_cast<py::ssize_t>(view.bytes_per_pixel());
-  const py::dtype dtype = view.format == PixelFormat::Mono8 ? py::dtype::of<std::uint8_t>()
-                                                            : py::dtype::of<std::uint16_t>();
+  const py::dtype dtype =
+      view.format == PixelFormat::Mono8 ? py::dtype::of<std::uint8_t>() : py::dtype::of<std::uint16_t>();
   py::array out(dtype, {h, w}, {static_cast<py::ssize_t>(view.stride), item}, view.data, owner);
   // Read-only: the pixels belong to a camera or decode buffer.
   py::detail::array_proxy(out.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "frame_renderer.hpp"
 
 #include <algorithm>
@@ -15,10 +16,10 @@ double normal_cdf(double x) { return 0.5 * std::erfc(-x / std::numbers::sqrt2); 
 
 // Acklam's rational approximation of the inverse normal CDF, polished by one Newton step.
 double inverse_normal_cdf(double p) {
-  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
                                  1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
   static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
-                                 6.680131188771972e+01,  -1.328068155288572e+01};
+                                 6.680131188771972e+01, -1.328068155288572e+01};
   static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
                                  -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
   static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
@@ -178,7 +179,8 @@ double FrameRenderer::line_value(const LaserProfile& profile, double u, double v
       double along = 1.0;  // fading at free ends, over the arc length at this pixel's radius
       if (p.free0) along *= normal_cdf((psi - p.psi0) * r / sigma);
       if (p.free1) along *= normal_cdf((p.psi1 - psi) * r / sigma);
-      value += settings_.line_peak * (settings_.line_sigma / sigma) * along * std::exp(-dr * dr / (2 * sigma * sigma));
+      value += settings_.line_peak * (settings_.line_sigma / sigma) * along *
+               std::exp(-dr * dr / (2 * sigma * sigma));
     }
   }
   return value;
@@ -204,7 +206,8 @@ void FrameRenderer::mark_tiles(const LaserProfile& profile) {
   const auto& samples = profile.samples();
   const double cx = truth_.center.x();
   const double cy = truth_.center.y();
-  const double rim_outer = 0.5 * std::max(rim_.major, rim_.minor) + kCutoff * std::max(settings_.edge_blur, 0.5);
+  const double rim_outer =
+      0.5 * std::max(rim_.major, rim_.minor) + kCutoff * std::max(settings_.edge_blur, 0.5);
   for (std::size_t j = 0; j < samples.size(); ++j) {
     const LineSample& s = samples[j];
     if (s.label < 0 || s.radius > rim_outer + kCutoff * sigma_at(s.radius)) continue;
@@ -225,8 +228,8 @@ void FrameRenderer::mark_tiles(const LaserProfile& profile) {
         const double f = static_cast<double>(k) / steps;
         const double psi = s.psi + f * (n.psi - s.psi);
         const double rr = s.radius + f * (n.radius - s.radius);
-        mark_square(cx + rr * std::cos(profile.fan_start() + psi), cy + rr * std::sin(profile.fan_start() + psi),
-                    half);
+        mark_square(cx + rr * std::cos(profile.fan_start() + psi),
+                    cy + rr * std::sin(profile.fan_start() + psi), half);
       }
     }
   }
@@ -282,7 +285,8 @@ void FrameRenderer::render(const LaserProfile* profile, std::uint64_t noise_seed
     const int v0 = (t / tiles_x_) * kTile;
     const int u1 = std::min(u0 + kTile, width_);
     for (int v = v0; v < std::min(v0 + kTile, height_); ++v) {
-      std::fill_n(line_.data() + static_cast<std::size_t>(v) * w + static_cast<std::size_t>(u0), u1 - u0, 0.0f);
+      std::fill_n(line_.data() + static_cast<std::size_t>(v) * w + static_cast<std::size_t>(u0), u1 - u0,
+                  0.0f);
     }
     tile_marked_[static_cast<std::size_t>(t)] = 0;
   }

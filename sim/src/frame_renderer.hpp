@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Draws one camera frame: a static background (ambient mirror disk, lens
 // self-reflection, dark beyond the rim), the laser line drawn per pixel from the
@@ -20,7 +21,8 @@ class FrameRenderer {
                 double inside_level);
 
   /// Renders into `data`; `profile` null draws no laser. `noise_seed` fixes the noise.
-  void render(const LaserProfile* profile, std::uint64_t noise_seed, std::uint8_t* data, std::ptrdiff_t stride);
+  void render(const LaserProfile* profile, std::uint64_t noise_seed, std::uint8_t* data,
+              std::ptrdiff_t stride);
 
   /// Line sigma (pixels) at image radius r: defocus grows it away from the focus radius.
   double sigma_at(double r) const;
@@ -42,7 +44,7 @@ class FrameRenderer {
   double rim_outer2_ = 0;
   int width_;
   int height_;
-  double scale_;       // output grey levels per 8-bit level
+  double scale_;  // output grey levels per 8-bit level
   int max_value_;
   std::vector<float> background_;  // output grey levels
   std::vector<float> line_;        // output grey levels, zero outside touched tiles

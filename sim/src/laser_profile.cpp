@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "laser_profile.hpp"
 
 #include <algorithm>
@@ -31,7 +32,8 @@ Ray LaserProfile::ray(double psi) const {
 std::optional<SurfaceHit> LaserProfile::cast(double psi) const {
   const Ray r = ray(psi);
   auto hit = scene_->intersect(r);
-  if (hit && occlusion_ && scene_->blocked(r.origin + hit->t * r.direction, focus_world_)) return std::nullopt;
+  if (hit && occlusion_ && scene_->blocked(r.origin + hit->t * r.direction, focus_world_))
+    return std::nullopt;
   return hit;
 }
 

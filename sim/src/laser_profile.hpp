@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The laser line of one frame as continuous pieces over the fan, found by casting
 // the laser plane's rays into the scene and locating every change of surface to
@@ -7,8 +8,8 @@
 #include <optional>
 #include <vector>
 
-#include "omniprof/sim/scene.hpp"
 #include "omniprof/core/sensor_model.hpp"
+#include "omniprof/sim/scene.hpp"
 
 namespace omniprof::sim {
 

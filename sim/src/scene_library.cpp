@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "scene_library.hpp"
 
 #include <cmath>
@@ -8,8 +9,8 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-Surface make(SurfaceKind kind, std::string name, const Eigen::Vector3d& centre, const Eigen::Matrix3d& rotation,
-             const Eigen::Vector3d& size) {
+Surface make(SurfaceKind kind, std::string name, const Eigen::Vector3d& centre,
+             const Eigen::Matrix3d& rotation, const Eigen::Vector3d& size) {
   Surface s;
   s.kind = kind;
   s.name = std::move(name);
@@ -20,7 +21,9 @@ Surface make(SurfaceKind kind, std::string name, const Eigen::Vector3d& centre, 
 }
 
 // Local z -> world x (for long things along the corridor).
-Eigen::Matrix3d along_x() { return Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
+Eigen::Matrix3d along_x() {
+  return Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+}
 // Local z -> world y (wall normals), local x stays world x.
 Eigen::Matrix3d facing_y() {
   return Eigen::AngleAxisd(-std::numbers::pi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
@@ -86,7 +89,8 @@ Scene pipe_scene(const SimulationConfig& c, double scan_x, double scan_length) {
   Scene scene;
   const Eigen::Vector3d centre(0.5 * (x_min + x_max), c.pipe.axis_offset.x(),
                                c.drive.sensor_height + c.pipe.axis_offset.y());
-  scene.add(make(SurfaceKind::Cylinder, "pipe", centre, along_x(), {c.pipe.radius, 0.5 * (x_max - x_min), 0}));
+  scene.add(
+      make(SurfaceKind::Cylinder, "pipe", centre, along_x(), {c.pipe.radius, 0.5 * (x_max - x_min), 0}));
   return scene;
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The simulator's scenes and the robot's drive, built from a SimulationConfig.
 #include <Eigen/Geometry>

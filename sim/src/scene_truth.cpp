@@ -24,9 +24,12 @@ constexpr double kDeg = 180.0 / std::numbers::pi;
 
 const char* kind_name(SurfaceKind k) {
   switch (k) {
-    case SurfaceKind::Rectangle: return "rectangle";
-    case SurfaceKind::Box: return "box";
-    case SurfaceKind::Cylinder: return "cylinder";
+    case SurfaceKind::Rectangle:
+      return "rectangle";
+    case SurfaceKind::Box:
+      return "box";
+    case SurfaceKind::Cylinder:
+      return "cylinder";
   }
   return "rectangle";
 }
@@ -40,7 +43,10 @@ json pose_json(const Eigen::Isometry3d& pose) {
 }
 
 json end_json(const SegmentEnd& e) {
-  return {{"phi_deg", e.phi * kDeg}, {"range", e.range}, {"pixel", vec2(e.pixel)}, {"world", vec3(e.world)},
+  return {{"phi_deg", e.phi * kDeg},
+          {"range", e.range},
+          {"pixel", vec2(e.pixel)},
+          {"world", vec3(e.world)},
           {"free", e.free}};
 }
 
@@ -201,7 +207,8 @@ std::string truth_document(const VirtualSensor& sensor) {
     if (c.scene == "board") {
       const std::size_t i = sensor.scene_index(k);
       const std::size_t nd = c.board.distances.size();
-      f["board"] = {{"side", c.board.side}, {"distance", c.board.distances[i % nd]},
+      f["board"] = {{"side", c.board.side},
+                    {"distance", c.board.distances[i % nd]},
                     {"alpha_deg", c.board.alphas_deg[i / nd]}};
     }
     frames.push_back(f);
@@ -216,10 +223,18 @@ std::string truth_document(const VirtualSensor& sensor) {
       {"sensor", json::parse(to_json(sensor.true_sensor()))},
       {"nominal_sensor", json::parse(to_json(sensor.sensor()))},
       {"render",
-       {{"line_sigma", r.line_sigma}, {"line_peak", r.line_peak}, {"ambient", r.ambient},
-        {"outside_level", r.outside_level}, {"read_noise", r.read_noise}, {"lens_radius", r.lens_radius},
-        {"lens_level", r.lens_level}, {"rim_radius", r.rim_radius}, {"edge_blur", r.edge_blur},
-        {"focus_radius", r.focus_radius}, {"defocus_rate", r.defocus_rate}, {"occlusion", r.occlusion},
+       {{"line_sigma", r.line_sigma},
+        {"line_peak", r.line_peak},
+        {"ambient", r.ambient},
+        {"outside_level", r.outside_level},
+        {"read_noise", r.read_noise},
+        {"lens_radius", r.lens_radius},
+        {"lens_level", r.lens_level},
+        {"rim_radius", r.rim_radius},
+        {"edge_blur", r.edge_blur},
+        {"focus_radius", r.focus_radius},
+        {"defocus_rate", r.defocus_rate},
+        {"occlusion", r.occlusion},
         {"levels", "8-bit scale"}}},
       {"scenes", scenes},
       {"frames", frames},
@@ -277,7 +292,8 @@ double SceneTruth::distance(const Eigen::Vector3d& world) const {
 }
 
 double SceneTruth::distance(const Eigen::Vector3d& world, std::size_t index) const {
-  if (index >= frames_.size()) throw ConfigError("frame", "frame " + std::to_string(index) + " is not in the truth");
+  if (index >= frames_.size())
+    throw ConfigError("frame", "frame " + std::to_string(index) + " is not in the truth");
   return scenes_[frames_[index].scene].distance(world);
 }
 

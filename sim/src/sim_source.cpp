@@ -33,9 +33,11 @@ SimulationConfig simulation_config_from_options(const std::string& scene, const 
 
 SimSource::SimSource(SimulationConfig config, SimSourceOptions options)
     : sensor_(std::move(config)), odometry_(sensor_.odometry()), options_(options) {
-  if (!(options_.rate >= 0) || !std::isfinite(options_.rate)) throw ConfigError("rate", "must be >= 0 frames/s");
+  if (!(options_.rate >= 0) || !std::isfinite(options_.rate))
+    throw ConfigError("rate", "must be >= 0 frames/s");
   if (options_.buffers < 1 || options_.buffers > 64) throw ConfigError("buffers", "must be between 1 and 64");
-  const std::size_t stride = static_cast<std::size_t>(sensor_.sensor().camera.width) * (sensor_.bit_depth() == 8 ? 1U : 2U);
+  const std::size_t stride =
+      static_cast<std::size_t>(sensor_.sensor().camera.width) * (sensor_.bit_depth() == 8 ? 1U : 2U);
   buffers_.resize(static_cast<std::size_t>(options_.buffers));
   for (auto& b : buffers_) {
     b.resize(stride * static_cast<std::size_t>(sensor_.sensor().camera.height));
@@ -82,8 +84,9 @@ FetchResult SimSource::next(std::chrono::milliseconds timeout) {
       return {FetchStatus::Timeout, {}};
     }
     if (options_.rate > 0) {
-      const auto due = start_time_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                         std::chrono::duration<double>(static_cast<double>(next_) / options_.rate));
+      const auto due =
+          start_time_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(static_cast<double>(next_) / options_.rate));
       if (due > deadline) {
         lock.unlock();
         std::this_thread::sleep_until(deadline);
@@ -93,12 +96,14 @@ FetchResult SimSource::next(std::chrono::milliseconds timeout) {
       std::this_thread::sleep_until(due);
       lock.lock();
     }
-    if (!freed_.wait_until(lock, deadline, [this] { return !free_.empty(); })) return {FetchStatus::Timeout, {}};
+    if (!freed_.wait_until(lock, deadline, [this] { return !free_.empty(); }))
+      return {FetchStatus::Timeout, {}};
     buffer = free_.back();
     free_.pop_back();
     index = next_++;
   }
-  const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(sensor_.sensor().camera.width) * (sensor_.bit_depth() == 8 ? 1 : 2);
+  const std::ptrdiff_t stride =
+      static_cast<std::ptrdiff_t>(sensor_.sensor().camera.width) * (sensor_.bit_depth() == 8 ? 1 : 2);
   FrameView view;
   try {
     view = sensor_.render(index, buffer, stride);

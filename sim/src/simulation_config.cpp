@@ -179,7 +179,8 @@ const std::vector<std::string>& simulation_scenes() {
 SimulationConfig default_simulation_config(const std::string& scene) {
   const auto& names = simulation_scenes();
   if (std::find(names.begin(), names.end(), scene) == names.end()) {
-    throw ConfigError("scene", "unknown scene '" + scene + "' (known: corridor, pipe, board, strips, mirror)");
+    throw ConfigError("scene",
+                      "unknown scene '" + scene + "' (known: corridor, pipe, board, strips, mirror)");
   }
   SimulationConfig c;
   c.scene = scene;
@@ -195,7 +196,8 @@ SimulationConfig default_simulation_config(const std::string& scene) {
   return c;
 }
 
-void apply_simulation_json(SimulationConfig& config, const std::string& json_text, const std::string& source) {
+void apply_simulation_json(SimulationConfig& config, const std::string& json_text,
+                           const std::string& source) {
   apply_simulation_document(config, parse_config_document(json_text, source, "scene file"), source);
 }
 
@@ -213,8 +215,10 @@ void validate(const SimulationConfig& c) {
   require(c.frames >= 0, "frames", "must be >= 0");
   require(std::isfinite(c.frame_rate) && c.frame_rate >= 0, "frame_rate", "must be >= 0");
   const auto& r = c.render;
-  require(r.bit_depth == 8 || r.bit_depth == 12 || r.bit_depth == 16, "render.bit_depth", "must be 8, 12 or 16");
-  require(r.line_sigma >= 0.3 && r.line_sigma <= 50, "render.line_sigma", "must be between 0.3 and 50 pixels");
+  require(r.bit_depth == 8 || r.bit_depth == 12 || r.bit_depth == 16, "render.bit_depth",
+          "must be 8, 12 or 16");
+  require(r.line_sigma >= 0.3 && r.line_sigma <= 50, "render.line_sigma",
+          "must be between 0.3 and 50 pixels");
   require(r.line_peak >= 0, "render.line_peak", "must be >= 0");
   require(r.ambient >= 0 && r.outside_level >= 0 && r.lens_level >= 0, "render.ambient",
           "grey levels must be >= 0");
@@ -231,11 +235,13 @@ void validate(const SimulationConfig& c) {
   require(std::abs(d.wander_amplitude) < d.wander_wavelength / 8, "drive.wander_amplitude",
           "must be well below the wavelength");
   require(d.odometry_rate > 0, "drive.odometry_rate", "must be > 0");
-  require(c.corridor.width > 0.2 && c.corridor.height > 0.2, "corridor.width", "corridor must be at least 0.2 m");
+  require(c.corridor.width > 0.2 && c.corridor.height > 0.2, "corridor.width",
+          "corridor must be at least 0.2 m");
   require(d.sensor_height > 0 && d.sensor_height < c.corridor.height, "drive.sensor_height",
           "must lie between floor and ceiling");
   require(c.pipe.radius > 0.1, "pipe.radius", "must be > 0.1 m");
-  require(c.pipe.axis_offset.norm() < c.pipe.radius / 2, "pipe.axis_offset", "must be less than half the radius");
+  require(c.pipe.axis_offset.norm() < c.pipe.radius / 2, "pipe.axis_offset",
+          "must be less than half the radius");
   require(c.board.side > 0, "board.side", "must be > 0");
   require(!c.board.distances.empty(), "board.distances", "must not be empty");
   require(!c.board.alphas_deg.empty(), "board.alphas_deg", "must not be empty");
@@ -247,7 +253,8 @@ void validate(const SimulationConfig& c) {
   require(c.strips.thickness > 0 && c.strips.depth > 0 && c.strips.length > 0, "strips.thickness",
           "lath sizes must be > 0");
   require(!c.strips.laths.empty(), "strips.laths", "must not be empty");
-  for (const auto& l : c.strips.laths) require(l.distance > 0.1, "strips.laths", "distances must exceed 0.1 m");
+  for (const auto& l : c.strips.laths)
+    require(l.distance > 0.1, "strips.laths", "distances must exceed 0.1 m");
   require(c.strips.positions >= 1, "strips.positions", "must be >= 1");
   require(c.strips.step >= 0, "strips.step", "must be >= 0");
   require(c.mirror.radius > 10, "mirror.radius", "must be > 10 pixels");

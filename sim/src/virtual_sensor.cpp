@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/sim/virtual_sensor.hpp"
 
 #include <cmath>
@@ -100,7 +101,8 @@ VirtualSensor::VirtualSensor(SimulationConfig config) : impl_(std::make_unique<I
   m.frame_scene.assign(m.frames, 0);
   if (c.scene == "corridor" || c.scene == "pipe") {
     // The laser plane's x at the first frame, and how far it travels.
-    const double scan_x = (sim::drive_pose(c.drive, 0.0) * m.truth.mount * Eigen::Vector3d(0, 0, -m.truth.baseline)).x();
+    const double scan_x =
+        (sim::drive_pose(c.drive, 0.0) * m.truth.mount * Eigen::Vector3d(0, 0, -m.truth.baseline)).x();
     const double length = c.drive.speed * m.seconds(m.frames - 1);
     m.scenes.push_back(c.scene == "corridor" ? sim::corridor_scene(c, scan_x, length)
                                              : sim::pipe_scene(c, scan_x, length));
@@ -112,7 +114,8 @@ VirtualSensor::VirtualSensor(SimulationConfig config) : impl_(std::make_unique<I
     for (std::size_t k = 0; k < m.frames; ++k) m.frame_scene[k] = k % (nd * c.board.alphas_deg.size());
   } else if (c.scene == "strips") {
     for (int p = 0; p < c.strips.positions; ++p) m.scenes.push_back(sim::strips_scene(c, p * c.strips.step));
-    for (std::size_t k = 0; k < m.frames; ++k) m.frame_scene[k] = k % static_cast<std::size_t>(c.strips.positions);
+    for (std::size_t k = 0; k < m.frames; ++k)
+      m.frame_scene[k] = k % static_cast<std::size_t>(c.strips.positions);
   } else {
     m.scenes.emplace_back();
   }
@@ -142,15 +145,16 @@ PixelFormat VirtualSensor::pixel_format() const {
   return bit_depth() == 8 ? PixelFormat::Mono8 : PixelFormat::Mono16;
 }
 std::size_t VirtualSensor::frame_bytes() const {
-  return static_cast<std::size_t>(impl_->truth.camera.width) * static_cast<std::size_t>(impl_->truth.camera.height) *
-         (bit_depth() == 8 ? 1U : 2U);
+  return static_cast<std::size_t>(impl_->truth.camera.width) *
+         static_cast<std::size_t>(impl_->truth.camera.height) * (bit_depth() == 8 ? 1U : 2U);
 }
 
 FrameInfo VirtualSensor::frame_info(std::size_t index) const {
   impl_->check(index);
   FrameInfo info;
   info.index = index;
-  info.device_timestamp_ns = kFirstFrameNs + static_cast<std::int64_t>(std::llround(impl_->seconds(index) * 1e9));
+  info.device_timestamp_ns =
+      kFirstFrameNs + static_cast<std::int64_t>(std::llround(impl_->seconds(index) * 1e9));
   info.host_timestamp_ns = info.device_timestamp_ns;
   return info;
 }

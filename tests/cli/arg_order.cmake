@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Options that may be repeated take one value each: a positional argument after them
 # must not be taken as another value. Every such option, before and after the positional.
 file(REMOVE_RECURSE ${WORK})

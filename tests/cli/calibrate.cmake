@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The calibration commands end to end on virtual-sensor datasets: the accuracies of
 # issue 5 against truth.json, then each kind of bad input (a clear message, a
 # non-zero exit, no sensor file written). CMake compares floating-point numbers in

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # calibrate / measure argument errors that need no dataset: clear messages, non-zero exits.
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})

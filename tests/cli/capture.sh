@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: BSD-3-Clause
 # `omniprof capture` as a user runs it: capture.sh CASE OMNIPROF WORK [FAKE_CAMERA GENICAM_XML]
 #   sim       a simulated capture with cloud; replayed back frame for frame
 #   sigint    SIGINT mid-capture leaves a complete, readable dataset and exits 0

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The main job's acceptance through the CLI: simulate a corridor drive, process it
 # (two formats in one pass), evaluate against truth.json, render the picture.
 file(REMOVE_RECURSE ${WORK})

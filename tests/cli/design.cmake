@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # omniprof design on the paper's specification: the JSON must hold Table 4.
 file(MAKE_DIRECTORY ${WORK})
 execute_process(COMMAND ${OMNIPROF} design --max-range 3 --max-error 0.01 --width 2320 --height 1728

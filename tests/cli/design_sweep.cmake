@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # omniprof design --sweep DIR: both figures are written, their paths are in the JSON.
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # omniprof extract and bench extract on small generated rings (8-bit PGM, 12-bit PNG).
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # omniprof process as a user runs it: a good run, then each kind of bad input must
 # give a clear error, a non-zero exit and no output file.
 file(REMOVE_RECURSE ${WORK})

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # run_json(VAR ARGS...): runs `omniprof ARGS... --json`, fails the test on a non-zero exit,
 # and sets VAR to what it printed on stdout.
 function(run_json var)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # omniprof simulate: a CONTRACT dataset plus truth.json, and clear errors.
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})

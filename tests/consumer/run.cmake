@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Installs the build tree into a scratch prefix, then builds and runs one consumer project per
 # layer against it, once through find_package(OmniProf COMPONENTS ...) and once through the
 # pkg-config files, and checks that each layer's link line holds only what that layer needs:

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # The formats fixture: a short simulated corridor drive (odometry, a rotated mount)
 # processed into every cloud format, and a capture with its ROS 2 recording (--mcap),
 # for the tests with outside readers.

@@ -18,7 +18,8 @@ class FuzzFile {
       : dir_(std::filesystem::path("/dev/shm") / ("omniprof-fuzz-" + std::to_string(getpid()))),
         path_(dir_ / name) {
     std::filesystem::create_directories(dir_);
-    std::ofstream(path_, std::ios::binary).write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+    std::ofstream(path_, std::ios::binary)
+        .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   }
   ~FuzzFile() {
     std::error_code ignored;

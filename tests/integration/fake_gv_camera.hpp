@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Test harness: Aravis's own GigE Vision fake camera, in this process, on 127.0.0.1,
 // painting ground-truth frames (a laser ring whose radius steps with the frame id) in
@@ -25,14 +26,18 @@ class RingPattern {
  public:
   static constexpr int kPeriod = 8;
   RingPattern(int sensor_width, int sensor_height)
-      : cx_(0.5 * (sensor_width - 1)), cy_(0.5 * (sensor_height - 1)), r0_(0.1 * sensor_height),
+      : cx_(0.5 * (sensor_width - 1)),
+        cy_(0.5 * (sensor_height - 1)),
+        r0_(0.1 * sensor_height),
         step_(0.3 * sensor_height / kPeriod) {
     for (int i = 0; i < kLut; ++i) {
       const double d = (i - kLut / 2) / 16.0;
       lut_[i] = static_cast<std::uint8_t>(std::lround(12.0 + 200.0 * std::exp(-d * d / (2 * 1.5 * 1.5))));
     }
   }
-  double radius(std::uint64_t frame_id) const { return r0_ + static_cast<double>(frame_id % kPeriod) * step_; }
+  double radius(std::uint64_t frame_id) const {
+    return r0_ + static_cast<double>(frame_id % kPeriod) * step_;
+  }
   int value8(int x, int y, std::uint64_t frame_id) const {
     const double d = std::hypot(x - cx_, y - cy_) - radius(frame_id);
     const long i = std::lround(d * 16.0) + kLut / 2;
@@ -50,10 +55,18 @@ class RingPattern {
 /// Bits per stored value and whether the format is one of the packed ones.
 inline int significant_bits(ArvPixelFormat f) {
   switch (f) {
-    case ARV_PIXEL_FORMAT_MONO_10: case ARV_PIXEL_FORMAT_MONO_10_PACKED: case 0x010A0046u: return 10;
-    case ARV_PIXEL_FORMAT_MONO_12: case ARV_PIXEL_FORMAT_MONO_12_PACKED: case 0x010C0047u: return 12;
-    case ARV_PIXEL_FORMAT_MONO_16: return 16;
-    default: return 8;
+    case ARV_PIXEL_FORMAT_MONO_10:
+    case ARV_PIXEL_FORMAT_MONO_10_PACKED:
+    case 0x010A0046u:
+      return 10;
+    case ARV_PIXEL_FORMAT_MONO_12:
+    case ARV_PIXEL_FORMAT_MONO_12_PACKED:
+    case 0x010C0047u:
+      return 12;
+    case ARV_PIXEL_FORMAT_MONO_16:
+      return 16;
+    default:
+      return 8;
   }
 }
 
@@ -66,7 +79,8 @@ inline void encode(ArvPixelFormat f, const std::vector<std::uint16_t>& values, s
   };
   if (f == ARV_PIXEL_FORMAT_MONO_8) {
     for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<std::uint8_t>(values[i]);
-  } else if (f == ARV_PIXEL_FORMAT_MONO_10 || f == ARV_PIXEL_FORMAT_MONO_12 || f == ARV_PIXEL_FORMAT_MONO_16) {
+  } else if (f == ARV_PIXEL_FORMAT_MONO_10 || f == ARV_PIXEL_FORMAT_MONO_12 ||
+             f == ARV_PIXEL_FORMAT_MONO_16) {
     for (std::size_t i = 0; i < n; ++i) {
       out[2 * i] = static_cast<std::uint8_t>(values[i] & 0xFF);
       out[2 * i + 1] = static_cast<std::uint8_t>(values[i] >> 8);
@@ -75,7 +89,8 @@ inline void encode(ArvPixelFormat f, const std::vector<std::uint16_t>& values, s
     const int bits = significant_bits(f);
     std::memset(out, 0, (n * static_cast<std::size_t>(bits) + 7) / 8);
     for (std::size_t i = 0; i < n; ++i)
-      for (int b = 0; b < bits; ++b) put_bit(i * static_cast<std::size_t>(bits) + static_cast<std::size_t>(b), (values[i] >> b) & 1u);
+      for (int b = 0; b < bits; ++b)
+        put_bit(i * static_cast<std::size_t>(bits) + static_cast<std::size_t>(b), (values[i] >> b) & 1u);
   } else {  // GigE Vision Mono10Packed / Mono12Packed: byte 0 and 2 high bits, byte 1 low bits of both
     const int low = significant_bits(f) - 8;
     for (std::size_t i = 0; i < n; i += 2) {
@@ -93,7 +108,7 @@ struct FakeCameraSetup {
   std::string genicam_xml;  ///< empty: the fake camera's own description
   int sensor_width = 2048;
   int sensor_height = 2048;
-  double lost_ratio = 0.0;  ///< probability each GVSP packet is not sent
+  double lost_ratio = 0.0;          ///< probability each GVSP packet is not sent
   double trigger_frequency = 25.0;  ///< how often the fake polls its software trigger, Hz
   /// Full-sensor Mono8 images shown in turn instead of the ring (virtual-sensor frames).
   std::vector<std::vector<std::uint8_t>> images;
@@ -103,7 +118,8 @@ struct FakeCameraSetup {
 
 class FakeGvCamera {
  public:
-  explicit FakeGvCamera(FakeCameraSetup setup) : setup_(std::move(setup)), pattern_(setup_.sensor_width, setup_.sensor_height) {
+  explicit FakeGvCamera(FakeCameraSetup setup)
+      : setup_(std::move(setup)), pattern_(setup_.sensor_width, setup_.sensor_height) {
     start();
   }
   ~FakeGvCamera() { stop(); }
@@ -116,12 +132,15 @@ class FakeGvCamera {
     gv_ = arv_gv_fake_camera_new_full(kFakeAddress, nullptr,
                                       setup_.genicam_xml.empty() ? nullptr : setup_.genicam_xml.c_str());
     if (gv_ == nullptr || arv_gv_fake_camera_is_running(gv_) == FALSE) {
-      throw std::runtime_error("the fake GigE camera could not bind 127.0.0.1:3956 (not in a network namespace?)");
+      throw std::runtime_error(
+          "the fake GigE camera could not bind 127.0.0.1:3956 (not in a network namespace?)");
     }
     g_object_set(gv_, "gvsp-lost-ratio", setup_.lost_ratio, nullptr);
     ArvFakeCamera* fake = arv_gv_fake_camera_get_fake_camera(gv_);
-    arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_SENSOR_WIDTH, static_cast<guint32>(setup_.sensor_width));
-    arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_SENSOR_HEIGHT, static_cast<guint32>(setup_.sensor_height));
+    arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_SENSOR_WIDTH,
+                                   static_cast<guint32>(setup_.sensor_width));
+    arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_SENSOR_HEIGHT,
+                                   static_cast<guint32>(setup_.sensor_height));
     arv_fake_camera_set_trigger_frequency(fake, setup_.trigger_frequency);
     arv_fake_camera_set_fill_pattern(fake, &FakeGvCamera::fill, this);
   }
@@ -157,8 +176,11 @@ class FakeGvCamera {
     auto* out = static_cast<std::uint8_t*>(const_cast<void*>(arv_buffer_get_data(buffer, nullptr)));
     if (setup_.on_paint) setup_.on_paint(arv_buffer_get_frame_id(buffer));
     if (!setup_.images.empty()) {
-      const bool fits = format == ARV_PIXEL_FORMAT_MONO_8 && w == setup_.sensor_width && h == setup_.sensor_height;
-      if (fits) std::memcpy(out, setup_.images[arv_buffer_get_frame_id(buffer) % setup_.images.size()].data(), payload);
+      const bool fits =
+          format == ARV_PIXEL_FORMAT_MONO_8 && w == setup_.sensor_width && h == setup_.sensor_height;
+      if (fits)
+        std::memcpy(out, setup_.images[arv_buffer_get_frame_id(buffer) % setup_.images.size()].data(),
+                    payload);
       if (!fits) std::memset(out, 0, payload);
       return;
     }
@@ -172,7 +194,8 @@ class FakeGvCamera {
       std::vector<std::uint16_t> values(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
       for (int v = 0; v < h; ++v)
         for (int u = 0; u < w; ++u)
-          values[static_cast<std::size_t>(v) * w + u] = static_cast<std::uint16_t>(pattern_.value8(u + x0, v + y0, k) << shift);
+          values[static_cast<std::size_t>(v) * w + u] =
+              static_cast<std::uint16_t>(pattern_.value8(u + x0, v + y0, k) << shift);
       std::vector<std::uint8_t> bytes(values.size() * 2 + 8, 0);
       encode(format, values, bytes.data());
       it = cache_.emplace(key, std::move(bytes)).first;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The Aravis driver against Aravis's GigE Vision fake camera over real GVCP/GVSP on
 // 127.0.0.1. Each test case runs in its own network namespace (tests/support/netns_run.sh) with one
 // fake camera in it.
@@ -155,11 +156,13 @@ TEST_P(AravisFakeFormats, DeepFormatsArriveAsMono16WithTheirBitDepth) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Formats, AravisFakeFormats,
-                         ::testing::Values(std::pair{std::string("Mono10"), 10}, std::pair{std::string("Mono12"), 12}, std::pair{std::string("Mono16"), 16},
-                                           std::pair{std::string("Mono10Packed"), 10}, std::pair{std::string("Mono12Packed"), 12},
-                                           std::pair{std::string("Mono10p"), 10}, std::pair{std::string("Mono12p"), 12}),
-                         [](const auto& info) { return info.param.first; });
+INSTANTIATE_TEST_SUITE_P(
+    Formats, AravisFakeFormats,
+    ::testing::Values(std::pair{std::string("Mono10"), 10}, std::pair{std::string("Mono12"), 12},
+                      std::pair{std::string("Mono16"), 16}, std::pair{std::string("Mono10Packed"), 10},
+                      std::pair{std::string("Mono12Packed"), 12}, std::pair{std::string("Mono10p"), 10},
+                      std::pair{std::string("Mono12p"), 12}),
+    [](const auto& info) { return info.param.first; });
 
 TEST(AravisFake, SoftwareTriggerFiresAtTheRequestedRate) {
   FakeCameraSetup setup{kXml, 640, 480};
@@ -179,7 +182,8 @@ TEST(AravisFake, SoftwareTriggerFiresAtTheRequestedRate) {
   for (int i = 0; i < kFrames; ++i) {
     Frame f = next_frame(source);
     ASSERT_FALSE(f.empty());
-    if (f.info().status == FrameStatus::Ok) EXPECT_EQ(mismatches(f, camera.pattern(), f.info().index, 0, 0), 0);
+    if (f.info().status == FrameStatus::Ok)
+      EXPECT_EQ(mismatches(f, camera.pattern(), f.info().index, 0, 0), 0);
     (i == 0 ? first_ns : last_ns) = f.info().host_timestamp_ns;
   }
   EXPECT_EQ(source.counters().completed + source.counters().incomplete, static_cast<std::uint64_t>(kFrames));
@@ -208,8 +212,8 @@ TEST(AravisFake, HardwareTriggerAndStrobeAreConfigured) {
   EXPECT_EQ(camera.read_register(ARV_FAKE_CAMERA_REGISTER_TRIGGER_MODE), 1u);
   EXPECT_EQ(camera.read_register(ARV_FAKE_CAMERA_REGISTER_TRIGGER_SOURCE), 2u);      // Line1
   EXPECT_EQ(camera.read_register(ARV_FAKE_CAMERA_REGISTER_TRIGGER_ACTIVATION), 1u);  // FallingEdge
-  EXPECT_EQ(camera.read_register(0x400 + 2 * 4), 1u);                                // LineMode[Line2] = Output
-  EXPECT_EQ(camera.read_register(0x420 + 2 * 4), 1u);                                // LineSource = ExposureActive
+  EXPECT_EQ(camera.read_register(0x400 + 2 * 4), 1u);  // LineMode[Line2] = Output
+  EXPECT_EQ(camera.read_register(0x420 + 2 * 4), 1u);  // LineSource = ExposureActive
   source.start();
   EXPECT_EQ(source.next(500ms).status, FetchStatus::Timeout);
 }
@@ -326,7 +330,8 @@ TEST(AravisFake, CameraLostMidCaptureReconnectsWithTheSameSettings) {
 
   camera.stop();
   bool lost = false;
-  for (auto until = std::chrono::steady_clock::now() + 15s; std::chrono::steady_clock::now() < until && !lost;) {
+  for (auto until = std::chrono::steady_clock::now() + 15s;
+       std::chrono::steady_clock::now() < until && !lost;) {
     FetchResult r = source.next(200ms);
     lost = r.status == FetchStatus::Lost;
     if (r.status == FetchStatus::Frame) before.push_back(std::move(r.frame));  // still in flight at the stop
@@ -341,7 +346,8 @@ TEST(AravisFake, CameraLostMidCaptureReconnectsWithTheSameSettings) {
   EXPECT_EQ(camera.read_register(ARV_FAKE_CAMERA_REGISTER_WIDTH), 512u);
 
   Frame after;
-  for (auto until = std::chrono::steady_clock::now() + 20s; std::chrono::steady_clock::now() < until && after.empty();) {
+  for (auto until = std::chrono::steady_clock::now() + 20s;
+       std::chrono::steady_clock::now() < until && after.empty();) {
     FetchResult r = source.next(200ms);
     if (r.status == FetchStatus::Frame) after = std::move(r.frame);
   }

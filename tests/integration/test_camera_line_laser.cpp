@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // CameraLineLaser (camera-line:) against Aravis's GigE Vision fake camera on 127.0.0.1, in a
 // network namespace of its own (tests/support/netns_run.sh). The fake has no electrical
 // lines; what is checked is the register each GenICam feature lands in.
@@ -138,7 +139,8 @@ TEST(CameraLineLaser, SwitchingFromAnotherThreadWhileStreaming) {
   });
   // Toggle until frames have streamed meanwhile (bounded: the fake triggers at 25 Hz).
   int toggles = 0;
-  for (auto until = std::chrono::steady_clock::now() + 10s; frames.load() < 3 && std::chrono::steady_clock::now() < until;) {
+  for (auto until = std::chrono::steady_clock::now() + 10s;
+       frames.load() < 3 && std::chrono::steady_clock::now() < until;) {
     laser->set_emission(++toggles % 2 == 1);
   }
   laser->set_emission(true);

@@ -1,11 +1,12 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The instrument end to end (issue: lasers and live odometry in the capture app):
 // `omniprof capture` as a child process records the virtual sensor's corridor drive shown by
 // Aravis's GigE fake camera, with a CUBE laser simulated on a pseudo-terminal and the robot's
 // odometry streamed over TCP, all on 127.0.0.1 in this test's own network namespace
 // (support/netns_run.sh). The registered cloud must meet the corridor acceptance, and the
 // laser must be off at the end of every way the capture can end.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <pty.h>
@@ -26,8 +27,8 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
-#include <set>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -35,11 +36,11 @@
 #include "fake_gv_camera.hpp"
 #include "laser_simulator.hpp"
 #include "omniprof/core/clock.hpp"
-#include "omniprof/io/sensor_file.hpp"
-#include "omniprof/sim/cloud_error.hpp"
 #include "omniprof/io/cloud_reader.hpp"
 #include "omniprof/io/dataset_reader.hpp"
 #include "omniprof/io/odometry.hpp"
+#include "omniprof/io/sensor_file.hpp"
+#include "omniprof/sim/cloud_error.hpp"
 #include "omniprof/sim/scene_truth.hpp"
 #include "omniprof/sim/sim_source.hpp"
 #include "omniprof/sim/virtual_sensor.hpp"
@@ -103,8 +104,8 @@ class OdometryServer {
     const Eigen::Vector3d p = pose_.translation();
     const Eigen::Quaterniond q(pose_.rotation());
     char text[256];
-    std::snprintf(text, sizeof text, "%lld,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n", static_cast<long long>(t),
-                  p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z());
+    std::snprintf(text, sizeof text, "%lld,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n",
+                  static_cast<long long>(t), p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z());
     return text;
   }
   void run() {
@@ -221,24 +222,41 @@ class CaptureDevices : public ::testing::Test {
 
   std::vector<std::string> capture_args(const std::vector<std::string>& extra) const {
     const SensorConfig& s = sim_->true_sensor();
-    std::vector<std::string> a = {
-        OMNIPROF_CLI, "capture",
+    // A lost camera: no reconnection before --lost-timeout.
+    const std::string camera =
         "aravis:127.0.0.1?packet_socket=false&packet_size=8192&width=" + std::to_string(s.camera.width) +
-            "&height=" + std::to_string(s.camera.height) +
-            "&reconnect_min_ms=5000&reconnect_max_ms=5000",  // a lost camera: no reconnection before --lost-timeout
-        "--config", (dir_ / "sensor.json").string(), "--mode", "software", "--rate", "5", "--output",
-        (dir_ / "d").string(), "--laser", "serial:" + laser_.slave_path() + "?protocol=cube", "--odometry",
-        "tcp://127.0.0.1:" + std::to_string(odometry_.port()) + "?sync_ms=60", "--lost-timeout", "1", "--json"};
+        "&height=" + std::to_string(s.camera.height) + "&reconnect_min_ms=5000&reconnect_max_ms=5000";
+    std::vector<std::string> a = {OMNIPROF_CLI,
+                                  "capture",
+                                  camera,
+                                  "--config",
+                                  (dir_ / "sensor.json").string(),
+                                  "--mode",
+                                  "software",
+                                  "--rate",
+                                  "5",
+                                  "--output",
+                                  (dir_ / "d").string(),
+                                  "--laser",
+                                  "serial:" + laser_.slave_path() + "?protocol=cube",
+                                  "--odometry",
+                                  "tcp://127.0.0.1:" + std::to_string(odometry_.port()) + "?sync_ms=60",
+                                  "--lost-timeout",
+                                  "1",
+                                  "--json"};
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   }
 
-  Child start(const std::vector<std::string>& args) { return spawn(args, dir_ / "out.json", dir_ / "err.txt"); }
+  Child start(const std::vector<std::string>& args) {
+    return spawn(args, dir_ / "out.json", dir_ / "err.txt");
+  }
 
   /// Blocks until the child recorded `frames` frames with the laser on.
   void wait_recording(std::size_t frames) {
     const auto until = std::chrono::steady_clock::now() + 60s;
-    while (std::chrono::steady_clock::now() < until && !(laser_.emission() && frame_rows(dir_ / "d") >= frames)) {
+    while (std::chrono::steady_clock::now() < until &&
+           !(laser_.emission() && frame_rows(dir_ / "d") >= frames)) {
       std::this_thread::sleep_for(20ms);
     }
     ASSERT_TRUE(laser_.emission()) << "the laser never came on: " << read_text(dir_ / "err.txt");
@@ -257,7 +275,8 @@ class CaptureDevices : public ::testing::Test {
     EXPECT_FALSE(laser_.emission());
     const std::vector<std::string> c = laser_.commands();
     EXPECT_NE(std::find(c.begin(), c.end(), "L=1"), c.end()) << "never switched on";
-    const auto last = std::find_if(c.rbegin(), c.rend(), [](const std::string& s) { return s.starts_with("L="); });
+    const auto last =
+        std::find_if(c.rbegin(), c.rend(), [](const std::string& s) { return s.starts_with("L="); });
     ASSERT_NE(last, c.rend());
     EXPECT_EQ(*last, "L=0");
     // The dataset says so too (lasers.json: the identity, and the last event off and confirmed).
@@ -299,7 +318,8 @@ class CaptureDevices : public ::testing::Test {
 }  // namespace
 
 TEST_F(CaptureDevices, RegisteredCloudMeetsTheCorridorAcceptanceAndTheLaserEndsOff) {
-  const Child c = start(capture_args({"--frames", std::to_string(kSceneFrames), "--cloud", (dir_ / "d/cloud.ply").string()}));
+  const Child c = start(
+      capture_args({"--frames", std::to_string(kSceneFrames), "--cloud", (dir_ / "d/cloud.ply").string()}));
   ASSERT_EQ(wait_exit(c), 0) << read_text(dir_ / "err.txt");
   const nlohmann::json out = output();
   EXPECT_EQ(out["frames"], kSceneFrames);
@@ -310,7 +330,8 @@ TEST_F(CaptureDevices, RegisteredCloudMeetsTheCorridorAcceptanceAndTheLaserEndsO
   EXPECT_GT(out["odometry"]["samples"].get<int>(), kSceneFrames);
   EXPECT_FALSE(out["laser"]["on"].get<bool>());
   EXPECT_TRUE(out["laser"]["off_confirmed"].get<bool>());
-  EXPECT_NE(read_text(dir_ / "err.txt").find("laser ON 1/1"), std::string::npos) << "no laser state in the progress line";
+  EXPECT_NE(read_text(dir_ / "err.txt").find("laser ON 1/1"), std::string::npos)
+      << "no laser state in the progress line";
   expect_laser_off("normal end");
 
   // Frame ids 1..n show images 1..n-1, 0: each frame of the drive once, at its true pose.
@@ -337,7 +358,8 @@ TEST_F(CaptureDevices, RegisteredCloudMeetsTheCorridorAcceptanceAndTheLaserEndsO
   EXPECT_LE(e.p99, 1e-3);
   for (int k = 0; k < kSceneFrames; ++k) {
     if (!complete[k]) continue;
-    EXPECT_GE(static_cast<double>(per_frame[k]), 0.99 * truth.frames()[k].rays_visible) << "coverage of frame " << k;
+    EXPECT_GE(static_cast<double>(per_frame[k]), 0.99 * truth.frames()[k].rays_visible)
+        << "coverage of frame " << k;
   }
 
   // The odometry used: odometry.csv (one pose per matched frame, at its timestamp_ns) and
@@ -355,9 +377,9 @@ TEST_F(CaptureDevices, RegisteredCloudMeetsTheCorridorAcceptanceAndTheLaserEndsO
   EXPECT_EQ(table.find("unsynchronised"), std::string::npos);
 
   // Processed again afterwards, the dataset gives the live cloud: same poses, no frame skipped.
-  const Child again = spawn({OMNIPROF_CLI, "process", (dir_ / "d").string(), "--output", (dir_ / "again.ply").string(),
-                             "--json"},
-                            dir_ / "process.json", dir_ / "process.txt");
+  const Child again = spawn(
+      {OMNIPROF_CLI, "process", (dir_ / "d").string(), "--output", (dir_ / "again.ply").string(), "--json"},
+      dir_ / "process.json", dir_ / "process.txt");
   ASSERT_EQ(wait_exit(again), 0) << read_text(dir_ / "process.txt");
   const nlohmann::json processed = nlohmann::json::parse(read_text(dir_ / "process.json"));
   EXPECT_EQ(processed["skipped_frames"], 0);
@@ -411,9 +433,10 @@ TEST_F(CaptureDevices, EncoderCountsAreRecordedPerFrame) {
       std::this_thread::sleep_for(10ms);
     }
   });
-  const Child c = start({OMNIPROF_CLI, "capture", "sim:corridor?frames=6&rate=10", "--output", (dir_ / "d").string(),
-                         "--odometry", std::string("serial:") + name.data() + "?mm_per_tick=0.5&clock=host",
-                         "--json", "--quiet"});
+  const Child c =
+      start({OMNIPROF_CLI, "capture", "sim:corridor?frames=6&rate=10", "--output", (dir_ / "d").string(),
+             "--odometry", std::string("serial:") + name.data() + "?mm_per_tick=0.5&clock=host", "--json",
+             "--quiet"});
   const int status = wait_exit(c);
   done.store(true);
   counter.join();

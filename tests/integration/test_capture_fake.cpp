@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // End to end over the real GigE Vision path: the virtual sensor's frames shown by Aravis's
 // fake camera on 127.0.0.1, captured by the Aravis driver into a dataset with live
 // extraction and a cloud, checked against the virtual sensor's ground truth. Runs in its
@@ -8,13 +9,13 @@
 #include <filesystem>
 
 #include "fake_gv_camera.hpp"
-#include "omniprof/io/sensor_file.hpp"
-#include "omniprof/aravis/aravis_source.hpp"
 #include "omniprof/acquisition/capture_session.hpp"
-#include "omniprof/io/cloud_reader.hpp"
-#include "omniprof/io/dataset_reader.hpp"
+#include "omniprof/aravis/aravis_source.hpp"
 #include "omniprof/core/extractor.hpp"
 #include "omniprof/core/reconstruction.hpp"
+#include "omniprof/io/cloud_reader.hpp"
+#include "omniprof/io/dataset_reader.hpp"
+#include "omniprof/io/sensor_file.hpp"
 #include "omniprof/sim/sim_source.hpp"
 #include "omniprof/sim/virtual_sensor.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Live odometry links over loopback. Run only through support/netns_run.sh:
 // every socket here lives in the test's own network namespace.
 #include <gtest/gtest.h>
@@ -63,11 +64,13 @@ TEST(TcpPoseClient, SurvivesGarbageAndReconnectsAfterThePeerLeaves) {
     tcp::socket link = robot.accept();
     const std::string first = format_pose_line(sample(1000, 1));
     send(link, first.substr(0, 7));  // a line split across writes
-    send(link, first.substr(7) + "#comment\n%%garbage%%\n1,nan,0,0,1,0,0,0\n" + std::string(1000, 'q') + "\n");
+    send(link,
+         first.substr(7) + "#comment\n%%garbage%%\n1,nan,0,0,1,0,0,0\n" + std::string(1000, 'q') + "\n");
     send(link, format_pose_line(sample(1000, 9)));  // duplicate timestamp
     send(link, format_pose_line(sample(500, 9)));   // out of order
     send(link, format_pose_line(sample(2000, 2)));
-    ASSERT_TRUE(client.wait_until([](const OdometryHealth& h) { return h.buffer.out_of_order == 1 && h.buffer.accepted == 2; }, 10s));
+    ASSERT_TRUE(client.wait_until(
+        [](const OdometryHealth& h) { return h.buffer.out_of_order == 1 && h.buffer.accepted == 2; }, 10s));
   }  // the robot drops the connection; the client comes back by itself
   tcp::socket again = robot.accept();
   send(again, format_pose_line(sample(3000, 3)));
@@ -96,7 +99,8 @@ TEST(TcpPoseClient, UnreachablePeerIsReportedNotFatal) {
   TcpPoseClient client("127.0.0.1", port, config);
   ASSERT_TRUE(client.wait_until([](const OdometryHealth& h) { return !h.last_error.empty(); }, 10s));
   EXPECT_FALSE(client.health().connected);
-  EXPECT_NE(client.health().last_error.find("cannot connect"), std::string::npos) << client.health().last_error;
+  EXPECT_NE(client.health().last_error.find("cannot connect"), std::string::npos)
+      << client.health().last_error;
 }
 
 TEST(TcpPoseClient, BinaryStreamWithClockEstimation) {
@@ -126,7 +130,8 @@ TEST(TcpPoseClient, BinaryStreamWithClockEstimation) {
   ASSERT_EQ(m.status, MatchStatus::Matched);
   EXPECT_GE(m.pose.translation().x(), 0.09 - 1e-12);
   EXPECT_LE(m.pose.translation().x(), 0.10 + 1e-12);
-  EXPECT_EQ(client.match_host_time(stamps.back() + 1'000 * kMs + *h.clock_offset_ns).status, MatchStatus::NotYet);
+  EXPECT_EQ(client.match_host_time(stamps.back() + 1'000 * kMs + *h.clock_offset_ns).status,
+            MatchStatus::NotYet);
 }
 
 TEST(UdpPoseListener, DatagramsLinesAndOversized) {
@@ -143,7 +148,8 @@ TEST(UdpPoseListener, DatagramsLinesAndOversized) {
   out.send_to(asio::buffer(std::string("\x01\x02garbage")), to);
   out.send_to(asio::buffer(format_pose_line(sample(30, 3))), to);
   ASSERT_TRUE(wait_samples(listener, 3));
-  ASSERT_TRUE(listener.wait_until([](const OdometryHealth& h) { return h.decoder.oversized == 1 && h.decoder.malformed == 1; }, 10s));
+  ASSERT_TRUE(listener.wait_until(
+      [](const OdometryHealth& h) { return h.decoder.oversized == 1 && h.decoder.malformed == 1; }, 10s));
   EXPECT_EQ(listener.match_host_time(25).status, MatchStatus::Matched);
 }
 

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause
 # Runs one Node test (live view, formats) from NODE_DIR (BUILD_DIR/node, where scripts/install-npm.sh put
 # node_modules): ES modules resolve packages from their own folder, so the test files are
 # copied there first. Usage: run.sh NODE_DIR TEST.mjs  (OMNIPROF and WORK in the environment)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The module's surface: every public name has a type stub and a docstring."""
 import ast
 import inspect

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """aravis: sources against Aravis's GigE Vision fake camera (omniprof_fake_camera) on 127.0.0.1.
 
 Run by the `python_aravis` CTest test inside a network namespace of its own

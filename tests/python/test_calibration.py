@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Calibration from Python: the mirror centre, segment ends, F and b, the board measurement.
 
 The data are the virtual sensor's `mirror` and `board` scenes (the same as the CLI

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Every example in python_bindings/examples runs on small data."""
 import os
 import subprocess

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 import concurrent.futures
 import json
 import csv

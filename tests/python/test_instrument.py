@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """omniprof.Instrument with the virtual sensor: a complete dataset, the report of `capture --json`.
 
 The fake-camera case is in test_aravis.py (it needs a network namespace).

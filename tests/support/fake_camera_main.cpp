@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // omniprof_fake_camera: Aravis's GigE Vision fake camera on 127.0.0.1 showing virtual-sensor
 // frames, for CLI tests and speed measurements. Run it only inside a private network namespace
 // (support/netns_run.sh). Prints "ready WIDTH HEIGHT" once it listens; SIGTERM/SIGINT end it.
@@ -50,7 +51,10 @@ void fill(ArvBuffer* buffer, void* data, guint32, guint32, ArvPixelFormat format
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s SCENE [--frames N] [--config JSON] [--xml GENICAM] [--lost-ratio R] [--truth FILE]\n", argv[0]);
+    std::fprintf(
+        stderr,
+        "usage: %s SCENE [--frames N] [--config JSON] [--xml GENICAM] [--lost-ratio R] [--truth FILE]\n",
+        argv[0]);
     return 2;
   }
   std::string scene = argv[1];
@@ -60,11 +64,16 @@ int main(int argc, char** argv) {
   double lost = 0;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
-    if (key == "--frames") options["frames"] = argv[i + 1];
-    else if (key == "--config") options["config"] = argv[i + 1];
-    else if (key == "--xml") xml = argv[i + 1];
-    else if (key == "--lost-ratio") lost = std::stod(argv[i + 1]);
-    else if (key == "--truth") truth = argv[i + 1];
+    if (key == "--frames")
+      options["frames"] = argv[i + 1];
+    else if (key == "--config")
+      options["config"] = argv[i + 1];
+    else if (key == "--xml")
+      xml = argv[i + 1];
+    else if (key == "--lost-ratio")
+      lost = std::stod(argv[i + 1]);
+    else if (key == "--truth")
+      truth = argv[i + 1];
     else {
       std::fprintf(stderr, "unknown option %s\n", key.c_str());
       return 2;
@@ -72,7 +81,8 @@ int main(int argc, char** argv) {
   }
   try {
     omniprof::VirtualSensor sensor(omniprof::simulation_config_from_options(scene, options));
-    if (sensor.pixel_format() != omniprof::PixelFormat::Mono8) throw omniprof::ConfigError("bit_depth", "8 bits only");
+    if (sensor.pixel_format() != omniprof::PixelFormat::Mono8)
+      throw omniprof::ConfigError("bit_depth", "8 bits only");
     Frames frames;
     frames.width = sensor.sensor().camera.width;
     frames.height = sensor.sensor().camera.height;
@@ -82,17 +92,21 @@ int main(int argc, char** argv) {
     }
     if (!truth.empty()) std::ofstream(truth) << sensor.truth_json();
 
-    ArvGvFakeCamera* gv = arv_gv_fake_camera_new_full("127.0.0.1", nullptr, xml.empty() ? nullptr : xml.c_str());
+    ArvGvFakeCamera* gv =
+        arv_gv_fake_camera_new_full("127.0.0.1", nullptr, xml.empty() ? nullptr : xml.c_str());
     if (gv == nullptr || arv_gv_fake_camera_is_running(gv) == FALSE) {
       std::fprintf(stderr, "cannot listen on 127.0.0.1:3956\n");
       return 1;
     }
     g_object_set(gv, "gvsp-lost-ratio", lost, nullptr);
     ArvFakeCamera* fake = arv_gv_fake_camera_get_fake_camera(gv);
-    arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_SENSOR_WIDTH, static_cast<guint32>(frames.width));
-    arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_SENSOR_HEIGHT, static_cast<guint32>(frames.height));
+    arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_SENSOR_WIDTH,
+                                   static_cast<guint32>(frames.width));
+    arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_SENSOR_HEIGHT,
+                                   static_cast<guint32>(frames.height));
     arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_WIDTH, static_cast<guint32>(frames.width));
-    arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_HEIGHT, static_cast<guint32>(frames.height));
+    arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_HEIGHT,
+                                   static_cast<guint32>(frames.height));
     arv_fake_camera_set_fill_pattern(fake, fill, &frames);
     std::signal(SIGTERM, on_signal);
     std::signal(SIGINT, on_signal);

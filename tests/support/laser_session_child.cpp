@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The acquisition side of the laser exit-path tests, run as its own process so
 // that a real SIGINT/SIGTERM can be delivered: opens a laser, switches it on
 // inside a LaserSession and then ends the way argv[3] says.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "laser_simulator.hpp"
 
 #include <fcntl.h>
@@ -16,7 +17,8 @@ LaserSimulator::LaserSimulator(LaserDialect dialect) : dialect_(dialect) {
   termios raw{};
   cfmakeraw(&raw);
   std::array<char, 128> name{};
-  if (::openpty(&master_, &slave_, name.data(), &raw, nullptr) != 0) throw std::runtime_error("openpty failed");
+  if (::openpty(&master_, &slave_, name.data(), &raw, nullptr) != 0)
+    throw std::runtime_error("openpty failed");
   slave_path_ = name.data();
   if (::pipe(stop_pipe_) != 0) throw std::runtime_error("pipe failed");
   thread_ = std::thread([this] { serve(); });
@@ -78,7 +80,8 @@ void LaserSimulator::serve() {
       pending.erase(0, end + 1);
       if (command.empty()) continue;
       const std::string reply = answer(command);
-      if (!reply.empty()) [[maybe_unused]] const auto w = ::write(master_, reply.data(), reply.size());
+      if (!reply.empty()) [[maybe_unused]]
+        const auto w = ::write(master_, reply.data(), reply.size());
     }
   }
 }
@@ -106,7 +109,9 @@ std::string LaserSimulator::answer(const std::string& command) {
 
 std::string LaserSimulator::answer_cube(const std::string& command) {
   const std::string echo = echo_ ? command + "\r\n" : "";
-  auto value = [&](const std::string& token, const std::string& v) { return echo + token + "=" + v + "\r\n"; };
+  auto value = [&](const std::string& token, const std::string& v) {
+    return echo + token + "=" + v + "\r\n";
+  };
   auto number = [](double v) {
     std::array<char, 32> text{};
     std::snprintf(text.data(), text.size(), "%.2f", v);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A CUBE or OBIS laser on the master side of a pseudo-terminal pair: the code
 // under test opens slave_path() like a real serial port. Faults can be injected

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Writes a synthetic frame with a laser ring for the CLI tests:
 //   make_ring_image OUT.(pgm|png|tiff) WIDTH HEIGHT RADIUS BIT_DEPTH
 #include <cstdio>
@@ -21,7 +22,9 @@ int main(int argc, char** argv) {
   const double radius = std::atof(argv[4]);
   const omniprof::test::RingLine line = omniprof::test::wavy_ring(radius, 2.0);
   // A saturated stretch of the same line, so the overlay shows both colours.
-  const auto stretch = [wavy = line.radius](double phi) { return phi > 1.2 && phi < 1.9 ? wavy(phi) : -100.0; };
+  const auto stretch = [wavy = line.radius](double phi) {
+    return phi > 1.2 && phi < 1.9 ? wavy(phi) : -100.0;
+  };
   spec.lines = {line, {stretch, 2.0, 400.0}};
   const omniprof::Frame frame = omniprof::test::render_synthetic(spec);
   const auto& v = frame.view();

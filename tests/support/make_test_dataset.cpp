@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Writes a small ring dataset for the CLI tests:
 //   make_test_dataset DIR [--frames N] [--format png|pgm|tiff|raw] [--bit-depth B] [--odometry FIRST LAST]
 #include <cstdlib>
@@ -9,7 +10,8 @@
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::cerr << "usage: make_test_dataset DIR [--frames N] [--format F] [--bit-depth B] [--odometry FIRST LAST]\n";
+    std::cerr
+        << "usage: make_test_dataset DIR [--frames N] [--format F] [--bit-depth B] [--odometry FIRST LAST]\n";
     return 2;
   }
   omniprof::test::RingDatasetSpec spec;

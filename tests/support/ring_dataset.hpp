@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Small datasets of synthetic ring frames with an exactly known laser radius on
 // every ray, for the pipeline and CLI tests.

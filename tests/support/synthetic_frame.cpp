@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "synthetic_frame.hpp"
 
 #include <algorithm>
@@ -52,7 +53,9 @@ Frame render_synthetic(const SyntheticFrameSpec& spec) {
 
 RingLine wavy_ring(double mean_radius, double sigma, double amplitude) {
   RingLine line;
-  line.radius = [mean_radius](double phi) { return mean_radius + 3.7 * std::cos(2.0 * phi + 0.3) + 1.3 * std::sin(5.0 * phi); };
+  line.radius = [mean_radius](double phi) {
+    return mean_radius + 3.7 * std::cos(2.0 * phi + 0.3) + 1.3 * std::sin(5.0 * phi);
+  };
   line.sigma = sigma;
   line.amplitude = amplitude;
   return line;

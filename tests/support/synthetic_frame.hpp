@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Test frames with a laser line of exactly known radius on every ray: the intensity is a
 // function of (r, phi) about the given centre, so the truth along ray phi_i is line.radius(phi_i).
@@ -11,27 +12,27 @@ namespace omniprof::test {
 
 struct RingLine {
   std::function<double(double phi)> radius;  ///< pixels from the centre
-  double sigma = 2.0;                         ///< Gaussian profile across the line, pixels
-  double amplitude = 150.0;                   ///< grey levels over the background (8-bit scale)
+  double sigma = 2.0;                        ///< Gaussian profile across the line, pixels
+  double amplitude = 150.0;                  ///< grey levels over the background (8-bit scale)
 };
 
 struct SyntheticFrameSpec {
   int width = 640;
   int height = 480;
-  int bit_depth = 8;               ///< 8: Mono8; 10, 12, 16: Mono16
-  double scale = 1.0;              ///< every level (background, lines, noise) is multiplied by this
-  int row_padding = 0;             ///< extra bytes at the end of each row
+  int bit_depth = 8;    ///< 8: Mono8; 10, 12, 16: Mono16
+  double scale = 1.0;   ///< every level (background, lines, noise) is multiplied by this
+  int row_padding = 0;  ///< extra bytes at the end of each row
   double cx = 319.5;
   double cy = 239.5;
   double background = 5.0;
-  double gradient_u = 0.0;         ///< background change per column
-  double gradient_v = 0.0;         ///< background change per row
+  double gradient_u = 0.0;  ///< background change per column
+  double gradient_v = 0.0;  ///< background change per row
   double noise_sigma = 2.0;
   std::uint32_t seed = 1;
   std::vector<RingLine> lines;
-  double spot_radius = 0.0;        ///< central self-reflection: a bright disc of this radius
+  double spot_radius = 0.0;  ///< central self-reflection: a bright disc of this radius
   double spot_level = 0.0;
-  double fill = -1.0;              ///< >= 0: every pixel has this value (before scaling)
+  double fill = -1.0;  ///< >= 0: every pixel has this value (before scaling)
 };
 
 /// Renders the spec, rounds and clips to the bit depth.

@@ -1,13 +1,14 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The capture config file's "acquisition" object, in JSON and in YAML.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
-#include "omniprof/io/sensor_file.hpp"
 #include "omniprof/acquisition/acquisition_options.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/sensor_config.hpp"
+#include "omniprof/io/sensor_file.hpp"
 
 namespace omniprof {
 namespace {
@@ -33,8 +34,9 @@ TEST(AcquisitionOptions, JsonValuesBecomeSourceOptionText) {
 
 TEST(AcquisitionOptions, YamlGivesTheSameOptionsAndStaysASensorFile) {
   const std::string sensor = to_json(default_sensor_config());
-  const auto json_path = write_file("acq2.json", sensor.substr(0, sensor.rfind('}')) +
-                                                     R"(, "acquisition": {"exposure_us": 500, "trigger": "software"}})");
+  const auto json_path =
+      write_file("acq2.json", sensor.substr(0, sensor.rfind('}')) +
+                                  R"(, "acquisition": {"exposure_us": 500, "trigger": "software"}})");
   const auto yaml_path = write_file("acq.yaml",
                                     "format: omniprof-sensor/1\n"
                                     "camera: {width: 2320, height: 1728, pixel_size: 7.0e-6}\n"

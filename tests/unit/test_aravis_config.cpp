@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include <gtest/gtest.h>
 
 #include "omniprof/aravis/aravis_config.hpp"
@@ -17,11 +18,17 @@ std::string key_of(const SourceOptions& o) {
 }  // namespace
 
 TEST(AravisConfig, OptionsMapOntoTheConfig) {
-  const AravisConfig c = aravis_config_from_options(
-      "192.168.1.20", {{"pixel_format", "Mono12Packed"}, {"width", "2320"}, {"offset_y", "16"},
-                       {"exposure_us", "250.5"}, {"trigger", "hardware"}, {"trigger_activation", "FallingEdge"},
-                       {"strobe_line", "Line2"}, {"packet_size", "8192"}, {"packet_resend", "false"},
-                       {"buffer_count", "32"}, {"reconnect_max_ms", "5000"}});
+  const AravisConfig c = aravis_config_from_options("192.168.1.20", {{"pixel_format", "Mono12Packed"},
+                                                                     {"width", "2320"},
+                                                                     {"offset_y", "16"},
+                                                                     {"exposure_us", "250.5"},
+                                                                     {"trigger", "hardware"},
+                                                                     {"trigger_activation", "FallingEdge"},
+                                                                     {"strobe_line", "Line2"},
+                                                                     {"packet_size", "8192"},
+                                                                     {"packet_resend", "false"},
+                                                                     {"buffer_count", "32"},
+                                                                     {"reconnect_max_ms", "5000"}});
   EXPECT_EQ(c.device, "192.168.1.20");
   EXPECT_EQ(c.pixel_format, "Mono12Packed");
   EXPECT_EQ(c.width, 2320);

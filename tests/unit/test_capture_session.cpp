@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The capture pipeline: the bounded frame hand-off between the recording and the
 // processing thread, and run_capture() recording and processing every frame.
 #include <gtest/gtest.h>
@@ -14,14 +15,14 @@
 #include <thread>
 #include <vector>
 
+#include "frame_queue.hpp"
 #include "omniprof/acquisition/capture_session.hpp"
+#include "omniprof/core/errors.hpp"
+#include "omniprof/core/frame_source.hpp"
+#include "omniprof/core/sensor_config.hpp"
 #include "omniprof/io/cloud_reader.hpp"
 #include "omniprof/io/dataset_reader.hpp"
-#include "omniprof/core/errors.hpp"
-#include "frame_queue.hpp"
-#include "omniprof/core/frame_source.hpp"
 #include "omniprof/sim/sim_source.hpp"
-#include "omniprof/core/sensor_config.hpp"
 
 namespace omniprof {
 namespace {
@@ -62,7 +63,8 @@ SpilledFrame spilled_frame(std::uint64_t index) {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("omniprof_capture_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("omniprof_capture_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   return dir;
 }
@@ -273,7 +275,8 @@ TEST(RunCapture, LivePosesDecideWhatEntersTheCloudAndHooksBracketAcquisition) {
   EXPECT_EQ(events.front(), "started");
   EXPECT_EQ(std::count(events.begin(), events.end(), "stopped"), 1);
   std::erase(events, "stopped");
-  const std::vector<std::string> expected = {"started", "pose 0", "pose 1", "pose 2", "pose 3", "pose 4", "pose 5"};
+  const std::vector<std::string> expected = {"started", "pose 0", "pose 1", "pose 2",
+                                             "pose 3",  "pose 4", "pose 5"};
   EXPECT_EQ(events, expected);
   std::set<std::uint32_t> frames;
   for (const CloudPoint& p : read_cloud(*o.cloud)) frames.insert(p.frame);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Point-cloud writers and readers: round trips, atomic replacement, bad input.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -7,10 +8,10 @@
 #include <filesystem>
 #include <fstream>
 
+#include "omniprof/core/errors.hpp"
 #include "omniprof/io/atomic_file.hpp"
 #include "omniprof/io/cloud_reader.hpp"
 #include "omniprof/io/cloud_writer.hpp"
-#include "omniprof/core/errors.hpp"
 
 namespace fs = std::filesystem;
 using namespace omniprof;
@@ -282,7 +283,8 @@ TEST_F(CloudIo, IndexFieldsThatAreNoIndexAreFormatErrors) {
       {"ray.ply",
        "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
        "property float ray\nend_header\n1 2 3 1.5\n"},
-      {"frame.pcd", "FIELDS x y z frame\nSIZE 4 4 4 8\nTYPE F F F F\nWIDTH 1\nHEIGHT 1\nDATA ascii\n1 2 3 -1\n"},
+      {"frame.pcd",
+       "FIELDS x y z frame\nSIZE 4 4 4 8\nTYPE F F F F\nWIDTH 1\nHEIGHT 1\nDATA ascii\n1 2 3 -1\n"},
   };
   for (const auto& [name, text] : cases) {
     std::ofstream(dir_ / name) << text;

@@ -1,10 +1,11 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-#include "omniprof/plot/cloud_view.hpp"
 #include "omniprof/core/errors.hpp"
+#include "omniprof/plot/cloud_view.hpp"
 
 using namespace omniprof;
 

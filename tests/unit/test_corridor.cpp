@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The main job's acceptance through the C++ API: a virtual corridor drive at
 // default noise, processed with odometry and the mount, against ground truth.
 #include <gtest/gtest.h>
@@ -6,10 +7,10 @@
 #include <filesystem>
 #include <vector>
 
-#include "omniprof/sim/cloud_error.hpp"
 #include "omniprof/io/cloud_reader.hpp"
 #include "omniprof/io/dataset_writer.hpp"
 #include "omniprof/io/process.hpp"
+#include "omniprof/sim/cloud_error.hpp"
 #include "omniprof/sim/simulation_config.hpp"
 #include "omniprof/sim/virtual_sensor.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Dataset writer and reader: every frame layout, frames.csv forms, bad input.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,13 +7,13 @@
 #include <filesystem>
 #include <fstream>
 
-#include "omniprof/io/sensor_file.hpp"
+#include "omniprof/core/errors.hpp"
 #include "omniprof/io/atomic_file.hpp"
 #include "omniprof/io/dataset_reader.hpp"
 #include "omniprof/io/dataset_writer.hpp"
-#include "omniprof/core/errors.hpp"
 #include "omniprof/io/image_file.hpp"
 #include "omniprof/io/raw_frames.hpp"
+#include "omniprof/io/sensor_file.hpp"
 
 namespace fs = std::filesystem;
 using namespace omniprof;
@@ -63,10 +64,12 @@ std::vector<std::uint8_t> make_pixels(int k, int bytes, int max_value) {
 
 FrameView view_of(const std::vector<std::uint8_t>& px, int bit_depth) {
   const bool eight = bit_depth == 8;
-  return {px.data(), kW, kH, kW * (eight ? 1 : 2), eight ? PixelFormat::Mono8 : PixelFormat::Mono16, bit_depth};
+  return {px.data(), kW, kH, kW * (eight ? 1 : 2), eight ? PixelFormat::Mono8 : PixelFormat::Mono16,
+          bit_depth};
 }
 
-void write_dataset(const fs::path& dir, ImageFormat format, int bit_depth, int frames, SensorConfig sensor = small_sensor()) {
+void write_dataset(const fs::path& dir, ImageFormat format, int bit_depth, int frames,
+                   SensorConfig sensor = small_sensor()) {
   DatasetWriter writer(dir, sensor, {.format = format});
   for (int k = 0; k < frames; ++k) {
     const auto px = make_pixels(k, bit_depth == 8 ? 1 : 2, (1 << bit_depth) - 1);
@@ -78,7 +81,9 @@ void write_dataset(const fs::path& dir, ImageFormat format, int bit_depth, int f
   }
 }
 
-void write_text(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
 
 template <typename F>
 std::string error_of(F&& f) {
@@ -110,7 +115,8 @@ TEST_P(DatasetRoundTrip, PixelsAndFrameInfoSurvive) {
     EXPECT_EQ(view.bit_depth, depth);
     const auto expected = make_pixels(k, depth == 8 ? 1 : 2, (1 << depth) - 1);
     for (int v = 0; v < kH; ++v) {
-      for (int u = 0; u < kW; ++u) ASSERT_EQ(view.at(u, v), view_of(expected, depth).at(u, v)) << u << "," << v;
+      for (int u = 0; u < kW; ++u)
+        ASSERT_EQ(view.at(u, v), view_of(expected, depth).at(u, v)) << u << "," << v;
     }
     EXPECT_EQ(reader.info(k).index, 10u + 2 * k);
     EXPECT_EQ(reader.info(k).device_timestamp_ns, 1'000'000 * (k + 1));
@@ -217,15 +223,18 @@ TEST(DatasetReader, FramesTheLiveOdometryFlaggedHaveNoPose) {
     DatasetReader plain(tmp.path());
     EXPECT_FALSE(plain.pose_flagged(0));
   }
-  const std::string header = "index,timestamp_ns,host_timestamp_ns,odometry,before_ns,after_ns,x,y,z,qw,qx,qy,qz,encoder_ticks\n";
-  write_text(tmp.path() / "frame_poses.csv", header + "10,1000000,5000000,matched,1,2,0,0,0,1,0,0,0,\n"
-                                                      "12,2000000,10000000,unsynchronised,90,2,,,,,,,,\n");
+  const std::string header =
+      "index,timestamp_ns,host_timestamp_ns,odometry,before_ns,after_ns,x,y,z,qw,qx,qy,qz,encoder_ticks\n";
+  write_text(tmp.path() / "frame_poses.csv", header +
+                                                 "10,1000000,5000000,matched,1,2,0,0,0,1,0,0,0,\n"
+                                                 "12,2000000,10000000,unsynchronised,90,2,,,,,,,,\n");
   DatasetReader reader(tmp.path());
   EXPECT_FALSE(reader.pose_flagged(0));
   EXPECT_TRUE(reader.pose_flagged(1));
   EXPECT_TRUE(reader.pose_flagged(2));  // no row: never matched
   write_text(tmp.path() / "frame_poses.csv", header + "10,1000000,5000000,maybe,1,2,,,,,,,,\n");
-  EXPECT_THAT(error_of([&] { DatasetReader r(tmp.path()); }), HasSubstr("frame_poses.csv:2: odometry 'maybe'"));
+  EXPECT_THAT(error_of([&] { DatasetReader r(tmp.path()); }),
+              HasSubstr("frame_poses.csv:2: odometry 'maybe'"));
   write_text(tmp.path() / "frame_poses.csv", "index,odometry\n");
   EXPECT_THAT(error_of([&] { DatasetReader r(tmp.path()); }), HasSubstr("frame_poses.csv:1: header"));
 }
@@ -314,7 +323,8 @@ TEST(ImageFile, TiffHeaderBeyondThePixelLimitIsAFormatErrorNamingTheFile) {
   EXPECT_THAT(error_of([&] { (void)read_image(tmp.path() / "big.tiff"); }),
               ::testing::AllOf(HasSubstr("big.tiff"), HasSubstr("40000 x 40000")));
   write_text(tmp.path() / "frame.png", "GIF89a not one of ours");
-  EXPECT_THAT(error_of([&] { (void)read_image(tmp.path() / "frame.png"); }), HasSubstr("not a PGM, PNG or TIFF"));
+  EXPECT_THAT(error_of([&] { (void)read_image(tmp.path() / "frame.png"); }),
+              HasSubstr("not a PGM, PNG or TIFF"));
 }
 
 TEST(DatasetReader, BitDepthMustMatchTheSensorFile) {
@@ -363,9 +373,7 @@ TEST(DatasetWriter, RefusesToMixIntoAnExistingDatasetUnlessTold) {
   TempDir tmp;
   write_dataset(tmp.path(), ImageFormat::Png, 8, 2);
   EXPECT_THROW(DatasetWriter(tmp.path(), small_sensor()), IoError);
-  {
-    DatasetWriter writer(tmp.path(), small_sensor(), {.format = ImageFormat::Raw, .overwrite = true});
-  }
+  { DatasetWriter writer(tmp.path(), small_sensor(), {.format = ImageFormat::Raw, .overwrite = true}); }
   EXPECT_FALSE(fs::exists(tmp.path() / "frames"));
   EXPECT_THAT(error_of([&] { DatasetReader r(tmp.path()); }), HasSubstr("holds no frames"));
 }
@@ -387,7 +395,8 @@ TEST(RawContainer, TruncatedLastFrameIsIgnoredAndReported) {
   const auto file = tmp.path() / "frames.raw";
   const RawRecord last = RawFrameReader(file).records().back();
   // Cut at the last pixel, after the first one, and inside the record header.
-  for (const std::uint64_t cut : {last.offset + last.payload_size - 1, last.offset + 1, last.header_offset + 40}) {
+  for (const std::uint64_t cut :
+       {last.offset + last.payload_size - 1, last.offset + 1, last.header_offset + 40}) {
     fs::resize_file(file, cut);
     DatasetReader reader(tmp.path());
     EXPECT_EQ(reader.size(), 2u) << cut;

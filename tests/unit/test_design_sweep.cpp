@@ -1,14 +1,15 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
-#include "omniprof/plot/design_figures.hpp"
 #include "omniprof/core/design_sweep.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/sensor_model.hpp"
+#include "omniprof/plot/design_figures.hpp"
 
 using namespace omniprof;
 namespace fs = std::filesystem;
@@ -84,7 +85,8 @@ TEST(DesignSweep, MaskedExactlyWhereTheLaserLeavesTheMirror) {
 TEST(DesignSweep, ErrorFallsWithBaselineAndRisesWithCurvature) {
   const DesignSweep s = sweep_design(DesignSpec{}, small_grid());
   const std::size_t ia = s.curvature.size() - 1;  // a = 100: visible at every b
-  for (std::size_t ib = 1; ib < s.baseline.size(); ++ib) EXPECT_LT(s.error_at(ib, ia), s.error_at(ib - 1, ia));
+  for (std::size_t ib = 1; ib < s.baseline.size(); ++ib)
+    EXPECT_LT(s.error_at(ib, ia), s.error_at(ib - 1, ia));
   const std::size_t ib = s.baseline.size() - 1;
   for (std::size_t a = 1; a < s.curvature.size(); ++a) {
     if (std::isnan(s.error_at(ib, a - 1))) continue;

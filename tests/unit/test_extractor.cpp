@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,10 +9,10 @@
 #include <thread>
 #include <vector>
 
-#include "synthetic_frame.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/extract_batch.hpp"
 #include "omniprof/core/extractor.hpp"
+#include "synthetic_frame.hpp"
 
 namespace omniprof {
 namespace {
@@ -28,7 +29,9 @@ SensorConfig sensor_for(const SyntheticFrameSpec& spec, double r_min, double r_m
   return c;
 }
 
-double ray_phi(const Profile& p, const Peak& peak) { return 2.0 * std::numbers::pi * peak.ray / p.rays_total; }
+double ray_phi(const Profile& p, const Peak& peak) {
+  return 2.0 * std::numbers::pi * peak.ray / p.rays_total;
+}
 
 struct ErrorStats {
   double mean_abs = 0;
@@ -180,7 +183,8 @@ void expect_the_dark_frames_peaks(const Texture& texture) {
 
 TEST(Extractor, FrameBrightAlmostEverywhereGivesTheSamePeaksAsADarkOne) {
   // Lit far and wide (a lamp, a test pattern): every ray is sampled whole from the start.
-  expect_the_dark_frames_peaks([](int u, int v) { return static_cast<std::uint8_t>(100 + (7 * u + 3 * v) % 50); });
+  expect_the_dark_frames_peaks(
+      [](int u, int v) { return static_cast<std::uint8_t>(100 + (7 * u + 3 * v) % 50); });
 }
 
 TEST(Extractor, FrameDottedEverywhereGivesTheSamePeaksAsADarkOne) {
@@ -272,7 +276,8 @@ TEST(Extractor, TinyRoi) {
 }
 
 TEST(Extractor, CentreAtTheEdgeAndOutside) {
-  for (const std::array<double, 2> c : {std::array{0.0, 239.5}, std::array{639.0, 479.0}, std::array{320.0, 0.0}}) {
+  for (const std::array<double, 2> c :
+       {std::array{0.0, 239.5}, std::array{639.0, 479.0}, std::array{320.0, 0.0}}) {
     SyntheticFrameSpec spec;
     spec.cx = c[0];
     spec.cy = c[1];
@@ -310,7 +315,8 @@ TEST(Extractor, FanLimitsTheRays) {
     const double deg = peak.ray * 360.0 / 2048;
     EXPECT_TRUE(deg <= 225.0 || deg >= 315.0) << peak.ray;
   }
-  EXPECT_TRUE(std::is_sorted(p.peaks.begin(), p.peaks.end(), [](const Peak& a, const Peak& b) { return a.ray < b.ray; }));
+  EXPECT_TRUE(std::is_sorted(p.peaks.begin(), p.peaks.end(),
+                             [](const Peak& a, const Peak& b) { return a.ray < b.ray; }));
 }
 
 TEST(Extractor, RejectsMismatchedFramesAndBadOptions) {
@@ -394,9 +400,10 @@ TEST(Extractor, ConcurrentCallsAndBatchAgreeWithSequential) {
 
 TEST(ThreadPool, RethrowsTheFirstError) {
   ThreadPool pool(2);
-  EXPECT_THROW(pool.parallel_for(100, [](std::size_t i) {
-    if (i == 17) throw FormatError("item 17");
-  }),
+  EXPECT_THROW(pool.parallel_for(100,
+                                 [](std::size_t i) {
+                                   if (i == 17) throw FormatError("item 17");
+                                 }),
                FormatError);
   std::atomic<int> sum{0};
   pool.parallel_for(10, [&](std::size_t i) { sum += static_cast<int>(i); });

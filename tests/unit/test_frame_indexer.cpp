@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Frame ids to frame indices: wrap-around, losses, late frames, unknown ids, restarts.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include <gtest/gtest.h>
 
 #include <stdexcept>
@@ -230,7 +231,8 @@ TEST(OpenLaser, Uris) {
   EXPECT_NEAR(*laser->status().setpoint_mw, 12.0, 1e-9);
   EXPECT_THROW(open_laser("serial:" + sim.slave_path() + "?protocol=laserjet"), ConfigError);
   EXPECT_THROW(open_laser("serial:" + sim.slave_path() + "?protocol=cube&baud=fast"), ConfigError);
-  const std::string typo = error_of([&] { open_laser("serial:" + sim.slave_path() + "?protocol=obis&power=12"); });
+  const std::string typo =
+      error_of([&] { open_laser("serial:" + sim.slave_path() + "?protocol=obis&power=12"); });
   EXPECT_NE(typo.find("laser.power"), std::string::npos) << typo;
   EXPECT_NE(typo.find("did you mean 'laser.power_mw'"), std::string::npos) << typo;
   EXPECT_THROW(open_laser("usb:fffe:fffd?lines=1"), ConfigError);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Every way an acquisition process ends leaves the laser off: a real child
 // process against the simulated laser, ended by SIGINT, SIGTERM, an exception
 // and a normal stop.
@@ -33,7 +34,8 @@ Child spawn_child(const std::string& uri, const std::string& mode) {
   posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
   posix_spawn_file_actions_addclose(&actions, fds[0]);
   std::string program = LASER_SESSION_CHILD;
-  std::array<char*, 4> argv{program.data(), const_cast<char*>(uri.c_str()), const_cast<char*>(mode.c_str()), nullptr};
+  std::array<char*, 4> argv{program.data(), const_cast<char*>(uri.c_str()), const_cast<char*>(mode.c_str()),
+                            nullptr};
   Child child;
   EXPECT_EQ(posix_spawn(&child.pid, program.c_str(), &actions, nullptr, argv.data(), environ), 0);
   posix_spawn_file_actions_destroy(&actions);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Mirror rim fits on anti-aliased ellipses drawn by OpenCV with known parameters.
 #include <gtest/gtest.h>
 
@@ -45,8 +46,8 @@ cv::Mat draw_mirror(int width, int height, const Truth& t, int level = 180, doub
     }
   }
   if (hole > 0) {
-    cv::circle(f, cv::Point(static_cast<int>(t.center.x()), static_cast<int>(t.center.y())), hole, cv::Scalar(5),
-               cv::FILLED, cv::LINE_AA);
+    cv::circle(f, cv::Point(static_cast<int>(t.center.x()), static_cast<int>(t.center.y())), hole,
+               cv::Scalar(5), cv::FILLED, cv::LINE_AA);
   }
   if (noise > 0) {
     cv::Mat n(f.size(), CV_32F);
@@ -68,8 +69,9 @@ cv::Mat draw_mirror_opencv(int width, int height, const Truth& t) {
   for (int i = 0; i < 720; ++i) {
     const double s = i * CV_PI / 360.0;
     const double x = t.major / 2 * std::cos(s), y = t.minor / 2 * std::sin(s);
-    fixed.emplace_back(static_cast<int>(std::lround((t.center.x() + std::cos(th) * x - std::sin(th) * y) * 256)),
-                       static_cast<int>(std::lround((t.center.y() + std::sin(th) * x + std::cos(th) * y) * 256)));
+    fixed.emplace_back(
+        static_cast<int>(std::lround((t.center.x() + std::cos(th) * x - std::sin(th) * y) * 256)),
+        static_cast<int>(std::lround((t.center.y() + std::sin(th) * x + std::cos(th) * y) * 256)));
   }
   cv::fillPoly(img, std::vector<std::vector<cv::Point>>{fixed}, cv::Scalar(200), cv::LINE_AA, 8);
   return img;
@@ -94,7 +96,8 @@ void expect_close(const MirrorFrameFit& fit, const Truth& t, double tol_center) 
   EXPECT_NEAR(fit.ellipse.minor, t.minor, 0.2);
   const double e = std::sqrt(1 - (t.minor / t.major) * (t.minor / t.major));
   EXPECT_NEAR(fit.ellipse.eccentricity(), e, 0.01);
-  if (t.major - t.minor > 5) EXPECT_NEAR(std::remainder(fit.ellipse.angle_deg - t.angle_deg, 180.0), 0.0, 0.5);
+  if (t.major - t.minor > 5)
+    EXPECT_NEAR(std::remainder(fit.ellipse.angle_deg - t.angle_deg, 180.0), 0.0, 0.5);
 }
 
 TEST(MirrorCenter, SubpixelCentreOfTiltedRim) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // odometry.csv: round trip and every kind of bad row.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -40,7 +41,8 @@ TEST_F(OdometryCsv, RoundTripKeepsEveryBit) {
   for (int i = 0; i < 3; ++i) {
     samples[i].timestamp_ns = 1'000'000'007LL * i;
     samples[i].position = {0.1 * i, -2.0 / 3.0 * i, 1e-9 * i};
-    samples[i].rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * i, Eigen::Vector3d(1, 2, 3).normalized()));
+    samples[i].rotation =
+        Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * i, Eigen::Vector3d(1, 2, 3).normalized()));
   }
   write_odometry_csv(path_, samples);
   const auto back = read_odometry_csv(path_);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Odometry sources that need no network: the serial encoder on a
 // pseudo-terminal, odometry.csv, and the URI forms.
 #include <gtest/gtest.h>
@@ -70,14 +71,16 @@ TEST(SerialEncoderSource, TicksBecomeDistanceAlongTheTrack) {
   SerialEncoderSource source(encoder, config);
   const std::string lines = "1000,0\n2000,400\nbogus\n3000,800\n";
   ASSERT_EQ(::write(master, lines.data(), lines.size()), static_cast<ssize_t>(lines.size()));
-  ASSERT_TRUE(source.wait_until([](const OdometryHealth& h) { return h.buffer.accepted == 3 && h.decoder.malformed == 1; }, 10s));
+  ASSERT_TRUE(source.wait_until(
+      [](const OdometryHealth& h) { return h.buffer.accepted == 3 && h.decoder.malformed == 1; }, 10s));
   EXPECT_EQ(*source.latest_ticks(), 800);
   const PoseMatch m = source.match_host_time(2500);
   ASSERT_EQ(m.status, MatchStatus::Matched);
   EXPECT_TRUE(m.pose.translation().isApprox(Eigen::Vector3d(0, -0.3, 0)));  // 600 ticks * 0.5 mm
-  EXPECT_NEAR(source.ticks_at(m.pose.translation()), 600.0, 1e-9);  // the frame's encoder count
-  ::close(master);  // the counter is unplugged
-  ASSERT_TRUE(source.wait_until([](const OdometryHealth& h) { return !h.connected && !h.last_error.empty(); }, 10s));
+  EXPECT_NEAR(source.ticks_at(m.pose.translation()), 600.0, 1e-9);          // the frame's encoder count
+  ::close(master);                                                          // the counter is unplugged
+  ASSERT_TRUE(
+      source.wait_until([](const OdometryHealth& h) { return !h.connected && !h.last_error.empty(); }, 10s));
   ::close(pty.slave);
 }
 
@@ -121,7 +124,8 @@ TEST(SerialEncoderSource, NeedsACalibration) {
 }
 
 TEST(CsvOdometrySource, ServesTheFile) {
-  const auto path = std::filesystem::temp_directory_path() / ("odometry_source_" + std::to_string(::getpid()) + ".csv");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("odometry_source_" + std::to_string(::getpid()) + ".csv");
   std::vector<PoseSample> samples(3);
   for (int i = 0; i < 3; ++i) {
     samples[i].timestamp_ns = i * 10'000'000;

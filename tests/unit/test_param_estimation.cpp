@@ -1,8 +1,8 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // F and b from synthetic board ends: the paper's calibrated instrument (Table 5)
 // imaged exactly, plus pixel noise, starting from the design (Table 4).
-#include <gtest/gtest.h>
-
 #include <ceres/jet.h>
+#include <gtest/gtest.h>
 
 #include <random>
 
@@ -54,8 +54,10 @@ SegmentObservation observe(const SensorModel& truth, const Board& b, std::uint64
 }
 
 // The Table 6 directions and more, 0.8 to 2.8 m, the board slightly turned now and then.
-std::vector<SegmentObservation> board_dataset(const SensorConfig& truth_config, double noise_px, unsigned seed = 7,
-                                              std::vector<double> directions = {25.96, 15.92, 6.98, -5.44, 90, 160}) {
+std::vector<SegmentObservation> board_dataset(const SensorConfig& truth_config, double noise_px,
+                                              unsigned seed = 7,
+                                              std::vector<double> directions = {25.96, 15.92, 6.98, -5.44, 90,
+                                                                                160}) {
   const SensorModel truth(truth_config);
   std::mt19937 rng(seed);
   std::vector<SegmentObservation> out;
@@ -104,7 +106,8 @@ TEST(Triangulation, TemplatedEq6EqualsSensorModel) {
   plus.baseline += 1e-6;
   minus.baseline -= 1e-6;
   const double fd = (SensorModel(plus).pixel_to_point({1700.0, 900.0}).x() -
-                     SensorModel(minus).pixel_to_point({1700.0, 900.0}).x()) / 2e-6;
+                     SensorModel(minus).pixel_to_point({1700.0, 900.0}).x()) /
+                    2e-6;
   EXPECT_NEAR(pj.x().v[1], fd, 1e-6 * std::abs(fd));
 }
 

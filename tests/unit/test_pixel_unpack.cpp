@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include <gtest/gtest.h>
 
 #include <random>
@@ -42,11 +43,17 @@ std::vector<std::uint16_t> random_pixels(std::size_t n, int bits, unsigned seed)
 }  // namespace
 
 TEST(PixelUnpack, EveryLayoutRoundTripsIncludingOddTails) {
-  struct Case { PackedLayout layout; int bits; bool gige; };
+  struct Case {
+    PackedLayout layout;
+    int bits;
+    bool gige;
+  };
   for (const Case c : {Case{PackedLayout::Mono10Packed, 10, true}, Case{PackedLayout::Mono12Packed, 12, true},
                        Case{PackedLayout::Mono10p, 10, false}, Case{PackedLayout::Mono12p, 12, false}}) {
-    for (const std::size_t n : {std::size_t{1}, std::size_t{2}, std::size_t{3}, std::size_t{7}, std::size_t{1000}}) {
-      const auto pixels = random_pixels(n, c.bits, static_cast<unsigned>(n) * 31u + static_cast<unsigned>(c.bits));
+    for (const std::size_t n :
+         {std::size_t{1}, std::size_t{2}, std::size_t{3}, std::size_t{7}, std::size_t{1000}}) {
+      const auto pixels =
+          random_pixels(n, c.bits, static_cast<unsigned>(n) * 31u + static_cast<unsigned>(c.bits));
       const auto packed = c.gige ? pack_gige(pixels, c.bits) : pack_bitstream(pixels, c.bits);
       EXPECT_EQ(packed_size(c.layout, n), packed.size());
       std::vector<std::uint16_t> out(n, 0xFFFF);

@@ -1,17 +1,18 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <limits>
-#include <unistd.h>
 
+#include "omniprof/core/errors.hpp"
 #include "omniprof/io/atomic_file.hpp"
 #include "omniprof/io/color_map.hpp"
-#include "omniprof/core/errors.hpp"
-#include "omniprof/plot/plot.hpp"
 #include "omniprof/io/rgb_image.hpp"
+#include "omniprof/plot/plot.hpp"
 
 using namespace omniprof;
 namespace fs = std::filesystem;
@@ -25,7 +26,8 @@ int count_pixels(const RgbImage& img, Rgb c, int x0 = 0, int x1 = -1, int tolera
   for (int y = 0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x) {
       const Rgb p = img.at(x, y);
-      if (std::abs(p.r - c.r) <= tolerance && std::abs(p.g - c.g) <= tolerance && std::abs(p.b - c.b) <= tolerance) {
+      if (std::abs(p.r - c.r) <= tolerance && std::abs(p.g - c.g) <= tolerance &&
+          std::abs(p.b - c.b) <= tolerance) {
         ++n;
       }
     }
@@ -33,9 +35,7 @@ int count_pixels(const RgbImage& img, Rgb c, int x0 = 0, int x1 = -1, int tolera
   return n;
 }
 
-int non_white(const RgbImage& img) {
-  return img.width * img.height - count_pixels(img, {255, 255, 255});
-}
+int non_white(const RgbImage& img) { return img.width * img.height - count_pixels(img, {255, 255, 255}); }
 
 struct TempDir {
   fs::path path = fs::temp_directory_path() / ("omniprof_plot_" + std::to_string(::getpid()));
@@ -107,9 +107,9 @@ TEST(NiceTicks, AreRoundAndInside) {
 
 TEST(ColorMap, ViridisEndsAndClamping) {
   const Rgb lo = color_at(ColorMap::Viridis, 0), hi = color_at(ColorMap::Viridis, 1);
-  EXPECT_LT(lo.g, 10);    // dark purple
+  EXPECT_LT(lo.g, 10);  // dark purple
   EXPECT_GT(lo.b, 60);
-  EXPECT_GT(hi.r, 240);   // yellow
+  EXPECT_GT(hi.r, 240);  // yellow
   EXPECT_GT(hi.g, 220);
   EXPECT_EQ(color_at(ColorMap::Viridis, -5), lo);
   EXPECT_EQ(color_at(ColorMap::Viridis, std::nan("")), lo);
@@ -167,7 +167,8 @@ TEST(HeatMap, MasksNaNAndDrawsColourBar) {
   // the right (the legend's patch is below the plot).
   EXPECT_GT(count_pixels(img, m.mask_color, 0, img.width / 3), 30000);
   EXPECT_EQ(count_pixels(img, m.mask_color, img.width / 3, img.width, 0, img.height * 3 / 4), 0);
-  EXPECT_GT(count_pixels(img, m.mask_color, 0, img.width, 0, img.height), count_pixels(img, m.mask_color, 0, img.width, 0, img.height * 3 / 4));
+  EXPECT_GT(count_pixels(img, m.mask_color, 0, img.width, 0, img.height),
+            count_pixels(img, m.mask_color, 0, img.width, 0, img.height * 3 / 4));
   // The colour bar is right of the plot: it holds the map's top colour, which the
   // data reaches only at its right edge.
   const Rgb top = color_at(ColorMap::Viridis, 1.0);
@@ -223,7 +224,8 @@ TEST(Png, EncodesAndWritesAtomically) {
   const fs::path out = dir.path / "figure.png";
   write_png(out, img);
   std::ifstream in(out, std::ios::binary);
-  const std::vector<std::uint8_t> back((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::vector<std::uint8_t> back((std::istreambuf_iterator<char>(in)),
+                                       std::istreambuf_iterator<char>());
   EXPECT_EQ(back, png);
   // Only the target is left behind, no temporary file.
   EXPECT_EQ(std::distance(fs::directory_iterator(dir.path), fs::directory_iterator{}), 1);

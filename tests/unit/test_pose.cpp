@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include <gtest/gtest.h>
 
 #include <numbers>
@@ -9,7 +10,8 @@ using namespace omniprof;
 
 TEST(Pose, InterpolatesPositionLinearlyAndRotationBySlerp) {
   const PoseSample a{0, {0, 0, 0}, Eigen::Quaterniond::Identity()};
-  const PoseSample b{1000, {2, 4, 0}, Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()))};
+  const PoseSample b{
+      1000, {2, 4, 0}, Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()))};
   const std::vector<PoseSample> samples{a, b};
   const auto mid = pose_at(samples, 250);
   ASSERT_TRUE(mid.has_value());

@@ -1,16 +1,16 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <numbers>
 #include <random>
 #include <thread>
 #include <vector>
 
-#include <limits>
-
+#include "omniprof/core/pose.hpp"
 #include "omniprof/odometry/clock_offset.hpp"
 #include "omniprof/odometry/odometry_source.hpp"
 #include "omniprof/odometry/pose_buffer.hpp"
-#include "omniprof/core/pose.hpp"
 
 using namespace omniprof;
 
@@ -99,11 +99,12 @@ TEST(PoseBuffer, FramesOutsideTsAreFlaggedNeverMerged) {
   buffer.push(at(20 * kMs, 1));
   buffer.push(at(120 * kMs, 2));  // a 100 ms hole
   EXPECT_EQ(buffer.match(10 * kMs).status, MatchStatus::Matched);
-  EXPECT_EQ(buffer.match(25 * kMs).status, MatchStatus::Unsynchronised);  // 5 ms from one sample, 95 from the next
+  EXPECT_EQ(buffer.match(25 * kMs).status,
+            MatchStatus::Unsynchronised);  // 5 ms from one sample, 95 from the next
   EXPECT_EQ(buffer.match(25 * kMs).after_ns, 95 * kMs);
   EXPECT_EQ(buffer.match(50 * kMs).status, MatchStatus::Unsynchronised);
   EXPECT_EQ(buffer.match(100 * kMs).status, MatchStatus::Unsynchronised);
-  EXPECT_EQ(buffer.match(120 * kMs).status, MatchStatus::Matched);      // exactly on the newest sample
+  EXPECT_EQ(buffer.match(120 * kMs).status, MatchStatus::Matched);  // exactly on the newest sample
   EXPECT_EQ(buffer.match(121 * kMs).status, MatchStatus::NotYet);
   EXPECT_EQ(buffer.match(-1).status, MatchStatus::TooOld);
   const PoseBufferCounters c = buffer.counters();
@@ -127,7 +128,8 @@ TEST(PoseBuffer, ProducerAndConsumerThreads) {
       const PoseMatch m = buffer.match(*newest - 5 * kMs - kMs / 2);
       if (m.status == MatchStatus::Matched) {
         ++matched;
-        EXPECT_NEAR(m.pose.translation().x(), static_cast<double>(*newest - 5 * kMs - kMs / 2) / kMs * 1e-3, 1e-9);
+        EXPECT_NEAR(m.pose.translation().x(), static_cast<double>(*newest - 5 * kMs - kMs / 2) / kMs * 1e-3,
+                    1e-9);
       }
     }
   }

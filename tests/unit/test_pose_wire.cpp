@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -81,14 +82,15 @@ TEST(PoseLine, FormatRoundTripsExactly) {
 
 TEST(PosePacket, LayoutChecksumAndRoundTrip) {
   const std::string check = "123456789";
-  EXPECT_EQ(crc32(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(check.data()), check.size())),
-            0xCBF43926u);  // the standard CRC-32 check value
+  EXPECT_EQ(
+      crc32(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(check.data()), check.size())),
+      0xCBF43926u);  // the standard CRC-32 check value
   const PoseSample s = sample(-42);
   const auto p = encode_pose_packet(s);
   EXPECT_EQ(p.size(), 76u);
   EXPECT_EQ(p[0], 'O');
-  EXPECT_EQ(p[4], 1);    // version
-  EXPECT_EQ(p[6], 64);   // payload length, little endian
+  EXPECT_EQ(p[4], 1);   // version
+  EXPECT_EQ(p[6], 64);  // payload length, little endian
   EXPECT_EQ(p[7], 0);
   EXPECT_EQ(p[8], 0xD6);  // -42 as little-endian int64
   const auto r = decode_pose_packet(p);
@@ -141,8 +143,8 @@ TEST(PoseStreamDecoder, BinaryResynchronisesAfterNoise) {
   Collector c;
   auto damaged = encode_pose_packet(sample(2));
   damaged[30] ^= 0xFF;
-  const std::string stream = "noiseOP" + as_string(encode_pose_packet(sample(1))) + "OPO" + as_string(damaged) +
-                             as_string(encode_pose_packet(sample(3)));
+  const std::string stream = "noiseOP" + as_string(encode_pose_packet(sample(1))) + "OPO" +
+                             as_string(damaged) + as_string(encode_pose_packet(sample(3)));
   // Byte by byte, as the worst fragmentation a socket can deliver.
   for (const char ch : stream) d.feed(std::span<const char>(&ch, 1), c.sink());
   ASSERT_EQ(c.samples.size(), 2u);
@@ -186,8 +188,8 @@ TEST(PoseStreamDecoder, FuzzedInputNeverYieldsInvalidSamples) {
       }
       // Also through the one-shot parsers.
       (void)parse_pose_line(chunk);
-      (void)decode_pose_packet(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(chunk.data()),
-                                                             chunk.size()));
+      (void)decode_pose_packet(
+          std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(chunk.data()), chunk.size()));
     }
     // Damage can only ever cost a message its neighbour, never invent one.
     EXPECT_LE(c.samples.size(), 3000u);

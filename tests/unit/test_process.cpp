@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The processing pipeline through the C++ API: ring datasets whose true laser
 // radius is known on every ray, with odometry that covers only some frames.
 #include <gmock/gmock.h>
@@ -8,14 +9,14 @@
 #include <filesystem>
 #include <fstream>
 
+#include "omniprof/core/errors.hpp"
+#include "omniprof/core/sensor_model.hpp"
 #include "omniprof/io/atomic_file.hpp"
 #include "omniprof/io/cloud_reader.hpp"
 #include "omniprof/io/cloud_writer.hpp"
 #include "omniprof/io/dataset_reader.hpp"
-#include "omniprof/core/errors.hpp"
 #include "omniprof/io/odometry.hpp"
 #include "omniprof/io/process.hpp"
-#include "omniprof/core/sensor_model.hpp"
 #include "ring_dataset.hpp"
 
 namespace fs = std::filesystem;

@@ -2,9 +2,8 @@
 // Eq. 6 written once on the scalar type: the double instantiation (SensorModel) and the
 // ceres::Jet one (the calibration cost) agree in value, and the Jet's derivatives with
 // respect to r, a and b match central finite differences of the double one.
-#include <gtest/gtest.h>
-
 #include <ceres/jet.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
@@ -25,7 +24,8 @@ double central_difference(int which, double r, double a, double b) {
   double plus[3] = {r, a, b}, minus[3] = {r, a, b};
   plus[which] += h;
   minus[which] -= h;
-  return (range_from_radius(plus[0], plus[1], plus[2]) - range_from_radius(minus[0], minus[1], minus[2])) / (2 * h);
+  return (range_from_radius(plus[0], plus[1], plus[2]) - range_from_radius(minus[0], minus[1], minus[2])) /
+         (2 * h);
 }
 
 TEST(RangeEquation, JetValueAndDerivativesMatchDoubleAndFiniteDifferences) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The raw frame container's writer: record layout, every kind of caller memory, direct I/O.
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -215,7 +216,8 @@ TEST(RawReader, DamagedHeadersAreNamed) {
   std::vector<char> good(fs::file_size(file.path()));
   std::ifstream(file.path(), std::ios::binary).read(good.data(), static_cast<std::streamsize>(good.size()));
   const auto write_with = [&](std::size_t at, std::uint64_t value, std::size_t width, std::size_t keep) {
-    std::vector<char> bytes(good.begin(), good.begin() + static_cast<std::ptrdiff_t>(std::min(keep, good.size())));
+    std::vector<char> bytes(good.begin(),
+                            good.begin() + static_cast<std::ptrdiff_t>(std::min(keep, good.size())));
     if (at + width <= bytes.size()) std::memcpy(bytes.data() + at, &value, width);
     std::ofstream(file.path(), std::ios::binary | std::ios::trunc)
         .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));

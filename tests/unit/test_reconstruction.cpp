@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Reconstruction: eq. 6 per ray, the accuracy filter, and a curved drive that
 // only comes out right with pose interpolation and the mount transform.
 #include <gtest/gtest.h>
@@ -23,7 +24,8 @@ SensorConfig mounted_sensor() {
 }
 
 // A profile whose peaks image the given sensor-frame points (one per ray).
-Profile profile_of(const SensorModel& model, const std::vector<std::pair<int, Eigen::Vector3d>>& rays_points) {
+Profile profile_of(const SensorModel& model,
+                   const std::vector<std::pair<int, Eigen::Vector3d>>& rays_points) {
   Profile profile;
   for (const auto& [ray, p] : rays_points) {
     const Eigen::Vector2d uv = model.point_to_pixel(p);
@@ -85,7 +87,8 @@ TEST(Reconstruction, RadiiPastTheSingularityAreCountedNotReturned) {
   const SensorConfig sensor = default_sensor_config();
   const Reconstructor rec(sensor);
   Profile profile;
-  profile.peaks.push_back({.ray = 3, .radius = rec.model().singular_radius() / rec.model().effective_pixel() + 1});
+  profile.peaks.push_back(
+      {.ray = 3, .radius = rec.model().singular_radius() / rec.model().effective_pixel() + 1});
   profile.peaks.push_back({.ray = 5000, .radius = 100});
   std::vector<CloudPoint> out;
   EXPECT_EQ(rec.to_sensor(profile, out).invalid, 2u);
@@ -105,7 +108,8 @@ TEST(Reconstruction, CurvedDriveNeedsInterpolationAndTheMount) {
     PoseSample s;
     s.timestamp_ns = 500'000'000LL * i;
     s.position = {4.0 * std::sin(heading), 4.0 * (1 - std::cos(heading)), 0.05 * i};
-    s.rotation = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.02 * i, Eigen::Vector3d::UnitX());
+    s.rotation = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) *
+                 Eigen::AngleAxisd(0.02 * i, Eigen::Vector3d::UnitX());
     odometry.push_back(s);
   }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -113,9 +114,13 @@ TEST(SensorConfig, SaveAndLoadFile) {
 }
 
 TEST(SensorConfig, MissingKeysAreNamed) {
-  for (const auto& [section, key] : std::vector<std::pair<std::string, std::string>>{
-           {"camera", "width"}, {"camera", "height"}, {"camera", "pixel_size"}, {"lens", "magnification"},
-           {"mirror", "center"}, {"laser", "baseline"}}) {
+  for (const auto& [section, key] :
+       std::vector<std::pair<std::string, std::string>>{{"camera", "width"},
+                                                        {"camera", "height"},
+                                                        {"camera", "pixel_size"},
+                                                        {"lens", "magnification"},
+                                                        {"mirror", "center"},
+                                                        {"laser", "baseline"}}) {
     auto doc = contract_example();
     doc[section].erase(key);
     expect_key_error(doc, section + "." + key);
@@ -164,10 +169,10 @@ extraction: {r_min: 10}
 
 TEST(SensorConfig, OutOfRangeValuesAreNamed) {
   const std::vector<std::tuple<std::string, std::string, json>> cases = {
-      {"camera", "pixel_size", -7e-6},   {"camera", "width", 0},        {"lens", "magnification", 0},
-      {"mirror", "focal_length", 0.0},   {"mirror", "focal_length", -1}, {"laser", "baseline", -0.5},
-      {"extraction", "r_min", -1},       {"extraction", "r_max", 60},   {"extraction", "r_max", 10},
-      {"extraction", "rays", 0},         {"extraction", "threshold", -3},
+      {"camera", "pixel_size", -7e-6}, {"camera", "width", 0},          {"lens", "magnification", 0},
+      {"mirror", "focal_length", 0.0}, {"mirror", "focal_length", -1},  {"laser", "baseline", -0.5},
+      {"extraction", "r_min", -1},     {"extraction", "r_max", 60},     {"extraction", "r_max", 10},
+      {"extraction", "rays", 0},       {"extraction", "threshold", -3},
   };
   for (const auto& [section, key, value] : cases) {
     auto doc = contract_example();

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -80,8 +81,8 @@ TEST(SensorModel, AnalyticDerivativeMatchesNumeric) {
   for (double frac : {0.0, 0.1, 0.4, 0.7, 0.9, 0.97}) {
     const double r = frac * m.singular_radius();
     const double h = 1e-7 * m.singular_radius();
-    const double numeric =
-        (m.range_from_radius(r + h) - m.range_from_radius(std::max(0.0, r - h))) / (r + h - std::max(0.0, r - h));
+    const double numeric = (m.range_from_radius(r + h) - m.range_from_radius(std::max(0.0, r - h))) /
+                           (r + h - std::max(0.0, r - h));
     EXPECT_NEAR(m.range_derivative(r), numeric, 1e-5 * numeric) << frac;
   }
 }
@@ -93,7 +94,8 @@ TEST(SensorModel, RangeSigmaPropagation) {
   const double expected = m.range_derivative(r_px * p) * 0.05 * p;
   EXPECT_NEAR(m.range_sigma(r_px, 0.05), expected, 1e-15);
   // Against a finite difference of the pixel-radius model.
-  const double numeric = (m.range_from_pixel_radius(r_px + 0.05) - m.range_from_pixel_radius(r_px - 0.05)) / 2;
+  const double numeric =
+      (m.range_from_pixel_radius(r_px + 0.05) - m.range_from_pixel_radius(r_px - 0.05)) / 2;
   EXPECT_NEAR(m.range_sigma(r_px, 0.05), numeric, 1e-4 * numeric);
 }
 

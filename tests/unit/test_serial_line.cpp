@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include <gtest/gtest.h>
 #include <pty.h>
 #include <termios.h>
@@ -30,7 +31,9 @@ struct Pty {
     if (master >= 0) ::close(master);
     ::close(slave);
   }
-  void send(const std::string& bytes) const { EXPECT_EQ(::write(master, bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size())); }
+  void send(const std::string& bytes) const {
+    EXPECT_EQ(::write(master, bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size()));
+  }
   std::string receive() const {
     std::array<char, 256> buf{};
     const auto n = ::read(master, buf.data(), buf.size());

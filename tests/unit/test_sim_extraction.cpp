@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The virtual sensor and the peak extractor together: extraction errors against the
 // exact truth are measurable at the hundredth of a pixel.
 #include <gtest/gtest.h>

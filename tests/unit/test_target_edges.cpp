@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Segment ends of a board's laser line, rendered from the sensor model with an
 // isotropic Gaussian blur: the true ends are the projections of the board's edges.
 #include <gtest/gtest.h>
@@ -30,7 +31,9 @@ struct Rendered {
 // The segment p0-p1 of the laser plane, imaged through `model`, blurred by sigma px.
 void draw_segment(cv::Mat& f, const SensorModel& model, const Eigen::Vector2d& p0, const Eigen::Vector2d& p1,
                   double sigma, double peak) {
-  const auto img = [&](const Eigen::Vector2d& p) { return model.point_to_pixel({p.x(), p.y(), -model.baseline()}); };
+  const auto img = [&](const Eigen::Vector2d& p) {
+    return model.point_to_pixel({p.x(), p.y(), -model.baseline()});
+  };
   const double px_len = (img(p1) - img(p0)).norm();
   const int n = static_cast<int>(px_len / 0.05) + 2;
   const double lambda = peak * std::sqrt(2 * CV_PI) * sigma;
@@ -44,7 +47,8 @@ void draw_segment(cv::Mat& f, const SensorModel& model, const Eigen::Vector2d& p
       for (int u = u0 - w; u <= u0 + w; ++u) {
         if (u < 0 || v < 0 || u >= f.cols || v >= f.rows) continue;
         const double d2 = (u - q.x()) * (u - q.x()) + (v - q.y()) * (v - q.y());
-        f.at<float>(v, u) += static_cast<float>(lambda * ds / (2 * CV_PI * sigma * sigma) * std::exp(-d2 / (2 * sigma * sigma)));
+        f.at<float>(v, u) += static_cast<float>(lambda * ds / (2 * CV_PI * sigma * sigma) *
+                                                std::exp(-d2 / (2 * sigma * sigma)));
       }
     }
   }
@@ -65,8 +69,8 @@ cv::Mat to_image(const cv::Mat& f, double noise, unsigned seed) {
 }
 
 // A board of side `side` centred at `distance` along `dir_deg`, turned by `yaw_deg`.
-Rendered board(const SensorConfig& config, double distance, double dir_deg, double yaw_deg = 0, double side = 0.31,
-               double noise = 0.8, unsigned seed = 1) {
+Rendered board(const SensorConfig& config, double distance, double dir_deg, double yaw_deg = 0,
+               double side = 0.31, double noise = 0.8, unsigned seed = 1) {
   const SensorModel model(config);
   const double th = dir_deg * CV_PI / 180, psi = (dir_deg + yaw_deg) * CV_PI / 180;
   const Eigen::Vector2d c = distance * Eigen::Vector2d(std::cos(th), std::sin(th));
@@ -93,7 +97,8 @@ FrameView view_of(const cv::Mat& img) {
 // Error of each found end against the nearest true end.
 std::vector<double> end_errors(const SegmentEnds& s, const Rendered& r) {
   std::vector<double> e;
-  for (const auto& found : s.ends) e.push_back(std::min((found - r.ends[0]).norm(), (found - r.ends[1]).norm()));
+  for (const auto& found : s.ends)
+    e.push_back(std::min((found - r.ends[0]).norm(), (found - r.ends[1]).norm()));
   return e;
 }
 
@@ -138,7 +143,8 @@ TEST(TargetEdges, SeveralLathsInOneFrame) {
   std::vector<Eigen::Vector2d> truth;
   for (double dir : {10.0, 40.0, 70.0}) {
     const double th = dir * CV_PI / 180;
-    const Eigen::Vector2d c = 1.3 * Eigen::Vector2d(std::cos(th), std::sin(th)), t(-std::sin(th), std::cos(th));
+    const Eigen::Vector2d c = 1.3 * Eigen::Vector2d(std::cos(th), std::sin(th)),
+                          t(-std::sin(th), std::cos(th));
     draw_segment(f, model, c - 0.0225 * t, c + 0.0225 * t, 1.5, 200);
     for (double s : {-0.0225, 0.0225}) {
       const Eigen::Vector2d p = c + s * t;
@@ -174,8 +180,8 @@ TEST(TargetEdges, RejectsWhatIsNotACompleteSegment) {
   const SensorModel model(config);
   cv::Mat f(config.camera.height, config.camera.width, CV_32F, cv::Scalar(0));
   const double a = -50 * CV_PI / 180, b = -30 * CV_PI / 180;
-  draw_segment(f, model, 1.5 * Eigen::Vector2d(std::cos(a), std::sin(a)), 1.5 * Eigen::Vector2d(std::cos(b), std::sin(b)),
-               1.5, 200);
+  draw_segment(f, model, 1.5 * Eigen::Vector2d(std::cos(a), std::sin(a)),
+               1.5 * Eigen::Vector2d(std::cos(b), std::sin(b)), 1.5, 200);
   // The fan ends at -45 degrees: light beyond it is a reflection the laser cannot make,
   // but the test only needs the line to run through the limit.
   const cv::Mat img = to_image(f, 0.8, 2);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -55,7 +56,8 @@ double log_parabola_peak(double r_mid, double step, double a, double b, double c
 }
 
 // The line's centre along a ray through the centre at a multiple of 45 degrees, from the image alone.
-double measured_radius(const FrameView& view, const Eigen::Vector2d& centre, int du, int dv, double background) {
+double measured_radius(const FrameView& view, const Eigen::Vector2d& centre, int du, int dv,
+                       double background) {
   const double step = std::hypot(du, dv);
   int best = -1;
   double best_value = 0;
@@ -401,7 +403,9 @@ TEST(VirtualSensor, MirrorSceneHasAnEllipticRimAndNoLaser) {
   const double a = rim->angle_deg * kPi / 180;
   const Eigen::Vector2d major(std::cos(a), std::sin(a));
   const Eigen::Vector2d minor(-std::sin(a), std::cos(a));
-  const auto at = [&](const Eigen::Vector2d& p) { return img.view.at(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))); };
+  const auto at = [&](const Eigen::Vector2d& p) {
+    return img.view.at(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
+  };
   const int level = static_cast<int>(std::lround(c.mirror.level * 257));
   const int outside = static_cast<int>(std::lround(c.render.outside_level * 257));
   EXPECT_EQ(at(rim->center + (rim->major / 2 - 4) * major), level);
@@ -429,10 +433,12 @@ TEST(VirtualSensor, TruthDocumentRoundTrips) {
     const auto& t = rays[static_cast<std::size_t>(i)];
     if (!t.hit) continue;
     const double phi = model.ray_angle(i);
-    const Eigen::Vector3d p = pose * Eigen::Vector3d(t.range * std::cos(phi), t.range * std::sin(phi), -model.baseline());
+    const Eigen::Vector3d p =
+        pose * Eigen::Vector3d(t.range * std::cos(phi), t.range * std::sin(phi), -model.baseline());
     EXPECT_LT(truth.distance(p), 1e-9);
     // A point 5 mm off along the ray is 5 mm (or less, near corners) from the surface.
-    const Eigen::Vector3d off = pose * Eigen::Vector3d((t.range + 0.005) * std::cos(phi), (t.range + 0.005) * std::sin(phi), -model.baseline());
+    const Eigen::Vector3d off = pose * Eigen::Vector3d((t.range + 0.005) * std::cos(phi),
+                                                       (t.range + 0.005) * std::sin(phi), -model.baseline());
     EXPECT_GT(truth.distance(off), 0.0005);
     ++checked;
   }

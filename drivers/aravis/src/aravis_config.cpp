@@ -60,9 +60,12 @@ TriggerMode parse_trigger_mode(const std::string& name) {
 
 std::string to_string(TriggerMode mode) {
   switch (mode) {
-    case TriggerMode::FreeRun: return "free-run";
-    case TriggerMode::Software: return "software";
-    case TriggerMode::Hardware: return "hardware";
+    case TriggerMode::FreeRun:
+      return "free-run";
+    case TriggerMode::Software:
+      return "software";
+    case TriggerMode::Hardware:
+      return "hardware";
   }
   return "free-run";
 }

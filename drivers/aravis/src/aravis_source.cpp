@@ -1,4 +1,4 @@
-#include "omniprof/io/sensor_file.hpp"
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/aravis/aravis_source.hpp"
 
 #include <arv.h>
@@ -9,11 +9,12 @@
 #include <memory>
 #include <thread>
 
+#include "frame_indexer.hpp"
 #include "genicam.hpp"
 #include "omniprof/core/errors.hpp"
-#include "frame_indexer.hpp"
-#include "pixel_unpack.hpp"
 #include "omniprof/io/raw_frames.hpp"
+#include "omniprof/io/sensor_file.hpp"
+#include "pixel_unpack.hpp"
 
 namespace omniprof {
 namespace {
@@ -56,8 +57,8 @@ struct PoolBuffer {
 ArvBuffer* new_pool_buffer(std::size_t payload, std::uint64_t generation) {
   auto tag = std::make_unique<PoolBuffer>(PoolBuffer{generation, allocate_aligned(payload)});
   void* memory = tag->memory.get();
-  return arv_buffer_new_full(payload, memory, tag.release(),
-                             +[](gpointer data) { delete static_cast<PoolBuffer*>(data); });
+  return arv_buffer_new_full(
+      payload, memory, tag.release(), +[](gpointer data) { delete static_cast<PoolBuffer*>(data); });
 }
 
 std::uint64_t generation_of(ArvBuffer* b) {
@@ -158,10 +159,11 @@ AravisSource::AravisSource(AravisConfig config)
   if (requested_.sensor_file) {
     sensor_ = load_sensor_config(*requested_.sensor_file);
     if (sensor_.camera.width != applied_.width || sensor_.camera.height != applied_.height) {
-      throw ConfigError("camera.width",
-                        fmt::format("the sensor file {} describes {} x {} images but the camera delivers {} x {}",
-                                    requested_.sensor_file->string(), sensor_.camera.width, sensor_.camera.height,
-                                    applied_.width, applied_.height));
+      throw ConfigError(
+          "camera.width",
+          fmt::format("the sensor file {} describes {} x {} images but the camera delivers {} x {}",
+                      requested_.sensor_file->string(), sensor_.camera.width, sensor_.camera.height,
+                      applied_.width, applied_.height));
     }
   } else {
     sensor_ = default_sensor_config(applied_.width, applied_.height);
@@ -215,9 +217,10 @@ void apply_format_and_roi(ArvCamera* cam, const AravisConfig& r, AravisConfig& a
   } else if (r.offset_x.value_or(0) != 0 || r.offset_y.value_or(0) != 0) {
     genicam::require(cam, "OffsetX");
   }
-  a.width = static_cast<int>(r.width > 0 ? genicam::set_int(cam, "Width", r.width) : genicam::get_int(cam, "Width"));
-  a.height =
-      static_cast<int>(r.height > 0 ? genicam::set_int(cam, "Height", r.height) : genicam::get_int(cam, "Height"));
+  a.width = static_cast<int>(r.width > 0 ? genicam::set_int(cam, "Width", r.width)
+                                         : genicam::get_int(cam, "Width"));
+  a.height = static_cast<int>(r.height > 0 ? genicam::set_int(cam, "Height", r.height)
+                                           : genicam::get_int(cam, "Height"));
   if (r.offset_x) a.offset_x = static_cast<int>(genicam::set_int(cam, "OffsetX", *r.offset_x));
   if (r.offset_y) a.offset_y = static_cast<int>(genicam::set_int(cam, "OffsetY", *r.offset_y));
 }
@@ -267,7 +270,8 @@ void open_stream(Device& dev, const AravisConfig& r) {
   }
   if (!ARV_IS_GV_STREAM(dev.stream)) return;
   g_object_set(dev.stream, "packet-resend",
-               r.packet_resend ? ARV_GV_STREAM_PACKET_RESEND_ALWAYS : ARV_GV_STREAM_PACKET_RESEND_NEVER, nullptr);
+               r.packet_resend ? ARV_GV_STREAM_PACKET_RESEND_ALWAYS : ARV_GV_STREAM_PACKET_RESEND_NEVER,
+               nullptr);
   if (r.socket_buffer > 0) {
     g_object_set(dev.stream, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_FIXED, "socket-buffer-size",
                  r.socket_buffer, nullptr);
@@ -319,10 +323,10 @@ void AravisSource::publish(std::unique_ptr<Device> dev, const AravisConfig& appl
     for (int i = 0; i < requested_.buffer_count; ++i) {
       arv_stream_push_buffer(dev->stream, new_pool_buffer(dev->payload, generation_));
     }
-    dev->lost_handler = g_signal_connect(dev->device, "control-lost", G_CALLBACK(+[](ArvDevice*, gpointer self) {
-                                           static_cast<AravisSource*>(self)->lost_.store(true);
-                                         }),
-                                         this);
+    dev->lost_handler = g_signal_connect(
+        dev->device, "control-lost",
+        G_CALLBACK(+[](ArvDevice*, gpointer self) { static_cast<AravisSource*>(self)->lost_.store(true); }),
+        this);
     device_ = std::move(dev);
   }
   applied_ = applied;
@@ -419,7 +423,8 @@ CameraIdentity AravisSource::identity() {
   id.model = feature_text(cam, arv_camera_get_model_name);
   id.serial = feature_text(cam, arv_camera_get_device_serial_number);
   if (id.serial.empty()) id.serial = feature_text(cam, arv_camera_get_device_id);
-  if (genicam::available(cam, "DeviceFirmwareVersion")) id.firmware = genicam::get_string(cam, "DeviceFirmwareVersion");
+  if (genicam::available(cam, "DeviceFirmwareVersion"))
+    id.firmware = genicam::get_string(cam, "DeviceFirmwareVersion");
   return id;
 }
 
@@ -459,7 +464,8 @@ FetchResult AravisSource::handle_loss(std::chrono::milliseconds timeout) {
     return {FetchStatus::Lost, {}};
   }
   if (now < next_reconnect_ns_) {
-    const auto wait = std::min<std::int64_t>(next_reconnect_ns_ - now, std::chrono::nanoseconds(timeout).count());
+    const auto wait =
+        std::min<std::int64_t>(next_reconnect_ns_ - now, std::chrono::nanoseconds(timeout).count());
     std::this_thread::sleep_for(std::chrono::nanoseconds(wait));
     return {FetchStatus::Lost, {}};
   }
@@ -535,7 +541,8 @@ FetchResult AravisSource::deliver(void* arv_buffer) {
   // Aravis stamps arrival with the wall clock; move that instant onto CLOCK_MONOTONIC.
   const auto sys = static_cast<std::int64_t>(arv_buffer_get_system_timestamp(b));
   info.host_timestamp_ns = sys > 0 && sys <= real ? mono - (real - sys) : mono;
-  info.status = arv_buffer_get_status(b) == ARV_BUFFER_STATUS_SUCCESS ? FrameStatus::Ok : FrameStatus::Incomplete;
+  info.status =
+      arv_buffer_get_status(b) == ARV_BUFFER_STATUS_SUCCESS ? FrameStatus::Ok : FrameStatus::Incomplete;
 
   // Aravis gives the geometry of complete frames only; an incomplete one (perhaps without
   // its leader packet) has the connection's, which is fixed while it streams.
@@ -549,7 +556,8 @@ FetchResult AravisSource::deliver(void* arv_buffer) {
   if (!has_image) info.status = FrameStatus::Incomplete;
   // The received size of an incomplete frame is short; the buffer itself always holds a full payload.
   const auto* data = static_cast<const std::uint8_t*>(arv_buffer_get_data(b, nullptr));
-  const std::size_t pixels = static_cast<std::size_t>(std::max(width, 0)) * static_cast<std::size_t>(std::max(height, 0));
+  const std::size_t pixels =
+      static_cast<std::size_t>(std::max(width, 0)) * static_cast<std::size_t>(std::max(height, 0));
   const auto layout = packed_layout(format);
   const int depth = unpacked_depth(format);
   const std::size_t need = layout ? packed_size(*layout, pixels) : pixels * (depth > 8 ? 2 : 1);
@@ -571,12 +579,20 @@ FetchResult AravisSource::deliver(void* arv_buffer) {
     std::uint16_t* out = unpack_->data(*slot);
     unpack_mono(*layout, data, pixels, out);
     release(b);
-    const FrameView view{reinterpret_cast<const std::uint8_t*>(out), width, height,
-                         static_cast<std::ptrdiff_t>(width) * 2, PixelFormat::Mono16, packed_bit_depth(*layout)};
+    const FrameView view{reinterpret_cast<const std::uint8_t*>(out),
+                         width,
+                         height,
+                         static_cast<std::ptrdiff_t>(width) * 2,
+                         PixelFormat::Mono16,
+                         packed_bit_depth(*layout)};
     return {FetchStatus::Frame, Frame(view, info, unpack_.get(), reinterpret_cast<void*>(*slot))};
   }
-  const FrameView view{data, width, height, static_cast<std::ptrdiff_t>(width) * (depth > 8 ? 2 : 1),
-                       depth > 8 ? PixelFormat::Mono16 : PixelFormat::Mono8, depth};
+  const FrameView view{data,
+                       width,
+                       height,
+                       static_cast<std::ptrdiff_t>(width) * (depth > 8 ? 2 : 1),
+                       depth > 8 ? PixelFormat::Mono16 : PixelFormat::Mono8,
+                       depth};
   return {FetchStatus::Frame, Frame(view, info, this, b)};
 }
 
@@ -594,9 +610,10 @@ std::vector<SourceGap> AravisSource::gaps() const { return gaps_; }
 std::string AravisSource::describe() const { return "aravis:" + requested_.device; }
 
 void register_aravis_source() {
-  static const bool registered = register_source_scheme("aravis", [](const std::string& rest, const SourceOptions& o) {
-    return std::unique_ptr<FrameSource>(new AravisSource(aravis_config_from_options(rest, o)));
-  });
+  static const bool registered =
+      register_source_scheme("aravis", [](const std::string& rest, const SourceOptions& o) {
+        return std::unique_ptr<FrameSource>(new AravisSource(aravis_config_from_options(rest, o)));
+      });
   (void)registered;
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/aravis/camera_line_laser.hpp"
 
 #include <fmt/format.h>
@@ -18,8 +19,9 @@ CameraLineLaser::CameraLineLaser(AravisSource& camera, CameraLineLaserConfig con
     if (std::find(sources.begin(), sources.end(), wanted) == sources.end()) {
       std::string list;
       for (const std::string& s : sources) list += (list.empty() ? "" : ", ") + s;
-      throw ConfigError("LineSource", fmt::format("{} of this camera cannot be driven from '{}' (it offers: {})",
-                                                  config_.line, wanted, list));
+      throw ConfigError("LineSource",
+                        fmt::format("{} of this camera cannot be driven from '{}' (it offers: {})",
+                                    config_.line, wanted, list));
     }
   }
   set_emission(false);
@@ -28,14 +30,16 @@ CameraLineLaser::CameraLineLaser(AravisSource& camera, CameraLineLaserConfig con
 CameraLineLaser::~CameraLineLaser() { switch_off(); }
 
 OutputLineDrive CameraLineLaser::drive(bool on) const {
-  if (config_.mode == CameraLineMode::Level) return {config_.line, config_.user_output, config_.user_output, on};
+  if (config_.mode == CameraLineMode::Level)
+    return {config_.line, config_.user_output, config_.user_output, on};
   return {config_.line, on ? "ExposureActive" : "Off", "", false};
 }
 
 std::string CameraLineLaser::describe() const {
-  return fmt::format("camera-line:{} ({}) on {}", config_.line,
-                     config_.mode == CameraLineMode::Level ? "level " + config_.user_output : std::string("strobe"),
-                     camera_.describe());
+  return fmt::format(
+      "camera-line:{} ({}) on {}", config_.line,
+      config_.mode == CameraLineMode::Level ? "level " + config_.user_output : std::string("strobe"),
+      camera_.describe());
 }
 
 LaserIdentity CameraLineLaser::identity() {
@@ -58,9 +62,9 @@ void CameraLineLaser::set_emission(bool on) {
   camera_.drive_output_line(wanted);
   const OutputLineDrive now = camera_.read_output_line(config_.line, wanted.user_output);
   if (now != wanted) {
-    throw DeviceError(fmt::format("{}: switched {} but the camera reports LineSource={}{}", describe(),
-                                  on ? "on" : "off", now.source,
-                                  wanted.user_output.empty() ? "" : fmt::format(" UserOutputValue={}", now.user_value)));
+    throw DeviceError(fmt::format(
+        "{}: switched {} but the camera reports LineSource={}{}", describe(), on ? "on" : "off", now.source,
+        wanted.user_output.empty() ? "" : fmt::format(" UserOutputValue={}", now.user_value)));
   }
 }
 
@@ -76,18 +80,23 @@ LaserStatus CameraLineLaser::status() {
 }
 
 void register_camera_line_laser() {
-  static const bool registered = register_laser_scheme("camera-line", [](const Uri& uri, const LaserContext& context) {
+  static const bool registered = register_laser_scheme("camera-line", [](const Uri& uri,
+                                                                         const LaserContext& context) {
     auto* camera = dynamic_cast<AravisSource*>(context.camera);
     if (camera == nullptr) {
-      throw ConfigError("laser", "camera-line: drives an output line of the capture camera, so the source must be aravis:");
+      throw ConfigError(
+          "laser", "camera-line: drives an output line of the capture camera, so the source must be aravis:");
     }
     CameraLineLaserConfig config;
     if (!uri.target.empty()) config.line = uri.target;
     for (const auto& [key, value] : uri.options) {
       if (key == "mode") {
-        if (value == "strobe") config.mode = CameraLineMode::Strobe;
-        else if (value == "level") config.mode = CameraLineMode::Level;
-        else throw ConfigError("laser.mode", "'" + value + "': use strobe or level");
+        if (value == "strobe")
+          config.mode = CameraLineMode::Strobe;
+        else if (value == "level")
+          config.mode = CameraLineMode::Level;
+        else
+          throw ConfigError("laser.mode", "'" + value + "': use strobe or level");
       } else if (key == "user_output") {
         config.user_output = value;
       } else {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Frame indices from a camera's frame ids (GigE Vision block ids): unwrapped across the
 // 16-bit wrap of GigE Vision 1 (1..65535, then 1 again), continued across reconnections,

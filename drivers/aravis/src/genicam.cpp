@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "genicam.hpp"
 
 #include <fmt/format.h>
@@ -22,14 +23,16 @@ bool available(ArvCamera* camera, const std::string& feature) {
 }
 
 void require(ArvCamera* camera, const std::string& feature) {
-  if (!available(camera, feature)) throw ConfigError(feature, "the camera does not offer this GenICam feature");
+  if (!available(camera, feature))
+    throw ConfigError(feature, "the camera does not offer this GenICam feature");
 }
 
 std::vector<std::string> enum_entries(ArvCamera* camera, const std::string& feature) {
   require(camera, feature);
   ErrorSlot err;
   guint n = 0;
-  const char** entries = arv_camera_dup_available_enumerations_as_strings(camera, feature.c_str(), &n, err.out());
+  const char** entries =
+      arv_camera_dup_available_enumerations_as_strings(camera, feature.c_str(), &n, err.out());
   err.throw_if_failed(feature);
   std::vector<std::string> names(entries, entries + n);
   g_free(static_cast<void*>(entries));
@@ -44,12 +47,14 @@ std::string set_enum(ArvCamera* camera, const std::string& feature, const std::s
     offered = offered || value == e;
     list += (list.empty() ? "" : ", ") + e;
   }
-  if (!offered) throw ConfigError(feature, fmt::format("the camera does not offer '{}' (it offers: {})", value, list));
+  if (!offered)
+    throw ConfigError(feature, fmt::format("the camera does not offer '{}' (it offers: {})", value, list));
   ErrorSlot err;
   arv_camera_set_string(camera, feature.c_str(), value.c_str(), err.out());
   err.throw_if_failed(feature);
   const std::string accepted = get_string(camera, feature);
-  if (accepted != value) throw ConfigError(feature, fmt::format("set to '{}' but the camera reports '{}'", value, accepted));
+  if (accepted != value)
+    throw ConfigError(feature, fmt::format("set to '{}' but the camera reports '{}'", value, accepted));
   return accepted;
 }
 
@@ -65,19 +70,22 @@ std::int64_t set_int(ArvCamera* camera, const std::string& feature, std::int64_t
   }
   const gint64 inc = arv_camera_get_integer_increment(camera, feature.c_str(), nullptr);
   if (inc > 1 && (value - lo) % inc != 0) {
-    throw ConfigError(feature, fmt::format("{} is not {} plus a multiple of the increment {}", value, lo, inc));
+    throw ConfigError(feature,
+                      fmt::format("{} is not {} plus a multiple of the increment {}", value, lo, inc));
   }
   arv_camera_set_integer(camera, feature.c_str(), value, err.out());
   err.throw_if_failed(feature);
   const gint64 back = arv_camera_get_integer(camera, feature.c_str(), err.out());
   err.throw_if_failed(feature);
-  if (back != value) throw ConfigError(feature, fmt::format("set to {} but the camera reports {}", value, back));
+  if (back != value)
+    throw ConfigError(feature, fmt::format("set to {} but the camera reports {}", value, back));
   return back;
 }
 
 double set_float(ArvCamera* camera, const CameraFloat& s, double value) {
   // Errors name the feature the camera has, so the user finds it in its documentation.
-  const std::string feature = available(camera, s.feature) || !available(camera, s.legacy) ? s.feature : s.legacy;
+  const std::string feature =
+      available(camera, s.feature) || !available(camera, s.legacy) ? s.feature : s.legacy;
   ErrorSlot err;
   const bool offered = s.available(camera, err.out()) != FALSE;
   err.throw_if_failed(feature);

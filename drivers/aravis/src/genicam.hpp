@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Writing GenICam features through Aravis and reading back what the camera accepted.
 // Every failure names the feature: ConfigError when the camera lacks it or refuses the
@@ -46,8 +47,8 @@ struct CameraFloat {
   const char* feature;  ///< the SFNC name errors are keyed by
   const char* legacy;   ///< the older name Aravis falls back to; errors name it on cameras that have only it
   gboolean (*available)(ArvCamera*, GError**);
-  gboolean (*auto_available)(ArvCamera*, GError**);     ///< nullptr: no automatic mode
-  void (*set_auto)(ArvCamera*, ArvAuto, GError**);      ///< nullptr: no automatic mode
+  gboolean (*auto_available)(ArvCamera*, GError**);  ///< nullptr: no automatic mode
+  void (*set_auto)(ArvCamera*, ArvAuto, GError**);   ///< nullptr: no automatic mode
   void (*bounds)(ArvCamera*, double*, double*, GError**);
   void (*set)(ArvCamera*, double, GError**);
   double (*get)(ArvCamera*, GError**);

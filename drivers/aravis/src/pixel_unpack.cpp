@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pixel_unpack.hpp"
 
 namespace omniprof {
@@ -40,7 +41,8 @@ void unpack_mono(PackedLayout layout, const std::uint8_t* in, std::size_t pixels
       std::size_t i = 0;
       for (; i + 3 < pixels; i += 4, in += 5) {
         const std::uint64_t w = static_cast<std::uint64_t>(in[0]) | static_cast<std::uint64_t>(in[1]) << 8 |
-                                static_cast<std::uint64_t>(in[2]) << 16 | static_cast<std::uint64_t>(in[3]) << 24 |
+                                static_cast<std::uint64_t>(in[2]) << 16 |
+                                static_cast<std::uint64_t>(in[3]) << 24 |
                                 static_cast<std::uint64_t>(in[4]) << 32;
         for (int k = 0; k < 4; ++k) out[i + k] = static_cast<std::uint16_t>((w >> (10 * k)) & 0x3FF);
       }

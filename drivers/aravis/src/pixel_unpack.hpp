@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Packed GenICam grey formats to 16-bit pixels.
 #include <cstddef>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/laser/cube_laser.hpp"
 
 #include <fmt/format.h>
@@ -44,7 +45,8 @@ std::string CubeLaser::query_locked(const std::string& token) {
   const LineResult reply = line_.read_line(config_.timeout);
   if (reply.status == LineStatus::Timeout) {
     line_.discard_input();
-    throw DeviceError(fmt::format("{}: no reply to '?{}' within {} ms", describe(), token, config_.timeout.count()));
+    throw DeviceError(
+        fmt::format("{}: no reply to '?{}' within {} ms", describe(), token, config_.timeout.count()));
   }
   const std::string prefix = token + "=";
   if (reply.status != LineStatus::Line || reply.text.rfind(prefix, 0) != 0) {
@@ -79,7 +81,8 @@ LaserStatus CubeLaser::status_locked() {
   auto number = [&](const std::string& token) {
     const std::string text = query_locked(token);
     const auto value = detail::number_with_unit(text);
-    if (!value) throw DeviceError(fmt::format("{}: malformed reply '{}={}' (not a number)", describe(), token, text));
+    if (!value)
+      throw DeviceError(fmt::format("{}: malformed reply '{}={}' (not a number)", describe(), token, text));
     return *value;
   };
   s.emission = number("L") != 0.0;
@@ -105,18 +108,22 @@ void CubeLaser::set_emission(bool on) {
   const std::lock_guard lock(mutex_);
   if (on) {
     const LaserStatus before = status_locked();
-    if (before.fault) throw DeviceError(fmt::format("{}: refusing to switch on, fault code {}", describe(), before.fault_code));
+    if (before.fault)
+      throw DeviceError(
+          fmt::format("{}: refusing to switch on, fault code {}", describe(), before.fault_code));
     if (before.interlock_open) throw DeviceError(describe() + ": refusing to switch on, interlock open");
   }
   set_locked("L", on ? "1" : "0");
   const std::string state = query_locked("L");
   if (state != (on ? "1" : "0")) {
-    throw DeviceError(fmt::format("{}: asked for L={} but the laser reports L={}", describe(), on ? 1 : 0, state));
+    throw DeviceError(
+        fmt::format("{}: asked for L={} but the laser reports L={}", describe(), on ? 1 : 0, state));
   }
 }
 
 void CubeLaser::set_power_mw(double milliwatts) {
-  if (!(milliwatts >= 0.0) || milliwatts > 1e5) throw ConfigError("power_mw", "must be between 0 and 100000 mW");
+  if (!(milliwatts >= 0.0) || milliwatts > 1e5)
+    throw ConfigError("power_mw", "must be between 0 and 100000 mW");
   const std::lock_guard lock(mutex_);
   set_locked("P", fmt::format("{:.2f}", milliwatts));
 }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/laser/laser_group.hpp"
 
 #include <algorithm>
@@ -79,7 +80,8 @@ LaserStatus LaserGroup::status() {
     total.fault_code |= s.fault_code;
     if (s.power_mw) power += *s.power_mw;
     all_power = all_power && s.power_mw.has_value();
-    if (s.temperature_c) total.temperature_c = std::max(total.temperature_c.value_or(*s.temperature_c), *s.temperature_c);
+    if (s.temperature_c)
+      total.temperature_c = std::max(total.temperature_c.value_or(*s.temperature_c), *s.temperature_c);
   }
   if (all_power) total.power_mw = power;
   return total;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/laser/obis_laser.hpp"
 
 #include <fmt/format.h>
@@ -31,10 +32,12 @@ ObisLaser::ObisLaser(SerialLaserConfig config) : config_(std::move(config)), lin
   identity_.model = idn;
   if (const auto first = idn.find(" - "); first != std::string::npos) {
     const auto second = idn.find(" - ", first + 3);
-    identity_.model = idn.substr(first + 3, second == std::string::npos ? std::string::npos : second - first - 3);
+    identity_.model =
+        idn.substr(first + 3, second == std::string::npos ? std::string::npos : second - first - 3);
     if (second != std::string::npos) {
       const auto third = idn.find(" - ", second + 3);
-      identity_.firmware = idn.substr(second + 3, third == std::string::npos ? std::string::npos : third - second - 3);
+      identity_.firmware =
+          idn.substr(second + 3, third == std::string::npos ? std::string::npos : third - second - 3);
     }
   }
   try {
@@ -52,7 +55,8 @@ std::string ObisLaser::read_reply_line(const std::string& command) {
   const LineResult reply = line_.read_line(config_.timeout);
   if (reply.status == LineStatus::Timeout) {
     line_.discard_input();
-    throw DeviceError(fmt::format("{}: no reply to '{}' within {} ms", describe(), command, config_.timeout.count()));
+    throw DeviceError(
+        fmt::format("{}: no reply to '{}' within {} ms", describe(), command, config_.timeout.count()));
   }
   if (reply.status == LineStatus::Oversized) {
     line_.discard_input();
@@ -73,7 +77,8 @@ std::string ObisLaser::query_locked(const std::string& command) {
   const std::string ok = read_reply_line(command);
   if (ok != "OK") {
     line_.discard_input();
-    throw DeviceError(fmt::format("{}: malformed reply to '{}': '{}' where OK belongs", describe(), command, ok));
+    throw DeviceError(
+        fmt::format("{}: malformed reply to '{}': '{}' where OK belongs", describe(), command, ok));
   }
   return value;
 }
@@ -96,13 +101,17 @@ LaserStatus ObisLaser::status_locked() {
   auto word = [&](const char* command) {
     const std::string text = query_locked(command);
     const auto value = detail::hex_word(text);
-    if (!value) throw DeviceError(fmt::format("{}: malformed reply '{}' to '{}' (not a hex word)", describe(), text, command));
+    if (!value)
+      throw DeviceError(
+          fmt::format("{}: malformed reply '{}' to '{}' (not a hex word)", describe(), text, command));
     return *value;
   };
   auto number = [&](const char* command) {
     const std::string text = query_locked(command);
     const auto value = detail::number_with_unit(text);
-    if (!value) throw DeviceError(fmt::format("{}: malformed reply '{}' to '{}' (not a number)", describe(), text, command));
+    if (!value)
+      throw DeviceError(
+          fmt::format("{}: malformed reply '{}' to '{}' (not a number)", describe(), text, command));
     return *value;
   };
   LaserStatus s;
@@ -131,19 +140,22 @@ void ObisLaser::set_emission(bool on) {
   if (on) {
     const LaserStatus before = status_locked();
     if (before.fault) {
-      throw DeviceError(fmt::format("{}: refusing to switch on, fault word {:08X}", describe(), before.fault_code));
+      throw DeviceError(
+          fmt::format("{}: refusing to switch on, fault word {:08X}", describe(), before.fault_code));
     }
     if (before.interlock_open) throw DeviceError(describe() + ": refusing to switch on, interlock open");
   }
   command_locked(on ? "SOUR:AM:STAT ON" : "SOUR:AM:STAT OFF");
   const std::string state = query_locked("SOUR:AM:STAT?");
   if (state != (on ? "ON" : "OFF")) {
-    throw DeviceError(fmt::format("{}: asked for {} but the laser reports {}", describe(), on ? "ON" : "OFF", state));
+    throw DeviceError(
+        fmt::format("{}: asked for {} but the laser reports {}", describe(), on ? "ON" : "OFF", state));
   }
 }
 
 void ObisLaser::set_power_mw(double milliwatts) {
-  if (!(milliwatts >= 0.0) || milliwatts > 1e5) throw ConfigError("power_mw", "must be between 0 and 100000 mW");
+  if (!(milliwatts >= 0.0) || milliwatts > 1e5)
+    throw ConfigError("power_mw", "must be between 0 and 100000 mW");
   const std::lock_guard lock(mutex_);
   command_locked(fmt::format("SOUR:POW:LEV:IMM:AMPL {:.5f}", milliwatts * 1e-3));
 }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/laser/open_laser.hpp"
 
 #include <charconv>
@@ -31,7 +32,8 @@ std::string option_text(const Uri& uri, const std::string& key, const std::strin
 }
 
 std::unique_ptr<LaserController> open_serial(const Uri& uri, const LaserContext&) {
-  if (uri.target.empty()) throw ConfigError("laser", "serial: needs a device path (serial:/dev/ttyUSB0?protocol=cube)");
+  if (uri.target.empty())
+    throw ConfigError("laser", "serial: needs a device path (serial:/dev/ttyUSB0?protocol=cube)");
   expect_options(uri, {"protocol", "baud", "stop_bits", "parity", "flow", "timeout_ms", "power_mw"}, "laser");
   const std::string protocol = option_text(uri, "protocol", "");
   if (protocol != "cube" && protocol != "obis") {
@@ -39,18 +41,27 @@ std::unique_ptr<LaserController> open_serial(const Uri& uri, const LaserContext&
   }
   SerialLaserConfig config;
   config.line.path = uri.target;
-  config.line.baud = static_cast<unsigned>(option_integer(uri, "baud", protocol == "cube" ? 19200 : 9600, 50, 4000000));
+  config.line.baud =
+      static_cast<unsigned>(option_integer(uri, "baud", protocol == "cube" ? 19200 : 9600, 50, 4000000));
   config.line.stop_bits = static_cast<unsigned>(option_integer(uri, "stop_bits", 1, 1, 2));
   const std::string parity = option_text(uri, "parity", "none");
-  if (parity == "none") config.line.parity = Parity::None;
-  else if (parity == "odd") config.line.parity = Parity::Odd;
-  else if (parity == "even") config.line.parity = Parity::Even;
-  else throw ConfigError("laser.parity", "'" + parity + "': use none, odd or even");
+  if (parity == "none")
+    config.line.parity = Parity::None;
+  else if (parity == "odd")
+    config.line.parity = Parity::Odd;
+  else if (parity == "even")
+    config.line.parity = Parity::Even;
+  else
+    throw ConfigError("laser.parity", "'" + parity + "': use none, odd or even");
   const std::string flow = option_text(uri, "flow", "none");
-  if (flow == "none") config.line.flow = FlowControl::None;
-  else if (flow == "software") config.line.flow = FlowControl::Software;
-  else if (flow == "hardware") config.line.flow = FlowControl::Hardware;
-  else throw ConfigError("laser.flow", "'" + flow + "': use none, software or hardware");
+  if (flow == "none")
+    config.line.flow = FlowControl::None;
+  else if (flow == "software")
+    config.line.flow = FlowControl::Software;
+  else if (flow == "hardware")
+    config.line.flow = FlowControl::Hardware;
+  else
+    throw ConfigError("laser.flow", "'" + flow + "': use none, software or hardware");
   config.timeout = std::chrono::milliseconds(option_integer(uri, "timeout_ms", 1000, 1, 60000));
   std::unique_ptr<LaserController> laser;
   if (protocol == "cube") {

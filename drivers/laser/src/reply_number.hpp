@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Numbers in the ASCII replies of laser controllers.
 #include <cstdint>

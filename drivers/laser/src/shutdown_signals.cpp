@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/laser/shutdown_signals.hpp"
 
 #include <fcntl.h>

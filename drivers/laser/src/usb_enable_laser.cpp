@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/laser/usb_enable_laser.hpp"
 
 #include <fmt/format.h>
@@ -6,14 +7,16 @@
 
 namespace omniprof {
 
-UsbEnableLaser::UsbEnableLaser(UsbEnableLaserConfig config) : config_(std::move(config)), board_(config_.board) {
+UsbEnableLaser::UsbEnableLaser(UsbEnableLaserConfig config)
+    : config_(std::move(config)), board_(config_.board) {
   if (config_.enable_line < 0 || config_.enable_line >= board_.info().outputs) {
-    throw ConfigError("line", fmt::format("{}: output {} does not exist (the board has {})", board_.describe(),
-                                          config_.enable_line, board_.info().outputs));
+    throw ConfigError("line", fmt::format("{}: output {} does not exist (the board has {})",
+                                          board_.describe(), config_.enable_line, board_.info().outputs));
   }
   if (config_.interlock_line >= board_.info().inputs) {
-    throw ConfigError("interlock", fmt::format("{}: input {} does not exist (the board has {})", board_.describe(),
-                                               config_.interlock_line, board_.info().inputs));
+    throw ConfigError("interlock",
+                      fmt::format("{}: input {} does not exist (the board has {})", board_.describe(),
+                                  config_.interlock_line, board_.info().inputs));
   }
   set_emission(false);
 }
@@ -25,7 +28,8 @@ std::string UsbEnableLaser::describe() const {
 LaserIdentity UsbEnableLaser::identity() {
   return {fmt::format("OmniProf USB IO board v{} ({} outputs, {} inputs)", board_.info().version,
                       board_.info().outputs, board_.info().inputs),
-          board_.serial(), {}};
+          board_.serial(),
+          {}};
 }
 
 LaserStatus UsbEnableLaser::status() {
@@ -43,7 +47,8 @@ LaserStatus UsbEnableLaser::status_locked() {
 
 void UsbEnableLaser::set_emission(bool on) {
   const std::lock_guard lock(mutex_);
-  if (on && status_locked().interlock_open) throw DeviceError(describe() + ": refusing to switch on, interlock open");
+  if (on && status_locked().interlock_open)
+    throw DeviceError(describe() + ": refusing to switch on, interlock open");
   const auto bit = static_cast<std::uint16_t>(1U << config_.enable_line);
   board_.set_outputs(bit, on ? bit : 0);
   if (status_locked().emission != on) {

@@ -1,11 +1,11 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/laser/usb_io_board.hpp"
 
+#include <fmt/format.h>
 #include <libusb.h>
 
 #include <array>
 #include <charconv>
-
-#include <fmt/format.h>
 
 #include "omniprof/core/errors.hpp"
 
@@ -24,9 +24,13 @@ struct UsbIoBoard::Handle {
 
 namespace {
 
-std::string ids_text(const UsbIoBoardConfig& c) { return fmt::format("{:04x}:{:04x}", c.vendor_id, c.product_id); }
+std::string ids_text(const UsbIoBoardConfig& c) {
+  return fmt::format("{:04x}:{:04x}", c.vendor_id, c.product_id);
+}
 
-std::string usb_error(int code) { return std::string(libusb_error_name(code)) + " (" + libusb_strerror(code) + ")"; }
+std::string usb_error(int code) {
+  return std::string(libusb_error_name(code)) + " (" + libusb_strerror(code) + ")";
+}
 
 std::string permission_hint(const UsbIoBoardConfig& c) {
   return fmt::format(
@@ -48,11 +52,13 @@ std::pair<std::uint16_t, std::uint16_t> parse_usb_ids(const std::string& text, c
     }
     return static_cast<std::uint16_t>(value);
   };
-  if (colon == std::string::npos) throw ConfigError(key, "'" + text + "' is not VID:PID in hexadecimal (e.g. 1209:4f50)");
+  if (colon == std::string::npos)
+    throw ConfigError(key, "'" + text + "' is not VID:PID in hexadecimal (e.g. 1209:4f50)");
   return {hex(std::string_view(text).substr(0, colon)), hex(std::string_view(text).substr(colon + 1))};
 }
 
-UsbIoBoard::UsbIoBoard(UsbIoBoardConfig config) : config_(std::move(config)), handle_(std::make_unique<Handle>()) {
+UsbIoBoard::UsbIoBoard(UsbIoBoardConfig config)
+    : config_(std::move(config)), handle_(std::make_unique<Handle>()) {
   if (const int rc = libusb_init(&handle_->context); rc != 0) {
     handle_->context = nullptr;
     throw DeviceError("USB: cannot initialise libusb: " + usb_error(rc));
@@ -74,8 +80,10 @@ UsbIoBoard::UsbIoBoard(UsbIoBoardConfig config) : config_(std::move(config)), ha
     }
     std::array<unsigned char, 128> serial{};
     int n = 0;
-    if (d.iSerialNumber != 0) n = libusb_get_string_descriptor_ascii(h, d.iSerialNumber, serial.data(), serial.size());
-    const std::string found = n > 0 ? std::string(reinterpret_cast<const char*>(serial.data()), static_cast<std::size_t>(n)) : "";
+    if (d.iSerialNumber != 0)
+      n = libusb_get_string_descriptor_ascii(h, d.iSerialNumber, serial.data(), serial.size());
+    const std::string found =
+        n > 0 ? std::string(reinterpret_cast<const char*>(serial.data()), static_cast<std::size_t>(n)) : "";
     if (!config_.serial.empty() && found != config_.serial) {
       libusb_close(h);
       continue;
@@ -86,16 +94,20 @@ UsbIoBoard::UsbIoBoard(UsbIoBoardConfig config) : config_(std::move(config)), ha
   libusb_free_device_list(list, 1);
   if (handle_->device == nullptr) {
     if (open_error == LIBUSB_ERROR_ACCESS) throw DeviceError(permission_hint(config_));
-    if (open_error != 0) throw DeviceError(fmt::format("USB device {}: cannot open: {}", ids_text(config_), usb_error(open_error)));
-    throw DeviceError(fmt::format("USB device {}{} not found ({} USB devices present, {} with these ids){}", ids_text(config_),
+    if (open_error != 0)
+      throw DeviceError(
+          fmt::format("USB device {}: cannot open: {}", ids_text(config_), usb_error(open_error)));
+    throw DeviceError(fmt::format("USB device {}{} not found ({} USB devices present, {} with these ids){}",
+                                  ids_text(config_),
                                   config_.serial.empty() ? "" : " serial " + config_.serial, count, matching,
                                   count == 0 ? "; is /dev/bus/usb visible to this process?" : ""));
   }
   libusb_set_auto_detach_kernel_driver(handle_->device, 1);
   if (const int rc = libusb_claim_interface(handle_->device, config_.interface_number); rc != 0) {
     if (rc == LIBUSB_ERROR_BUSY) {
-      throw DeviceError(fmt::format("USB device {}: interface {} is busy (claimed by another program or driver)",
-                                    ids_text(config_), config_.interface_number));
+      throw DeviceError(
+          fmt::format("USB device {}: interface {} is busy (claimed by another program or driver)",
+                      ids_text(config_), config_.interface_number));
     }
     if (rc == LIBUSB_ERROR_ACCESS) throw DeviceError(permission_hint(config_));
     throw DeviceError(fmt::format("USB device {}: cannot claim interface {}: {}", ids_text(config_),
@@ -114,15 +126,15 @@ std::string UsbIoBoard::describe() const {
 }
 
 void UsbIoBoard::transfer_out(const usb_io::ControlRequest& r) {
-  const int rc = libusb_control_transfer(handle_->device, r.request_type, r.request, r.value, r.index, nullptr, 0,
-                                         static_cast<unsigned>(config_.timeout.count()));
+  const int rc = libusb_control_transfer(handle_->device, r.request_type, r.request, r.value, r.index,
+                                         nullptr, 0, static_cast<unsigned>(config_.timeout.count()));
   if (rc == LIBUSB_ERROR_NO_DEVICE) throw DeviceLostError(describe() + ": board disconnected");
   if (rc < 0) throw DeviceError(describe() + ": control transfer failed: " + usb_error(rc));
 }
 
 std::size_t UsbIoBoard::transfer_in(const usb_io::ControlRequest& r, std::uint8_t* data) {
-  const int rc = libusb_control_transfer(handle_->device, r.request_type, r.request, r.value, r.index, data, r.length,
-                                         static_cast<unsigned>(config_.timeout.count()));
+  const int rc = libusb_control_transfer(handle_->device, r.request_type, r.request, r.value, r.index, data,
+                                         r.length, static_cast<unsigned>(config_.timeout.count()));
   if (rc == LIBUSB_ERROR_NO_DEVICE) throw DeviceLostError(describe() + ": board disconnected");
   if (rc < 0) throw DeviceError(describe() + ": control transfer failed: " + usb_error(rc));
   return static_cast<std::size_t>(rc);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/laser/usb_io_protocol.hpp"
 
 #include <algorithm>
@@ -25,8 +26,8 @@ BoardInfo decode_info(std::span<const std::uint8_t> data) {
   }
   const BoardInfo info{data[4], data[5], data[6], data[7]};
   if (info.version != kProtocolVersion) {
-    throw DeviceError("USB IO board: protocol version " + std::to_string(info.version) + ", this program speaks " +
-                      std::to_string(kProtocolVersion));
+    throw DeviceError("USB IO board: protocol version " + std::to_string(info.version) +
+                      ", this program speaks " + std::to_string(kProtocolVersion));
   }
   if (info.outputs > kMaxLines || info.inputs > kMaxLines) {
     throw DeviceError("USB IO board: claims more than 16 lines");
@@ -39,7 +40,8 @@ IoState decode_state(std::span<const std::uint8_t> data) {
     throw DeviceError("USB IO board: state reply of " + std::to_string(data.size()) + " bytes, expected " +
                       std::to_string(kStateLength));
   }
-  return {static_cast<std::uint16_t>(data[0] | (data[1] << 8)), static_cast<std::uint16_t>(data[2] | (data[3] << 8))};
+  return {static_cast<std::uint16_t>(data[0] | (data[1] << 8)),
+          static_cast<std::uint16_t>(data[2] | (data[3] << 8))};
 }
 
 std::array<std::uint8_t, kInfoLength> encode_info(const BoardInfo& info) {

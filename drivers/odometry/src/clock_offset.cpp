@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/odometry/clock_offset.hpp"
 
 #include <algorithm>

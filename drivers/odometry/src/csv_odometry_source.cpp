@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/odometry/csv_odometry_source.hpp"
 
 #include <algorithm>

@@ -28,7 +28,8 @@ FramePose OdometryPoseFeed::pose_for(const FrameInfo& frame) {
   // arrived or will not be within T_s of it anyway.
   const std::int64_t until = frame.host_timestamp_ns + source_->config().buffer.sync_threshold_ns +
                              std::chrono::nanoseconds(latency_).count();
-  const auto wait = std::chrono::milliseconds(std::max<std::int64_t>(0, (until - monotonic_now_ns()) / 1'000'000));
+  const auto wait =
+      std::chrono::milliseconds(std::max<std::int64_t>(0, (until - monotonic_now_ns()) / 1'000'000));
   FramePose out{source_->match_host_time(frame.host_timestamp_ns, wait), std::nullopt};
   if (out.match.status == MatchStatus::Matched)
     out.encoder_ticks = source_->encoder_ticks_at(out.match.pose.translation());

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/odometry/odometry_source.hpp"
 
 #include <limits>
@@ -14,7 +15,8 @@ OdometryHealth OdometrySource::health() const {
   h.connected = connected_;
   h.decoder = decoder_;
   h.reconnects = reconnects_;
-  h.clock_offset_ns = config_.clock_mode == ClockMode::Host ? std::optional<std::int64_t>(0) : clock_.offset_ns();
+  h.clock_offset_ns =
+      config_.clock_mode == ClockMode::Host ? std::optional<std::int64_t>(0) : clock_.offset_ns();
   h.time_outliers = clock_.outliers() + host_outliers_;
   h.clock_restarts = clock_.restarts();
   h.last_receive_ns = last_receive_ns_;
@@ -34,8 +36,8 @@ PoseMatch OdometrySource::match_host_time(std::int64_t host_ns, std::chrono::mil
     const std::optional<std::int64_t> offset =
         config_.clock_mode == ClockMode::Host ? std::optional<std::int64_t>(0) : clock_.offset_ns();
     // Without a clock offset no sample can be placed on the frame's time line.
-    const PoseMatch m =
-        offset ? buffer_.peek(host_ns - *offset) : PoseMatch{MatchStatus::NotYet, Eigen::Isometry3d::Identity(), -1, -1};
+    const PoseMatch m = offset ? buffer_.peek(host_ns - *offset)
+                               : PoseMatch{MatchStatus::NotYet, Eigen::Isometry3d::Identity(), -1, -1};
     if (m.status != MatchStatus::NotYet || std::chrono::steady_clock::now() >= deadline) {
       buffer_.count(m.status);
       return m;

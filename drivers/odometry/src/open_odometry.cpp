@@ -1,13 +1,14 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/odometry/open_odometry.hpp"
 
 #include <charconv>
 
 #include "omniprof/core/errors.hpp"
+#include "omniprof/core/uri.hpp"
 #include "omniprof/odometry/csv_odometry_source.hpp"
 #include "omniprof/odometry/serial_encoder_source.hpp"
 #include "omniprof/odometry/tcp_pose_client.hpp"
 #include "omniprof/odometry/udp_pose_listener.hpp"
-#include "omniprof/core/uri.hpp"
 
 namespace omniprof {
 namespace {
@@ -48,22 +49,29 @@ std::unique_ptr<OdometrySource> open_odometry(const std::string& text, OdometryC
   if (uri.scheme == "serial") known.insert(known.end(), {"baud", "mm_per_tick", "axis"});
   expect_options(uri, known, "odometry");
   if (const auto it = uri.options.find("format"); it != uri.options.end()) {
-    if (it->second == "line") config.format = PoseWireFormat::Line;
-    else if (it->second == "binary") config.format = PoseWireFormat::Binary;
-    else throw ConfigError("odometry.format", "'" + it->second + "': use line or binary");
+    if (it->second == "line")
+      config.format = PoseWireFormat::Line;
+    else if (it->second == "binary")
+      config.format = PoseWireFormat::Binary;
+    else
+      throw ConfigError("odometry.format", "'" + it->second + "': use line or binary");
   }
   if (const auto it = uri.options.find("clock"); it != uri.options.end()) {
-    if (it->second == "estimate") config.clock_mode = ClockMode::Estimate;
-    else if (it->second == "host") config.clock_mode = ClockMode::Host;
-    else throw ConfigError("odometry.clock", "'" + it->second + "': use estimate or host");
+    if (it->second == "estimate")
+      config.clock_mode = ClockMode::Estimate;
+    else if (it->second == "host")
+      config.clock_mode = ClockMode::Host;
+    else
+      throw ConfigError("odometry.clock", "'" + it->second + "': use estimate or host");
   }
   const double ms = 1e6;
-  config.buffer.sync_threshold_ns =
-      static_cast<std::int64_t>(option_number(uri, "sync_ms", static_cast<double>(config.buffer.sync_threshold_ns) / ms) * ms);
-  config.buffer.max_gap_ns =
-      static_cast<std::int64_t>(option_number(uri, "max_gap_ms", static_cast<double>(config.buffer.max_gap_ns) / ms) * ms);
+  config.buffer.sync_threshold_ns = static_cast<std::int64_t>(
+      option_number(uri, "sync_ms", static_cast<double>(config.buffer.sync_threshold_ns) / ms) * ms);
+  config.buffer.max_gap_ns = static_cast<std::int64_t>(
+      option_number(uri, "max_gap_ms", static_cast<double>(config.buffer.max_gap_ns) / ms) * ms);
   const double capacity = option_number(uri, "capacity", static_cast<double>(config.buffer.capacity));
-  if (capacity < 2 || capacity > 1e7) throw ConfigError("odometry.capacity", "must be between 2 and 10000000");
+  if (capacity < 2 || capacity > 1e7)
+    throw ConfigError("odometry.capacity", "must be between 2 and 10000000");
   config.buffer.capacity = static_cast<std::size_t>(capacity);
 
   if (uri.scheme == "tcp") {
@@ -86,17 +94,22 @@ std::unique_ptr<OdometrySource> open_odometry(const std::string& text, OdometryC
     const std::string axis = uri.options.contains("axis") ? uri.options.at("axis") : "x";
     const double sign = axis.starts_with('-') ? -1.0 : 1.0;
     const std::string name = sign < 0 ? axis.substr(1) : axis;
-    if (name == "x") encoder.axis = sign * Eigen::Vector3d::UnitX();
-    else if (name == "y") encoder.axis = sign * Eigen::Vector3d::UnitY();
-    else if (name == "z") encoder.axis = sign * Eigen::Vector3d::UnitZ();
-    else throw ConfigError("odometry.axis", "'" + axis + "': use x, y, z, -x, -y or -z");
+    if (name == "x")
+      encoder.axis = sign * Eigen::Vector3d::UnitX();
+    else if (name == "y")
+      encoder.axis = sign * Eigen::Vector3d::UnitY();
+    else if (name == "z")
+      encoder.axis = sign * Eigen::Vector3d::UnitZ();
+    else
+      throw ConfigError("odometry.axis", "'" + axis + "': use x, y, z, -x, -y or -z");
     return std::make_unique<SerialEncoderSource>(encoder, config);
   }
   if (uri.scheme == "csv") {
     if (uri.target.empty()) throw ConfigError("odometry", "csv: needs a file");
     return std::make_unique<CsvOdometrySource>(uri.target, config);
   }
-  throw ConfigError("odometry", "unknown odometry scheme '" + uri.scheme + ":' (known: tcp:, udp:, serial:, csv:)");
+  throw ConfigError("odometry",
+                    "unknown odometry scheme '" + uri.scheme + ":' (known: tcp:, udp:, serial:, csv:)");
 }
 
 }  // namespace omniprof

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/odometry/pose_buffer.hpp"
 
 #include <cmath>
@@ -53,8 +54,10 @@ PoseMatch PoseBuffer::match(std::int64_t t) {
 
 void PoseBuffer::count(MatchStatus status) {
   const std::lock_guard lock(mutex_);
-  if (status == MatchStatus::Matched) ++counters_.matched;
-  else ++counters_.unmatched;
+  if (status == MatchStatus::Matched)
+    ++counters_.matched;
+  else
+    ++counters_.unmatched;
 }
 
 PoseMatch PoseBuffer::peek(std::int64_t t) const {
@@ -77,8 +80,10 @@ PoseMatch PoseBuffer::peek(std::int64_t t) const {
     std::size_t hi = size_ - 1;
     while (lo < hi) {
       const std::size_t mid = (lo + hi) / 2;
-      if (at(mid).timestamp_ns > t) hi = mid;
-      else lo = mid + 1;
+      if (at(mid).timestamp_ns > t)
+        hi = mid;
+      else
+        lo = mid + 1;
     }
     const PoseSample& a = at(lo - 1);
     const PoseSample& b = at(lo);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/odometry/pose_stream_decoder.hpp"
 
 #include <algorithm>
@@ -18,12 +19,19 @@ void PoseStreamDecoder::reset() {
 
 void PoseStreamDecoder::count(PoseParse status) {
   switch (status) {
-    case PoseParse::Ok: ++counters_.samples; break;
-    case PoseParse::Ignored: break;
-    case PoseParse::BadChecksum: ++counters_.bad_checksum; break;
+    case PoseParse::Ok:
+      ++counters_.samples;
+      break;
+    case PoseParse::Ignored:
+      break;
+    case PoseParse::BadChecksum:
+      ++counters_.bad_checksum;
+      break;
     case PoseParse::Malformed:
     case PoseParse::NotFinite:
-    case PoseParse::BadQuaternion: ++counters_.malformed; break;
+    case PoseParse::BadQuaternion:
+      ++counters_.malformed;
+      break;
   }
 }
 
@@ -70,7 +78,9 @@ void PoseStreamDecoder::feed_binary(const Sink& sink) {
     while (start < packet_.size() && packet_[start] != kMagic[0]) ++start;
     while (start < packet_.size()) {
       const std::size_t n = std::min(kMagic.size(), packet_.size() - start);
-      if (std::equal(kMagic.begin(), kMagic.begin() + static_cast<std::ptrdiff_t>(n), packet_.begin() + static_cast<std::ptrdiff_t>(start))) break;
+      if (std::equal(kMagic.begin(), kMagic.begin() + static_cast<std::ptrdiff_t>(n),
+                     packet_.begin() + static_cast<std::ptrdiff_t>(start)))
+        break;
       ++start;
     }
     if (start > 0) {

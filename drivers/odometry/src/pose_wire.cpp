@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/odometry/pose_wire.hpp"
 
 #include <fmt/format.h>
@@ -55,19 +56,26 @@ T get_le(const std::uint8_t* in) {
 
 const char* to_string(PoseParse status) {
   switch (status) {
-    case PoseParse::Ok: return "ok";
-    case PoseParse::Ignored: return "ignored";
-    case PoseParse::Malformed: return "malformed";
-    case PoseParse::NotFinite: return "not finite";
-    case PoseParse::BadQuaternion: return "not a unit quaternion";
-    case PoseParse::BadChecksum: return "bad checksum";
+    case PoseParse::Ok:
+      return "ok";
+    case PoseParse::Ignored:
+      return "ignored";
+    case PoseParse::Malformed:
+      return "malformed";
+    case PoseParse::NotFinite:
+      return "not finite";
+    case PoseParse::BadQuaternion:
+      return "not a unit quaternion";
+    case PoseParse::BadChecksum:
+      return "bad checksum";
   }
   return "?";
 }
 
 PoseParseResult parse_pose_line(std::string_view line) {
   line = trim(line);
-  if (line.empty() || line.front() == '#' || line.starts_with("timestamp_ns")) return {PoseParse::Ignored, {}};
+  if (line.empty() || line.front() == '#' || line.starts_with("timestamp_ns"))
+    return {PoseParse::Ignored, {}};
   std::array<std::string_view, 8> fields;
   std::size_t n = 0;
   while (true) {
@@ -89,7 +97,8 @@ PoseParseResult parse_pose_line(std::string_view line) {
     const auto f = fields[i + 1];
     // from_chars reads "nan" and "inf" as numbers; validated() then reports them.
     const auto [end, ec] = std::from_chars(f.data(), f.data() + f.size(), v[i]);
-    if (f.empty() || end != f.data() + f.size() || (ec != std::errc() && ec != std::errc::result_out_of_range)) {
+    if (f.empty() || end != f.data() + f.size() ||
+        (ec != std::errc() && ec != std::errc::result_out_of_range)) {
       return {PoseParse::Malformed, {}};
     }
     if (ec == std::errc::result_out_of_range) return {PoseParse::NotFinite, {}};
@@ -100,7 +109,8 @@ PoseParseResult parse_pose_line(std::string_view line) {
 std::string format_pose_line(const PoseSample& s) {
   const auto& p = s.position;
   const auto& q = s.rotation;
-  return fmt::format("{},{},{},{},{},{},{},{}\n", s.timestamp_ns, p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z());
+  return fmt::format("{},{},{},{},{},{},{},{}\n", s.timestamp_ns, p.x(), p.y(), p.z(), q.w(), q.x(), q.y(),
+                     q.z());
 }
 
 std::array<std::uint8_t, pose_packet::kSize> encode_pose_packet(const PoseSample& s) {
@@ -125,7 +135,8 @@ PoseParseResult decode_pose_packet(std::span<const std::uint8_t> packet) {
       packet[4] != kVersion || packet[5] != 0 || get_le<std::uint16_t>(packet.data() + 6) != kPayloadSize) {
     return {PoseParse::Malformed, {}};
   }
-  if (get_le<std::uint32_t>(packet.data() + kHeaderSize + kPayloadSize) != crc32(packet.first(kHeaderSize + kPayloadSize))) {
+  if (get_le<std::uint32_t>(packet.data() + kHeaderSize + kPayloadSize) !=
+      crc32(packet.first(kHeaderSize + kPayloadSize))) {
     return {PoseParse::BadChecksum, {}};
   }
   std::array<double, 7> v{};

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/odometry/serial_encoder_source.hpp"
 
 #include <charconv>
@@ -63,13 +64,14 @@ PoseSample SerialEncoderSource::pose_for(std::int64_t ticks, std::int64_t timest
 }
 
 double SerialEncoderSource::ticks_at(const Eigen::Vector3d& position) const {
-  return encoder_.axis.dot(position - encoder_.origin) / encoder_.axis.squaredNorm() / (encoder_.mm_per_tick * 1e-3);
+  return encoder_.axis.dot(position - encoder_.origin) / encoder_.axis.squaredNorm() /
+         (encoder_.mm_per_tick * 1e-3);
 }
 
 void SerialEncoderSource::run() {
   std::chrono::milliseconds backoff = config().backoff_min;
   const auto poll = std::chrono::milliseconds(100);  // how often stop_ is looked at
-  DecoderCounters counters;  // cumulative across reconnections
+  DecoderCounters counters;                          // cumulative across reconnections
   while (!stop_.load()) {
     try {
       SerialLine line(encoder_.line);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/odometry/tcp_pose_client.hpp"
 
 #include <array>
@@ -31,17 +32,19 @@ struct TcpPoseClient::Impl {
   }
 
   void connect() {
-    resolver.async_resolve(owner.host_, std::to_string(owner.port_),
-                           [this](const boost::system::error_code& ec, const tcp::resolver::results_type& results) {
-                             if (ec) return retry("cannot resolve " + owner.host_ + ": " + ec.message());
-                             asio::async_connect(socket, results, [this](const boost::system::error_code& ec2, const tcp::endpoint&) {
-                               if (ec2) return retry("cannot connect: " + ec2.message());
-                               backoff = owner.config().backoff_min;
-                               decoder.reset();  // a new stream starts at a line boundary
-                               owner.set_connected(true);
-                               read();
-                             });
-                           });
+    resolver.async_resolve(
+        owner.host_, std::to_string(owner.port_),
+        [this](const boost::system::error_code& ec, const tcp::resolver::results_type& results) {
+          if (ec) return retry("cannot resolve " + owner.host_ + ": " + ec.message());
+          asio::async_connect(socket, results,
+                              [this](const boost::system::error_code& ec2, const tcp::endpoint&) {
+                                if (ec2) return retry("cannot connect: " + ec2.message());
+                                backoff = owner.config().backoff_min;
+                                decoder.reset();  // a new stream starts at a line boundary
+                                owner.set_connected(true);
+                                read();
+                              });
+        });
   }
 
   void read() {

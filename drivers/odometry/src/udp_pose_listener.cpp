@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/odometry/udp_pose_listener.hpp"
 
 #include <boost/asio/io_context.hpp>
@@ -28,18 +29,19 @@ struct UdpPoseListener::Impl {
   }
 
   void receive() {
-    socket.async_receive_from(asio::buffer(datagram), sender, [this](const boost::system::error_code& ec, std::size_t n) {
-      if (ec == asio::error::operation_aborted) return;
-      if (!ec) {
-        if (n > owner.config().max_datagram) {
-          decoder.drop_oversized();
-        } else {
-          decoder.feed_datagram(std::span<const char>(datagram.data(), n), sink);
-        }
-        owner.set_decoder_counters(decoder.counters());
-      }
-      receive();
-    });
+    socket.async_receive_from(asio::buffer(datagram), sender,
+                              [this](const boost::system::error_code& ec, std::size_t n) {
+                                if (ec == asio::error::operation_aborted) return;
+                                if (!ec) {
+                                  if (n > owner.config().max_datagram) {
+                                    decoder.drop_oversized();
+                                  } else {
+                                    decoder.feed_datagram(std::span<const char>(datagram.data(), n), sink);
+                                  }
+                                  owner.set_decoder_counters(decoder.counters());
+                                }
+                                receive();
+                              });
   }
 };
 
@@ -52,7 +54,9 @@ UdpPoseListener::UdpPoseListener(std::string bind_address, std::uint16_t port, O
   const udp::endpoint endpoint(address, port);
   impl_->socket.open(endpoint.protocol(), ec);
   if (!ec) impl_->socket.bind(endpoint, ec);
-  if (ec) throw DeviceError("odometry: cannot listen on udp://" + address_ + ":" + std::to_string(port) + ": " + ec.message());
+  if (ec)
+    throw DeviceError("odometry: cannot listen on udp://" + address_ + ":" + std::to_string(port) + ": " +
+                      ec.message());
   port_ = impl_->socket.local_endpoint().port();
   set_connected(true);
   impl_->receive();
@@ -64,6 +68,8 @@ UdpPoseListener::~UdpPoseListener() {
   impl_->thread.join();
 }
 
-std::string UdpPoseListener::describe() const { return "udp://" + address_ + ":" + std::to_string(local_port()); }
+std::string UdpPoseListener::describe() const {
+  return "udp://" + address_ + ":" + std::to_string(local_port());
+}
 
 }  // namespace omniprof

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/serial/serial_line.hpp"
 
 #include <sys/ioctl.h>
@@ -48,14 +49,16 @@ std::string describe_errno(const std::string& path, int err) {
 
 }  // namespace
 
-SerialLine::SerialLine(SerialLineConfig config) : config_(std::move(config)), impl_(std::make_unique<Impl>()) {
+SerialLine::SerialLine(SerialLineConfig config)
+    : config_(std::move(config)), impl_(std::make_unique<Impl>()) {
   if (config_.data_bits < 5 || config_.data_bits > 8) throw ConfigError("data_bits", "must be 5 to 8");
   if (config_.stop_bits != 1 && config_.stop_bits != 2) throw ConfigError("stop_bits", "must be 1 or 2");
   if (config_.baud == 0) throw ConfigError("baud", "must be positive");
   boost::system::error_code ec;
   impl_->port.open(config_.path, ec);
   if (ec) throw DeviceError("serial port " + describe_errno(config_.path, ec.value()));
-  if (!::isatty(impl_->port.native_handle())) throw DeviceError("serial port " + config_.path + ": not a terminal device");
+  if (!::isatty(impl_->port.native_handle()))
+    throw DeviceError("serial port " + config_.path + ": not a terminal device");
   // Exclusive mode: a second program opening the port gets EBUSY instead of
   // silently stealing replies.
   ::ioctl(impl_->port.native_handle(), TIOCEXCL);
@@ -69,7 +72,8 @@ SerialLine::SerialLine(SerialLineConfig config) : config_(std::move(config)), im
   impl_->port.set_option(P::baud_rate(config_.baud), ec);
   if (!ec) impl_->port.set_option(P::character_size(config_.data_bits), ec);
   if (!ec) impl_->port.set_option(P::parity(parity), ec);
-  if (!ec) impl_->port.set_option(P::stop_bits(config_.stop_bits == 1 ? P::stop_bits::one : P::stop_bits::two), ec);
+  if (!ec)
+    impl_->port.set_option(P::stop_bits(config_.stop_bits == 1 ? P::stop_bits::one : P::stop_bits::two), ec);
   if (!ec) impl_->port.set_option(P::flow_control(flow), ec);
   if (ec) throw DeviceError("serial port " + config_.path + ": cannot set line parameters: " + ec.message());
 }
@@ -89,7 +93,8 @@ void SerialLine::write(std::string_view bytes, std::chrono::milliseconds timeout
   });
   if (written == bytes.size()) return;
   if (result == asio::error::operation_aborted) {
-    throw DeviceError("serial port " + config_.path + ": write timed out after " + std::to_string(timeout.count()) + " ms");
+    throw DeviceError("serial port " + config_.path + ": write timed out after " +
+                      std::to_string(timeout.count()) + " ms");
   }
   throw DeviceLostError("serial port " + config_.path + ": write failed: " + result.message());
 }
@@ -127,11 +132,12 @@ LineResult SerialLine::read_line(std::chrono::milliseconds timeout) {
     boost::system::error_code result;
     std::size_t received = 0;
     impl_->run(deadline, [&](auto done) {
-      impl_->port.async_read_some(asio::buffer(chunk), [&, done](const boost::system::error_code& ec, std::size_t n) {
-        result = ec;
-        received = n;
-        done();
-      });
+      impl_->port.async_read_some(asio::buffer(chunk),
+                                  [&, done](const boost::system::error_code& ec, std::size_t n) {
+                                    result = ec;
+                                    received = n;
+                                    done();
+                                  });
     });
     pending.append(chunk.data(), received);
     if (result && result != asio::error::operation_aborted) {

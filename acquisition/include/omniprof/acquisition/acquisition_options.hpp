@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The capture config file: a sensor file (docs/formats.md, JSON or YAML) with an extra
 // "acquisition" object whose entries are source options (docs/capture.md), so one file

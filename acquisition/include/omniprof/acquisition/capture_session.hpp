@@ -1,6 +1,8 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Live acquisition: frames from any FrameSource recorded into a dataset, extracted and
 // reconstructed as they arrive, until a frame count, a duration or a stop request.
+#include <Eigen/Geometry>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -10,8 +12,6 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
-
 #include "omniprof/core/frame_source.hpp"
 #include "omniprof/core/image_format.hpp"
 #include "omniprof/core/pose.hpp"
@@ -20,29 +20,30 @@
 namespace omniprof {
 
 struct CaptureStats {
-  std::uint64_t frames = 0;       ///< recorded in the dataset
-  std::uint64_t incomplete = 0;   ///< of those, with missing data
-  std::uint64_t profiles = 0;     ///< frames extracted
-  std::uint64_t points = 0;       ///< points reconstructed
-  std::uint64_t unposed = 0;      ///< extracted frames left out of the cloud: no odometry at their time
-  std::size_t queue_high_water = 0;  ///< most frames ever waiting for extraction while holding a source buffer
-  std::uint64_t spilled = 0;      ///< frames extraction read back from frames.raw, having fallen behind
+  std::uint64_t frames = 0;      ///< recorded in the dataset
+  std::uint64_t incomplete = 0;  ///< of those, with missing data
+  std::uint64_t profiles = 0;    ///< frames extracted
+  std::uint64_t points = 0;      ///< points reconstructed
+  std::uint64_t unposed = 0;     ///< extracted frames left out of the cloud: no odometry at their time
+  std::size_t queue_high_water =
+      0;                      ///< most frames ever waiting for extraction while holding a source buffer
+  std::uint64_t spilled = 0;  ///< frames extraction read back from frames.raw, having fallen behind
   std::size_t behind_high_water = 0;  ///< most recorded frames ever waiting for extraction, both kinds
-  std::uint64_t bytes = 0;        ///< pixel bytes recorded
-  double elapsed_s = 0;           ///< from the first frame
-  SourceCounters source;          ///< the source's own counters
-  std::vector<SourceGap> gaps;  ///< indices are of frames recorded
-  bool stopped = false;           ///< ended by a stop request
-  std::string error;              ///< why recording stopped early (disk full...), empty otherwise
+  std::uint64_t bytes = 0;            ///< pixel bytes recorded
+  double elapsed_s = 0;               ///< from the first frame
+  SourceCounters source;              ///< the source's own counters
+  std::vector<SourceGap> gaps;        ///< indices are of frames recorded
+  bool stopped = false;               ///< ended by a stop request
+  std::string error;                  ///< why recording stopped early (disk full...), empty otherwise
 };
 
 struct CaptureOptions {
   std::filesystem::path output;           ///< dataset folder
   ImageFormat format = ImageFormat::Raw;  ///< raw container keeps up with the camera
   bool overwrite = false;
-  std::uint64_t max_frames = 0;           ///< 0: no limit
-  double max_duration_s = 0;              ///< 0: no limit
-  bool extract = true;                    ///< live peak extraction
+  std::uint64_t max_frames = 0;                ///< 0: no limit
+  double max_duration_s = 0;                   ///< 0: no limit
+  bool extract = true;                         ///< live peak extraction
   std::optional<std::filesystem::path> cloud;  ///< point cloud to write (needs extraction)
   /// ROS 2 recording (.mcap): a PointCloud2 a profile and the transforms, as `cloud` writes
   /// an .mcap (docs/formats.md); besides `cloud`, with extraction.
@@ -73,7 +74,8 @@ struct CaptureOptions {
   int processing_nice = 10;
   /// Called on the processing thread after each extraction with T_world_base at the frame's
   /// time (nullopt: none) - the live view. Keep it quick: it delays processing, never recording.
-  std::function<void(const FrameView&, const Profile&, const std::optional<Eigen::Isometry3d>&)> profile_ready;
+  std::function<void(const FrameView&, const Profile&, const std::optional<Eigen::Isometry3d>&)>
+      profile_ready;
   double progress_interval_s = 1.0;
   std::function<void(const CaptureStats&)> progress;  ///< called every progress_interval_s
 };

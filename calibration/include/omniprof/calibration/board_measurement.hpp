@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The paper's validation (Section 3.3, Table 6, Figure 12): the side of a square
 // board measured from each frame, summarised per direction and against distance.
@@ -26,16 +27,16 @@ struct BoardDirection {
 };
 
 struct BoardMeasurement {
-  double nominal = 0;                  ///< side, metres
+  double nominal = 0;  ///< side, metres
   std::vector<BoardSample> samples;
-  std::vector<BoardDirection> directions;  ///< by increasing direction
+  std::vector<BoardDirection> directions;    ///< by increasing direction
   double mean = 0, std = 0, mean_error = 0;  ///< over every sample
-  std::vector<FrameRejection> rejected;    ///< segments the model cannot triangulate
+  std::vector<FrameRejection> rejected;      ///< segments the model cannot triangulate
 };
 
 struct BoardMeasurementSettings {
-  double nominal = 0.310;           ///< the board's side, metres
-  double direction_tolerance = 3.0; ///< degrees: samples this close in direction form one group
+  double nominal = 0.310;            ///< the board's side, metres
+  double direction_tolerance = 3.0;  ///< degrees: samples this close in direction form one group
 };
 
 /// Measures every segment with `sensor` and summarises. Throws CalibrationError

@@ -24,8 +24,9 @@ struct CalibrationReport {
 
 /// Runs estimate_parameters() on `segments`, found in `frames` frames with the rejections
 /// `rejected`; throws CalibrationError as it does.
-CalibrationReport calibrate_parameters(const SensorConfig& start, std::span<const SegmentObservation> segments,
-                                       std::size_t frames, std::vector<FrameRejection> rejected,
+CalibrationReport calibrate_parameters(const SensorConfig& start,
+                                       std::span<const SegmentObservation> segments, std::size_t frames,
+                                       std::vector<FrameRejection> rejected,
                                        const ParamEstimationSettings& settings);
 
 /// The `omniprof calibrate params --json` object without "output", as JSON text.

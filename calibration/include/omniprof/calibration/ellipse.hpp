@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Fitting an ellipse (omniprof/core/ellipse.hpp) to boundary points: the mirror rim
 // (calibration) and the paper's segment-end method.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Mirror centre in the image (paper Section 3.2, Figure 8): threshold, contours,
 // the longest boundary, an ellipse fit; then mean and spread over several frames,
@@ -12,25 +13,32 @@
 namespace omniprof {
 
 struct MirrorFitSettings {
-  double threshold = 20;             ///< grey levels (image's own bit depth): the lit mirror is brighter
-  std::size_t min_boundary = 200;    ///< a longest boundary shorter than this (pixels) is not the rim
+  double threshold = 20;           ///< grey levels (image's own bit depth): the lit mirror is brighter
+  std::size_t min_boundary = 200;  ///< a longest boundary shorter than this (pixels) is not the rim
   /// The rim fills most of the frame: a fitted major axis shorter than this fraction of
   /// the frame's shorter side is something else (the lens reflection, a laser line).
   double min_axis_fraction = 0.3;
-  double max_rms_residual = 0.5;     ///< pixels: a rim that fits worse is not an ellipse (occluded, dirty)
-  int border_margin = 2;             ///< pixels: a rim this close to the image edge is cut off
-  bool subpixel = true;              ///< refine boundary points to the 50 % grey-level crossing
-  double edge_window = 3.0;          ///< pixels either side of the boundary sampled for the refinement
+  double max_rms_residual = 0.5;  ///< pixels: a rim that fits worse is not an ellipse (occluded, dirty)
+  int border_margin = 2;          ///< pixels: a rim this close to the image edge is cut off
+  bool subpixel = true;           ///< refine boundary points to the 50 % grey-level crossing
+  double edge_window = 3.0;       ///< pixels either side of the boundary sampled for the refinement
 };
 
-enum class MirrorFitStatus : std::uint8_t { Ok, NoMirror, BoundaryTooShort, TouchesBorder, PoorFit, TooSmall };
+enum class MirrorFitStatus : std::uint8_t {
+  Ok,
+  NoMirror,
+  BoundaryTooShort,
+  TouchesBorder,
+  PoorFit,
+  TooSmall
+};
 
 /// One frame's result; `reason` says why a frame was rejected and what to change.
 struct MirrorFrameFit {
   MirrorFitStatus status = MirrorFitStatus::NoMirror;
   std::string reason;
   Ellipse ellipse;
-  double rms_residual = 0;           ///< pixels
+  double rms_residual = 0;  ///< pixels
   std::size_t boundary_points = 0;
 };
 
@@ -49,7 +57,7 @@ struct MirrorCalibration {
   double eccentricity = 0;           ///< mean of the per-frame eccentricities
   Eigen::Vector2d center_std{0, 0};  ///< pixels
   double major_std = 0, minor_std = 0, angle_std_deg = 0, eccentricity_std = 0;
-  double rms_residual = 0;           ///< mean per-frame fit residual, pixels
+  double rms_residual = 0;  ///< mean per-frame fit residual, pixels
   std::size_t frames_used = 0;
   std::vector<FrameRejection> rejected;
 };
@@ -81,11 +89,11 @@ struct AlignmentTolerance {
 struct AlignmentAdvice {
   Eigen::Vector2d offset{0, 0};  ///< mirror centre minus image centre, pixels
   double eccentricity = 0;
-  double tilt_deg = 0;           ///< asin(eccentricity): tilt of the rim against the image plane
-  double tilt_axis_deg = 0;      ///< the tilt is a rotation about the major axis (this direction)
+  double tilt_deg = 0;       ///< asin(eccentricity): tilt of the rim against the image plane
+  double tilt_axis_deg = 0;  ///< the tilt is a rotation about the major axis (this direction)
   bool centred = false;
   bool square = false;
-  std::string text;              ///< one line for the operator
+  std::string text;  ///< one line for the operator
 };
 
 /// The image centre is ((width - 1) / 2, (height - 1) / 2) (pixel centres at integers).

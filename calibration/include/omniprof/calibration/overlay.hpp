@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // PNG overlays that show the operator what calibration found on a frame.
 #include <filesystem>

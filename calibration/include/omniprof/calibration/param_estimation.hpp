@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // F and b (optionally the mirror centre) by robust non-linear least squares over
 // segments of known length (paper Section 3.2): each residual is the distance
@@ -22,9 +23,9 @@ struct SegmentObservation {
 struct ParamEstimationSettings {
   bool estimate_center = false;  ///< also refine (cx, cy); needs segments in many directions
   double loss_scale = 3.0;       ///< Huber loss knee, in predicted standard deviations
-  double outlier_sigma = 5.0;    ///< after the robust fit, residuals beyond this many robust sigmas are dropped
-  std::size_t min_segments = 20; ///< fewer usable segments is an error
-  double min_range_ratio = 1.5;  ///< farthest / nearest segment range; less cannot separate F from b
+  double outlier_sigma = 5.0;  ///< after the robust fit, residuals beyond this many robust sigmas are dropped
+  std::size_t min_segments = 20;     ///< fewer usable segments is an error
+  double min_range_ratio = 1.5;      ///< farthest / nearest segment range; less cannot separate F from b
   double max_relative_sigma = 0.01;  ///< sigma(F)/F or sigma(b)/b above this is an error
   int max_iterations = 200;
 };
@@ -35,19 +36,19 @@ struct RangeError {
 };
 
 struct ParamEstimate {
-  SensorConfig sensor;           ///< the starting sensor with the estimates written in
-  double focal_length = 0, baseline = 0;  ///< metres
+  SensorConfig sensor;                                ///< the starting sensor with the estimates written in
+  double focal_length = 0, baseline = 0;              ///< metres
   double focal_length_sigma = 0, baseline_sigma = 0;  ///< metres, from the covariance
-  double correlation = 0;        ///< between F and b
+  double correlation = 0;                             ///< between F and b
   Eigen::Vector2d center{0, 0}, center_sigma{0, 0};   ///< pixels (sigma 0 when not estimated)
-  double residual = 0;           ///< RMS of (measured - true length) over the segments used, metres
-  double cost = 0;               ///< Ceres' final cost (robustified, normalised residuals)
+  double residual = 0;  ///< RMS of (measured - true length) over the segments used, metres
+  double cost = 0;      ///< Ceres' final cost (robustified, normalised residuals)
   int iterations = 0;
   std::size_t segments_used = 0;
   std::size_t frames_used = 0;
-  double range_min = 0, range_max = 0;  ///< of the segments used, metres
-  std::vector<FrameRejection> rejected; ///< segments dropped, with the reason
-  std::vector<RangeError> old_errors;   ///< at 1, 2 and 3 m: starting parameters against the estimate
+  double range_min = 0, range_max = 0;   ///< of the segments used, metres
+  std::vector<FrameRejection> rejected;  ///< segments dropped, with the reason
+  std::vector<RangeError> old_errors;    ///< at 1, 2 and 3 m: starting parameters against the estimate
 };
 
 /// Throws CalibrationError with what to capture instead when the segments cannot

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The two ends of each laser segment on a flat target of known width (the board,
 // the laths), located with subpixel precision (paper Section 3.2, Figures 9-11).
@@ -28,23 +29,23 @@ struct PixelRect {
 
 struct EdgeSettings {
   EdgeMethod method = EdgeMethod::PolarProfile;
-  double threshold = 20;         ///< grey levels above which a pixel is laser light
-  PixelRect roi;                 ///< crop away secondary reflections; default: whole image
-  int dilation = 2;              ///< pixels: joins a line broken by speckle before region growing
-  double min_length = 25;        ///< pixels along the line: shorter regions are not target segments
-  double max_width = 20;         ///< pixels across (area / length): wider regions are not a laser line
-  double step = 0.25;            ///< pixels along the line between profile samples
-  double half_width = 5;         ///< pixels either side of the line summed across it
-  double fan_margin_deg = 0.3;   ///< an end this close to the fan's limit may be cut by the fan
-  int border_margin = 4;         ///< pixels: an end this close to the ROI, image or r_min/r_max may be cut off
+  double threshold = 20;        ///< grey levels above which a pixel is laser light
+  PixelRect roi;                ///< crop away secondary reflections; default: whole image
+  int dilation = 2;             ///< pixels: joins a line broken by speckle before region growing
+  double min_length = 25;       ///< pixels along the line: shorter regions are not target segments
+  double max_width = 20;        ///< pixels across (area / length): wider regions are not a laser line
+  double step = 0.25;           ///< pixels along the line between profile samples
+  double half_width = 5;        ///< pixels either side of the line summed across it
+  double fan_margin_deg = 0.3;  ///< an end this close to the fan's limit may be cut by the fan
+  int border_margin = 4;        ///< pixels: an end this close to the ROI, image or r_min/r_max may be cut off
 };
 
 struct SegmentEnds {
   Eigen::Vector2d ends[2] = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};  ///< (u, v), pixels
-  double sigma[2] = {0, 0};      ///< 1-sigma position uncertainty of each end, pixels
-  double phi[2] = {0, 0};        ///< ray angle of each end, radians
-  double plateau = 0;            ///< intensity integrated across the line, mid-segment
-  double length_px = 0;          ///< along the line, pixels
+  double sigma[2] = {0, 0};  ///< 1-sigma position uncertainty of each end, pixels
+  double phi[2] = {0, 0};    ///< ray angle of each end, radians
+  double plateau = 0;        ///< intensity integrated across the line, mid-segment
+  double length_px = 0;      ///< along the line, pixels
 };
 
 struct TargetFrameResult {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Segment ends from every frame of a target dataset, ready for estimation or measurement.
 #include <vector>

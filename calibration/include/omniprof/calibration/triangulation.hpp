@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Triangulation templated on the scalar type, so that Ceres can differentiate it with
 // respect to the parameters being calibrated. It evaluates eq. 6 through the same
@@ -10,10 +11,10 @@ namespace omniprof {
 
 template <typename T>
 struct TriangulationParams {
-  T focal_length;                  ///< F, metres (curvature a = 1 / 4F)
-  T baseline;                      ///< b, metres
-  Eigen::Matrix<T, 2, 1> center;   ///< mirror centre (cx, cy), pixels
-  T pixel;                         ///< effective pixel p / M, metres on the mirror
+  T focal_length;                 ///< F, metres (curvature a = 1 / 4F)
+  T baseline;                     ///< b, metres
+  Eigen::Matrix<T, 2, 1> center;  ///< mirror centre (cx, cy), pixels
+  T pixel;                        ///< effective pixel p / M, metres on the mirror
 };
 
 /// The sensor-frame point (rho cos phi, rho sin phi, -b) seen at pixel `uv`. Returns

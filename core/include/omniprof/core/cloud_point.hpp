@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // One reconstructed point, as the cloud writers store it.
 #include <cstdint>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The data behind the paper's Figures 5 and 6a: the maximum range error at d_MAX
 // over a grid of trial (a, b), and the angular error against theta at the design.
@@ -13,9 +14,9 @@ struct SweepOptions {
   /// hold the design point with a margin when it lies outside.
   std::optional<double> curvature_min, curvature_max;  ///< 1/m
   std::optional<double> baseline_min, baseline_max;    ///< m
-  int curvature_steps = 361;  ///< grid nodes along a
-  int baseline_steps = 331;   ///< grid nodes along b
-  int theta_steps = 1441;     ///< samples of theta over [0, 360] degrees
+  int curvature_steps = 361;                           ///< grid nodes along a
+  int baseline_steps = 331;                            ///< grid nodes along b
+  int theta_steps = 1441;                              ///< samples of theta over [0, 360] degrees
 };
 
 struct DesignSweep {
@@ -29,7 +30,9 @@ struct DesignSweep {
   std::vector<double> theta_deg;        ///< 0..360
   std::vector<double> angle_error_deg;  ///< eq. 13 at d_MAX for each theta, degrees
 
-  double error_at(std::size_t ib, std::size_t ia) const { return max_range_error[ib * curvature.size() + ia]; }
+  double error_at(std::size_t ib, std::size_t ia) const {
+    return max_range_error[ib * curvature.size() + ia];
+  }
 };
 
 /// Throws ConfigError for a specification compute_design rejects or bad options.

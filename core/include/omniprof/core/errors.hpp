@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The typed exception hierarchy of the control path. Data-path problems are
 // reported per frame (status, counters) instead.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Radial laser-peak extraction (paper Section 3.4, docs/model.md): a frame is
 // sectioned along the in-fan rays phi_i = 2 pi i / N from the mirror centre and each ray
@@ -69,11 +70,11 @@ class Extractor {
   ExtractorOptions options_;
   int rays_total_ = 0;
   int samples_ = 0;
-  int bin_samples_ = 1;                  // samples per bit of the per-ray candidate mask
-  std::vector<std::int32_t> rays_;       // in-fan ray indices
-  std::vector<RayGeometry> geometry_;    // parallel to rays_
-  std::vector<std::int32_t> slot_;       // ray index -> position in rays_, or -1
-  std::vector<Span> spans_;              // pixels that can touch an in-fan sample
+  int bin_samples_ = 1;                // samples per bit of the per-ray candidate mask
+  std::vector<std::int32_t> rays_;     // in-fan ray indices
+  std::vector<RayGeometry> geometry_;  // parallel to rays_
+  std::vector<std::int32_t> slot_;     // ray index -> position in rays_, or -1
+  std::vector<Span> spans_;            // pixels that can touch an in-fan sample
 };
 
 }  // namespace omniprof

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Camera frames: a non-owning view of pixels straight from a buffer, and a
 // move-only Frame that returns its buffer to the source's pool when it dies.
@@ -21,7 +22,7 @@ struct FrameView {
   int height = 0;
   std::ptrdiff_t stride = 0;  ///< bytes from one row to the next
   PixelFormat format = PixelFormat::Mono8;
-  int bit_depth = 8;          ///< significant bits: 8, 10, 12 or 16
+  int bit_depth = 8;  ///< significant bits: 8, 10, 12 or 16
 
   int bytes_per_pixel() const { return format == PixelFormat::Mono8 ? 1 : 2; }
   int max_value() const { return (1 << bit_depth) - 1; }
@@ -38,12 +39,12 @@ void validate(const FrameView& view);
 
 /// What happened to a frame on its way from the sensor.
 enum class FrameStatus : std::uint8_t {
-  Ok,              ///< complete
-  Incomplete,      ///< delivered with missing data (for example lost packets)
+  Ok,          ///< complete
+  Incomplete,  ///< delivered with missing data (for example lost packets)
 };
 
 struct FrameInfo {
-  std::uint64_t index = 0;             ///< frame counter of the source (gaps mean drops)
+  std::uint64_t index = 0;               ///< frame counter of the source (gaps mean drops)
   std::int64_t device_timestamp_ns = 0;  ///< the camera's own clock (or the dataset's time)
   std::int64_t host_timestamp_ns = 0;    ///< host CLOCK_MONOTONIC at arrival
   FrameStatus status = FrameStatus::Ok;

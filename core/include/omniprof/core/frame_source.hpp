@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The one pull-based source interface: camera, virtual sensor and dataset replay
 // all hand out frames through next(timeout).
@@ -31,12 +32,12 @@ struct FetchResult {
 
 /// Counters of the data path, cumulative since open.
 struct SourceCounters {
-  std::uint64_t completed = 0;       ///< frames delivered complete
-  std::uint64_t incomplete = 0;      ///< delivered with missing data
-  std::uint64_t missing_packets = 0; ///< packets the transport never got
-  std::uint64_t underruns = 0;       ///< frames lost because no buffer was free
-  std::uint64_t dropped = 0;         ///< frames the source knows it never delivered (index gaps)
-  std::uint64_t reconnects = 0;      ///< successful recoveries after a loss
+  std::uint64_t completed = 0;        ///< frames delivered complete
+  std::uint64_t incomplete = 0;       ///< delivered with missing data
+  std::uint64_t missing_packets = 0;  ///< packets the transport never got
+  std::uint64_t underruns = 0;        ///< frames lost because no buffer was free
+  std::uint64_t dropped = 0;          ///< frames the source knows it never delivered (index gaps)
+  std::uint64_t reconnects = 0;       ///< successful recoveries after a loss
 };
 
 /// A stretch without frames because the source lost its device (FetchStatus::Lost): from the
@@ -113,9 +114,9 @@ using SourceOptions = std::map<std::string, std::string>;
 /// register_aravis_source() (aravis); a program registers the ones it links.
 std::unique_ptr<FrameSource> open_source(const std::string& uri, const SourceOptions& options = {});
 
-using SourceFactory = std::function<std::unique_ptr<FrameSource>(const std::string& rest, const SourceOptions&)>;
+using SourceFactory =
+    std::function<std::unique_ptr<FrameSource>(const std::string& rest, const SourceOptions&)>;
 /// Makes `scheme:` openable by open_source(). Returns true (for static registration).
 bool register_source_scheme(const std::string& scheme, SourceFactory factory);
-
 
 }  // namespace omniprof

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // How a dataset stores its frames (docs/formats.md).
 #include <string>

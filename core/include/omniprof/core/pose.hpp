@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Timestamped poses and their interpolation (docs/formats.md: linear in
 // position, slerp in rotation, never extrapolated).

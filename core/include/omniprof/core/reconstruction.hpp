@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Profile -> points: eq. 6 on each peak's radius along its ray, then
 // T_world_sensor = T_world_base(t) * T_base_sensor (docs/model.md).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The parabolic-mirror triangulation model (paper Section 2.2, docs/model.md).
 //

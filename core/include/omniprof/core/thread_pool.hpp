@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A fixed set of worker threads for data-parallel loops (batch extraction, reconstruction).
 #include <condition_variable>

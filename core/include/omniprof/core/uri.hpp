@@ -10,8 +10,8 @@
 namespace omniprof {
 
 struct Uri {
-  std::string scheme;                         ///< before the first ':'
-  std::string target;                         ///< between ':' and '?'
+  std::string scheme;                          ///< before the first ':'
+  std::string target;                          ///< between ':' and '?'
   std::map<std::string, std::string> options;  ///< the query's key=value pairs ("" for a bare key)
 };
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Writes a file under a temporary name in the same folder and renames it on
 // commit, so a failed run never leaves a partial file under the requested name.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Point-cloud readers for the files the writers produce (tests, error evaluation).
 #include <filesystem>

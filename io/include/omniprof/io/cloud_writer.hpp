@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Streaming point-cloud writers (docs/formats.md): constant memory, written
 // under a temporary name and renamed onto the requested one by commit().

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Perceptual colour maps for figures, point-cloud views (plot) and coloured PLY clouds.
 #include "omniprof/io/rgb_image.hpp"
@@ -10,7 +11,7 @@ enum class ColorMap {
   Inferno,
   Magma,
   Plasma,
-  Turbo,    ///< rainbow-like, high contrast, not uniform
+  Turbo,  ///< rainbow-like, high contrast, not uniform
   Grey,
 };
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Reads a docs/formats.md dataset (frames/ images or the frames.raw container)
 // and replays it as a FrameSource (`replay:DATASET`).

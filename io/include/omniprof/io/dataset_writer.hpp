@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Writes a docs/formats.md dataset: sensor.json, frames.csv, frames/ (or
 // frames.raw) and odometry.csv. At any moment every file is consistent up to the
@@ -14,8 +15,8 @@
 #include "omniprof/core/frame.hpp"
 #include "omniprof/core/image_format.hpp"
 #include "omniprof/core/pose.hpp"
-#include "omniprof/io/raw_frames.hpp"
 #include "omniprof/core/sensor_config.hpp"
+#include "omniprof/io/raw_frames.hpp"
 
 namespace omniprof {
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // One grey image file (8- or 16-bit PGM, PNG, TIFF) as a frame that owns its pixels.
 #include <filesystem>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // odometry.csv (docs/formats.md): header "timestamp_ns,x,y,z,qw,qx,qy,qz",
 // T_world_base samples with strictly increasing timestamps.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The processing pipeline behind `omniprof process`: frames of a dataset to a
 // world-frame point cloud. Workers read, decode, extract and reconstruct frames in

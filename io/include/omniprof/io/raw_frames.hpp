@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The raw frame container `frames.raw` (docs/formats.md): a 4 KiB file header,
 // then one record a frame, each a header block, the packed pixels and padding to
@@ -54,11 +55,11 @@ class RawFrameWriter {
   int fd_ = -1;
   bool direct_ = false;
   std::uint64_t frames_ = 0;
-  std::uint64_t size_ = 0;         // bytes in the file
+  std::uint64_t size_ = 0;  // bytes in the file
   std::uint64_t last_offset_ = 0;
-  AlignedBytes header_;    // the record's header block
-  AlignedBytes tail_;      // the last partial block of pixels, then zeros
-  AlignedBytes staging_;   // pixels not aligned or strided, reused
+  AlignedBytes header_;   // the record's header block
+  AlignedBytes tail_;     // the last partial block of pixels, then zeros
+  AlignedBytes staging_;  // pixels not aligned or strided, reused
   std::size_t staging_size_ = 0;
 };
 
@@ -86,9 +87,9 @@ class RawPixelReader {
 
 /// What one record of the container says about its frame.
 struct RawRecord {
-  std::uint64_t header_offset = 0; ///< of the record (its header), from the start of the file
-  std::uint64_t offset = 0;        ///< of the pixels, from the start of the file
-  std::uint64_t payload_size = 0;  ///< width * height * bytes a pixel
+  std::uint64_t header_offset = 0;  ///< of the record (its header), from the start of the file
+  std::uint64_t offset = 0;         ///< of the pixels, from the start of the file
+  std::uint64_t payload_size = 0;   ///< width * height * bytes a pixel
   FrameInfo info;
   int width = 0;
   int height = 0;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // An owned 8-bit RGB picture (figures, point-cloud views) and its PNG output.
 // Kept free of OpenCV types so that the public headers need no OpenCV.
@@ -21,7 +22,7 @@ struct RgbImage {
 
   RgbImage() = default;
   RgbImage(int w, int h, Rgb fill = {255, 255, 255});
-  Rgb at(int x, int y) const;  ///< no bounds check
+  Rgb at(int x, int y) const;     ///< no bounds check
   void set(int x, int y, Rgb c);  ///< no bounds check
 };
 

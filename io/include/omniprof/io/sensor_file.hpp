@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The sensor file (docs/formats.md): JSON or YAML to SensorConfig and back.
 #include <filesystem>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A picture of a point cloud a person can look at (for example the corridor scan's
 // corridor.png): an auto-fitted perspective or orthographic view, z-buffered point
@@ -9,8 +10,8 @@
 #include <string>
 
 #include "omniprof/io/color_map.hpp"
-#include "omniprof/plot/plot.hpp"
 #include "omniprof/io/rgb_image.hpp"
+#include "omniprof/plot/plot.hpp"
 
 namespace omniprof {
 
@@ -23,19 +24,19 @@ struct CloudViewOptions {
   /// towards +Y, elevation above the plane normal to `up`, in degrees.
   double azimuth_deg = -60;
   double elevation_deg = 35;
-  double fov_deg = 45;                  ///< perspective only, the wider image side
+  double fov_deg = 45;  ///< perspective only, the wider image side
   Eigen::Vector3f up{0.0F, 0.0F, 1.0F};
   /// Drops points higher than this along `up` (metres), e.g. a ceiling that hides a corridor's floor.
   std::optional<double> cut_above;
   double point_radius_px = 1.6;
-  bool depth_shading = true;            ///< nearer is brighter
-  bool surface_shading = true;          ///< lit by normals estimated from the depth buffer
-  bool edge_shading = true;             ///< darkens depth edges so that shapes read
-  Rgb point_color{120, 160, 230};       ///< without values
+  bool depth_shading = true;       ///< nearer is brighter
+  bool surface_shading = true;     ///< lit by normals estimated from the depth buffer
+  bool edge_shading = true;        ///< darkens depth edges so that shapes read
+  Rgb point_color{120, 160, 230};  ///< without values
   ColorMap color_map = ColorMap::Viridis;
-  std::string value_label;              ///< colour bar label (with unit) when values are given
-  std::optional<double> value_min;      ///< default: the values' 1st percentile
-  std::optional<double> value_max;      ///< default: the values' 99th percentile
+  std::string value_label;          ///< colour bar label (with unit) when values are given
+  std::optional<double> value_min;  ///< default: the values' 1st percentile
+  std::optional<double> value_max;  ///< default: the values' 99th percentile
   Rgb background{255, 255, 255};
 };
 

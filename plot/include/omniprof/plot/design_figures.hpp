@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The paper's Figure 5 (error map over trial a, b) and Figure 6a (angular error
 // against theta) drawn from a DesignSweep.

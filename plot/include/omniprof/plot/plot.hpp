@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Small, dependency-light figures: line plots and heat maps rendered to an
 // RgbImage (write it with write_png). Labels are UTF-8 ("µm", "ρ", "φ"), drawn in
@@ -12,15 +13,15 @@
 namespace omniprof {
 
 struct FigureStyle {
-  int width = 1100;          ///< pixels
-  int height = 780;          ///< pixels
-  double font_scale = 1.0;   ///< multiplies every text size
-  std::string title;         ///< wrapped to the width; '\n' starts a new line
+  int width = 1100;         ///< pixels
+  int height = 780;         ///< pixels
+  double font_scale = 1.0;  ///< multiplies every text size
+  std::string title;        ///< wrapped to the width; '\n' starts a new line
 };
 
 struct PlotAxis {
-  std::string title;                ///< with its unit, e.g. "baseline b (mm)"
-  std::optional<double> min;        ///< default: from the data, widened to nice ticks
+  std::string title;          ///< with its unit, e.g. "baseline b (mm)"
+  std::optional<double> min;  ///< default: from the data, widened to nice ticks
   std::optional<double> max;
   std::optional<double> tick_step;  ///< default: 1, 2 or 5 times a power of ten
 };
@@ -36,9 +37,9 @@ struct PlotSeries {
   std::string label;            ///< legend entry; empty keeps it out of the legend
   std::optional<Rgb> color;     ///< default: the next colour of a colour-blind-safe cycle
   LineStyle line = LineStyle::Solid;
-  double line_width = 2.0;      ///< pixels
+  double line_width = 2.0;  ///< pixels
   Marker marker = Marker::None;
-  double marker_size = 7.0;     ///< pixels, half width
+  double marker_size = 7.0;  ///< pixels, half width
 };
 
 struct LinePlot {
@@ -58,23 +59,23 @@ enum class ColorScale { Linear, Log };
 
 struct ContourLine {
   double level = 0;
-  std::string label;            ///< legend entry
+  std::string label;  ///< legend entry
   Rgb color{255, 255, 255};
-  double line_width = 3.0;      ///< pixels, drawn over a dark casing
+  double line_width = 3.0;  ///< pixels, drawn over a dark casing
 };
 
 struct PointMark {
   double x = 0;
   double y = 0;
-  std::string label;            ///< legend entry
+  std::string label;  ///< legend entry
   Marker marker = Marker::Plus;
   Rgb color{220, 20, 60};
-  double size = 11.0;           ///< pixels, half width
+  double size = 11.0;  ///< pixels, half width
 };
 
 struct HeatMap {
   FigureStyle figure;
-  PlotAxis x;                   ///< min/max default to the grid's first and last centres
+  PlotAxis x;  ///< min/max default to the grid's first and last centres
   PlotAxis y;
   std::vector<double> x_centres;  ///< nx cell centres, strictly increasing, evenly spaced
   std::vector<double> y_centres;  ///< ny cell centres, strictly increasing, evenly spaced
@@ -83,9 +84,9 @@ struct HeatMap {
   ColorScale scale = ColorScale::Linear;
   std::optional<double> value_min;  ///< default: finite data min (values below are clamped)
   std::optional<double> value_max;
-  std::string color_bar_label;      ///< with its unit
+  std::string color_bar_label;  ///< with its unit
   Rgb mask_color{255, 255, 255};
-  std::string mask_label;           ///< legend entry for masked cells; empty: none
+  std::string mask_label;  ///< legend entry for masked cells; empty: none
   std::vector<ContourLine> contours;
   std::vector<PointMark> marks;
   LegendPosition legend = LegendPosition::Below;

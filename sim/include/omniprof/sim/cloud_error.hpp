@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A reconstructed cloud against the ground truth of a simulated dataset:
 // point-to-surface errors and how many of each frame's visible rays gave a point.
@@ -11,14 +12,14 @@ namespace omniprof {
 
 struct CloudError {
   std::uint64_t points = 0;
-  double rms = 0;     ///< metres, distance from each point to the nearest true surface
+  double rms = 0;  ///< metres, distance from each point to the nearest true surface
   double mean = 0;
   double median = 0;
   double p95 = 0;
   double p99 = 0;
   double max = 0;
   // Coverage: points of a frame / its rays_visible (truth.json), over frames with visible rays.
-  std::uint64_t frames = 0;          ///< frames of the truth with visible rays
+  std::uint64_t frames = 0;  ///< frames of the truth with visible rays
   double min_coverage = 0;
   double mean_coverage = 0;
   std::uint64_t frames_below_99 = 0;  ///< frames where fewer than 99% of the visible rays gave a point

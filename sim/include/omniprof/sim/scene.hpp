@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The 3-D world of the virtual sensor: a few analytic surfaces (rectangles, boxes,
 // cylinders) with exact ray intersection and exact point-to-surface distance.
@@ -46,7 +47,8 @@ class Scene {
   void add(Surface surface);
 
   /// The nearest hit with t in (0, t_max), if any.
-  std::optional<SurfaceHit> intersect(const Ray& ray, double t_max = std::numeric_limits<double>::infinity()) const;
+  std::optional<SurfaceHit> intersect(const Ray& ray,
+                                      double t_max = std::numeric_limits<double>::infinity()) const;
   /// True when something lies strictly between `from` and `to` (a line of sight).
   bool blocked(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
   /// The ray's distance to the unbounded continuation of one face (its plane or its

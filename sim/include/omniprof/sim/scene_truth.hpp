@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The ground truth of a simulated dataset (`truth.json`, docs/simulation.md):
 // scene surfaces, true sensor, per-frame poses and line end points, mirror rim.
@@ -7,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "omniprof/sim/scene.hpp"
 #include "omniprof/core/sensor_config.hpp"
+#include "omniprof/sim/scene.hpp"
 #include "omniprof/sim/virtual_sensor.hpp"
 
 namespace omniprof {
@@ -20,7 +21,7 @@ struct FrameTruth {
   Eigen::Isometry3d base_pose = Eigen::Isometry3d::Identity();    ///< T_world_base
   Eigen::Isometry3d sensor_pose = Eigen::Isometry3d::Identity();  ///< T_world_sensor
   std::vector<LineSegment> segments;                              ///< static scenes only
-  int rays_in_fan = 0;   ///< of the sensor's N rays
+  int rays_in_fan = 0;                                            ///< of the sensor's N rays
   int rays_visible = 0;  ///< in-fan rays with a laser point the camera sees
 };
 
@@ -31,7 +32,7 @@ class SceneTruth {
   static SceneTruth parse(const std::string& text, const std::string& source);
 
   const std::string& scene_type() const { return type_; }
-  const SensorConfig& sensor() const { return sensor_; }                ///< the true sensor
+  const SensorConfig& sensor() const { return sensor_; }  ///< the true sensor
   const SensorConfig& nominal_sensor() const { return nominal_; }
   const std::vector<Scene>& scenes() const { return scenes_; }
   const std::vector<FrameTruth>& frames() const { return frames_; }

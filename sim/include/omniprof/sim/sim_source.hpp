@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The virtual sensor as a FrameSource (`sim:SCENE?frames=N&rate=FPS&seed=S&...`):
 // frames rendered into a small pool of reused buffers, optionally paced live.
@@ -13,8 +14,8 @@
 namespace omniprof {
 
 struct SimSourceOptions {
-  double rate = 0;      ///< frames per second, paced on the host clock; 0: as fast as rendering goes
-  int buffers = 4;      ///< frames that may be held by the consumer at once
+  double rate = 0;  ///< frames per second, paced on the host clock; 0: as fast as rendering goes
+  int buffers = 4;  ///< frames that may be held by the consumer at once
 };
 
 class SimSource final : public FrameSource, private FrameBufferOwner {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Everything that defines a simulated acquisition: the scene and its parameters,
 // the true and the nominal sensor, the photometry of the rendered frames.
@@ -14,18 +15,18 @@ namespace omniprof {
 
 /// How frames look. Levels in grey levels of an 8-bit image (scaled by (2^bits - 1) / 255).
 struct RenderSettings {
-  int bit_depth = 8;            ///< 8, 12 or 16
-  double line_sigma = 1.5;      ///< radial 1-sigma of the laser line at best focus, pixels
-  double line_peak = 200;       ///< line peak above the background
-  double ambient = 6;           ///< background inside the mirror
-  double outside_level = 2;     ///< beyond the mirror rim
-  double read_noise = 0.8;      ///< 1-sigma Gaussian read noise
-  double lens_radius = 40;      ///< lens self-reflection disk at the centre, pixels (0: none)
-  double lens_level = 30;       ///< its grey level
-  double rim_radius = 0;        ///< mirror rim, pixels from the centre; 0: the sensor's extraction.r_max
-  double edge_blur = 0.7;       ///< 1-sigma blur of the rim and lens edges, pixels
-  double focus_radius = 0;      ///< image radius of best focus, pixels (with defocus_rate)
-  double defocus_rate = 0;      ///< extra line sigma per pixel of |r - focus_radius| (0: no defocus)
+  int bit_depth = 8;         ///< 8, 12 or 16
+  double line_sigma = 1.5;   ///< radial 1-sigma of the laser line at best focus, pixels
+  double line_peak = 200;    ///< line peak above the background
+  double ambient = 6;        ///< background inside the mirror
+  double outside_level = 2;  ///< beyond the mirror rim
+  double read_noise = 0.8;   ///< 1-sigma Gaussian read noise
+  double lens_radius = 40;   ///< lens self-reflection disk at the centre, pixels (0: none)
+  double lens_level = 30;    ///< its grey level
+  double rim_radius = 0;     ///< mirror rim, pixels from the centre; 0: the sensor's extraction.r_max
+  double edge_blur = 0.7;    ///< 1-sigma blur of the rim and lens edges, pixels
+  double focus_radius = 0;   ///< image radius of best focus, pixels (with defocus_rate)
+  double defocus_rate = 0;   ///< extra line sigma per pixel of |r - focus_radius| (0: no defocus)
   /// Hide laser points whose line of sight to the mirror is blocked by another surface.
   /// Off by default: an object on a wall then hides 2-3 % of the rays of the frames
   /// just before the laser reaches it.
@@ -52,8 +53,8 @@ struct CorridorSettings {
 };
 
 struct PipeSettings {
-  double radius = 0.5;                         ///< metres
-  Eigen::Vector2d axis_offset{0.03, -0.02};    ///< pipe axis (y, z) relative to the sensor's path
+  double radius = 0.5;                       ///< metres
+  Eigen::Vector2d axis_offset{0.03, -0.02};  ///< pipe axis (y, z) relative to the sensor's path
 };
 
 /// Paper Section 3.3: a square board moved along directions alpha in the laser plane.
@@ -72,12 +73,12 @@ struct Lath {
 
 /// Paper Section 3.2: laths of known thickness across the laser plane.
 struct StripsSettings {
-  double thickness = 0.045;       ///< the lit face's width, metres
-  double depth = 0.020;           ///< lath depth (radially), metres
-  double length = 0.8;            ///< along sensor Z, metres
+  double thickness = 0.045;  ///< the lit face's width, metres
+  double depth = 0.020;      ///< lath depth (radially), metres
+  double length = 0.8;       ///< along sensor Z, metres
   std::vector<Lath> laths;
-  int positions = 5;              ///< frame k moves the structure by (k % positions) * step
-  double step = 0.1;              ///< metres, radially
+  int positions = 5;  ///< frame k moves the structure by (k % positions) * step
+  double step = 0.1;  ///< metres, radially
 };
 
 /// An ambient-lit mirror seen by the camera (no laser), for mirror-centre calibration.
@@ -92,10 +93,10 @@ struct MirrorSettings {
 struct SimulationConfig {
   std::string scene = "corridor";  ///< corridor, pipe, board, strips, mirror
   std::uint64_t seed = 1;
-  int frames = 0;                  ///< 0: the scene's own count
-  double frame_rate = 0;           ///< frames/s of the timestamps; 0: drive speed / spacing, else 25
-  SensorConfig sensor;             ///< nominal: written to sensor.json
-  SensorConfig truth;              ///< true: used for rendering, written to truth.json
+  int frames = 0;         ///< 0: the scene's own count
+  double frame_rate = 0;  ///< frames/s of the timestamps; 0: drive speed / spacing, else 25
+  SensorConfig sensor;    ///< nominal: written to sensor.json
+  SensorConfig truth;     ///< true: used for rendering, written to truth.json
   RenderSettings render;
   DriveSettings drive;
   CorridorSettings corridor;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The virtual sensor: renders camera frames of a scene through the exact forward
 // model (paper eq. 5 with the true sensor's F, b, M, pixel size, centre and fan)
@@ -19,19 +20,19 @@ namespace omniprof {
 
 /// The true laser return along one ray of the sensor's N.
 struct RayTruth {
-  bool hit = false;       ///< the laser meets a visible surface on this in-fan ray
-  double range = 0;       ///< rho, metres in the laser plane
-  double radius = 0;      ///< image radius of the line centre, pixels (eq. 5)
-  int surface = -1;       ///< index into the frame's scene
+  bool hit = false;   ///< the laser meets a visible surface on this in-fan ray
+  double range = 0;   ///< rho, metres in the laser plane
+  double radius = 0;  ///< image radius of the line centre, pixels (eq. 5)
+  int surface = -1;   ///< index into the frame's scene
 };
 
 /// One end of a continuous piece of the laser line.
 struct SegmentEnd {
-  double phi = 0;                         ///< radians
-  double range = 0;                       ///< metres
-  Eigen::Vector2d pixel{0, 0};            ///< (u, v) of the line centre
-  Eigen::Vector3d world{0, 0, 0};         ///< world point
-  bool free = false;                      ///< the line stops here (it fades); false: joins the next piece
+  double phi = 0;                  ///< radians
+  double range = 0;                ///< metres
+  Eigen::Vector2d pixel{0, 0};     ///< (u, v) of the line centre
+  Eigen::Vector3d world{0, 0, 0};  ///< world point
+  bool free = false;               ///< the line stops here (it fades); false: joins the next piece
 };
 
 /// A piece of the laser line on one face of one surface, between two angles.
@@ -63,8 +64,8 @@ class VirtualSensor {
   /// Bytes of one tightly packed frame.
   std::size_t frame_bytes() const;
 
-  FrameInfo frame_info(std::size_t index) const;        ///< index and timestamps of frame `index`
-  Eigen::Isometry3d base_pose(std::size_t index) const; ///< true T_world_base
+  FrameInfo frame_info(std::size_t index) const;           ///< index and timestamps of frame `index`
+  Eigen::Isometry3d base_pose(std::size_t index) const;    ///< true T_world_base
   Eigen::Isometry3d sensor_pose(std::size_t index) const;  ///< T_world_base * T_base_sensor
   /// The scene of a frame (the board moves between frames; the others are fixed).
   const Scene& scene(std::size_t index) const;

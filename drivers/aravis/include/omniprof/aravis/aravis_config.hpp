@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Acquisition settings of a GenICam camera driven through Aravis. Every field maps
 // to a GenICam SFNC feature; what the camera accepted is read back into the same struct.
@@ -17,11 +18,12 @@ enum class TriggerMode : std::uint8_t {
 };
 
 struct AravisConfig {
-  std::string device;                 ///< device id, serial number or IP address
-  std::string pixel_format = "Mono8"; ///< Mono8, Mono10, Mono12, Mono16, Mono10Packed, Mono12Packed, Mono10p, Mono12p
-  int width = 0;                      ///< ROI; 0 keeps the camera's value
+  std::string device;  ///< device id, serial number or IP address
+  std::string pixel_format =
+      "Mono8";    ///< Mono8, Mono10, Mono12, Mono16, Mono10Packed, Mono12Packed, Mono10p, Mono12p
+  int width = 0;  ///< ROI; 0 keeps the camera's value
   int height = 0;
-  std::optional<int> offset_x;        ///< unset keeps the camera's value
+  std::optional<int> offset_x;  ///< unset keeps the camera's value
   std::optional<int> offset_y;
   std::optional<double> exposure_us;  ///< ExposureTime, microseconds
   std::optional<double> gain;         ///< Gain (camera units, usually dB)
@@ -29,15 +31,16 @@ struct AravisConfig {
   TriggerMode trigger = TriggerMode::FreeRun;
   std::string trigger_source = "Line1";           ///< hardware trigger input
   std::string trigger_activation = "RisingEdge";  ///< hardware trigger edge
-  std::string strobe_line;            ///< output line driving the laser (LineSource=ExposureActive); empty = none
-  int packet_size = 0;                ///< GigE GVSP packet size in bytes; 0 negotiates the largest that works
-  int socket_buffer = 0;              ///< GigE receive socket buffer in bytes; 0 sizes it to the payload
-  bool packet_resend = true;          ///< ask a GigE camera to resend missing packets
-  bool packet_socket = true;          ///< use Aravis's packet socket (needs CAP_NET_RAW); false = plain UDP
-  int buffer_count = 16;              ///< frame buffers in the stream's pool
+  std::string strobe_line;    ///< output line driving the laser (LineSource=ExposureActive); empty = none
+  int packet_size = 0;        ///< GigE GVSP packet size in bytes; 0 negotiates the largest that works
+  int socket_buffer = 0;      ///< GigE receive socket buffer in bytes; 0 sizes it to the payload
+  bool packet_resend = true;  ///< ask a GigE camera to resend missing packets
+  bool packet_socket = true;  ///< use Aravis's packet socket (needs CAP_NET_RAW); false = plain UDP
+  int buffer_count = 16;      ///< frame buffers in the stream's pool
   std::chrono::milliseconds reconnect_min{100};   ///< first back-off after a loss
   std::chrono::milliseconds reconnect_max{2000};  ///< back-off ceiling
-  std::optional<std::filesystem::path> sensor_file;  ///< sensor.json of the instrument (default: paper design)
+  std::optional<std::filesystem::path>
+      sensor_file;  ///< sensor.json of the instrument (default: paper design)
 };
 
 /// Parses `name` from the string form used in options and config files ("free-run", "software", "hardware").

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A FrameSource over an Aravis 0.8 camera (GigE Vision or USB3 Vision). Frames point
 // straight into the stream's buffers; dropping a Frame pushes its buffer back.
@@ -85,7 +86,7 @@ class AravisSource final : public FrameSource, private FrameBufferOwner {
   AravisConfig applied_;
   SensorConfig sensor_;
   std::unique_ptr<Device> device_;
-  mutable std::mutex mutex_;          // guards device_ against release() from other threads
+  mutable std::mutex mutex_;  // guards device_ against release() from other threads
   // Serialises GenICam control between the acquisition thread (trigger, start/stop,
   // reconnection) and output-line drives from any thread (a laser switched off by a
   // signal watcher); taken before mutex_.
@@ -93,14 +94,14 @@ class AravisSource final : public FrameSource, private FrameBufferOwner {
   std::vector<OutputLineDrive> line_drives_;  // reapplied after every reconnection
   std::atomic<bool> lost_{false};
   bool started_ = false;
-  std::uint64_t generation_ = 0;      // connection number; buffers of an older one are freed, not requeued
+  std::uint64_t generation_ = 0;  // connection number; buffers of an older one are freed, not requeued
   std::int64_t next_reconnect_ns_ = 0;
   std::chrono::milliseconds backoff_{0};
   std::int64_t next_trigger_ns_ = 0;
   std::unique_ptr<FrameIndexer> indexer_;  // device frame ids -> frame indices
   bool first_after_connect_ = true;
-  SourceCounters counters_;            // this source's own counts (completed, incomplete, dropped, reconnects)
-  SourceCounters closed_;              // transport counts of connections already torn down
+  SourceCounters counters_;  // this source's own counts (completed, incomplete, dropped, reconnects)
+  SourceCounters closed_;    // transport counts of connections already torn down
   std::vector<SourceGap> gaps_;
 
   class UnpackPool;

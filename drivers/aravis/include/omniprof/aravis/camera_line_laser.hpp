@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A laser whose enable (or modulation) input is wired to an output line of the camera:
 // switched through the camera's GenICam digital IO features, no extra hardware.
@@ -17,9 +18,9 @@ namespace omniprof {
 enum class CameraLineMode : std::uint8_t { Strobe, Level };
 
 struct CameraLineLaserConfig {
-  std::string line = "Line2";                ///< LineSelector entry the laser is wired to
+  std::string line = "Line2";  ///< LineSelector entry the laser is wired to
   CameraLineMode mode = CameraLineMode::Strobe;
-  std::string user_output = "UserOutput1";   ///< level mode: the user output driving the line
+  std::string user_output = "UserOutput1";  ///< level mode: the user output driving the line
 };
 
 class CameraLineLaser final : public LaserController {

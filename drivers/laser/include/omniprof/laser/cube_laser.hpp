@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Coherent CUBE command set over RS-232: `?TOKEN` queries answered `TOKEN=value`,
 // `TOKEN=value` settings acknowledged by one line (docs/lasers.md).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // One laser (or several driven as one): emission, power, health, identity.
 // Backends: Coherent CUBE and OBIS over a serial line, an enable line on a USB

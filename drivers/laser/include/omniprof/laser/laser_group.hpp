@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Several lasers driven as one (the paper's three 90-degree fans make one
 // 270-degree plane): all on or none.

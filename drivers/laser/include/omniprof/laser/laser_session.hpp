@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Lasers on for exactly as long as an acquisition runs: switched on by the
 // constructor, off by stop() or, on every other way out (error, exception,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Coherent OBIS SCPI command set over a serial line (RS-232 or the USB virtual
 // COM port): every command ends with `OK` or `ERR-nnn` (docs/lasers.md).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Lasers by URI, as the command line names them:
 //   serial:/dev/ttyUSB0?protocol=cube|obis[&baud=19200&parity=none&stop_bits=1&flow=none&timeout_ms=1000&power_mw=P]
@@ -8,8 +9,8 @@
 #include <memory>
 #include <string>
 
-#include "omniprof/laser/laser_controller.hpp"
 #include "omniprof/core/uri.hpp"
+#include "omniprof/laser/laser_controller.hpp"
 
 namespace omniprof {
 
@@ -21,7 +22,8 @@ struct LaserContext {
   FrameSource* camera = nullptr;
 };
 
-using LaserFactory = std::function<std::unique_ptr<LaserController>(const Uri& uri, const LaserContext& context)>;
+using LaserFactory =
+    std::function<std::unique_ptr<LaserController>(const Uri& uri, const LaserContext& context)>;
 
 /// Makes `scheme:` openable by open_laser(); returns true (for static registration).
 bool register_laser_scheme(const std::string& scheme, LaserFactory factory);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // What the serial laser backends (CUBE, OBIS) share.
 #include <chrono>
@@ -7,8 +8,8 @@
 namespace omniprof {
 
 struct SerialLaserConfig {
-  SerialLineConfig line;                       ///< path, baud, framing
-  std::chrono::milliseconds timeout{1000};     ///< per reply; a silent device fails after this
+  SerialLineConfig line;                    ///< path, baud, framing
+  std::chrono::milliseconds timeout{1000};  ///< per reply; a silent device fails after this
 };
 
 }  // namespace omniprof

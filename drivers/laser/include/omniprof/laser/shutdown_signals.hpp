@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // SIGINT and SIGTERM turned into an orderly stop. The signal handler only writes
 // one byte to a pipe (async-signal-safe); a watcher thread then runs the action

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A laser whose enable input is wired to an output of a USB IO board, with an
 // optional board input reading the interlock loop. No power control.
@@ -10,8 +11,8 @@ namespace omniprof {
 
 struct UsbEnableLaserConfig {
   UsbIoBoardConfig board;
-  int enable_line = 0;     ///< output driven high for emission
-  int interlock_line = -1; ///< input that is high while the interlock is closed; -1: none wired
+  int enable_line = 0;      ///< output driven high for emission
+  int interlock_line = -1;  ///< input that is high while the interlock is closed; -1: none wired
 };
 
 class UsbEnableLaser final : public LaserController {

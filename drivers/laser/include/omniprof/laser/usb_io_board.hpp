@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A USB digital IO board speaking the protocol of usb_io_protocol.hpp, through
 // libusb-1.0: found by vendor and product id, interface claimed for as long as

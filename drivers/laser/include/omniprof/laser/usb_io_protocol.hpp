@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The control-transfer protocol of OmniProf USB IO boards (docs/lasers.md,
 // "USB IO board protocol"): vendor requests on endpoint 0 to read the board's

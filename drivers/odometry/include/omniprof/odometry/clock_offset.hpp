@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The offset between the odometry sender's clock and this host's monotonic
 // clock, from pairs (sender stamp, host receive time). Transport delay only
@@ -45,9 +46,9 @@ class ClockOffsetEstimator {
   std::int64_t robust_minimum();
 
   ClockOffsetConfig config_;
-  std::vector<std::int64_t> deltas_;   // ring of recv - sent
-  std::vector<std::int64_t> scratch_;  // window-sized, for the median (no allocation per pair)
-  std::vector<std::int64_t> rejected_; // the latest run of outliers, for a restart
+  std::vector<std::int64_t> deltas_;    // ring of recv - sent
+  std::vector<std::int64_t> scratch_;   // window-sized, for the median (no allocation per pair)
+  std::vector<std::int64_t> rejected_;  // the latest run of outliers, for a restart
   std::size_t next_ = 0;
   std::size_t total_ = 0;
   std::int64_t minimum_ = 0;

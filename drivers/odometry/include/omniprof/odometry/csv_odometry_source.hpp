@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // odometry.csv (docs/formats.md) behind the live interface: every sample is
 // there from the start, stamped in this host's clock (ClockMode::Host), for
@@ -17,7 +18,8 @@ class CsvOdometrySource final : public OdometrySource {
   std::string describe() const override;
 
  private:
-  CsvOdometrySource(std::filesystem::path path, const OdometryConfig& config, std::vector<PoseSample> samples);
+  CsvOdometrySource(std::filesystem::path path, const OdometryConfig& config,
+                    std::vector<PoseSample> samples);
 
   std::filesystem::path path_;
 };

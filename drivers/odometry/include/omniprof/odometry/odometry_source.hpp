@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A live odometry link (TCP, UDP, serial encoder, or a CSV file standing in for
 // one): receives T_world_base samples on its own thread into a PoseBuffer and
@@ -27,8 +28,8 @@ struct OdometryConfig {
   ClockOffsetConfig clock;
   ClockMode clock_mode = ClockMode::Estimate;
   PoseWireFormat format = PoseWireFormat::Line;
-  std::size_t max_line = 256;        ///< longer lines are dropped and counted
-  std::size_t max_datagram = 8192;   ///< UDP: longer datagrams are dropped and counted
+  std::size_t max_line = 256;                   ///< longer lines are dropped and counted
+  std::size_t max_datagram = 8192;              ///< UDP: longer datagrams are dropped and counted
   std::chrono::milliseconds backoff_min{100};   ///< first reconnection delay
   std::chrono::milliseconds backoff_max{2000};  ///< delays double up to this
 };
@@ -55,7 +56,9 @@ class OdometrySource {
   virtual std::string describe() const = 0;
   /// The (fractional) count of a track encoder at a position, for a source that counts
   /// ticks (frame_poses.csv's encoder_ticks); nullopt for the others.
-  virtual std::optional<double> encoder_ticks_at(const Eigen::Vector3d& /*position*/) const { return std::nullopt; }
+  virtual std::optional<double> encoder_ticks_at(const Eigen::Vector3d& /*position*/) const {
+    return std::nullopt;
+  }
 
   OdometryHealth health() const;
   /// The pose at host monotonic time `host_ns`, via the current clock offset and
@@ -65,7 +68,8 @@ class OdometrySource {
   /// usually still in flight) it waits up to `wait` for more odometry; counted once.
   PoseMatch match_host_time(std::int64_t host_ns, std::chrono::milliseconds wait);
   /// Blocks until `condition(health())` holds or the timeout; returns whether it held.
-  bool wait_until(const std::function<bool(const OdometryHealth&)>& condition, std::chrono::milliseconds timeout);
+  bool wait_until(const std::function<bool(const OdometryHealth&)>& condition,
+                  std::chrono::milliseconds timeout);
   PoseBuffer& buffer() { return buffer_; }
   const OdometryConfig& config() const { return config_; }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Odometry links by URI, as the command line names them (docs/odometry.md):
 //   tcp://HOST:PORT        client, reconnecting

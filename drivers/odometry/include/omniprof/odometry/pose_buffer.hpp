@@ -1,13 +1,13 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The live odometry of the last few seconds, shared between the receiving
 // thread and the acquisition thread: a fixed ring of samples in strictly
 // increasing time, and the synchronisation rule that pairs a frame with them.
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <mutex>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "omniprof/core/pose.hpp"
 #include "omniprof/core/pose_match.hpp"
@@ -15,7 +15,7 @@
 namespace omniprof {
 
 struct PoseBufferConfig {
-  std::size_t capacity = 4096;          ///< samples kept; the oldest is dropped first
+  std::size_t capacity = 4096;            ///< samples kept; the oldest is dropped first
   std::int64_t max_gap_ns = 200'000'000;  ///< consecutive samples farther apart are counted as a gap
   /// T_s: a frame is matched only when the samples on both sides lie within
   /// this distance of its time (|t_sample - t_frame| <= T_s).
@@ -32,7 +32,7 @@ struct PoseBufferCounters {
   std::uint64_t gaps = 0;          ///< consecutive accepted samples more than max_gap_ns apart
   std::int64_t longest_gap_ns = 0;
   std::uint64_t matched = 0;
-  std::uint64_t unmatched = 0;     ///< match() calls that did not return Matched
+  std::uint64_t unmatched = 0;  ///< match() calls that did not return Matched
 };
 
 class PoseBuffer {

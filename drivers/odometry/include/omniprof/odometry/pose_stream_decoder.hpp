@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Turns the bytes of a stream (TCP) or of datagrams (UDP) into pose samples:
 // partial lines and packets wait for the rest, oversized lines are dropped up
@@ -15,7 +16,7 @@ namespace omniprof {
 
 struct DecoderCounters {
   std::uint64_t samples = 0;
-  std::uint64_t malformed = 0;      ///< Malformed, NotFinite, BadQuaternion
+  std::uint64_t malformed = 0;  ///< Malformed, NotFinite, BadQuaternion
   std::uint64_t bad_checksum = 0;
   std::uint64_t oversized = 0;      ///< lines over max_line, datagrams over max_datagram
   std::uint64_t skipped_bytes = 0;  ///< binary bytes dropped while resynchronising

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The two wire formats of live odometry (docs/odometry.md):
 //   line:   "timestamp_ns,x,y,z,qw,qx,qy,qz\n" in ASCII, as odometry.csv;

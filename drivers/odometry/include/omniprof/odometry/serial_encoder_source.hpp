@@ -1,14 +1,14 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A wheel or track encoder counter on a serial line: one line per reading,
 // "<ticks>" (stamped by this host on arrival) or "<timestamp_ns>,<ticks>"
 // (stamped by the counter). Ticks become distance along a straight track.
+#include <Eigen/Core>
 #include <atomic>
 #include <cstdint>
 #include <optional>
 #include <string_view>
 #include <thread>
-
-#include <Eigen/Core>
 
 #include "omniprof/odometry/odometry_source.hpp"
 #include "omniprof/serial/serial_line.hpp"
@@ -45,7 +45,9 @@ class SerialEncoderSource final : public OdometrySource {
   /// The (fractional) count at a position on the track: the inverse of pose_for(), for an
   /// interpolated pose (the count of a frame between two readings).
   double ticks_at(const Eigen::Vector3d& position) const;
-  std::optional<double> encoder_ticks_at(const Eigen::Vector3d& position) const override { return ticks_at(position); }
+  std::optional<double> encoder_ticks_at(const Eigen::Vector3d& position) const override {
+    return ticks_at(position);
+  }
 
  private:
   void run();

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Odometry from a TCP server (the robot's controller): connects, reads the
 // stream, and on any loss reconnects with exponential back-off until destroyed.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Odometry datagrams (one or more lines, or binary packets, per datagram).
 // Binds to 127.0.0.1 unless another address is given explicitly.

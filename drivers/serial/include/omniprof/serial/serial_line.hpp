@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // A line-oriented serial port (RS-232, USB-serial, a pseudo-terminal) whose every
 // read and write has a deadline, so a silent or unplugged device never hangs
@@ -15,13 +16,13 @@ enum class Parity : std::uint8_t { None, Odd, Even };
 enum class FlowControl : std::uint8_t { None, Software, Hardware };
 
 struct SerialLineConfig {
-  std::string path;                ///< /dev/ttyUSB0, /dev/pts/3
+  std::string path;  ///< /dev/ttyUSB0, /dev/pts/3
   unsigned baud = 9600;
   unsigned data_bits = 8;
   Parity parity = Parity::None;
-  unsigned stop_bits = 1;          ///< 1 or 2
+  unsigned stop_bits = 1;  ///< 1 or 2
   FlowControl flow = FlowControl::None;
-  std::size_t max_line = 1024;     ///< longer lines are discarded and reported
+  std::size_t max_line = 1024;  ///< longer lines are discarded and reported
 };
 
 /// What read_line() found.
