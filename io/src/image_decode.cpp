@@ -87,7 +87,7 @@ ImageSize stated_size(const std::string& name, Bytes b) {
   if (b.size() >= 8 && ((b[0] == 'I' && b[1] == 'I') || (b[0] == 'M' && b[1] == 'M')))
     return tiff_size(name, b);
   if (b.size() >= 3 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6') return pnm_size(name, b);
-  throw FormatError(name + ": not a PGM, PNG or TIFF image");
+  throw FormatError(name + ": not a PGM, PNG or TIFF image (corrupt or another format)");
 }
 
 }  // namespace

@@ -65,7 +65,7 @@ endforeach()
 
 # Bad input: a corrupt image, a missing one, a sensor of another size, a bad selection.
 file(WRITE ${WORK}/corrupt.png "this is not a PNG")
-foreach(case "corrupt.png;not a readable image" "missing.pgm;no such image"
+foreach(case "corrupt.png;not a PGM, PNG or TIFF image" "missing.pgm;no such image"
         "ring.pgm;--sensor;${WORK}/sensor.json;camera" "ring.pgm;--selection;loudest;selection")
   list(POP_BACK case expected)
   list(POP_FRONT case image)
