@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <string>
 #include <vector>
 
 #include "omniprof/io/atomic_file.hpp"
@@ -12,18 +14,11 @@ namespace omniprof {
 namespace {
 
 // frame_poses.csv words (no blanks, unlike to_string()).
-const char* status_word(MatchStatus s) {
-  switch (s) {
-    case MatchStatus::Matched:
-      return "matched";
-    case MatchStatus::Unsynchronised:
-      return "unsynchronised";
-    case MatchStatus::NotYet:
-      return "not_yet";
-    case MatchStatus::TooOld:
-      return "too_old";
-  }
-  return "too_old";
+// frame_poses.csv spells the statuses as identifiers (docs/formats.md).
+std::string status_word(MatchStatus s) {
+  std::string word = to_string(s);
+  std::replace(word.begin(), word.end(), ' ', '_');
+  return word;
 }
 
 }  // namespace

@@ -50,8 +50,9 @@ class Pacer {
       first_ns_ = info.device_timestamp_ns;
     }
     const auto offset =
-        rate_ > 0 ? std::chrono::nanoseconds(static_cast<std::int64_t>(count_ * 1e9 / rate_))
-                  : std::chrono::nanoseconds(std::max<std::int64_t>(0, info.device_timestamp_ns - first_ns_));
+        rate_ > 0
+            ? std::chrono::nanoseconds(static_cast<std::int64_t>(static_cast<double>(count_) * 1e9 / rate_))
+            : std::chrono::nanoseconds(std::max<std::int64_t>(0, info.device_timestamp_ns - first_ns_));
     ++count_;
     std::this_thread::sleep_until(*start_ + offset);
   }
