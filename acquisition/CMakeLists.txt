@@ -2,6 +2,9 @@
 omniprof_add_library(NAME omniprof_acquisition EXPORT_NAME acquisition SOURCES
   src/acquisition_options.cpp
   src/capture_session.cpp
+  src/exposure_loop.cpp
+  src/exposure_options.cpp
+  src/profile_cycle.cpp
   src/frame_queue.cpp
   src/instrument.cpp
   src/instrument_files.cpp

@@ -5,6 +5,8 @@ omniprof_add_library(NAME omniprof_core EXPORT_NAME core SOURCES
   src/design_sweep.cpp
   src/ellipse.cpp
   src/extract_batch.cpp
+  src/exposure_controller.cpp
+  src/exposure_merge.cpp
   src/extractor.cpp
   src/frame.cpp
   src/frame_range.cpp

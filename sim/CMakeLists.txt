@@ -1,6 +1,7 @@
 # The virtual sensor: scenes, rendering, truth, the sim: source.
 omniprof_add_library(NAME omniprof_sim EXPORT_NAME sim SOURCES
   src/cloud_error.cpp
+  src/exposure_response.cpp
   src/frame_renderer.cpp
   src/laser_profile.cpp
   src/scene.cpp

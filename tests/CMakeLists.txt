@@ -36,6 +36,8 @@ omniprof_unit_test(test_plot_text unit/test_plot_text.cpp)
 target_link_libraries(test_plot_text PRIVATE omniprof_plot_internal ${OpenCV_LIBS})
 omniprof_unit_test(test_cloud_view unit/test_cloud_view.cpp)
 omniprof_unit_test(test_frame unit/test_frame.cpp)
+omniprof_unit_test(test_exposure_controller unit/test_exposure_controller.cpp)
+omniprof_unit_test(test_exposure_capture unit/test_exposure_capture.cpp)
 omniprof_unit_test(test_pose unit/test_pose.cpp)
 omniprof_unit_test(test_mirror_center unit/test_mirror_center.cpp)
 target_link_libraries(test_mirror_center PRIVATE omniprof::calibration ${OpenCV_LIBS})
@@ -232,6 +234,11 @@ add_test(NAME cli_capture_fake COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/support/ne
          ${CMAKE_CURRENT_BINARY_DIR}/cli_capture_fake $<TARGET_FILE:omniprof_fake_camera>
          ${CMAKE_CURRENT_SOURCE_DIR}/data/omniprof-fake-camera.xml)
 set_tests_properties(cli_capture_fake PROPERTIES LABELS "cli;integration" TIMEOUT 300)
+add_test(NAME cli_capture_fake_exposure COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh
+         bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/capture.sh fake_exposure $<TARGET_FILE:omniprof>
+         ${CMAKE_CURRENT_BINARY_DIR}/cli_capture_fake_exposure $<TARGET_FILE:omniprof_fake_camera>
+         ${CMAKE_CURRENT_SOURCE_DIR}/data/omniprof-fake-camera.xml)
+set_tests_properties(cli_capture_fake_exposure PROPERTIES LABELS "cli;integration" TIMEOUT 300)
 
 # The parsers' fuzz targets over their corpus (scripts/fuzz.sh runs them under libFuzzer).
 add_subdirectory(fuzz)

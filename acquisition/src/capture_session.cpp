@@ -11,6 +11,7 @@
 #include <mutex>
 #include <thread>
 
+#include "exposure_loop.hpp"
 #include "frame_queue.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/extractor.hpp"
@@ -19,6 +20,7 @@
 #include "omniprof/io/cloud_writer.hpp"
 #include "omniprof/io/dataset_writer.hpp"
 #include "omniprof/io/raw_frames.hpp"
+#include "profile_cycle.hpp"
 
 namespace omniprof {
 namespace {
@@ -35,11 +37,14 @@ Clock::duration seconds(double s) {
 /// are never held for long.
 class Processing {
  public:
-  Processing(const SensorConfig& sensor, const CaptureOptions& o, std::optional<std::filesystem::path> raw)
+  Processing(const SensorConfig& sensor, const CaptureOptions& o, std::optional<std::filesystem::path> raw,
+             detail::ExposureLoop& exposure)
       : options_(o),
         extractor_(sensor),
         queue_(o.queue_depth, raw ? o.spill_depth : 0),
-        raw_path_(std::move(raw)) {
+        raw_path_(std::move(raw)),
+        exposure_(exposure) {
+    if (exposure.mode() == ExposureMode::Multiple) cycle_.emplace(exposure.cycle_size());
     for (const auto& path : {o.cloud, o.mcap}) {
       if (path)
         clouds_.push_back(
@@ -93,6 +98,7 @@ class Processing {
     s.spilled = spilled_.load();
     s.queue_high_water = queue_.high_water();
     s.behind_high_water = queue_.behind_high_water();
+    s.merged = merged_.load();
   }
 
   std::string error() const {
@@ -136,16 +142,22 @@ class Processing {
     if (errno == 0) ::setpriority(PRIO_PROCESS, tid, std::min(19, now + nice));
   }
 
-  void process(const FrameView& view, const FrameInfo& info, Profile& profile,
+  void process(const FrameView& view, const FrameInfo& info, Profile& extracted,
                std::vector<CloudPoint>& points) {
-    extractor_.extract(view, info, profile);
+    extractor_.extract(view, info, extracted);
     profiles_.fetch_add(1);
+    exposure_.measured(extracted, view.max_value());
+    // Multiple exposures: what follows sees one merged profile a cycle.
+    const Profile* merged = cycle_ ? cycle_->add(extracted) : &extracted;
+    if (merged == nullptr) return;
+    if (cycle_) merged_.fetch_add(1);
+    const Profile& profile = *merged;
     std::optional<Eigen::Isometry3d> world_base = Eigen::Isometry3d::Identity();
     if (options_.pose_for_frame) {
       // Asked for every extracted frame, cloud or not: the caller records each frame's match.
-      world_base = options_.pose_for_frame(info);
+      world_base = options_.pose_for_frame(profile.frame);
     } else if (!options_.odometry.empty() && (!clouds_.empty() || options_.profile_ready)) {
-      world_base = pose_at(options_.odometry, info.device_timestamp_ns);  // never extrapolated
+      world_base = pose_at(options_.odometry, profile.frame.device_timestamp_ns);  // never extrapolated
     }
     if (options_.profile_ready) options_.profile_ready(view, profile, world_base);
     if (!world_base) {
@@ -156,7 +168,7 @@ class Processing {
     points.clear();
     points_.fetch_add(reconstructor_->to_world(profile, *world_base, points).points);
     for (auto& cloud : clouds_) {
-      cloud->begin_frame({info.index, info.device_timestamp_ns, *world_base});
+      cloud->begin_frame({profile.frame.index, profile.frame.device_timestamp_ns, *world_base});
       cloud->write(points);
     }
   }
@@ -176,6 +188,9 @@ class Processing {
   std::atomic<std::uint64_t> points_{0};
   std::atomic<std::uint64_t> unposed_{0};
   std::atomic<std::uint64_t> spilled_{0};
+  std::atomic<std::uint64_t> merged_{0};
+  detail::ExposureLoop& exposure_;
+  std::optional<detail::ProfileCycle> cycle_;
   mutable std::mutex error_mutex_;
   std::string error_;
   std::thread thread_;  // last: starts once everything it uses exists
@@ -199,15 +214,21 @@ CaptureStats run_capture(FrameSource& source, const CaptureOptions& o) {
     throw ConfigError("mcap", "'" + o.mcap->string() + "': a ROS 2 recording is an .mcap file");
   }
   const SensorConfig& sensor = source.sensor();
+  if (o.exposure.mode != ExposureMode::Off && !o.extract) {
+    throw ConfigError("exposure",
+                      std::string(to_string(o.exposure.mode)) + " exposure needs live extraction");
+  }
+  detail::ExposureLoop exposure(o.exposure, source.exposure_actuator(), source.describe());
   DatasetWriterOptions wo;
   wo.format = o.format;
   wo.overwrite = o.overwrite;
+  wo.exposure_columns = source.exposure_actuator() != nullptr;
   DatasetWriter writer(o.output, sensor, wo);
   if (!o.odometry.empty()) writer.write_odometry(o.odometry);
   std::optional<Processing> processing;  // after the writer: the cloud may go into the dataset folder
   if (o.extract || o.cloud || o.mcap) {
-    processing.emplace(sensor, o,
-                       o.format == ImageFormat::Raw ? std::optional(writer.raw_path()) : std::nullopt);
+    processing.emplace(
+        sensor, o, o.format == ImageFormat::Raw ? std::optional(writer.raw_path()) : std::nullopt, exposure);
   }
 
   CaptureStats s;
@@ -242,6 +263,13 @@ CaptureStats run_capture(FrameSource& source, const CaptureOptions& o) {
       next_progress += seconds(o.progress_interval_s);
     }
 
+    try {
+      exposure.before_frame(s.frames, s.exposure, o.exposure_lag, o.stop);
+    } catch (const Error& e) {  // the camera refused or went away: end like a write failure
+      keep_error(std::string("setting the exposure: ") + e.what());
+      break;
+    }
+    s.exposure_searching = exposure.searching();
     FetchResult r = source.next(std::chrono::milliseconds(100));
     if (r.status == FetchStatus::EndOfStream) break;
     if (r.status == FetchStatus::Lost) {
@@ -271,6 +299,7 @@ CaptureStats run_capture(FrameSource& source, const CaptureOptions& o) {
       break;
     }
     ++s.frames;
+    s.exposure = {f.info().exposure_us, f.info().gain_db};
     s.incomplete += f.info().status == FrameStatus::Incomplete;
     s.bytes += static_cast<std::uint64_t>(f.view().stride) * static_cast<std::uint64_t>(f.view().height);
     last_index = f.info().index;

@@ -82,6 +82,11 @@ std::string health_json(const InstrumentHealth& health) {
                         {"spilled", s.spilled},
                         {"behind_high_water", s.behind_high_water},
                         {"gaps", gaps_json(s.gaps)},
+                        {"exposure",
+                         {{"exposure_us", s.exposure.exposure_us},
+                          {"gain_db", s.exposure.gain_db},
+                          {"searching", s.exposure_searching},
+                          {"merged_profiles", s.merged}}},
                         {"stopped", s.stopped},
                         {"source", health.source},
                         {"output", health.output.string()}};

@@ -17,6 +17,7 @@
 #include "commands.hpp"
 #include "listen_option.hpp"
 #include "omniprof/acquisition/acquisition_options.hpp"
+#include "omniprof/acquisition/exposure_options.hpp"
 #include "omniprof/acquisition/instrument.hpp"
 #include "omniprof/aravis/camera_line_laser.hpp"
 #include "omniprof/core/errors.hpp"
@@ -48,6 +49,9 @@ struct CaptureArgs {
   int odometry_latency_ms = 100;
   double lost_timeout = 30;
   std::string serve;
+  std::string exposure;
+  double exposure_target = 0;
+  std::string exposure_range;
 };
 
 /// Splits the URI's scheme; open_source() merges the options after '?' over `options`.
@@ -98,6 +102,28 @@ std::string odometry_text(const OdometryFeedHealth& now, const std::optional<Odo
                      h.unmatched, h.gaps, h.connected ? "" : "  ODOMETRY DOWN");
 }
 
+std::string exposure_text(const CaptureStats& s) {
+  if (s.exposure.exposure_us <= 0) return "";
+  std::string text = fmt::format("  exposure {:.0f} us", s.exposure.exposure_us);
+  if (s.exposure.gain_db != 0) text += fmt::format(" {:+.1f} dB", s.exposure.gain_db);
+  if (s.exposure_searching) text += " (searching for the line)";
+  return text;
+}
+
+/// The config file's "exposure" object, then the command line over it.
+ExposureControlConfig exposure_config(const CaptureArgs& a) {
+  ExposureControlConfig c;
+  if (!a.config.empty()) c = load_exposure_config(a.config);
+  if (!a.exposure.empty()) c.mode = parse_exposure_mode(a.exposure, "--exposure");
+  if (a.exposure_target > 0) c.target = a.exposure_target;
+  if (!a.exposure_range.empty()) parse_exposure_range(a.exposure_range, c);
+  validate(c);
+  if (c.mode != ExposureMode::Off && a.no_extract) {
+    throw ConfigError("--exposure", "the exposure loop measures the extracted line (drop --no-extract)");
+  }
+  return c;
+}
+
 std::string progress_line(const InstrumentHealth& now, const InstrumentHealth& last) {
   const CaptureStats& s = now.capture;
   const double dt = s.elapsed_s - last.capture.elapsed_s;
@@ -105,8 +131,9 @@ std::string progress_line(const InstrumentHealth& now, const InstrumentHealth& l
   const double mbps = dt > 0 ? static_cast<double>(s.bytes - last.capture.bytes) / dt / 1e6 : 0;
   std::string line = fmt::format(
       "{:.1f} fps  {} frames  {} profiles  {} points  dropped {}  incomplete {}  underruns {}  disk {:.1f} "
-      "MB/s{}",
+      "MB/s{}{}",
       fps, s.frames, s.profiles, s.points, s.source.dropped, s.incomplete, s.source.underruns, mbps,
+      exposure_text(s),
       s.gaps.empty() || s.gaps.back().resumed_host_ns != 0 ? "" : "  CAMERA LOST, reconnecting");
   if (now.laser) line += "  " + laser_text(now.laser->status);
   if (now.odometry) line += "  " + odometry_text(*now.odometry, last.odometry);
@@ -131,6 +158,7 @@ InstrumentOptions instrument_options(const CaptureArgs& a) {
     co.mcap = a.mcap;
   }
   co.max_lost_s = a.lost_timeout;
+  co.exposure = exposure_config(a);
   if (!a.quiet)
     o.warning = [](const std::string& message) { fmt::print(stderr, "omniprof: warning: {}\n", message); };
   return o;
@@ -274,6 +302,16 @@ void register_capture(CLI::App& app, Action& action) {
   cmd->add_option("--serve", a->serve,
                   "Live view (page and Foxglove WebSocket) on [ADDR:]PORT (docs/live.md)")
       ->check(listen_address_validator("--serve"));
+  cmd->add_option("--exposure", a->exposure,
+                  "Exposure control: off (the camera's setting), auto (closed loop on the line), multiple "
+                  "(a cycle of exposures merged per ray); docs/capture.md")
+      ->check(CLI::IsMember({"off", "auto", "multiple"}));
+  cmd->add_option("--exposure-target", a->exposure_target,
+                  "Auto: line level wanted, fraction of full scale (0.85)")
+      ->check(CLI::Range(0.01, 1.0));
+  cmd->add_option("--exposure-range", a->exposure_range,
+                  "MIN:MAX exposure in microseconds the loop or the cycle stays within (10:100000; the "
+                  "frame period caps MAX)");
   cmd->add_flag("--no-extract", a->no_extract, "Record only, no live extraction");
   cmd->add_flag("--overwrite", a->overwrite, "Replace the frames of an existing dataset in the folder");
   cmd->add_flag("--quiet", a->quiet, "No progress line on stderr");

@@ -83,11 +83,13 @@ DatasetReader::DatasetReader(fs::path dir, DatasetReaderOptions options) : dir_(
       if (!csv.next(f) || f.size() < 2 || f[0] != "index" || f[1] != "timestamp_ns") {
         throw FormatError((dir_ / "frames.csv").string() + ":1: header must start with index,timestamp_ns");
       }
-      int host_col = -1, status_col = -1, depth_col = -1;
+      int host_col = -1, status_col = -1, depth_col = -1, exposure_col = -1, gain_col = -1;
       for (std::size_t i = 2; i < f.size(); ++i) {
         if (f[i] == "host_timestamp_ns") host_col = static_cast<int>(i);
         if (f[i] == "status") status_col = static_cast<int>(i);
         if (f[i] == "bit_depth") depth_col = static_cast<int>(i);
+        if (f[i] == "exposure_us") exposure_col = static_cast<int>(i);
+        if (f[i] == "gain_db") gain_col = static_cast<int>(i);
       }
       const std::size_t columns = f.size();
       while (csv.next(f)) {
@@ -104,6 +106,11 @@ DatasetReader::DatasetReader(fs::path dir, DatasetReaderOptions options) : dir_(
         info.index = static_cast<std::uint64_t>(index);
         info.device_timestamp_ns = csv.integer(f[1], "timestamp_ns");
         if (host_col >= 0) info.host_timestamp_ns = csv.integer(f[host_col], "host_timestamp_ns");
+        if (exposure_col >= 0) {
+          info.exposure_us = csv.number(f[exposure_col], "exposure_us");
+          if (!(info.exposure_us >= 0)) csv.fail("exposure_us must not be negative");
+        }
+        if (gain_col >= 0) info.gain_db = csv.number(f[gain_col], "gain_db");
         if (status_col >= 0) {
           if (f[status_col] == "ok") {
             info.status = FrameStatus::Ok;

@@ -63,7 +63,10 @@ DatasetWriter::DatasetWriter(fs::path dir, const SensorConfig& sensor, DatasetWr
   csv_ = std::fopen((dir_ / "frames.csv").c_str(), "wb");
   if (csv_ == nullptr)
     throw IoError("cannot create " + (dir_ / "frames.csv").string() + ": " + std::strerror(errno));
-  std::fputs("index,timestamp_ns,host_timestamp_ns,status,bit_depth\n", csv_);
+  std::fputs(options_.exposure_columns
+                 ? "index,timestamp_ns,exposure_us,gain_db,host_timestamp_ns,status,bit_depth\n"
+                 : "index,timestamp_ns,host_timestamp_ns,status,bit_depth\n",
+             csv_);
   std::fflush(csv_);
 }
 
@@ -103,10 +106,15 @@ void DatasetWriter::write_frame(const FrameView& view, const FrameInfo& info) {
                           std::string_view(reinterpret_cast<const char*>(encoded_.data()), encoded_.size()));
   }
   const char* status = info.status == FrameStatus::Ok ? "ok" : "incomplete";
-  if (std::fprintf(csv_, "%llu,%lld,%lld,%s,%d\n", static_cast<unsigned long long>(info.index),
-                   static_cast<long long>(info.device_timestamp_ns),
-                   static_cast<long long>(info.host_timestamp_ns), status, view.bit_depth) < 0 ||
-      std::fflush(csv_) != 0) {
+  const auto index = static_cast<unsigned long long>(info.index);
+  const auto device_ns = static_cast<long long>(info.device_timestamp_ns);
+  const auto host_ns = static_cast<long long>(info.host_timestamp_ns);
+  const int written =
+      options_.exposure_columns
+          ? std::fprintf(csv_, "%llu,%lld,%.10g,%.6g,%lld,%s,%d\n", index, device_ns, info.exposure_us,
+                         info.gain_db, host_ns, status, view.bit_depth)
+          : std::fprintf(csv_, "%llu,%lld,%lld,%s,%d\n", index, device_ns, host_ns, status, view.bit_depth);
+  if (written < 0 || std::fflush(csv_) != 0) {
     throw IoError("cannot write " + (dir_ / "frames.csv").string() + ": " + std::strerror(errno));
   }
   ++frames_;

@@ -52,6 +52,19 @@ struct RecordHeader {
 };
 static_assert(sizeof(RecordHeader) == 64);
 
+// Right after the record header, in the rest of its block (zeros in files written before it
+// existed, which readers take as "exposure unknown").
+struct RecordExposure {
+  std::uint32_t magic;
+  std::uint32_t reserved;
+  double exposure_us;
+  double gain_db;
+  std::uint32_t reserved2;
+  std::uint32_t checksum;  // FNV-1a of the 28 bytes before it
+};
+static_assert(sizeof(RecordExposure) == 32);
+constexpr std::uint32_t kExposureMagic = 0x5845504F;  // "OPEX"
+
 std::uint32_t fnv1a(const void* data, std::size_t size) {
   std::uint32_t h = 2166136261u;
   const auto* p = static_cast<const std::uint8_t*>(data);
@@ -167,7 +180,13 @@ void RawFrameWriter::write(const FrameView& view, const FrameInfo& info) {
   h.record_size = kAlign + round_up(payload);
   h.status = static_cast<std::uint8_t>(info.status);
   h.checksum = fnv1a(&h, offsetof(RecordHeader, checksum));
-  std::memcpy(header_.get(), &h, sizeof h);  // the rest of the block stays zero
+  std::memcpy(header_.get(), &h, sizeof h);
+  RecordExposure e{};
+  e.magic = kExposureMagic;
+  e.exposure_us = info.exposure_us;
+  e.gain_db = info.gain_db;
+  e.checksum = fnv1a(&e, offsetof(RecordExposure, checksum));
+  std::memcpy(header_.get() + sizeof h, &e, sizeof e);  // the rest of the block stays zero
 
   iovec iov[3];
   int count = 1;
@@ -250,6 +269,13 @@ RawFrameReader::RawFrameReader(const std::filesystem::path& path) : path_(path) 
     r.info.device_timestamp_ns = h.device_timestamp_ns;
     r.info.host_timestamp_ns = h.host_timestamp_ns;
     r.info.status = h.status == 0 ? FrameStatus::Ok : FrameStatus::Incomplete;
+    RecordExposure e{};
+    if (h.header_size >= sizeof h + sizeof e &&
+        ::pread(fd_, &e, sizeof e, static_cast<off_t>(offset + sizeof h)) == static_cast<ssize_t>(sizeof e) &&
+        e.magic == kExposureMagic && e.checksum == fnv1a(&e, offsetof(RecordExposure, checksum))) {
+      r.info.exposure_us = e.exposure_us;
+      r.info.gain_db = e.gain_db;
+    }
     r.width = static_cast<int>(h.width);
     r.height = static_cast<int>(h.height);
     r.format = h.format == 0 ? PixelFormat::Mono8 : PixelFormat::Mono16;

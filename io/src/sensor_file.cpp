@@ -20,7 +20,7 @@ using nlohmann::json;
 const std::vector<std::string_view> kSections = {"format", "camera",     "lens", "mirror",
                                                  "laser",  "extraction", "mount"};
 // Sections that other OmniProf readers take from the same file (the capture config).
-const std::vector<std::string_view> kSharedSections = {"acquisition"};
+const std::vector<std::string_view> kSharedSections = {"acquisition", "exposure"};
 
 void read_camera(const ConfigNode& camera, CameraGeometry& out) {
   camera.expect_keys({"width", "height", "pixel_size", "bit_depth"});

@@ -105,6 +105,8 @@ class Frame:
     index: int
     device_timestamp_ns: int
     host_timestamp_ns: int
+    exposure_us: float
+    gain_db: float
     bit_depth: int
     info: dict[str, Any]
 
@@ -114,6 +116,8 @@ class Source:
     def stop(self) -> None: ...
     def next(self, timeout: float = 1.0) -> Optional[Frame]: ...
     def counters(self) -> dict[str, int]: ...
+    exposure_limits: Optional[dict[str, float]]
+    def set_exposure(self, exposure_us: float, gain_db: float = 0.0) -> tuple[float, float]: ...
     def __enter__(self) -> "Source": ...
     def __exit__(self, *args: Any) -> None: ...
     def __iter__(self) -> "Source": ...
@@ -130,7 +134,8 @@ class Instrument:
                  odometry_latency_ms: int = 100) -> None: ...
     def capture(self, output: str | os.PathLike[str], *, frames: int = 0, duration: float = 0.0,
                 cloud: Optional[str | os.PathLike[str]] = None, overwrite: bool = False, format: str = "raw",
-                extract: bool = True, lost_timeout: float = 30.0,
+                extract: bool = True, lost_timeout: float = 30.0, exposure: str = "off",
+                exposure_target: Optional[float] = None, exposure_range: Optional[tuple[float, float]] = None,
                 progress: Optional[Callable[[dict[str, Any]], None]] = None) -> dict[str, Any]: ...
     def stop(self) -> None: ...
 
@@ -169,6 +174,8 @@ class Profile:
     peaks: npt.NDArray[Any]
     index: int
     timestamp_ns: int
+    exposure_us: float
+    gain_db: float
     rays_total: int
     rays_in_fan: int
     rays_with_peak: int

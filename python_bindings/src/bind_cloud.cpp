@@ -111,6 +111,11 @@ saturated, ambiguous).)")
       .def_property_readonly("peaks", &peaks_array)
       .def_property_readonly("index", [](const Profile& p) { return p.frame.index; })
       .def_property_readonly("timestamp_ns", [](const Profile& p) { return p.frame.device_timestamp_ns; })
+      .def_property_readonly(
+          "exposure_us", [](const Profile& p) { return p.frame.exposure_us; },
+          "exposure of the source frame, microseconds (0: unknown)")
+      .def_property_readonly(
+          "gain_db", [](const Profile& p) { return p.frame.gain_db; }, "gain of the source frame, dB")
       .def_readonly("rays_total", &Profile::rays_total,
                     "rays over 360 degrees (the sensor's extraction.rays)")
       .def_readonly("rays_in_fan", &Profile::rays_in_fan, "rays inside the laser fan")

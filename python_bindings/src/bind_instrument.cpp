@@ -10,6 +10,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "bindings.hpp"
@@ -104,6 +105,9 @@ struct CaptureArgs {
   std::string format = "raw";
   bool extract = true;
   double lost_timeout = 30;
+  std::string exposure = "off";
+  std::optional<double> exposure_target;
+  std::optional<std::pair<double, double>> exposure_range;
 };
 
 InstrumentOptions capture_options(const CaptureArgs& a) {
@@ -116,6 +120,11 @@ InstrumentOptions capture_options(const CaptureArgs& a) {
   o.capture.format = parse_image_format(a.format);
   o.capture.extract = a.extract;
   o.capture.max_lost_s = a.lost_timeout;
+  ExposureControlConfig& e = o.capture.exposure;
+  e.mode = parse_exposure_mode(a.exposure);
+  if (a.exposure_target) e.target = *a.exposure_target;
+  if (a.exposure_range) std::tie(e.min_us, e.max_us) = *a.exposure_range;
+  validate(e);
   return o;
 }
 
@@ -152,17 +161,24 @@ file (`sensor`: a sensor file with an optional "acquisition" object, as `capture
           "capture",
           [](Instrument& self, const std::filesystem::path& output, std::uint64_t frames, double duration,
              const std::optional<std::filesystem::path>& cloud, bool overwrite, const std::string& format,
-             bool extract, double lost_timeout, py::object progress) {
+             bool extract, double lost_timeout, const std::string& exposure,
+             std::optional<double> exposure_target, std::optional<std::pair<double, double>> exposure_range,
+             py::object progress) {
             const InstrumentOptions options =
-                capture_options({output, frames, duration, cloud, overwrite, format, extract, lost_timeout});
+                capture_options({output, frames, duration, cloud, overwrite, format, extract, lost_timeout,
+                                 exposure, exposure_target, exposure_range});
             return health_dict(PythonCapture(self, std::move(progress)).run(options));
           },
           py::arg("output"), py::kw_only(), py::arg("frames") = 0, py::arg("duration") = 0.0,
           py::arg("cloud") = py::none(), py::arg("overwrite") = false, py::arg("format") = "raw",
-          py::arg("extract") = true, py::arg("lost_timeout") = 30.0, py::arg("progress") = py::none(),
+          py::arg("extract") = true, py::arg("lost_timeout") = 30.0, py::arg("exposure") = "off",
+          py::arg("exposure_target") = py::none(), py::arg("exposure_range") = py::none(),
+          py::arg("progress") = py::none(),
           R"(Records a dataset into `output` (frames, frames.csv, sensor.json, lasers.json,
 frame_poses.csv, odometry.csv), extracting live and writing `cloud` if given, until
-`frames`, `duration` seconds, the end of the source or stop(). Returns the health report,
+`frames`, `duration` seconds, the end of the source or stop(). `exposure` "auto" or
+"multiple" controls the exposure (`exposure_target`, `exposure_range` = (MIN, MAX) in
+microseconds; docs/capture.md, "Exposure control"), as `capture --exposure`. Returns the health report,
 the object `omniprof capture --json` prints. `progress(report)` is called every second.
 Ctrl-C switches the lasers off, ends the capture with a complete dataset, then raises
 KeyboardInterrupt; so does an exception from `progress`, which is then raised.)")

@@ -7,6 +7,7 @@
 
 #include "bindings.hpp"
 #include "numpy_util.hpp"
+#include "omniprof/core/errors.hpp"
 #include "omniprof/core/frame_source.hpp"
 #include "omniprof/io/dataset_reader.hpp"
 
@@ -19,6 +20,8 @@ py::dict info_dict(const FrameInfo& i) {
   d["device_timestamp_ns"] = i.device_timestamp_ns;
   d["host_timestamp_ns"] = i.host_timestamp_ns;
   d["status"] = i.status == FrameStatus::Ok ? "ok" : "incomplete";
+  d["exposure_us"] = i.exposure_us;
+  d["gain_db"] = i.gain_db;
   return d;
 }
 
@@ -65,10 +68,16 @@ the frame keeps its source, alive.)")
           "host_timestamp_ns", [](const Frame& f) { return f.info().host_timestamp_ns; },
           "host CLOCK_MONOTONIC at arrival, nanoseconds")
       .def_property_readonly(
+          "exposure_us", [](const Frame& f) { return f.info().exposure_us; },
+          "exposure the frame was taken with, microseconds (0: unknown)")
+      .def_property_readonly(
+          "gain_db", [](const Frame& f) { return f.info().gain_db; }, "gain it was taken with, dB")
+      .def_property_readonly(
           "bit_depth", [](const Frame& f) { return f.view().bit_depth; }, "significant bits of a pixel")
       .def_property_readonly(
           "info", [](const Frame& f) { return info_dict(f.info()); },
-          "{index, device_timestamp_ns, host_timestamp_ns, status: 'ok' or 'incomplete'}")
+          "{index, device_timestamp_ns, host_timestamp_ns, status: 'ok' or 'incomplete', exposure_us, "
+          "gain_db}")
       .def("__repr__", [](const Frame& f) {
         return "<Frame " + std::to_string(f.info().index) + " " + std::to_string(f.view().width) + "x" +
                std::to_string(f.view().height) + ">";
@@ -120,6 +129,33 @@ starts acquisition on entry and stops it on exit. Blocking waits release the GIL
             return d;
           },
           "{completed, incomplete, missing_packets, underruns, dropped, reconnects} since opening.")
+      .def(
+          "set_exposure",
+          [](FrameSource& s, double exposure_us, double gain_db) {
+            ExposureActuator* actuator = s.exposure_actuator();
+            if (actuator == nullptr) throw ConfigError("exposure", s.describe() + " has a fixed exposure");
+            py::gil_scoped_release release;
+            const ExposureSetting accepted = actuator->apply_exposure({exposure_us, gain_db});
+            return std::pair(accepted.exposure_us, accepted.gain_db);
+          },
+          py::arg("exposure_us"), py::arg("gain_db") = 0.0,
+          "Sets exposure (us) and gain (dB) for the frames that follow; returns (exposure_us, gain_db) "
+          "as the source accepted them. ConfigError for a source with a fixed exposure (a replay).")
+      .def_property_readonly(
+          "exposure_limits",
+          [](FrameSource& s) -> py::object {
+            ExposureActuator* actuator = s.exposure_actuator();
+            if (actuator == nullptr) return py::none();
+            const ExposureLimits l = actuator->exposure_limits();
+            py::dict d;
+            d["min_us"] = l.min_us;
+            d["max_us"] = l.max_us;
+            d["min_gain_db"] = l.min_gain_db;
+            d["max_gain_db"] = l.max_gain_db;
+            return d;
+          },
+          "{min_us, max_us, min_gain_db, max_gain_db} (max_us within the frame period), or None for a fixed "
+          "exposure.")
       .def("__repr__", [](const FrameSource& s) { return "<Source " + s.describe() + ">"; })
       .def(
           "__enter__",

@@ -247,7 +247,11 @@ void FrameRenderer::render(const LaserProfile* profile, std::uint64_t noise_seed
         for (int u = u0; u < std::min(u0 + kTile, width_); ++u) {
           const double value = line_value(*profile, u, v);
           if (value <= 0.0) continue;
-          const double cover = rim_coverage(u - rim_.center.x(), v - rim_.center.y());
+          double cover = rim_coverage(u - rim_.center.x(), v - rim_.center.y()) * photometry_.line;
+          if (photometry_.sectors != nullptr) {
+            cover *=
+                sector_factor(*photometry_.sectors, std::atan2(v - truth_.center.y(), u - truth_.center.x()));
+          }
           line_[static_cast<std::size_t>(v) * w + static_cast<std::size_t>(u)] =
               static_cast<float>(value * scale_ * cover);
         }
@@ -256,7 +260,8 @@ void FrameRenderer::render(const LaserProfile* profile, std::uint64_t noise_seed
   }
 
   SplitMix rng{noise_seed};
-  const auto noise = static_cast<float>(settings_.read_noise * scale_);
+  const auto noise = static_cast<float>(settings_.read_noise * scale_) * photometry_.noise;
+  const float lit = photometry_.background;
   const auto top = static_cast<float>(max_value_);
   const bool mono8 = settings_.bit_depth == 8;
   for (int v = 0; v < height_; ++v) {
@@ -265,7 +270,7 @@ void FrameRenderer::render(const LaserProfile* profile, std::uint64_t noise_seed
     std::uint8_t* row = data + static_cast<std::ptrdiff_t>(v) * stride;
     std::uint64_t bits = 0;
     for (std::size_t u = 0; u < w; ++u) {
-      float value = bg[u] + ln[u];
+      float value = bg[u] * lit + ln[u];
       if (noise > 0.0f) {
         if ((u & 3U) == 0) bits = rng.next();
         value += noise * gauss_[(bits >> (16 * (u & 3U))) & 0xFFFFU];

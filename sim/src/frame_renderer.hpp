@@ -14,6 +14,14 @@
 
 namespace omniprof::sim {
 
+/// Per-frame scaling of the levels by exposure and reflectivity (exposure_response.hpp).
+struct Photometry {
+  float line = 1;                             ///< on the laser line
+  float background = 1;                       ///< on ambient, lens and rim levels
+  float noise = 1;                            ///< on the read noise
+  const ExposureResponse* sectors = nullptr;  ///< reflectivity by fan angle; null: none
+};
+
 class FrameRenderer {
  public:
   /// `rim`: the mirror rim ellipse (pixels); `inside_level`: brightness inside it (8-bit scale).
@@ -23,6 +31,9 @@ class FrameRenderer {
   /// Renders into `data`; `profile` null draws no laser. `noise_seed` fixes the noise.
   void render(const LaserProfile* profile, std::uint64_t noise_seed, std::uint8_t* data,
               std::ptrdiff_t stride);
+
+  /// Scaling for the frames rendered from now on.
+  void set_photometry(const Photometry& photometry) { photometry_ = photometry; }
 
   /// Line sigma (pixels) at image radius r: defocus grows it away from the focus radius.
   double sigma_at(double r) const;
@@ -37,6 +48,7 @@ class FrameRenderer {
 
   SensorConfig truth_;
   RenderSettings settings_;
+  Photometry photometry_;
   Ellipse rim_;
   double rim_cos_ = 1;
   double rim_sin_ = 0;

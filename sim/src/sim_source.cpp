@@ -10,8 +10,9 @@
 namespace omniprof {
 namespace {
 
-const std::vector<std::string_view> kSimOptions = {
-    "frames", "seed", "config", "bit_depth", "read_noise", "line_sigma", "line_peak", "rate", "buffers"};
+const std::vector<std::string_view> kSimOptions = {"frames",     "seed",        "config",    "bit_depth",
+                                                   "read_noise", "line_sigma",  "line_peak", "rate",
+                                                   "buffers",    "exposure_us", "gain_db"};
 
 }  // namespace
 
@@ -36,6 +37,8 @@ SimSource::SimSource(SimulationConfig config, SimSourceOptions options)
   if (!(options_.rate >= 0) || !std::isfinite(options_.rate))
     throw ConfigError("rate", "must be >= 0 frames/s");
   if (options_.buffers < 1 || options_.buffers > 64) throw ConfigError("buffers", "must be between 1 and 64");
+  if (options_.exposure.exposure_us < 0) throw ConfigError("exposure_us", "must be >= 0 microseconds");
+  if (options_.exposure.exposure_us > 0) sensor_.set_exposure(options_.exposure);
   const std::size_t stride =
       static_cast<std::size_t>(sensor_.sensor().camera.width) * (sensor_.bit_depth() == 8 ? 1U : 2U);
   buffers_.resize(static_cast<std::size_t>(options_.buffers));
@@ -113,6 +116,8 @@ FetchResult SimSource::next(std::chrono::milliseconds timeout) {
   }
   FrameInfo info = sensor_.frame_info(index);
   info.host_timestamp_ns = monotonic_now_ns();
+  info.exposure_us = sensor_.exposure().exposure_us;
+  info.gain_db = sensor_.exposure().gain_db;
   {
     const std::lock_guard lock(mutex_);
     ++counters_.completed;
@@ -136,6 +141,8 @@ void register_sim_source() {
         SimSourceOptions so;
         o.read("rate", so.rate);
         o.read("buffers", so.buffers);
+        o.read("exposure_us", so.exposure.exposure_us);
+        o.read("gain_db", so.exposure.gain_db);
         return std::unique_ptr<FrameSource>(std::make_unique<SimSource>(config, so));
       });
   (void)once;

@@ -2,6 +2,7 @@
 #include "omniprof/sim/simulation_config.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -140,9 +141,37 @@ void read_scene_shapes(const ConfigNode& top, SimulationConfig& c) {
   }
 }
 
+// "exposure": the virtual camera's response and the scene's reflectivity (exposure_response.hpp).
+void read_exposure(const ConfigNode& s, ExposureResponse& e) {
+  s.expect_keys({"reference_us", "max_us", "max_gain_db", "stretches", "sectors"});
+  s.read("reference_us", e.reference_us);
+  s.read("max_us", e.max_us);
+  s.read("max_gain_db", e.max_gain_db);
+  // Each entry: [from, to) and the factor on the line there.
+  const auto entries = [&s](std::string_view key, std::string_view from, std::string_view to) {
+    std::vector<std::array<double, 3>> out;
+    const auto list = s.find(key);
+    if (!list) return out;
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      const ConfigNode item = (*list)[i];
+      item.expect_keys({from, to, "factor"});
+      std::array<double, 3> v{0, 0, 1};
+      item.read(from, v[0]);
+      item.read(to, v[1]);
+      item.read("factor", v[2]);
+      out.push_back(v);
+    }
+    return out;
+  };
+  if (s.has("stretches")) e.stretches.clear();
+  for (const auto& v : entries("stretches", "from_x", "to_x")) e.stretches.push_back({v[0], v[1], v[2]});
+  if (s.has("sectors")) e.sectors.clear();
+  for (const auto& v : entries("sectors", "from_deg", "to_deg")) e.sectors.push_back({v[0], v[1], v[2]});
+}
+
 void read_sections(const ConfigNode& top, SimulationConfig& c) {
   top.expect_keys({"scene", "seed", "frames", "frame_rate", "sensor", "truth", "render", "drive", "corridor",
-                   "pipe", "board", "strips", "mirror"});
+                   "pipe", "board", "strips", "mirror", "exposure"});
   top.read("seed", c.seed);
   top.read("frames", c.frames);
   top.read("frame_rate", c.frame_rate);
@@ -151,6 +180,7 @@ void read_sections(const ConfigNode& top, SimulationConfig& c) {
   if (const auto render = top.find("render")) read_render(*render, c.render);
   if (const auto drive = top.find("drive")) read_drive(*drive, c.drive);
   read_scene_shapes(top, c);
+  if (const auto exposure = top.find("exposure")) read_exposure(*exposure, c.exposure);
 }
 
 void apply_simulation_document(SimulationConfig& config, const json& doc, const std::string& source) {
@@ -256,6 +286,18 @@ void validate(const SimulationConfig& c) {
   for (const auto& l : c.strips.laths)
     require(l.distance > 0.1, "strips.laths", "distances must exceed 0.1 m");
   require(c.strips.positions >= 1, "strips.positions", "must be >= 1");
+  const auto& e = c.exposure;
+  require(e.reference_us > 0 && e.max_us >= e.reference_us / 1000, "exposure.reference_us",
+          "must be > 0, with exposure.max_us not below a thousandth of it");
+  require(e.max_gain_db >= 0, "exposure.max_gain_db", "must be >= 0");
+  for (const auto& st : e.stretches) {
+    require(st.to_x > st.from_x && st.factor >= 0, "exposure.stretches",
+            "each needs from_x < to_x and factor >= 0");
+  }
+  for (const auto& se : e.sectors) {
+    require(se.to_deg > se.from_deg && se.to_deg - se.from_deg <= 360 && se.factor >= 0, "exposure.sectors",
+            "each needs from_deg < to_deg (at most 360 apart) and factor >= 0");
+  }
   require(c.strips.step >= 0, "strips.step", "must be >= 0");
   require(c.mirror.radius > 10, "mirror.radius", "must be > 10 pixels");
   require(c.mirror.tilt_deg >= 0 && c.mirror.tilt_deg < 60, "mirror.tilt_deg", "must be in [0, 60) degrees");

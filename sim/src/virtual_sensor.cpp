@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/sim/virtual_sensor.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -44,6 +45,7 @@ struct VirtualSensor::Impl {
   std::unique_ptr<SensorModel> model;
   std::unique_ptr<sim::LaserProfile> profile;
   std::unique_ptr<sim::FrameRenderer> renderer;
+  ExposureSetting exposure;
 
   double seconds(std::size_t k) const { return static_cast<double>(k) / rate; }
   Eigen::Isometry3d base(std::size_t k) const {
@@ -71,6 +73,7 @@ VirtualSensor::VirtualSensor(SimulationConfig config) : impl_(std::make_unique<I
   m.moving = c.scene == "corridor" || c.scene == "pipe";
   m.has_laser = c.scene != "mirror";
   m.rate = frame_rate_of(c, m.moving);
+  m.exposure = {std::min(c.exposure.reference_us, 1e6 / m.rate), 0.0};
   m.nominal = c.sensor;
   m.truth = c.truth;
   const double scale = ((1 << c.render.bit_depth) - 1) / 255.0;
@@ -267,6 +270,15 @@ FrameView VirtualSensor::render(std::size_t index, std::uint8_t* data, std::ptrd
     throw ConfigError("frame", "render target is null or its stride is shorter than a row");
   }
   const sim::LaserProfile* profile = m.has_laser ? &m.trace(index) : nullptr;
+  const ExposureResponse& response = m.config.exposure;
+  const double scale = exposure_scale(response, m.exposure);
+  sim::Photometry photometry;
+  photometry.line =
+      static_cast<float>(scale * stretch_factor(response, m.world_sensor(index).translation().x()));
+  photometry.background = static_cast<float>(scale);
+  photometry.noise = static_cast<float>(std::pow(10.0, m.exposure.gain_db / 20.0));
+  photometry.sectors = response.sectors.empty() ? nullptr : &response;
+  m.renderer->set_photometry(photometry);
   m.renderer->render(profile, mix(m.config.seed, index), data, stride);
   FrameView view;
   view.data = data;
@@ -276,6 +288,20 @@ FrameView VirtualSensor::render(std::size_t index, std::uint8_t* data, std::ptrd
   view.format = pixel_format();
   view.bit_depth = bit_depth();
   return view;
+}
+
+ExposureSetting VirtualSensor::set_exposure(const ExposureSetting& setting) {
+  const ExposureLimits l = exposure_limits();
+  impl_->exposure = {std::clamp(setting.exposure_us, l.min_us, l.max_us),
+                     std::clamp(setting.gain_db, l.min_gain_db, l.max_gain_db)};
+  return impl_->exposure;
+}
+
+ExposureSetting VirtualSensor::exposure() const { return impl_->exposure; }
+
+ExposureLimits VirtualSensor::exposure_limits() const {
+  const ExposureResponse& r = impl_->config.exposure;
+  return {1.0, std::min(r.max_us, 1e6 / impl_->rate), 0.0, r.max_gain_db};  // no longer than a frame
 }
 
 std::string VirtualSensor::truth_json() const { return sim::truth_document(*this); }

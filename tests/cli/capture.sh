@@ -5,6 +5,7 @@
 #   sigint    SIGINT mid-capture leaves a complete, readable dataset and exits 0
 #   diskfull  a file-size limit (RLIMIT_FSIZE) mid-capture: clear error, what was written stays valid
 #   fake      the GigE fake camera showing virtual-sensor frames (run inside netns_run.sh)
+#   fake_exposure  --exposure auto converging on the fake camera from 10x too long and too short
 set -u
 case_name=$1 omniprof=$2 work=$3
 fail() { echo "FAIL [$case_name]: $*" >&2; exit 1; }
@@ -83,6 +84,38 @@ fake)
   # What the camera reports about itself: its DeviceTemperature and the exposure it runs at.
   camera=$(python3 -c "import json; c=json.load(open('out.json'))['camera']; print(c['temperature_c'], c['exposure_us'] is not None)")
   [ "$camera" = "41.5 True" ] || fail "camera state: $camera"
+  ;;
+fake_exposure)
+  # The fake renders with the exposure the driver sets (1000 us: the frames as simulated);
+  # auto converges from 10x too long and from 10x too short within 15 frames.
+  fake=$4 xml=$5
+  # A dark pipe: the extractor's threshold is absolute, and 10x the exposure is 10x the ambient too.
+  echo '{"render": {"ambient": 0.5}}' > dark.json
+  "$fake" pipe --frames 4 --config dark.json --xml "$xml" --exposure-reference 1000 > fake.txt &
+  fpid=$!
+  for _ in $(seq 100); do grep -q ready fake.txt 2>/dev/null && break; sleep 0.1; done
+  read -r _ w h < fake.txt || fail "the fake camera did not start"
+  finals=""
+  for start in 11000 110; do
+    "$omniprof" capture "aravis:127.0.0.1?packet_socket=false&packet_size=8192&width=$w&height=$h&exposure_us=$start" \
+        --rate 10 --frames 40 --exposure auto --output "d$start" --json --quiet > "out$start.json" \
+        || { kill $fpid; fail "capture from $start us failed"; }
+    head -1 "d$start/frames.csv" | grep -q '^index,timestamp_ns,exposure_us,' || fail "frames.csv header"
+    # From the 15th frame received whole on (a loaded host loses packets on loopback, and the
+    # loop rightly ignores frames with gaps): within 10 % of where the loop ended (0: taken
+    # while the setting changed, exposure unknown); the start was 10x off that.
+    awk -F, -v start="$start" 'NR > 1 && $6 == "ok" { e[n++] = $3; if ($3 > 0) final = $3 } END {
+        printf "from %s us: %d whole frames: first %s us, 15th %s us, final %s us\n", start, n, e[0], e[15], final
+        if (n < 22 || (e[0] / final < 7 && final / e[0] < 7)) exit 1
+        for (k = 15; k < n; ++k) if (e[k] > 0 && (e[k] > 1.1 * final || e[k] < final / 1.1)) exit 1
+        for (k = 15; k < n; ++k) unknown += e[k] == 0
+        if (unknown > 2) exit 1 }' "d$start/frames.csv" \
+        || { kill $fpid; fail "no convergence from $start us: $(cut -d, -f3 "d$start/frames.csv" | tr '\n' ' ')"; }
+    finals="$finals $(cut -d, -f3 "d$start/frames.csv" | grep -v '^0$' | tail -1)"
+  done
+  kill $fpid; wait $fpid
+  # Both ends meet at the same exposure.
+  echo "$finals" | awk '{ if ($1 / $2 > 1.15 || $2 / $1 > 1.15) exit 1 }' || fail "different end points:$finals"
   ;;
 *) fail "unknown case" ;;
 esac

@@ -125,6 +125,23 @@ def test_sim_source_iterates_with_frames(corridor):
     assert frames[0].image.shape == (1728, 2320)
 
 
+def test_sim_source_exposure_is_set_and_recorded():
+    with omniprof.open("sim:pipe?frames=3&exposure_us=500") as src:
+        first = src.next()
+        assert first.exposure_us == 500 and first.info["exposure_us"] == 500
+        limits = src.exposure_limits
+        assert limits["max_us"] <= 1e6 / 80 + 1e-6  # the drive's 80 frames/s cap the exposure
+        assert src.set_exposure(1e9) == (limits["max_us"], 0.0)
+        assert src.set_exposure(2000) == (2000, 0.0)
+        bright = src.next()
+        assert bright.exposure_us == 2000
+        # Four times the exposure: the line saturates; the profile carries the exposure.
+        extractor = omniprof.Extractor(src.sensor)
+        dim, lit = extractor.extract_frame(first), extractor.extract_frame(bright)
+        assert lit.exposure_us == 2000 and dim.exposure_us == 500
+        assert dim.saturated == 0 and lit.saturated > 0.9 * len(lit)
+
+
 def test_simulate_returns_frames_and_truth():
     out = omniprof.simulate("board", frames=2)
     assert len(out["frames"]) == 2
@@ -165,7 +182,8 @@ def test_source_frames_and_counters():
         assert f is not None and f.host_timestamp_ns > 0 and f.bit_depth == 8
         assert repr(f) == "<Frame 0 2320x1728>"
         assert f.info == {"index": 0, "device_timestamp_ns": f.device_timestamp_ns,
-                          "host_timestamp_ns": f.host_timestamp_ns, "status": "ok"}
+                          "host_timestamp_ns": f.host_timestamp_ns, "status": "ok",
+                          "exposure_us": 1000.0, "gain_db": 0.0}
         assert repr(src).startswith("<Source sim:")
         list(src)
         c = src.counters()

@@ -38,6 +38,18 @@ def test_sim_capture_is_a_complete_dataset_with_the_simulations_odometry_and_the
     assert not (d / "lasers.json").exists() and not (d / "frame_poses.csv").exists()
 
 
+def test_instrument_capture_takes_the_exposure_options(tmp_path):
+    # Far too short for the pipe: auto lengthens it, and frames.csv records every frame's.
+    inst = omniprof.Instrument("sim:pipe?frames=12&exposure_us=100")
+    report = inst.capture(tmp_path / "d", exposure="auto", exposure_target=0.8, exposure_range=(50, 5000))
+    assert report["exposure"]["exposure_us"] > 500
+    header, *lines = rows(tmp_path / "d" / "frames.csv")
+    assert header.startswith("index,timestamp_ns,exposure_us,")
+    assert float(lines[0].split(",")[2]) == 100
+    with pytest.raises(omniprof.ConfigError):
+        inst.capture(tmp_path / "e", exposure="sometimes")
+
+
 @pytest.mark.skipif(not CLI, reason="needs the omniprof program (OMNIPROF_BIN, set by ctest)")
 def test_the_report_has_the_keys_of_capture_json(tmp_path):
     report = omniprof.Instrument("sim:board?frames=2").capture(tmp_path / "p")

@@ -4,9 +4,12 @@
 // (support/netns_run.sh). Prints "ready WIDTH HEIGHT" once it listens; SIGTERM/SIGINT end it.
 //
 //   omniprof_fake_camera SCENE [--frames N] [--config SIMULATION_JSON] [--xml GENICAM] [--lost-ratio R]
-//                        [--truth FILE]
+//                        [--truth FILE] [--exposure-reference US]
+// With --exposure-reference the frames are as rendered at that exposure and scale with the
+// exposure the client sets (ExposureTime, handed to the fill callback), clipping at 255.
 #include <arv.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -29,11 +32,12 @@ struct Frames {
   int width = 0;
   int height = 0;
   std::vector<std::vector<std::uint8_t>> images;  // Mono8, one per simulated frame
+  double reference_us = 0;                        // 0: exposure does not matter
 };
 
 // Frames are shown in order of the fake's frame id; a request for another geometry or
 // format (the driver's ROI) gets a black image rather than a wrong picture.
-void fill(ArvBuffer* buffer, void* data, guint32, guint32, ArvPixelFormat format) {
+void fill(ArvBuffer* buffer, void* data, guint32 exposure_us, guint32, ArvPixelFormat format) {
   const auto* frames = static_cast<const Frames*>(data);
   auto* out = static_cast<std::uint8_t*>(const_cast<void*>(arv_buffer_get_data(buffer, nullptr)));
   const int w = arv_buffer_get_image_width(buffer);
@@ -44,7 +48,14 @@ void fill(ArvBuffer* buffer, void* data, guint32, guint32, ArvPixelFormat format
     return;
   }
   const auto k = arv_buffer_get_frame_id(buffer) % frames->images.size();
-  std::memcpy(out, frames->images[k].data(), bytes);
+  const std::vector<std::uint8_t>& image = frames->images[k];
+  if (frames->reference_us <= 0) {
+    std::memcpy(out, image.data(), bytes);
+    return;
+  }
+  const double scale = exposure_us / frames->reference_us;
+  for (std::size_t i = 0; i < bytes; ++i)
+    out[i] = static_cast<std::uint8_t>(std::min(255.0, image[i] * scale + 0.5));
 }
 
 }  // namespace
@@ -62,6 +73,7 @@ int main(int argc, char** argv) {
   std::string xml;
   std::string truth;
   double lost = 0;
+  double reference_us = 0;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     if (key == "--frames")
@@ -74,6 +86,8 @@ int main(int argc, char** argv) {
       lost = std::stod(argv[i + 1]);
     else if (key == "--truth")
       truth = argv[i + 1];
+    else if (key == "--exposure-reference")
+      reference_us = std::stod(argv[i + 1]);
     else {
       std::fprintf(stderr, "unknown option %s\n", key.c_str());
       return 2;
@@ -86,6 +100,7 @@ int main(int argc, char** argv) {
     Frames frames;
     frames.width = sensor.sensor().camera.width;
     frames.height = sensor.sensor().camera.height;
+    frames.reference_us = reference_us;
     for (std::size_t k = 0; k < sensor.frame_count(); ++k) {
       frames.images.emplace_back(static_cast<std::size_t>(frames.width) * frames.height);
       sensor.render(k, frames.images.back().data(), frames.width);

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "omniprof/acquisition/acquisition_options.hpp"
+#include "omniprof/acquisition/exposure_options.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/sensor_config.hpp"
 #include "omniprof/io/sensor_file.hpp"
@@ -79,6 +80,41 @@ TEST(AcquisitionOptions, AMisspeltSectionIsAnErrorNotNoOptions) {
     EXPECT_NE(std::string(e.what()).find("did you mean 'acquisition'?"), std::string::npos) << e.what();
   }
   fs::remove(path);
+}
+
+}  // namespace
+}  // namespace omniprof
+
+namespace omniprof {
+namespace {
+
+TEST(ExposureOptions, YamlExposureObjectWithStrictKeys) {
+  const auto path = write_file("exp.yaml",
+                               "format: omniprof-sensor/1\n"
+                               "exposure: {mode: auto, target: 0.8, range: [20, 8000], rays: [100, 900]}\n");
+  const ExposureControlConfig c = load_exposure_config(path);
+  EXPECT_EQ(c.mode, ExposureMode::Auto);
+  EXPECT_DOUBLE_EQ(c.target, 0.8);
+  EXPECT_DOUBLE_EQ(c.min_us, 20);
+  EXPECT_DOUBLE_EQ(c.max_us, 8000);
+  EXPECT_EQ(c.ray_end, 900);
+  const auto typo = write_file("exp2.yaml", "exposure: {mode: auto, targte: 0.8}\n");
+  try {
+    load_exposure_config(typo);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("exposure.targte"), std::string::npos) << e.what();
+  }
+  const auto bad = write_file("exp3.yaml", "exposure: {target: 1.5}\n");
+  EXPECT_THROW(load_exposure_config(bad), ConfigError);
+  const auto section = write_file("exp4.yaml", "exposur: {mode: auto}\n");
+  EXPECT_THROW(load_exposure_config(section), ConfigError);  // near miss of the section's name
+  ExposureControlConfig range;
+  parse_exposure_range("50:5000", range);
+  EXPECT_DOUBLE_EQ(range.max_us, 5000);
+  EXPECT_THROW(parse_exposure_range("5000:50", range), ConfigError);
+  EXPECT_THROW(parse_exposure_range("fast", range), ConfigError);
+  for (const auto& p : {path, typo, bad, section}) fs::remove(p);
 }
 
 }  // namespace

@@ -190,6 +190,45 @@ TEST(DatasetReader, AcceptsTheTwoColumnFramesCsv) {
   EXPECT_EQ(reader.info(1).device_timestamp_ns, 200);
 }
 
+// The exposure each frame was taken with: frames.csv's third column and the raw record.
+TEST(DatasetWriter, ExposureColumnsRoundTripInEveryFormat) {
+  for (const ImageFormat format : {ImageFormat::Png, ImageFormat::Raw}) {
+    TempDir tmp;
+    {
+      DatasetWriter writer(tmp.path(), small_sensor(), {.format = format, .exposure_columns = true});
+      const auto px = make_pixels(0, 1, 255);
+      for (int k = 0; k < 2; ++k) {
+        FrameInfo info{.index = static_cast<std::uint64_t>(k), .device_timestamp_ns = 100 * (k + 1)};
+        info.exposure_us = 250.5 * (k + 1);
+        info.gain_db = 3.0 * k;
+        writer.write_frame(view_of(px, 8), info);
+      }
+    }
+    std::ifstream csv(tmp.path() / "frames.csv");
+    std::string header;
+    std::getline(csv, header);
+    EXPECT_EQ(header.rfind("index,timestamp_ns,exposure_us,gain_db,", 0), 0u) << header;
+    DatasetReader reader(tmp.path());
+    ASSERT_EQ(reader.size(), 2u);
+    EXPECT_DOUBLE_EQ(reader.info(1).exposure_us, 501);
+    EXPECT_DOUBLE_EQ(reader.info(1).gain_db, 3);
+    EXPECT_DOUBLE_EQ(reader.info(0).exposure_us, 250.5);
+  }
+}
+
+TEST(DatasetReader, ThreeColumnFramesCsvGivesExposure) {
+  TempDir tmp;
+  write_dataset(tmp.path(), ImageFormat::Png, 8, 2);
+  write_text(tmp.path() / "frames.csv", "index,timestamp_ns,exposure_us\n0,100,800\n1,200,400.5\n");
+  DatasetReader reader(tmp.path());
+  EXPECT_DOUBLE_EQ(reader.info(1).exposure_us, 400.5);
+  write_text(tmp.path() / "frames.csv", "index,timestamp_ns,exposure_us\n0,100,-3\n1,200,1\n");
+  EXPECT_NE(error_of([&] { DatasetReader r(tmp.path()); }).find("exposure_us"), std::string::npos);
+  // Datasets without the column read as before, exposure unknown.
+  write_text(tmp.path() / "frames.csv", "index,timestamp_ns\n0,100\n1,200\n");
+  EXPECT_EQ(DatasetReader(tmp.path()).info(0).exposure_us, 0);
+}
+
 TEST(DatasetReader, ImageWithoutRowIsIgnoredAndCounted) {
   TempDir tmp;
   write_dataset(tmp.path(), ImageFormat::Png, 8, 3);

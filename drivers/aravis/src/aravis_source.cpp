@@ -225,7 +225,7 @@ void apply_format_and_roi(ArvCamera* cam, const AravisConfig& r, AravisConfig& a
   if (r.offset_y) a.offset_y = static_cast<int>(genicam::set_int(cam, "OffsetY", *r.offset_y));
 }
 
-void apply_exposure(ArvCamera* cam, const AravisConfig& r, AravisConfig& a) {
+void apply_exposure_settings(ArvCamera* cam, const AravisConfig& r, AravisConfig& a) {
   if (r.exposure_us) a.exposure_us = genicam::set_float(cam, genicam::kExposureTime, *r.exposure_us);
   if (r.gain) a.gain = genicam::set_float(cam, genicam::kGain, *r.gain);
   if (r.frame_rate && r.trigger == TriggerMode::FreeRun) {
@@ -289,6 +289,34 @@ void read_pixel_format(Device& dev, const AravisConfig& a) {
   }
 }
 
+struct ExposureState {
+  ExposureLimits limits;
+  ExposureSetting now;
+};
+
+/// The camera's exposure and gain ranges and settings now.
+ExposureState read_exposure(ArvCamera* cam, TriggerMode trigger) {
+  ExposureLimits limits;
+  ExposureSetting now;
+  if (const auto e = genicam::read_float(cam, genicam::kExposureTime)) {
+    limits.min_us = e->min;
+    limits.max_us = e->max;
+    now.exposure_us = e->value;
+  }
+  if (const auto g = genicam::read_float(cam, genicam::kGain)) {
+    limits.min_gain_db = g->min;
+    limits.max_gain_db = g->max;
+    now.gain_db = g->value;
+  }
+  // Free-run: an exposure cannot outlast the frame period.
+  if (trigger == TriggerMode::FreeRun) {
+    if (const auto rate = genicam::read_float(cam, genicam::kFrameRate); rate && rate->value > 0) {
+      limits.max_us = std::max(limits.min_us, std::min(limits.max_us, 1e6 / rate->value));
+    }
+  }
+  return {limits, now};
+}
+
 }  // namespace
 
 void AravisSource::connect() {
@@ -298,8 +326,11 @@ void AravisSource::connect() {
   AravisConfig a = r;
   apply_trigger(cam, r, a);
   apply_format_and_roi(cam, r, a);
-  apply_exposure(cam, r, a);
+  apply_exposure_settings(cam, r, a);
   apply_gv_transport(cam, r, a);
+  const ExposureState exposure = read_exposure(cam, r.trigger);
+  exposure_limits_ = exposure.limits;
+  exposure_label_ = {0, 0, exposure.now, exposure.now};
   open_stream(*dev, r);
   read_pixel_format(*dev, a);
   const std::size_t pixels = static_cast<std::size_t>(a.width) * static_cast<std::size_t>(a.height);
@@ -310,6 +341,34 @@ void AravisSource::connect() {
     }
   }
   publish(std::move(dev), a);
+}
+
+ExposureLimits AravisSource::exposure_limits() const { return exposure_limits_; }
+
+ExposureSetting AravisSource::apply_exposure(const ExposureSetting& wanted) {
+  const ExposureLimits& l = exposure_limits_;
+  ExposureSetting accepted{std::clamp(wanted.exposure_us, l.min_us, l.max_us),
+                           std::clamp(wanted.gain_db, l.min_gain_db, l.max_gain_db)};
+  const ExposureSetting old = exposure_label_.now;
+  {
+    const std::lock_guard control(control_mutex_);
+    if (device_) {
+      ArvCamera* cam = device_->camera;
+      accepted.exposure_us = genicam::set_float(cam, genicam::kExposureTime, accepted.exposure_us);
+      if (accepted.gain_db != old.gain_db)
+        accepted.gain_db = genicam::set_float(cam, genicam::kGain, accepted.gain_db);
+    }
+    // A reconnection reapplies the latest setting.
+    requested_.exposure_us = accepted.exposure_us;
+    if (accepted.gain_db != old.gain_db || requested_.gain) requested_.gain = accepted.gain_db;
+  }
+  // The frame being exposed now arrives after the rest of its exposure, its readout and the
+  // transport: allow the longer exposure and a margin for readout and a busy host.
+  constexpr double kTransportMarginUs = 25'000;
+  const double settle_us = std::max(old.exposure_us, accepted.exposure_us) + kTransportMarginUs;
+  const std::int64_t now_ns = monotonic_now_ns();
+  exposure_label_ = {now_ns, now_ns + static_cast<std::int64_t>(settle_us * 1e3), accepted, old};
+  return accepted;
 }
 
 void AravisSource::publish(std::unique_ptr<Device> dev, const AravisConfig& applied) {
@@ -430,7 +489,8 @@ CameraIdentity AravisSource::identity() {
 
 namespace {
 
-std::optional<double> read_float(ArvCamera* cam, const genicam::CameraFloat& f) {
+/// The value now; nothing when the camera fails to say (a report never throws).
+std::optional<double> value_now(ArvCamera* cam, const genicam::CameraFloat& f) {
   genicam::ErrorSlot err;
   if (f.available(cam, err.out()) == FALSE || err.failed()) return std::nullopt;
   const double v = f.get(cam, err.out());
@@ -444,8 +504,8 @@ CameraState AravisSource::camera_state() const {
   CameraState state;
   if (!device_ || lost_.load()) return state;
   ArvCamera* cam = device_->camera;
-  state.exposure_us = read_float(cam, genicam::kExposureTime);
-  state.gain = read_float(cam, genicam::kGain);
+  state.exposure_us = value_now(cam, genicam::kExposureTime);
+  state.gain = value_now(cam, genicam::kGain);
   if (genicam::available(cam, "DeviceTemperature")) {
     genicam::ErrorSlot err;
     const double t = arv_camera_get_float(cam, "DeviceTemperature", err.out());
@@ -543,6 +603,12 @@ FetchResult AravisSource::deliver(void* arv_buffer) {
   info.host_timestamp_ns = sys > 0 && sys <= real ? mono - (real - sys) : mono;
   info.status =
       arv_buffer_get_status(b) == ARV_BUFFER_STATUS_SUCCESS ? FrameStatus::Ok : FrameStatus::Incomplete;
+  const ExposureLabel& l = exposure_label_;
+  const ExposureSetting taken = info.host_timestamp_ns < l.changed_ns    ? l.before
+                                : info.host_timestamp_ns >= l.settled_ns ? l.now
+                                                                         : ExposureSetting{};
+  info.exposure_us = taken.exposure_us;
+  info.gain_db = taken.gain_db;
 
   // Aravis gives the geometry of complete frames only; an incomplete one (perhaps without
   // its leader packet) has the connection's, which is fixed while it streams.

@@ -108,6 +108,17 @@ double set_float(ArvCamera* camera, const CameraFloat& s, double value) {
   return back;
 }
 
+std::optional<FloatState> read_float(ArvCamera* camera, const CameraFloat& s) {
+  ErrorSlot err;
+  if (s.available(camera, err.out()) == FALSE) return std::nullopt;
+  FloatState state;
+  s.bounds(camera, &state.min, &state.max, err.out());
+  err.throw_if_failed(s.feature);
+  state.value = s.get(camera, err.out());
+  err.throw_if_failed(s.feature);
+  return state;
+}
+
 void set_bool(ArvCamera* camera, const std::string& feature, bool value) {
   require(camera, feature);
   ErrorSlot err;

@@ -6,6 +6,7 @@
 #include <arv.h>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -81,6 +82,13 @@ inline constexpr CameraFloat kFrameRate{"AcquisitionFrameRate",
 /// read-back (cameras quantise: exposure in line periods, gain in steps). ConfigError keyed by
 /// the feature when the camera lacks it or the value is out of range.
 double set_float(ArvCamera* camera, const CameraFloat& setting, double value);
+/// The camera's range of the setting and its value now; nullopt when it lacks the feature.
+struct FloatState {
+  double min = 0;
+  double max = 0;
+  double value = 0;
+};
+std::optional<FloatState> read_float(ArvCamera* camera, const CameraFloat& setting);
 /// Sets a boolean and checks the read-back.
 void set_bool(ArvCamera* camera, const std::string& feature, bool value);
 void execute(ArvCamera* camera, const std::string& feature);

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "omniprof/core/exposure_controller.hpp"
 #include "omniprof/core/frame_source.hpp"
 #include "omniprof/core/image_format.hpp"
 #include "omniprof/core/pose.hpp"
@@ -33,6 +34,9 @@ struct CaptureStats {
   double elapsed_s = 0;               ///< from the first frame
   SourceCounters source;              ///< the source's own counters
   std::vector<SourceGap> gaps;        ///< indices are of frames recorded
+  ExposureSetting exposure;           ///< what the last recorded frame was taken with (0: unknown)
+  bool exposure_searching = false;    ///< auto: the line is lost and the range is being searched
+  std::uint64_t merged = 0;           ///< multiple: merged profiles (one a cycle)
   bool stopped = false;               ///< ended by a stop request
   std::string error;                  ///< why recording stopped early (disk full...), empty otherwise
 };
@@ -76,6 +80,12 @@ struct CaptureOptions {
   /// time (nullopt: none) - the live view. Keep it quick: it delays processing, never recording.
   std::function<void(const FrameView&, const Profile&, const std::optional<Eigen::Isometry3d>&)>
       profile_ready;
+  /// Exposure control (docs/capture.md, "Exposure control"); auto and multiple need
+  /// extraction and a source with an ExposureActuator (ConfigError otherwise).
+  ExposureControlConfig exposure;
+  /// Auto: taking the next frame waits while more than this many recorded frames wait for
+  /// their measure, so the loop never steers on stale frames (0: never wait).
+  std::size_t exposure_lag = 2;
   double progress_interval_s = 1.0;
   std::function<void(const CaptureStats&)> progress;  ///< called every progress_interval_s
 };

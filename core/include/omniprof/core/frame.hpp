@@ -48,6 +48,8 @@ struct FrameInfo {
   std::int64_t device_timestamp_ns = 0;  ///< the camera's own clock (or the dataset's time)
   std::int64_t host_timestamp_ns = 0;    ///< host CLOCK_MONOTONIC at arrival
   FrameStatus status = FrameStatus::Ok;
+  double exposure_us = 0;  ///< exposure the frame was taken with, microseconds; 0: unknown
+  double gain_db = 0;      ///< gain it was taken with, dB
 };
 
 /// Implemented by whatever owns frame buffers (a camera's pool, a source's ring).

@@ -12,6 +12,7 @@
 #include <span>
 #include <string>
 
+#include "omniprof/core/exposure.hpp"
 #include "omniprof/core/frame.hpp"
 #include "omniprof/core/pose.hpp"
 #include "omniprof/core/sensor_config.hpp"
@@ -78,6 +79,8 @@ class FrameSource {
   /// simulation's trajectory, a replayed dataset's odometry.csv. Empty for a camera, whose
   /// odometry comes from a live link. Valid while the source lives.
   virtual std::span<const PoseSample> odometry() const { return {}; }
+  /// The source's exposure control, or nullptr when its exposure is fixed (a replay).
+  virtual ExposureActuator* exposure_actuator() { return nullptr; }
 
   /// Range-for over frames until EndOfStream; Timeout and Lost are waited through.
   class Iterator {

@@ -26,6 +26,9 @@ struct DatasetWriterOptions {
   /// Replace the frames, frames.csv and odometry.csv of an existing dataset in
   /// the folder; without it such a folder is refused.
   bool overwrite = false;
+  /// frames.csv gets the columns exposure_us (the third) and gain_db: what each frame was
+  /// taken with (FrameInfo). Readers take datasets with or without them.
+  bool exposure_columns = false;
 };
 
 class DatasetWriter {

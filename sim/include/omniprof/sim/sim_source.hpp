@@ -14,11 +14,12 @@
 namespace omniprof {
 
 struct SimSourceOptions {
-  double rate = 0;  ///< frames per second, paced on the host clock; 0: as fast as rendering goes
-  int buffers = 4;  ///< frames that may be held by the consumer at once
+  double rate = 0;           ///< frames per second, paced on the host clock; 0: as fast as rendering goes
+  int buffers = 4;           ///< frames that may be held by the consumer at once
+  ExposureSetting exposure;  ///< of the first frames; exposure_us 0: the scene's reference exposure
 };
 
-class SimSource final : public FrameSource, private FrameBufferOwner {
+class SimSource final : public FrameSource, private FrameBufferOwner, private ExposureActuator {
  public:
   SimSource(SimulationConfig config, SimSourceOptions options = {});
   ~SimSource() override;  ///< every Frame handed out must be gone before
@@ -31,11 +32,17 @@ class SimSource final : public FrameSource, private FrameBufferOwner {
   std::string describe() const override;
   /// The simulated robot's trajectory (VirtualSensor::odometry()).
   std::span<const PoseSample> odometry() const override { return odometry_; }
+  /// The virtual camera's exposure: frames rendered after a change take it (no frame in flight).
+  ExposureActuator* exposure_actuator() override { return this; }
 
   const VirtualSensor& virtual_sensor() const { return sensor_; }
 
  private:
   void release(void* buffer) noexcept override;
+  ExposureLimits exposure_limits() const override { return sensor_.exposure_limits(); }
+  ExposureSetting apply_exposure(const ExposureSetting& wanted) override {
+    return sensor_.set_exposure(wanted);
+  }
 
   VirtualSensor sensor_;
   std::vector<PoseSample> odometry_;
@@ -52,7 +59,7 @@ class SimSource final : public FrameSource, private FrameBufferOwner {
 
 /// Builds a SimulationConfig from a `sim:` URI's scene and options: frames, seed,
 /// config (a scene JSON file), bit_depth, read_noise, line_sigma, line_peak
-/// (and rate, buffers for the source). Throws ConfigError naming a bad option.
+/// (and rate, buffers, exposure_us, gain_db for the source). Throws ConfigError naming a bad option.
 SimulationConfig simulation_config_from_options(const std::string& scene, const SourceOptions& options);
 
 /// Registers the `sim:` scheme with open_source(). Idempotent.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "omniprof/core/sensor_config.hpp"
+#include "omniprof/sim/exposure_response.hpp"
 
 namespace omniprof {
 
@@ -104,6 +105,7 @@ struct SimulationConfig {
   BoardSettings board;
   StripsSettings strips;
   MirrorSettings mirror;
+  ExposureResponse exposure;
 };
 
 /// The scene names the simulator knows.

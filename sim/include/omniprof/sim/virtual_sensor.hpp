@@ -85,6 +85,12 @@ class VirtualSensor {
   /// `stride` >= frame width * bytes per pixel). Not thread safe: one instance a thread.
   FrameView render(std::size_t index, std::uint8_t* data, std::ptrdiff_t stride);
 
+  /// Exposure and gain of the frames rendered from now on (config().exposure says how the
+  /// levels follow them); clamped to exposure_limits(). Starts at the reference exposure, 0 dB.
+  ExposureSetting set_exposure(const ExposureSetting& setting);
+  ExposureSetting exposure() const;
+  ExposureLimits exposure_limits() const;
+
   /// The ground truth document (docs/simulation.md, "truth.json").
   std::string truth_json() const;
 

@@ -33,7 +33,7 @@ struct CameraIdentity {
   std::string firmware;
 };
 
-class AravisSource final : public FrameSource, private FrameBufferOwner {
+class AravisSource final : public FrameSource, private FrameBufferOwner, private ExposureActuator {
  public:
   /// Opens the camera and applies `config`; throws DeviceError when it cannot be opened and
   /// ConfigError (keyed by the GenICam feature) when a setting is missing or refused.
@@ -52,6 +52,9 @@ class AravisSource final : public FrameSource, private FrameBufferOwner {
   std::string describe() const override;
   /// Exposure, gain and DeviceTemperature read from the camera; empty while it is lost.
   CameraState camera_state() const override;
+  /// ExposureTime and Gain (taken as dB) through Aravis, read back; the longest exposure is
+  /// capped by the free-run frame period. Call from the thread that calls next().
+  ExposureActuator* exposure_actuator() override { return this; }
 
   /// The settings as the camera accepted them (read back after writing).
   const AravisConfig& applied() const { return applied_; }
@@ -75,6 +78,8 @@ class AravisSource final : public FrameSource, private FrameBufferOwner {
 
  private:
   void release(void* buffer) noexcept override;
+  ExposureLimits exposure_limits() const override;
+  ExposureSetting apply_exposure(const ExposureSetting& wanted) override;
   void connect();
   /// Reapplies the line drives, queues the buffers and makes `dev` the connection.
   void publish(std::unique_ptr<Device> dev, const AravisConfig& applied);
@@ -98,6 +103,16 @@ class AravisSource final : public FrameSource, private FrameBufferOwner {
   std::int64_t next_reconnect_ns_ = 0;
   std::chrono::milliseconds backoff_{0};
   std::int64_t next_trigger_ns_ = 0;
+  // Frames arriving (host time) before `changed_ns` were taken with `before`, from
+  // `settled_ns` on with `now`; in between (a frame exposed, read out or in transit while the
+  // setting changed) the exposure is unknown, 0.
+  struct ExposureLabel {
+    std::int64_t changed_ns = 0;
+    std::int64_t settled_ns = 0;
+    ExposureSetting now;
+    ExposureSetting before;
+  } exposure_label_;
+  ExposureLimits exposure_limits_;
   std::unique_ptr<FrameIndexer> indexer_;  // device frame ids -> frame indices
   bool first_after_connect_ = true;
   SourceCounters counters_;  // this source's own counts (completed, incomplete, dropped, reconnects)
