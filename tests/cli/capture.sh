@@ -98,7 +98,7 @@ fake_exposure)
   finals=""
   for start in 11000 110; do
     "$omniprof" capture "aravis:127.0.0.1?packet_socket=false&packet_size=8192&width=$w&height=$h&exposure_us=$start" \
-        --rate 10 --frames 40 --exposure auto --output "d$start" --json --quiet > "out$start.json" \
+        --rate 10 --frames 60 --exposure auto --output "d$start" --json --quiet > "out$start.json" \
         || { kill $fpid; fail "capture from $start us failed"; }
     head -1 "d$start/frames.csv" | grep -q '^index,timestamp_ns,exposure_us,' || fail "frames.csv header"
     # From the 15th frame received whole on (a loaded host loses packets on loopback, and the
