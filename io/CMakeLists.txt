@@ -27,6 +27,7 @@ omniprof_add_library(NAME omniprof_io EXPORT_NAME io SOURCES
   src/ros2_cdr.cpp
   src/ros2_messages.cpp
   src/sensor_file.cpp
+  src/staged_folder.cpp
   COMPONENTS core
   PACKAGES "nlohmann_json 3" "yaml-cpp" "fmt" "OpenCV 4 COMPONENTS core imgproc imgcodecs" "PROJ"
   PKGCONFIG yaml-cpp fmt opencv4 proj

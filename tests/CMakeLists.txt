@@ -62,6 +62,9 @@ omniprof_program_settings(make_test_dataset)
 target_link_libraries(make_test_dataset PRIVATE omniprof_ring_dataset)
 omniprof_unit_test(test_process unit/test_process.cpp)
 target_link_libraries(test_process PRIVATE omniprof_ring_dataset)
+omniprof_unit_test(test_bad_inputs_files unit/test_bad_inputs_files.cpp)
+omniprof_unit_test(test_bad_inputs_outputs unit/test_bad_inputs_outputs.cpp)
+target_link_libraries(test_bad_inputs_outputs PRIVATE omniprof_ring_dataset)
 omniprof_unit_test(test_corridor unit/test_corridor.cpp)
 omniprof_unit_test(test_capture_session unit/test_capture_session.cpp)
 target_link_libraries(test_capture_session PRIVATE omniprof_acquisition_internal)
@@ -226,6 +229,11 @@ foreach(case sim sigint diskfull)
   add_test(NAME cli_capture_${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/capture.sh ${case}
            $<TARGET_FILE:omniprof> ${CMAKE_CURRENT_BINARY_DIR}/cli_capture_${case})
   set_tests_properties(cli_capture_${case} PROPERTIES LABELS cli TIMEOUT 300)
+endforeach()
+foreach(case overlap stale bounds outputs diskfull signals)
+  add_test(NAME cli_bad_inputs_${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_inputs.sh ${case}
+           $<TARGET_FILE:omniprof> ${CMAKE_CURRENT_BINARY_DIR}/cli_bad_inputs_${case})
+  set_tests_properties(cli_bad_inputs_${case} PROPERTIES LABELS cli TIMEOUT 300)
 endforeach()
 add_test(NAME cli_capture_fake COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh
          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/capture.sh fake $<TARGET_FILE:omniprof>

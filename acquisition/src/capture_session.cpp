@@ -198,6 +198,13 @@ CaptureStats run_capture(FrameSource& source, const CaptureOptions& o) {
   if (o.mcap && cloud_format_for(*o.mcap) != CloudFormat::Mcap) {
     throw ConfigError("mcap", "'" + o.mcap->string() + "': a ROS 2 recording is an .mcap file");
   }
+  // So do files in folders that do not exist (the dataset's own folder is made first).
+  namespace fs = std::filesystem;
+  for (const auto* file : {&o.cloud, &o.mcap}) {
+    if (*file && fs::weakly_canonical(fs::absolute(**file).parent_path()) !=
+                     fs::weakly_canonical(fs::absolute(o.output)))
+      check_output_folder(**file);
+  }
   const SensorConfig& sensor = source.sensor();
   DatasetWriterOptions wo;
   wo.format = o.format;

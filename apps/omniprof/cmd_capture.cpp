@@ -5,8 +5,10 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -20,6 +22,7 @@
 #include "omniprof/acquisition/instrument.hpp"
 #include "omniprof/aravis/camera_line_laser.hpp"
 #include "omniprof/core/errors.hpp"
+#include "omniprof/core/uri.hpp"
 #include "omniprof/laser/laser_group_switch.hpp"
 #include "omniprof/laser/shutdown_signals.hpp"
 #include "omniprof/odometry/odometry_pose_feed.hpp"
@@ -52,6 +55,28 @@ struct CaptureArgs {
 
 /// Splits the URI's scheme; open_source() merges the options after '?' over `options`.
 std::string scheme_of(const std::string& uri) { return uri.substr(0, uri.find(':')); }
+
+/// True when `inner` is `outer` or lies inside it (both made absolute, symlinks resolved).
+bool within(const std::filesystem::path& inner, const std::filesystem::path& outer) {
+  const auto resolved = [](const std::filesystem::path& p) {
+    std::filesystem::path r =
+        std::filesystem::weakly_canonical(std::filesystem::absolute(p)).lexically_normal();
+    return r.has_filename() ? r : r.parent_path();  // "x/" is "x"
+  };
+  const auto a = resolved(inner), b = resolved(outer);
+  return std::mismatch(b.begin(), b.end(), a.begin(), a.end()).first == b.end();
+}
+
+/// Refuses an output that is, holds or lies inside the dataset a replay: reads: writing it
+/// would delete or mix into the frames being read.
+void refuse_overlap(const std::string& source, const std::string& output) {
+  if (scheme_of(source) != "replay") return;
+  const Uri uri = parse_uri(source, "SOURCE");
+  if (within(output, uri.target) || within(uri.target, output)) {
+    throw ConfigError("--output", "'" + output + "' overlaps the replayed dataset '" + uri.target +
+                                      "' (is it, holds it or lies inside it); choose another folder");
+  }
+}
 
 /// --set, --mode and --rate as source options (the config file's come under them).
 SourceOptions source_overrides(const CaptureArgs& a) {
@@ -178,17 +203,18 @@ int run(const CaptureArgs& a) {
     throw ConfigError("--odometry",
                       "frames are matched to odometry as they are extracted (drop --no-extract)");
   }
+  refuse_overlap(a.source, a.output);
   InstrumentOptions options = instrument_options(a);
   // Declared before the signal watcher, so that it outlives it: the watcher's action may be
   // switching the lasers off when the watcher is torn down.
   std::unique_ptr<Instrument> instrument;
   std::atomic<Instrument*> to_stop{nullptr};
   std::atomic<int> signalled{0};
-  // SIGINT/SIGTERM: lasers off at once (on the watcher thread), then an orderly stop.
+  // SIGINT/SIGTERM/SIGHUP: lasers off at once (on the watcher thread), then an orderly stop.
   // Installed first: opening a source can take a while.
   ShutdownSignals signals([&](int signal) {
     signalled.store(signal);
-    if (Instrument* i = to_stop.load()) i->request_stop(signal == SIGINT ? "SIGINT" : "SIGTERM");
+    if (Instrument* i = to_stop.load()) i->request_stop(ShutdownSignals::name(signal));
   });
   register_camera_line_laser();
   std::unique_ptr<FrameSource> source = open_capture_source(a.source, a.config, source_overrides(a));
@@ -202,7 +228,7 @@ int run(const CaptureArgs& a) {
   instrument = std::make_unique<Instrument>(std::move(source), std::move(lasers), std::move(odometry));
   to_stop.store(instrument.get());
   // A signal while opening: the capture ends at once, lasers never on.
-  if (const int signal = signalled.load()) instrument->request_stop(signal == SIGINT ? "SIGINT" : "SIGTERM");
+  if (const int signal = signalled.load()) instrument->request_stop(ShutdownSignals::name(signal));
   std::optional<CaptureLive> live;
   if (!a.serve.empty()) {
     if (a.no_extract)

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 #include "commands.hpp"
 #include "image_input.hpp"
@@ -38,8 +39,7 @@ std::string to_csv(const Profile& p) {
 
 // The frame in colour with the search band (r_min, r_max), the fan's edges and one dot a
 // peak: green, orange when ambiguous, red when saturated.
-void write_overlay(const FrameView& frame, const SensorConfig& sensor, const Profile& p,
-                   const std::string& path) {
+void write_overlay(const FrameView& frame, const SensorConfig& sensor, const Profile& p, AtomicFile& file) {
   const bool mono8 = frame.format == PixelFormat::Mono8;
   const cv::Mat raw(frame.height, frame.width, mono8 ? CV_8UC1 : CV_16UC1,
                     const_cast<std::uint8_t*>(frame.data), static_cast<std::size_t>(frame.stride));
@@ -85,8 +85,8 @@ void write_overlay(const FrameView& frame, const SensorConfig& sensor, const Pro
   label(3, fmt::format("ambiguous ({})", p.ambiguous), cv::Scalar(0, 165, 255));
   label(4, "r_min, r_max, fan", band);
   std::vector<std::uint8_t> png;
-  if (!cv::imencode(".png", img, png)) throw IoError(path + ": cannot encode the overlay");
-  write_file_atomically(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+  if (!cv::imencode(".png", img, png)) throw IoError(file.target().string() + ": cannot encode the overlay");
+  file.write(png.data(), png.size());
 }
 
 }  // namespace
@@ -112,11 +112,18 @@ void register_extract(CLI::App& app, Action& action) {
       eo.selection = parse_peak_selection(opts->selection);
       eo.max_width = opts->max_width;
       eo.noise_sigma = opts->noise_sigma;
+      // Both outputs are opened (under temporary names) before any work and renamed
+      // together at the end: a bad --overlay leaves no CSV behind.
+      AtomicFile csv(opts->output);
+      std::optional<AtomicFile> overlay;
+      if (!opts->overlay.empty()) overlay.emplace(opts->overlay);
       const ImageInput in = load_image_input(opts->image, opts->sensor);
       const Extractor extractor(in.sensor, eo);
       const Profile p = extractor.extract(in.frame.view());
-      write_file_atomically(opts->output, to_csv(p));
-      if (!opts->overlay.empty()) write_overlay(in.frame.view(), in.sensor, p, opts->overlay);
+      csv.write(to_csv(p));
+      if (overlay) write_overlay(in.frame.view(), in.sensor, p, *overlay);
+      csv.commit();
+      if (overlay) overlay->commit();
       if (opts->json) {
         print_json({{"rays_total", p.rays_total},
                     {"rays_in_fan", p.rays_in_fan},

@@ -3,11 +3,14 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 
 #include "commands.hpp"
+#include "omniprof/core/errors.hpp"
 #include "omniprof/io/process.hpp"
+#include "omniprof/laser/shutdown_signals.hpp"
 
 namespace omniprof::cli {
 namespace {
@@ -53,7 +56,19 @@ int run(const ProcessArgs& args, bool sigma_given) {
   options.cloud.organized = args.organized;
   options.cloud.crs = args.crs;
   if (::isatty(STDERR_FILENO) != 0) options.progress = ProgressLine();
-  const ProcessSummary s = process_dataset(options);
+  // SIGINT/SIGTERM/SIGHUP end the run at the next frame; no output is left, not even
+  // its temporary files (docs/reliability.md).
+  std::atomic<bool> stop{false};
+  const ShutdownSignals signals([&stop](int) { stop.store(true); });
+  options.stop = &stop;
+  ProcessSummary s;
+  try {
+    s = process_dataset(options);
+  } catch (const Interrupted& e) {
+    fmt::print(stderr, "\nomniprof: {}: {}; no output written\n", ShutdownSignals::name(signals.signal()),
+               e.what());
+    return 128 + signals.signal();
+  }
   if (args.json) {
     print_json({{"frames", s.frames},
                 {"points", s.points},
@@ -103,7 +118,9 @@ void register_process(CLI::App& app, Action& action) {
                   "LAS: the world frame's coordinate reference system (EPSG:25832), as WKT");
   auto* sigma = cmd->add_option("--max-range-sigma", args->max_range_sigma,
                                 "Drop points whose predicted 1-sigma range error exceeds this, metres");
-  cmd->add_option("--threads", args->threads, "Worker threads (0: one per core)")->capture_default_str();
+  cmd->add_option("--threads", args->threads,
+                  fmt::format("Worker threads, at most {} (0: one per core)", kMaxProcessThreads))
+      ->capture_default_str();
   cmd->add_flag("--json", args->json, "Print one JSON object on stdout");
   cmd->callback(
       [&action, args, sigma] { action = [args, sigma] { return run(*args, sigma->count() > 0); }; });

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <csignal>
 #include <deque>
 #include <filesystem>
 #include <mutex>
@@ -13,6 +14,7 @@
 #include "omniprof/core/errors.hpp"
 #include "omniprof/io/atomic_file.hpp"
 #include "omniprof/io/dataset_writer.hpp"
+#include "omniprof/io/staged_folder.hpp"
 #include "omniprof/sim/virtual_sensor.hpp"
 
 namespace omniprof::cli {
@@ -106,6 +108,8 @@ class RenderPipeline {
 };
 
 int run_simulate(const SimulateOptions& o) {
+  // A file-size limit must fail the write (and the staged folder be removed), not kill us.
+  std::signal(SIGXFSZ, SIG_IGN);
   SimulationConfig config =
       o.config.empty() ? default_simulation_config(o.scene) : load_simulation_config(o.scene, o.config);
   if (o.frames > 0) config.frames = o.frames;
@@ -114,11 +118,13 @@ int run_simulate(const SimulateOptions& o) {
   if (o.read_noise >= 0) config.render.read_noise = o.read_noise;
   DatasetWriterOptions writer_options;
   writer_options.format = parse_image_format(o.format);
-  writer_options.overwrite = o.overwrite;
 
   const auto t0 = std::chrono::steady_clock::now();
   VirtualSensor sensor(config);
-  DatasetWriter writer(o.output, sensor.sensor(), writer_options);
+  // Written beside the output and renamed onto it at the end: a full disk or Ctrl-C
+  // leaves no half dataset (and an old one stays until the new one is whole).
+  StagedFolder folder(o.output, o.overwrite);
+  DatasetWriter writer(folder.path(), sensor.sensor(), writer_options);
   const std::vector<PoseSample> odometry = sensor.odometry();
   if (!odometry.empty()) writer.write_odometry(odometry);
   {
@@ -136,9 +142,10 @@ int run_simulate(const SimulateOptions& o) {
       pipeline.give_back(std::move(pixels));
     }
   }
-  const std::filesystem::path truth = std::filesystem::path(o.output) / "truth.json";
-  write_file_atomically(truth, sensor.truth_json());
+  write_file_atomically(folder.path() / "truth.json", sensor.truth_json());
   writer.close();
+  folder.commit();
+  const std::filesystem::path truth = std::filesystem::path(o.output) / "truth.json";
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   if (o.json) {

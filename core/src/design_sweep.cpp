@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
+#include <utility>
 
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/sensor_model.hpp"
@@ -30,6 +32,19 @@ DesignSweep sweep_design(const DesignSpec& spec, const SweepOptions& o) {
   if (o.curvature_steps < 2 || o.baseline_steps < 2 || o.theta_steps < 2) {
     throw ConfigError("sweep", "every grid needs at least two steps");
   }
+  for (const auto& [key, steps] :
+       {std::pair{"curvature_steps", o.curvature_steps}, std::pair{"baseline_steps", o.baseline_steps},
+        std::pair{"theta_steps", o.theta_steps}}) {
+    if (steps > kMaxSweepSteps) {
+      throw ConfigError(key, std::to_string(steps) + " steps is more than the " +
+                                 std::to_string(kMaxSweepSteps) + " a sweep takes");
+    }
+  }
+  if (static_cast<long long>(o.curvature_steps) * o.baseline_steps > kMaxSweepNodes) {
+    throw ConfigError("curvature_steps", "a " + std::to_string(o.curvature_steps) + " x " +
+                                             std::to_string(o.baseline_steps) + " grid is more than the " +
+                                             std::to_string(kMaxSweepNodes) + " nodes a sweep takes");
+  }
   DesignSweep s;
   s.spec = spec;
   s.design = compute_design(spec);
@@ -45,6 +60,7 @@ DesignSweep sweep_design(const DesignSpec& spec, const SweepOptions& o) {
   s.baseline = linspace(b_lo, b_hi, o.baseline_steps);
   s.max_range_error.resize(s.curvature.size() * s.baseline.size());
   for (std::size_t ib = 0; ib < s.baseline.size(); ++ib) {
+    if (o.check_interrupt) o.check_interrupt();
     for (std::size_t ia = 0; ia < s.curvature.size(); ++ia) {
       const auto e = max_range_error_for(spec, s.curvature[ia], s.baseline[ib]);
       s.max_range_error[ib * s.curvature.size() + ia] = e.value_or(std::numeric_limits<double>::quiet_NaN());

@@ -1,19 +1,37 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/io/atomic_file.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <fstream>
-#include <sstream>
+#include <optional>
 
 #include "omniprof/core/errors.hpp"
 
 namespace omniprof {
 namespace {
 std::string errno_text() { return std::strerror(errno); }
+
+std::filesystem::path folder_of(const std::filesystem::path& target) {
+  return target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+}
+
+// The PID of `.<name>.tmp-<pid>-<n>` when `file` is a temporary of `name`.
+std::optional<pid_t> temporary_owner(const std::string& file, const std::string& name) {
+  const std::string prefix = "." + name + ".tmp-";
+  if (file.rfind(prefix, 0) != 0) return std::nullopt;
+  pid_t pid = 0;
+  const char* first = file.data() + prefix.size();
+  const char* last = file.data() + file.size();
+  const auto [end, ec] = std::from_chars(first, last, pid);
+  if (ec != std::errc() || end == last || *end != '-' || pid <= 0) return std::nullopt;
+  return pid;
+}
 }  // namespace
 
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
@@ -68,10 +86,50 @@ void write_file_atomically(const std::filesystem::path& target, std::string_view
 std::string read_text_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError("cannot open " + path.string() + ": " + errno_text());
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
+  // A device or FIFO (/dev/zero) has no end to read to: only regular files, read up to
+  // the size they had when opened.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::is_regular_file(status)) {
+    throw IoError("cannot read " + path.string() +
+                  (std::filesystem::is_directory(status) ? ": is a directory" : ": not a regular file"));
+  }
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw IoError("cannot read " + path.string() + ": " + ec.message());
+  std::string text(size, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
   if (in.bad()) throw IoError("cannot read " + path.string());
-  return buffer.str();
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  return text;
+}
+
+void check_output_folder(const std::filesystem::path& target) {
+  std::error_code ec;
+  const std::filesystem::path folder = folder_of(target);
+  if (!std::filesystem::is_directory(folder, ec)) {
+    throw IoError("cannot write " + target.string() + ": the folder " + folder.string() + " does not exist");
+  }
+  if (::access(folder.c_str(), W_OK) != 0)
+    throw IoError("cannot write " + target.string() + ": " + errno_text());
+}
+
+std::filesystem::path sibling_path(const std::filesystem::path& target, const std::string& tag) {
+  std::filesystem::path normal = std::filesystem::absolute(target).lexically_normal();
+  if (!normal.has_filename()) normal = normal.parent_path();
+  std::string name = ".";  // built piecewise: GCC 12 warns falsely on a chained operator+
+  name += normal.filename().string();
+  name += tag + "-" + std::to_string(::getpid());
+  return normal.parent_path() / name;
+}
+
+void remove_stale_temporaries(const std::filesystem::path& target) {
+  const std::string name = target.filename().string();
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder_of(target), ec)) {
+    const auto pid = temporary_owner(entry.path().filename().string(), name);
+    // kill(pid, 0) fails with ESRCH only when no such process exists (EPERM: it does).
+    if (pid && ::kill(*pid, 0) != 0 && errno == ESRCH) std::filesystem::remove_all(entry.path(), ec);
+  }
 }
 
 }  // namespace omniprof

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -33,6 +34,21 @@ std::uint8_t* put(std::uint8_t* out, T value) {
 constexpr const char* kMemberNames[] = {"x", "y", "z", "intensity", "ray", "frame", "range_sigma", "time"};
 
 }  // namespace
+
+std::uint64_t header_count(std::string_view word, std::size_t file_bytes, const std::string& file,
+                           const std::string& what) {
+  std::uint64_t n = 0;
+  const char* end = word.data() + word.size();
+  const auto [last, ec] = std::from_chars(word.data(), end, n);
+  if (word.empty() || word.front() == '-' || ec != std::errc() || last != end) {
+    throw FormatError(fmt::format("{}: {} '{}' is not a count", file, what, word));
+  }
+  if (n > file_bytes) {
+    throw FormatError(
+        fmt::format("{}: {} {} is more than the file's {} bytes can hold", file, what, n, file_bytes));
+  }
+  return n;
+}
 
 std::size_t scalar_size(ScalarType type) {
   switch (type) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "omniprof/core/cloud_point.hpp"
@@ -34,6 +35,16 @@ constexpr std::size_t kPackedPointSize = 36;
 void pack_points(std::span<const CloudPoint> points, std::uint8_t* out);
 /// A packed record whose coordinates are NaN (no peak on that ray of an organised cloud).
 void pack_empty_point(std::uint8_t* out);
+
+/// Longest header line the PLY and PCD readers take: a file without line breaks in its
+/// first bytes is not a cloud.
+constexpr std::size_t kMaxHeaderLine = 4096;
+
+/// A header's element or point count: decimal digits only, and no more records than the
+/// file has bytes, so that sizes computed from it cannot wrap. Throws FormatError
+/// naming `file` and `what` ("element vertex", "POINTS").
+std::uint64_t header_count(std::string_view word, std::size_t file_bytes, const std::string& file,
+                           const std::string& what);
 
 /// False for a point with a NaN or infinite coordinate: no point (an organised cloud's
 /// empty cell, as OmniProf's PCD and Open3D's PLY and PCD hold them); readers leave it out.

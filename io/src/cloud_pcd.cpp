@@ -138,6 +138,8 @@ PcdHeader parse_pcd_header(const std::string& data, const std::string& file) {
   while (h.data.empty()) {
     const auto eol = data.find('\n', pos);
     ++line_no;
+    if (std::min(eol, data.size()) - pos > detail::kMaxHeaderLine)
+      throw fail(line_no, fmt::format("longer than {} bytes", detail::kMaxHeaderLine));
     if (eol == std::string::npos) throw FormatError(file + ": not a PCD file (no DATA line)");
     std::istringstream in(data.substr(pos, eol - pos));
     pos = eol + 1;
@@ -145,11 +147,8 @@ PcdHeader parse_pcd_header(const std::string& data, const std::string& file) {
     if (!(in >> key) || key[0] == '#') continue;
     auto words = words_of(in);
     const auto number = [&]() -> std::uint64_t {
-      std::uint64_t v = 0;
-      if (words.size() != 1 ||
-          std::from_chars(words[0].data(), words[0].data() + words[0].size(), v).ec != std::errc())
-        throw fail(line_no, key + " needs one count");
-      return v;
+      if (words.size() != 1) throw fail(line_no, key + " needs one count");
+      return detail::header_count(words[0], data.size(), file, key);
     };
     if (key == "FIELDS")
       names = words;
@@ -197,8 +196,14 @@ PcdHeader parse_pcd_header(const std::string& data, const std::string& file) {
     h.stride += static_cast<std::size_t>(size) * static_cast<std::size_t>(count);
   }
   if (!width || !height) throw FormatError(file + ": header has no WIDTH or HEIGHT");
-  h.points = points.value_or(*width * *height);
-  if (points && *width * *height != *points) {
+  // Each at most the file's size: the product fits in 64 bits only when checked.
+  std::uint64_t cells = 0;
+  if (__builtin_mul_overflow(*width, *height, &cells) || cells > data.size()) {
+    throw FormatError(fmt::format("{}: WIDTH x HEIGHT = {} x {} is more than the file's {} bytes can hold",
+                                  file, *width, *height, data.size()));
+  }
+  h.points = points.value_or(cells);
+  if (points && cells != *points) {
     throw FormatError(
         fmt::format("{}: POINTS {} is not WIDTH x HEIGHT = {}", file, *points, *width * *height));
   }

@@ -143,6 +143,8 @@ PlyHeader parse_ply_header(const std::string& data, const std::string& file) {
   bool format_seen = false;
   for (int line_no = 1;; ++line_no) {
     const auto eol = data.find('\n', pos);
+    if (std::min(eol, data.size()) - pos > detail::kMaxHeaderLine)
+      throw fail(fmt::format("header line {} is longer than {} bytes", line_no, detail::kMaxHeaderLine));
     if (eol == std::string::npos) throw fail("header has no end_header line");
     std::string line = data.substr(pos, eol - pos);
     pos = eol + 1;
@@ -165,8 +167,10 @@ PlyHeader parse_ply_header(const std::string& data, const std::string& file) {
       format_seen = true;
     } else if (word == "element") {
       PlyElement e;
-      if (!(words >> e.name >> e.count))
+      std::string count;
+      if (!(words >> e.name >> count))
         throw fail(fmt::format("line {}: bad element line '{}'", line_no, line));
+      e.count = detail::header_count(count, data.size(), file, "element " + e.name);
       h.elements.push_back(e);
     } else if (word == "property") {
       if (h.elements.empty()) throw fail(fmt::format("line {}: property before any element", line_no));

@@ -28,14 +28,13 @@ const char* extension(ImageFormat f) {
   }
 }
 
-// True when `dir` already holds frames of a dataset.
+}  // namespace
+
 bool holds_dataset(const fs::path& dir) {
   std::error_code ec;
   if (fs::exists(dir / "frames.csv", ec) || fs::exists(dir / "frames.raw", ec)) return true;
   return fs::is_directory(dir / "frames", ec) && !fs::is_empty(dir / "frames", ec);
 }
-
-}  // namespace
 
 DatasetWriter::DatasetWriter(fs::path dir, const SensorConfig& sensor, DatasetWriterOptions options)
     : dir_(std::move(dir)), sensor_(sensor), options_(options) {
@@ -44,15 +43,22 @@ DatasetWriter::DatasetWriter(fs::path dir, const SensorConfig& sensor, DatasetWr
     throw ConfigError("png_compression", "must be between 0 and 9");
   }
   std::error_code ec;
-  fs::create_directories(dir_, ec);
-  if (ec) throw IoError("cannot create dataset folder " + dir_.string() + ": " + ec.message());
   if (holds_dataset(dir_)) {
     if (!options_.overwrite) {
       throw IoError(dir_.string() + " already holds a dataset (choose another folder or overwrite it)");
     }
-    for (const char* name : {"frames", "frames.csv", "frames.raw", "odometry.csv"})
-      fs::remove_all(dir_ / name, ec);
+    // The whole old dataset goes: a frame_poses.csv, truth.json or cloud of it would be
+    // taken for the new one's. Emptied in place: the folder may be a mount point or the
+    // working directory, and a capture records into it as it goes.
+    for (auto it = fs::directory_iterator(dir_, ec); !ec && it != fs::directory_iterator();
+         it.increment(ec)) {
+      fs::remove_all(it->path(), ec);
+      if (ec) break;
+    }
+    if (ec) throw IoError("cannot empty " + dir_.string() + " to overwrite it: " + ec.message());
   }
+  fs::create_directories(dir_, ec);
+  if (ec) throw IoError("cannot create dataset folder " + dir_.string() + ": " + ec.message());
   save_sensor_config(sensor_, dir_ / "sensor.json");
   if (options_.format == ImageFormat::Raw) {
     raw_ = std::make_unique<RawFrameWriter>(raw_path());

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "omniprof/core/errors.hpp"
+#include "omniprof/io/atomic_file.hpp"
 #include "omniprof/io/cloud_writer.hpp"
 #include "omniprof/io/dataset_reader.hpp"
 
@@ -50,10 +51,11 @@ class Pipeline {
     const auto start = Clock::now();
     std::vector<std::thread> workers;
     workers.reserve(threads_);
-    for (int i = 0; i < threads_; ++i) workers.emplace_back([this] { work(); });
     ProcessSummary summary;
     summary.min_frame_coverage = 1.0;
     try {
+      // A thread the system refuses fails the run; the ones started are joined below.
+      for (int i = 0; i < threads_; ++i) workers.emplace_back([this] { work(); });
       write_in_order(summary, start);
     } catch (...) {
       fail(std::current_exception());
@@ -129,6 +131,9 @@ class Pipeline {
     ProcessProgress progress;
     progress.frames_total = range_.size();
     for (std::size_t i = 0; i < range_.size(); ++i) {
+      if (options_.stop != nullptr && options_.stop->load()) {
+        throw Interrupted(fmt::format("interrupted after {} of {} frames", i, range_.size()));
+      }
       Slot& slot = slots_[i % slots_.size()];
       {
         std::unique_lock lock(mutex_);
@@ -189,7 +194,10 @@ class Pipeline {
 
 ProcessSummary process_frames(const DatasetReader& reader, const ProcessOptions& options,
                               std::span<CloudWriter* const> writers) {
-  if (options.threads < 0) throw ConfigError("threads", "must be >= 0 (0: one per core)");
+  if (options.threads < 0 || options.threads > kMaxProcessThreads) {
+    throw ConfigError("threads", fmt::format("must be between 0 (one per core) and {}, got {}",
+                                             kMaxProcessThreads, options.threads));
+  }
   const FrameRange range = options.frames.value_or(FrameRange{0, reader.size()});
   if (range.begin > range.end || range.end > reader.size()) {
     throw ConfigError("frames", fmt::format("range [{}, {}) is outside the dataset's {} frames", range.begin,
@@ -204,8 +212,10 @@ ProcessSummary process_frames(const DatasetReader& reader, const ProcessOptions&
 
 ProcessSummary process_dataset(const ProcessOptions& options) {
   if (options.outputs.empty()) throw ConfigError("output", "no output file given");
-  for (const auto& output : options.outputs)
+  for (const auto& output : options.outputs) {
     cloud_format_for(output);  // a wrong extension fails before any work
+    remove_stale_temporaries(output);
+  }
   DatasetReaderOptions reader_options;
   reader_options.sensor = options.sensor;
   const DatasetReader reader(options.dataset, reader_options);

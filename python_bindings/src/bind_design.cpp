@@ -52,6 +52,10 @@ void bind_design(py::module_& m) {
         SweepOptions options;
         options.curvature_steps = curvature_steps;
         options.baseline_steps = baseline_steps;
+        // Ctrl-C ends a long sweep: the GIL is held, so Python's signal check may run.
+        options.check_interrupt = [] {
+          if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+        };
         const DesignSweep sweep = sweep_design(spec, options);
         py::dict out;
         out["design"] = sweep.design;

@@ -16,6 +16,7 @@ namespace {
 std::atomic<int> g_write_fd{-1};
 struct sigaction g_previous_int {};
 struct sigaction g_previous_term {};
+struct sigaction g_previous_hup {};
 
 extern "C" void on_shutdown_signal(int signal) {
   const int saved_errno = errno;
@@ -44,11 +45,13 @@ ShutdownSignals::ShutdownSignals(std::function<void(int)> action) : action_(std:
   sa.sa_flags = SA_RESTART;
   ::sigaction(SIGINT, &sa, &g_previous_int);
   ::sigaction(SIGTERM, &sa, &g_previous_term);
+  ::sigaction(SIGHUP, &sa, &g_previous_hup);  // the terminal closed
 }
 
 ShutdownSignals::~ShutdownSignals() {
   ::sigaction(SIGINT, &g_previous_int, nullptr);
   ::sigaction(SIGTERM, &g_previous_term, nullptr);
+  ::sigaction(SIGHUP, &g_previous_hup, nullptr);
   g_write_fd.store(-1);
   ::close(pipe_[1]);  // the watcher sees end of file and returns
   watcher_.join();
@@ -83,6 +86,11 @@ void ShutdownSignals::watch() {
     }
     changed_.notify_all();
   }
+}
+
+std::string ShutdownSignals::name(int signal) {
+  const char* abbreviation = ::sigabbrev_np(signal);
+  return abbreviation != nullptr ? std::string("SIG") + abbreviation : "signal " + std::to_string(signal);
 }
 
 bool ShutdownSignals::wait_for(std::chrono::milliseconds timeout) {

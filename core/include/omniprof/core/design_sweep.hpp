@@ -2,6 +2,7 @@
 #pragma once
 // The data behind the paper's Figures 5 and 6a: the maximum range error at d_MAX
 // over a grid of trial (a, b), and the angular error against theta at the design.
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -17,7 +18,13 @@ struct SweepOptions {
   int curvature_steps = 361;                           ///< grid nodes along a
   int baseline_steps = 331;                            ///< grid nodes along b
   int theta_steps = 1441;                              ///< samples of theta over [0, 360] degrees
+  /// Called before each row of the grid; may throw to abandon the sweep (Python: Ctrl-C).
+  std::function<void()> check_interrupt;
 };
+
+/// Bounds of the sweep's grids: steps of each axis, and nodes of the (a, b) grid (8 bytes each).
+constexpr int kMaxSweepSteps = 100'000;
+constexpr long long kMaxSweepNodes = 16'000'000;
 
 struct DesignSweep {
   DesignSpec spec;

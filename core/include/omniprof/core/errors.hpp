@@ -56,6 +56,13 @@ class DeviceLostError : public DeviceError {
   using DeviceError::DeviceError;
 };
 
+/// A run stopped on request (a signal, its caller) before it finished; what it was
+/// writing is left out, never half written.
+class Interrupted : public Error {
+ public:
+  using Error::Error;
+};
+
 /// A calibration that cannot produce a trustworthy result from its input.
 class CalibrationError : public Error {
  public:

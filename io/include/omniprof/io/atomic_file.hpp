@@ -4,6 +4,7 @@
 // commit, so a failed run never leaves a partial file under the requested name.
 #include <cstdio>
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 namespace omniprof {
@@ -33,7 +34,19 @@ class AtomicFile {
 /// Whole-file convenience wrapper around AtomicFile.
 void write_file_atomically(const std::filesystem::path& target, std::string_view content);
 
-/// Reads a whole file; throws IoError naming it.
+/// Reads a whole regular file (not a device or FIFO); throws IoError naming it.
 std::string read_text_file(const std::filesystem::path& path);
+
+/// Throws IoError naming `target` when the folder it would be written in does not exist:
+/// commands check every output this way before doing any work.
+void check_output_folder(const std::filesystem::path& target);
+
+/// `<parent>/.<name><tag>-<pid>` for `target` (made absolute, "out/" taken as "out"): a
+/// name beside it, on its file system, that this process owns.
+std::filesystem::path sibling_path(const std::filesystem::path& target, const std::string& tag);
+
+/// Removes the temporary files (and folders) of `target` (`.<name>.tmp-<pid>-<n>`) whose writing
+/// process no longer exists: what a killed run (SIGKILL, power loss) left behind.
+void remove_stale_temporaries(const std::filesystem::path& target);
 
 }  // namespace omniprof

@@ -23,10 +23,15 @@ namespace omniprof {
 struct DatasetWriterOptions {
   ImageFormat format = ImageFormat::Png;
   int png_compression = 1;  ///< 0-9; 1 is several times faster than the default for little gain
-  /// Replace the frames, frames.csv and odometry.csv of an existing dataset in
-  /// the folder; without it such a folder is refused.
+  /// Replace an existing dataset in the folder, the whole folder (every file of the old
+  /// one goes: frame_poses.csv, truth.json, clouds...); without it such a folder is
+  /// refused. The folder is emptied when the writer opens (StagedFolder writes beside
+  /// and swaps at the end instead).
   bool overwrite = false;
 };
+
+/// True when `dir` already holds frames of a dataset (frames.csv, frames.raw, frames/).
+bool holds_dataset(const std::filesystem::path& dir);
 
 class DatasetWriter {
  public:

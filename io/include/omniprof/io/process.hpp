@@ -3,6 +3,7 @@
 // The processing pipeline behind `omniprof process`: frames of a dataset to a
 // world-frame point cloud. Workers read, decode, extract and reconstruct frames in
 // parallel; the calling thread writes their points in frame order.
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -18,6 +19,9 @@
 namespace omniprof {
 
 class DatasetReader;
+
+/// The most worker threads a run takes: more only cost memory (each holds a frame).
+constexpr int kMaxProcessThreads = 256;
 
 struct ProcessProgress {
   std::uint64_t frames_done = 0;  ///< written or skipped
@@ -36,7 +40,10 @@ struct ProcessOptions {
   std::optional<std::filesystem::path> sensor;  ///< instead of DATASET/sensor.json
   ExtractorOptions extraction;
   ReconstructionOptions reconstruction;
-  int threads = 0;  ///< worker threads; 0 = one per core
+  int threads = 0;  ///< worker threads, 0..kMaxProcessThreads; 0 = one per core
+  /// When set and it becomes true, the run ends with Interrupted (checked every frame);
+  /// process_dataset then leaves nothing under the outputs.
+  const std::atomic<bool>* stop = nullptr;
   /// Only these frames; their points are exactly those the whole run writes for them,
   /// in the same order. Unset: every frame.
   std::optional<FrameRange> frames;
@@ -62,8 +69,9 @@ struct ProcessSummary {
 };
 
 /// Runs the whole pipeline and commits the output files. On any error (IoError,
-/// FormatError, ConfigError, with the file named) nothing is left under any of
-/// `options.outputs` and the exception propagates.
+/// FormatError, ConfigError, with the file named; Interrupted) nothing is left under any
+/// of `options.outputs` and the exception propagates. Temporaries of the outputs that a
+/// killed run left (their process gone) are removed first.
 ProcessSummary process_dataset(const ProcessOptions& options);
 
 /// The same pipeline on a dataset already open, into writers the caller owns and

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
-// SIGINT and SIGTERM turned into an orderly stop. The signal handler only writes
+// SIGINT, SIGTERM and SIGHUP turned into an orderly stop. The signal handler only writes
 // one byte to a pipe (async-signal-safe); a watcher thread then runs the action
 // (switching the lasers off) with the normal, locked, time-limited device code,
 // and the acquisition loop sees stop_requested() and winds down.
@@ -9,6 +9,7 @@
 #include <condition_variable>
 #include <functional>
 #include <mutex>
+#include <string>
 #include <thread>
 
 namespace omniprof {
@@ -26,6 +27,8 @@ class ShutdownSignals {
   bool stop_requested() const noexcept { return stopped_.load(); }
   /// The signal that arrived, 0 if none.
   int signal() const noexcept { return signal_.load(); }
+  /// "SIGINT", "SIGTERM", "SIGHUP": for messages and stop reasons.
+  static std::string name(int signal);
   /// Waits until stop_requested() or the timeout; returns stop_requested().
   bool wait_for(std::chrono::milliseconds timeout);
 

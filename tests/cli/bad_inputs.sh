@@ -1,0 +1,139 @@
+#!/bin/bash
+# SPDX-License-Identifier: BSD-3-Clause
+# Bad input and faults as a user meets them (issue 15): bad_inputs.sh CASE OMNIPROF WORK
+#   overlap   an output that is, holds or lies inside the replayed dataset is refused, input intact
+#   stale     --overwrite replaces the whole dataset: no old frame_poses.csv or truth.json survives
+#   bounds    --threads beyond the maximum, /dev/zero as a cloud or sensor file: clear errors, no debris
+#   outputs   every output checked before any work: a bad --overlay/--cloud/--mcap leaves nothing
+#   diskfull  simulate on a full disk leaves no half dataset; the next run needs no --overwrite
+#   signals   process on SIGINT/SIGTERM/SIGHUP: exit 128+N, no output, no temporary; SIGKILL's
+#             temporary is removed by the next run
+set -u
+case_name=$1 omniprof=$2 work=$3
+fail() { echo "FAIL [$case_name]: $*" >&2; exit 1; }
+json_get() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])" "$1" "$2"; }
+# Runs a command that must fail; its stderr must hold the given text.
+refused() {
+  local text=$1
+  shift
+  "$@" > /dev/null 2> err.txt && fail "accepted: $*"
+  grep -qF -- "$text" err.txt || fail "'$*': the error does not say '$text': $(cat err.txt)"
+}
+# Fails when anything but the named entries is in the folder (hidden ones included).
+only() {
+  local dir=$1
+  shift
+  local have want
+  have=$(ls -A "$dir" | sort | tr '\n' ' ')
+  want=$([ $# -gt 0 ] && printf '%s\n' "$@" | sort | tr '\n' ' ')
+  [ "$have" = "$want" ] || fail "$dir holds '$have', expected '$want'"
+}
+fingerprint() { (cd "$1" && find . -type f | sort | xargs md5sum); }
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+
+case $case_name in
+overlap)
+  "$omniprof" capture "sim:board?frames=3" --output x --format png --quiet || fail "capture failed"
+  mkdir z && "$omniprof" capture "sim:board?frames=3" --output z/d --quiet || fail "capture failed"
+  before_x=$(fingerprint x) before_z=$(fingerprint z)
+  refused "overlaps the replayed dataset" "$omniprof" capture replay:x --output x --overwrite --format png --quiet
+  refused "overlaps the replayed dataset" "$omniprof" capture replay:x/ --output ./x --overwrite --quiet
+  refused "overlaps the replayed dataset" "$omniprof" capture replay:x --output x/sub --quiet
+  refused "overlaps the replayed dataset" "$omniprof" capture replay:z/d --output z --overwrite --quiet
+  grep -qF -- "--output" err.txt || fail "the error does not name --output: $(cat err.txt)"
+  [ "$(fingerprint x)" = "$before_x" ] && [ "$(fingerprint z)" = "$before_z" ] || fail "the input changed"
+  only . x z err.txt
+  "$omniprof" capture replay:x --output y --quiet || fail "a replay into another folder failed"
+  ;;
+stale)
+  "$omniprof" simulate corridor --frames 3 --format raw --output S > /dev/null || fail "simulate failed"
+  "$omniprof" capture "sim:corridor?frames=3" --odometry csv:S/odometry.csv --output D --quiet || fail "capture"
+  [ -e D/frame_poses.csv ] || fail "the odometry capture wrote no frame_poses.csv"
+  "$omniprof" capture "sim:corridor?frames=3" --output D --overwrite --quiet || fail "overwrite failed"
+  [ -e D/frame_poses.csv ] && fail "the old frame_poses.csv survived --overwrite"
+  "$omniprof" process D --output c.ply --json > p.json || fail "process failed"
+  [ "$(json_get p.json skipped_frames)" = 0 ] || fail "frames skipped after the overwrite: $(cat p.json)"
+  "$omniprof" capture "sim:board?frames=2" --output S --overwrite --quiet || fail "overwrite failed"
+  [ -e S/truth.json ] && fail "the old truth.json survived --overwrite"
+  only . S D c.ply p.json
+  ;;
+bounds)
+  "$omniprof" capture "sim:board?frames=2" --output d --quiet || fail "capture failed"
+  for n in 257 100000 -1; do
+    refused "threads: must be between 0 (one per core) and 256" "$omniprof" process d --threads $n --output c.ply
+  done
+  "$omniprof" process d --threads 256 --output c.ply > /dev/null || fail "the documented maximum failed"
+  ln -s /dev/zero zero.ply && ln -s /dev/zero zero.pcd && ln -s /dev/zero zero.obj
+  for f in zero.ply zero.pcd zero.obj; do
+    refused "not a regular file" timeout 60 "$omniprof" view $f --output v.png
+  done
+  refused "/dev/zero" timeout 60 "$omniprof" process d --sensor /dev/zero --output c2.ply
+  printf 'ply\nformat binary_little_endian 1.0\nelement vertex 658812288346769701\nproperty float x\nproperty float y\nproperty float z\nend_header\n' > huge.ply
+  refused "element vertex 658812288346769701 is more than" "$omniprof" view huge.ply --output v.png
+  sed 's/658812288346769701/-5/' huge.ply > minus.ply
+  refused "element vertex '-5' is not a count" "$omniprof" view minus.ply --output v.png
+  only . d c.ply zero.ply zero.pcd zero.obj huge.ply minus.ply err.txt
+  ;;
+outputs)
+  "$omniprof" simulate board --frames 1 --output b > /dev/null || fail "simulate failed"
+  frame=$(ls b/frames/* | head -1)
+  refused "no/such/dir/o.png" "$omniprof" extract "$frame" --sensor b/sensor.json --output ok.csv --overlay no/such/dir/o.png
+  refused "no/such/ok.csv" "$omniprof" extract "$frame" --sensor b/sensor.json --output no/such/ok.csv --overlay o.png
+  refused "x.xyz" "$omniprof" capture "sim:board?frames=2" --output c1 --cloud x.xyz --quiet
+  refused "no/x.ply" "$omniprof" capture "sim:board?frames=2" --output c2 --cloud no/x.ply --quiet
+  refused "no/x.mcap" "$omniprof" capture "sim:board?frames=2" --output c3 --mcap no/x.mcap --quiet
+  refused "no/x.ply" "$omniprof" process b --output c.ply --output no/x.ply
+  only . b err.txt
+  "$omniprof" capture "sim:board?frames=2" --output c4 --cloud c4/cloud.ply --quiet || fail "a cloud in the dataset failed"
+  [ -s c4/cloud.ply ] || fail "no cloud in the dataset folder"
+  ;;
+diskfull)
+  # 6 MB per file: frames.raw reaches it after about 1.5 corridor frames of 2320 x 1728.
+  prlimit --fsize=6000000 "$omniprof" simulate corridor --frames 4 --format raw --output d > /dev/null 2> err.txt \
+      && fail "simulate succeeded past the file-size limit"
+  grep -qi "error" err.txt || fail "no error message: $(cat err.txt)"
+  only . err.txt
+  "$omniprof" simulate board --frames 2 --output d > /dev/null || fail "the next run was refused"
+  before=$(fingerprint d)
+  prlimit --fsize=100000 "$omniprof" simulate corridor --frames 2 --format raw --output d --overwrite > /dev/null 2>&1 \
+      && fail "simulate succeeded past the file-size limit"
+  [ "$(fingerprint d)" = "$before" ] || fail "a failed --overwrite damaged the old dataset"
+  only . d err.txt
+  ;;
+signals)
+  # A dataset slow enough to interrupt: one corridor frame, 300 times (no odometry: all processed).
+  "$omniprof" simulate corridor --frames 1 --output base > /dev/null || fail "simulate failed"
+  mkdir -p big/frames && cp base/sensor.json big/
+  echo "index,timestamp_ns,host_timestamp_ns,status,bit_depth" > big/frames.csv
+  for i in $(seq 0 299); do
+    ln base/frames/00000000.png "big/frames/$(printf %08d "$i").png"
+    echo "$i,$((i * 40000000)),$((i * 40000000)),ok,8" >> big/frames.csv
+  done
+  mkdir out
+  wait_for_temporary() {
+    for _ in $(seq 600); do compgen -G "out/.c.ply.tmp-*" > /dev/null && return 0; sleep 0.1; done
+    fail "no temporary file appeared"
+  }
+  for sig in INT TERM HUP; do
+    "$omniprof" process big --threads 1 --output out/c.ply 2> err.txt &
+    pid=$!
+    wait_for_temporary
+    kill -$sig $pid
+    wait $pid
+    rc=$?
+    [ $rc = $((128 + $(kill -l $sig))) ] || fail "SIG$sig: exit status $rc: $(cat err.txt)"
+    grep -q "SIG$sig" err.txt || fail "the message does not name SIG$sig: $(cat err.txt)"
+    only out
+  done
+  "$omniprof" process big --threads 1 --output out/c.ply 2> err.txt &
+  pid=$!
+  wait_for_temporary
+  kill -KILL $pid
+  wait $pid
+  compgen -G "out/.c.ply.tmp-*" > /dev/null || fail "SIGKILL left no temporary (nothing to clean)"
+  "$omniprof" process base --output out/c.ply > /dev/null || fail "the next run failed"
+  only out c.ply
+  ;;
+*) fail "unknown case" ;;
+esac
+echo "ok [$case_name]"
