@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -16,6 +17,7 @@
 #include "omniprof/io/atomic_file.hpp"
 #include "omniprof/io/cloud_reader.hpp"
 #include "omniprof/io/odometry.hpp"
+#include "omniprof/io/raw_frames.hpp"
 
 namespace fs = std::filesystem;
 using namespace omniprof;
@@ -114,6 +116,43 @@ TEST_F(BadFiles, OdometryWithoutSamplesOrWithAbsurdPositionsIsAnError) {
               HasSubstr("holds the header but no samples"));
   EXPECT_THAT(error_of([&] { read_odometry_csv(write("b.csv", header + "1,1e300,0,0,1,0,0,0\n")); }),
               HasSubstr("x = 1e+300 m is beyond any survey"));
+}
+
+// FNV-1a, as frames.raw checksums its record headers: the crafted records below are
+// damaged only in what they claim, not in their checksum.
+std::uint32_t fnv1a(const unsigned char* p, std::size_t n) {
+  std::uint32_t h = 2166136261u;
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 16777619u;
+  return h;
+}
+
+TEST_F(BadFiles, RawRecordsClaimingHugeFramesEndTheIndexBeforeAnyAllocation) {
+  struct Claim {
+    std::uint32_t width, height;
+  };
+  for (const Claim c : {Claim{100000, 100000}, Claim{1u << 31, 1}, Claim{65536, 65536}}) {
+    const fs::path file = dir_ / "frames.raw";
+    {
+      RawFrameWriter writer(file);
+      std::vector<std::uint8_t> pixels(64 * 48);
+      writer.write({pixels.data(), 64, 48, 64, PixelFormat::Mono8, 8}, {});
+      writer.close();
+    }
+    std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+    unsigned char header[64];
+    f.seekg(4096).read(reinterpret_cast<char*>(header), sizeof header);  // the first record
+    const std::uint64_t payload = std::uint64_t{c.width} * c.height;
+    std::memcpy(header + 32, &c.width, 4);
+    std::memcpy(header + 36, &c.height, 4);
+    std::memcpy(header + 40, &payload, 8);
+    const std::uint32_t checksum = fnv1a(header, 60);
+    std::memcpy(header + 60, &checksum, 4);
+    f.seekp(4096).write(reinterpret_cast<const char*>(header), sizeof header);
+    f.close();
+    const RawFrameReader reader(file);
+    EXPECT_EQ(reader.size(), 0u) << c.width << " x " << c.height << " was indexed";
+    EXPECT_GT(reader.trailing_bytes(), 0u) << "not reported as a damaged tail";
+  }
 }
 
 TEST(BadSweeps, GridsAreBoundedBeforeAllocation) {
