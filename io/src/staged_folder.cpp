@@ -39,7 +39,9 @@ void StagedFolder::commit() {
     // files join what is there, as if written in place.
     for (const auto& entry : fs::directory_iterator(staging_)) {
       fs::rename(entry.path(), target_ / entry.path().filename(), ec);
-      if (ec) throw IoError("cannot move " + entry.path().string() + " into " + target_.string() + ": " + ec.message());
+      if (ec)
+        throw IoError("cannot move " + entry.path().string() + " into " + target_.string() + ": " +
+                      ec.message());
     }
     fs::remove(staging_, ec);
     committed_ = true;

@@ -90,7 +90,8 @@ TEST_F(BadOutputs, AStagedFolderAppearsWholeOrNotAtAll) {
   {
     StagedFolder folder(dir_ / "old", true);
     touch(folder.path() / "whole");
-    EXPECT_TRUE(fs::exists(dir_ / "old" / "frames.csv")) << "the old one must stay until the new one is whole";
+    EXPECT_TRUE(fs::exists(dir_ / "old" / "frames.csv"))
+        << "the old one must stay until the new one is whole";
     folder.commit();
   }
   EXPECT_EQ(names(dir_ / "old"), (std::set<std::string>{"whole"}));
@@ -117,8 +118,9 @@ TEST_F(BadOutputs, WhatAKilledRunLeftIsRemovedByTheNextOne) {
   touch(dir_ / (".set.tmp-" + dead + "-0") / "frame");
   remove_stale_temporaries(dir_ / "cloud.ply");
   StagedFolder folder(dir_ / "set", false);
-  EXPECT_EQ(names(dir_), (std::set<std::string>{".cloud.ply.tmp-" + alive + "-0", ".other.ply.tmp-" + dead + "-0",
-                                                 folder.path().filename().string()}));
+  EXPECT_EQ(names(dir_),
+            (std::set<std::string>{".cloud.ply.tmp-" + alive + "-0", ".other.ply.tmp-" + dead + "-0",
+                                   folder.path().filename().string()}));
 }
 
 TEST_F(BadOutputs, OutputFoldersAreCheckedBeforeAnyWork) {
