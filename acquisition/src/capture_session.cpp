@@ -198,11 +198,14 @@ CaptureStats run_capture(FrameSource& source, const CaptureOptions& o) {
   if (o.mcap && cloud_format_for(*o.mcap) != CloudFormat::Mcap) {
     throw ConfigError("mcap", "'" + o.mcap->string() + "': a ROS 2 recording is an .mcap file");
   }
-  // So do files in folders that do not exist (the dataset's own folder is made first).
+  // So do files in folders that do not exist, unless making the dataset folder makes them
+  // (the dataset's own folder and those it lies in).
   namespace fs = std::filesystem;
+  const fs::path dataset = fs::weakly_canonical(fs::absolute(o.output));
   for (const auto* file : {&o.cloud, &o.mcap}) {
-    if (*file && fs::weakly_canonical(fs::absolute(**file).parent_path()) !=
-                     fs::weakly_canonical(fs::absolute(o.output)))
+    if (!*file) continue;
+    const fs::path folder = fs::weakly_canonical(fs::absolute(**file).parent_path());
+    if (std::mismatch(folder.begin(), folder.end(), dataset.begin(), dataset.end()).first != folder.end())
       check_output_folder(**file);
   }
   const SensorConfig& sensor = source.sensor();
