@@ -22,9 +22,10 @@ add_executable(omniprof
   omniprof/cmd_view.cpp
   omniprof/cmd_measure.cpp
   omniprof/cmd_serve.cpp
+  omniprof/usage_error.cpp
 )
 omniprof_target_settings(omniprof)
-target_link_libraries(omniprof PRIVATE omniprof::core omniprof::io omniprof::sim omniprof::plot
+target_link_libraries(omniprof PRIVATE omniprof::core omniprof_core_internal omniprof::io omniprof::sim omniprof::plot
   omniprof::acquisition omniprof_extract_baselines omniprof::calibration omniprof::aravis omniprof::laser omniprof::odometry omniprof::live CLI11::CLI11 nlohmann_json::nlohmann_json
                                        fmt::fmt ${OpenCV_LIBS})
 install(TARGETS omniprof RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -6,6 +6,7 @@ omniprof_add_library(NAME omniprof_calibration EXPORT_NAME calibration SOURCES
   src/mirror_center.cpp
   src/overlay.cpp
   src/param_estimation.cpp
+  src/settings_validation.cpp
   src/target_edges.cpp
   src/target_observations.cpp
   COMPONENTS core io

@@ -37,6 +37,8 @@ target_link_libraries(test_plot_text PRIVATE omniprof_plot_internal ${OpenCV_LIB
 omniprof_unit_test(test_cloud_view unit/test_cloud_view.cpp)
 omniprof_unit_test(test_frame unit/test_frame.cpp)
 omniprof_unit_test(test_pose unit/test_pose.cpp)
+omniprof_unit_test(test_input_validation unit/test_input_validation.cpp)
+target_link_libraries(test_input_validation PRIVATE omniprof::calibration)
 omniprof_unit_test(test_mirror_center unit/test_mirror_center.cpp)
 target_link_libraries(test_mirror_center PRIVATE omniprof::calibration ${OpenCV_LIBS})
 omniprof_unit_test(test_dataset unit/test_dataset.cpp)
@@ -221,6 +223,13 @@ if(OMNIPROF_BUILD_PYTHON)
   set_tests_properties(python_aravis PROPERTIES LABELS "python;integration" TIMEOUT 300
     ENVIRONMENT "OMNIPROF_PYTHONPATH=${CMAKE_BINARY_DIR}/python_bindings;OMNIPROF_FAKE_CAMERA=$<TARGET_FILE:omniprof_fake_camera>;OMNIPROF_FAKE_CAMERA_XML=${CMAKE_CURRENT_SOURCE_DIR}/data/omniprof-fake-camera.xml")
 endif()
+
+# Bad input, one family a case (issue 15): usage errors, numeric values, misleading messages.
+foreach(case usage values messages)
+  add_test(NAME cli_bad_input_${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh ${case}
+           $<TARGET_FILE:omniprof> ${CMAKE_CURRENT_BINARY_DIR}/cli_bad_input_${case})
+  set_tests_properties(cli_bad_input_${case} PROPERTIES LABELS cli TIMEOUT 300)
+endforeach()
 
 foreach(case sim sigint diskfull)
   add_test(NAME cli_capture_${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/capture.sh ${case}

@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "extract_baselines.hpp"
 #include "image_input.hpp"
+#include "number_option.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/extract_batch.hpp"
 
@@ -56,8 +57,11 @@ void register_bench(CLI::App& app, Action& action) {
   auto* cmd = bench->add_subcommand("extract", "Times peak extraction on one image held in memory");
   cmd->add_option("IMAGE", opts->image, "8- or 16-bit grey image (PGM, PNG, TIFF)")->required();
   cmd->add_option("--sensor", opts->sensor, "Sensor file (default: the paper's design for the image's size)");
-  cmd->add_option("--iterations", opts->iterations, "Frames to extract")->capture_default_str();
+  cmd->add_option("--iterations", opts->iterations, "Frames to extract")
+      ->check(number_in(1, 1000000))
+      ->capture_default_str();
   cmd->add_option("--threads", opts->threads, "Threads of the batch (1: the calling thread only)")
+      ->check(number_in(1, 256))
       ->capture_default_str();
   cmd->add_flag("!--no-baselines", opts->baselines, "Skip timing the OpenCV way and the read pass");
   cmd->add_flag("--json", opts->json, "Print one JSON object on stdout");

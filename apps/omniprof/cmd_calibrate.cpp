@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "number_option.hpp"
 #include "omniprof/calibration/calibration_report.hpp"
 #include "omniprof/calibration/mirror_center.hpp"
 #include "omniprof/calibration/overlay.hpp"
@@ -129,7 +130,8 @@ int mirror_from_dataset(const MirrorOptions& o) {
 int mirror_live(const MirrorOptions& o) {
   if (o.frames <= 0 && o.duration <= 0) {
     fmt::print(stderr,
-               "omniprof: live alignment until interrupted (Ctrl-C); --frames or --duration stop it\n");
+               "omniprof: live alignment until the source ends or is interrupted (Ctrl-C); --frames or "
+               "--duration stop it sooner\n");
   }
   const auto source = open_source(o.live);
   const SensorConfig& sensor = source->sensor();
@@ -207,13 +209,17 @@ void register_mirror(CLI::App* calibrate, Action& action) {
   cmd->add_option("--overlay", o->overlay, "Write the frame with the fitted rim (PNG); live: refreshed");
   cmd->add_option("--output", o->output, "Write the dataset's sensor file with the new mirror.center here");
   cmd->add_option("--threshold", o->fit.threshold, "Grey level above which a pixel is lit mirror")
+      ->check(number_in(0.0, 65535.0))
       ->capture_default_str();
   cmd->add_option("--max-residual", o->fit.max_rms_residual,
                   "Reject frames whose rim fits worse (RMS, pixels)")
+      ->check(above(0.0))
       ->capture_default_str();
-  cmd->add_option("--frames", o->frames, "Live: stop after this many frames");
-  cmd->add_option("--duration", o->duration, "Live: stop after this many seconds");
-  cmd->add_option("--interval", o->interval, "Live: seconds between reports")->capture_default_str();
+  cmd->add_option("--frames", o->frames, "Live: stop after this many frames")->check(at_least(1));
+  cmd->add_option("--duration", o->duration, "Live: stop after this many seconds")->check(above(0.0));
+  cmd->add_option("--interval", o->interval, "Live: seconds between reports")
+      ->check(above(0.0))
+      ->capture_default_str();
   cmd->add_flag("--json", o->json, "Print one JSON object on stdout");
   cmd->callback([&action, o] {
     action = [o] {
@@ -291,20 +297,27 @@ void register_params(CLI::App* calibrate, Action& action) {
   cmd->add_option("DATASET", o->dataset, "Dataset of target frames; its sensor.json is the start")
       ->required();
   cmd->add_option("--target-length", o->target_length, "The target's width along the laser line, metres")
-      ->required();
+      ->required()
+      ->check(above(0.0));
   cmd->add_option("--output", o->output, "Calibrated sensor file to write (never the input)")->required();
   cmd->add_option("--sensor", o->sensor, "Start from this sensor file instead of DATASET/sensor.json");
   cmd->add_flag("--estimate-center", o->estimation.estimate_center,
                 "Also refine the mirror centre (needs segments in many directions)");
   cmd->add_option("--min-segments", o->estimation.min_segments, "Fewest usable segments")
+      ->check(at_least<std::size_t>(3))
       ->capture_default_str();
   cmd->add_option("--loss-scale", o->estimation.loss_scale, "Huber loss knee, predicted sigmas")
+      ->check(above(0.0))
       ->capture_default_str();
   cmd->add_option("--max-iterations", o->estimation.max_iterations, "Solver iterations before giving up")
+      ->check(at_least(1))
       ->capture_default_str();
   add_target_options(cmd, o->target);
   cmd->add_flag("--json", o->json, "Print one JSON object on stdout");
-  cmd->callback([&action, o] { action = [o] { return params(*o); }; });
+  cmd->callback([&action, o] {
+    check_target_options(o->target);
+    action = [o] { return params(*o); };
+  });
 }
 
 }  // namespace

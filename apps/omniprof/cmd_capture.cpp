@@ -16,6 +16,7 @@
 #include "capture_live.hpp"
 #include "commands.hpp"
 #include "listen_option.hpp"
+#include "number_option.hpp"
 #include "omniprof/acquisition/acquisition_options.hpp"
 #include "omniprof/acquisition/instrument.hpp"
 #include "omniprof/aravis/camera_line_laser.hpp"
@@ -236,8 +237,8 @@ void register_capture(CLI::App& app, Action& action) {
                   "(aravis:192.168.10.2?exposure_us=500&pixel_format=Mono12Packed)")
       ->required();
   cmd->add_option("--output,-o", a->output, "Dataset folder to create")->required();
-  cmd->add_option("--frames", a->frames, "Stop after N frames");
-  cmd->add_option("--duration", a->duration, "Stop after S seconds");
+  cmd->add_option("--frames", a->frames, "Stop after N frames")->check(at_least<std::uint64_t>(1));
+  cmd->add_option("--duration", a->duration, "Stop after S seconds")->check(above(0.0));
   cmd->add_option("--config", a->config,
                   "Sensor file (JSON or YAML) plus an \"acquisition\" object of source options");
   cmd->add_option("--mode", a->mode,
@@ -245,7 +246,7 @@ void register_capture(CLI::App& app, Action& action) {
       ->check(CLI::IsMember({"free-run", "software", "hardware"}));
   cmd->add_option("--rate", a->rate,
                   "Profiles per second: free-run frame rate, software trigger rate, sim pacing")
-      ->check(CLI::PositiveNumber);
+      ->check(above(0.0));
   cmd->add_option("--format", a->format, "Frame storage: raw (frames.raw, fastest), png, pgm or tiff")
       ->capture_default_str();
   cmd->add_option("--cloud", a->cloud,
@@ -265,11 +266,11 @@ void register_capture(CLI::App& app, Action& action) {
                   "serial:DEV?mm_per_tick=M (encoder), csv:FILE; options sync_ms (T_s), clock, format");
   cmd->add_option("--odometry-latency", a->odometry_latency_ms,
                   "How long past a frame's time plus T_s it may wait for odometry in flight, ms")
-      ->check(CLI::Range(0, 10000))
+      ->check(number_in(0, 10000))
       ->capture_default_str();
   cmd->add_option("--lost-timeout", a->lost_timeout,
                   "Give up (error, lasers off) when the camera stays lost this long, s; 0 = never")
-      ->check(CLI::NonNegativeNumber)
+      ->check(at_least(0.0))
       ->capture_default_str();
   cmd->add_option("--serve", a->serve,
                   "Live view (page and Foxglove WebSocket) on [ADDR:]PORT (docs/live.md)")

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "number_option.hpp"
 #include "omniprof/core/design.hpp"
 #include "omniprof/plot/design_figures.hpp"
 
@@ -64,19 +65,33 @@ void register_design(CLI::App& app, Action& action) {
   auto* cmd =
       app.add_subcommand("design", "Mirror curvature and baseline from specifications (paper eqs. 11-15)");
   auto& s = opts->spec;
-  cmd->add_option("--max-range", s.max_range, "Maximum range d_MAX, metres")->capture_default_str();
+  cmd->add_option("--max-range", s.max_range, "Maximum range d_MAX, metres")
+      ->check(above(0.0))
+      ->capture_default_str();
   cmd->add_option("--max-error", s.max_error, "Range error allowed at the maximum range, metres")
+      ->check(above(0.0))
       ->capture_default_str();
-  cmd->add_option("--width", s.width, "Camera width, pixels")->capture_default_str();
-  cmd->add_option("--height", s.height, "Camera height, pixels")->capture_default_str();
-  cmd->add_option("--pixel-size", s.pixel_size, "Pixel size, metres")->capture_default_str();
+  cmd->add_option("--width", s.width, "Camera width, pixels")
+      ->check(number_in(1, 65536))
+      ->capture_default_str();
+  cmd->add_option("--height", s.height, "Camera height, pixels")
+      ->check(number_in(1, 65536))
+      ->capture_default_str();
+  cmd->add_option("--pixel-size", s.pixel_size, "Pixel size, metres")
+      ->check(above(0.0))
+      ->capture_default_str();
   cmd->add_option("--magnification", s.magnification, "Telecentric lens magnification M")
+      ->check(above(0.0))
       ->capture_default_str();
-  cmd->add_option("--rays", s.rays, "Radial directions per frame")->capture_default_str();
-  cmd->add_option("--fan", s.fan_deg, "Laser fan, degrees")->capture_default_str();
-  auto* rate = cmd->add_option("--frame-rate", opts->frame_rate, "Camera frame rate, frames per second");
+  cmd->add_option("--rays", s.rays, "Radial directions per frame")
+      ->check(number_in(1, 1 << 20))
+      ->capture_default_str();
+  cmd->add_option("--fan", s.fan_deg, "Laser fan, degrees")->check(above(0.0, 360.0))->capture_default_str();
+  auto* rate = cmd->add_option("--frame-rate", opts->frame_rate, "Camera frame rate, frames per second")
+                   ->check(above(0.0));
   auto* dof = cmd->add_option("--depth-of-field", opts->depth_of_field,
-                              "Lens depth of field, metres: warn when the mirror is deeper");
+                              "Lens depth of field, metres: warn when the mirror is deeper")
+                  ->check(above(0.0));
   cmd->add_option("--sweep", opts->sweep_dir,
                   "Write DIR/error_map.png (paper Figure 5) and DIR/angle_error.png (Figure 6a)");
   cmd->add_flag("--json", opts->json, "Print one JSON object on stdout");

@@ -21,8 +21,12 @@ int run(const EvaluateArgs& args) {
   std::filesystem::path truth_path = args.truth;
   if (std::filesystem::is_directory(truth_path)) truth_path /= "truth.json";
   const SceneTruth truth = SceneTruth::load(truth_path);
-  const auto points = read_cloud(args.cloud);
+  CloudFieldSet fields;
+  const auto points = read_cloud(args.cloud, &fields);
   const CloudError e = evaluate_cloud(points, truth);
+  // Coverage is counted per frame: a cloud without a frame field would put every point in
+  // frame 0 and report the others as empty.
+  const auto coverage = [&](auto value) { return fields.frame ? nlohmann::json(value) : nlohmann::json(); };
   if (args.json) {
     print_json({{"points", e.points},
                 {"rms", e.rms},
@@ -31,16 +35,21 @@ int run(const EvaluateArgs& args) {
                 {"p95", e.p95},
                 {"p99", e.p99},
                 {"max", e.max},
-                {"frames", e.frames},
-                {"min_coverage", e.min_coverage},
-                {"mean_coverage", e.mean_coverage},
-                {"frames_below_99", e.frames_below_99}});
+                {"frames", coverage(e.frames)},
+                {"min_coverage", coverage(e.min_coverage)},
+                {"mean_coverage", coverage(e.mean_coverage)},
+                {"frames_below_99", coverage(e.frames_below_99)}});
   } else {
     fmt::print("{} points against {} ({} scene)\n", e.points, truth_path.string(), truth.scene_type());
     fmt::print("point-to-surface error: RMS {:.4f} mm, median {:.4f} mm, p99 {:.4f} mm, max {:.4f} mm\n",
                e.rms * 1e3, e.median * 1e3, e.p99 * 1e3, e.max * 1e3);
-    fmt::print("visible rays with a point: {:.2f}% on average, {:.2f}% in the worst of {} frames\n",
-               e.mean_coverage * 100, e.min_coverage * 100, e.frames);
+    if (fields.frame) {
+      fmt::print("visible rays with a point: {:.2f}% on average, {:.2f}% in the worst of {} frames\n",
+                 e.mean_coverage * 100, e.min_coverage * 100, e.frames);
+    } else {
+      fmt::print("coverage per frame: not known, {} holds no frame field (give a .ply or .pcd)\n",
+                 args.cloud);
+    }
   }
   return 0;
 }

@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "image_input.hpp"
+#include "number_option.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/extractor.hpp"
 #include "omniprof/core/sensor_model.hpp"
@@ -102,8 +103,10 @@ void register_extract(CLI::App& app, Action& action) {
   cmd->add_option("--selection", opts->selection, "Peak a ray reports: strongest, nearest or farthest")
       ->capture_default_str();
   cmd->add_option("--max-width", opts->max_width, "Cap on the centre-of-mass window, pixels")
+      ->check(number_in(1, 4096))
       ->capture_default_str();
   cmd->add_option("--noise-sigma", opts->noise_sigma, "Image noise, grey levels (for the sigma column)")
+      ->check(above(0.0))
       ->capture_default_str();
   cmd->add_flag("--json", opts->json, "Print one JSON object on stdout");
   cmd->callback([&action, opts] {

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "number_option.hpp"
 #include "omniprof/calibration/board_measurement.hpp"
 #include "omniprof/calibration/target_observations.hpp"
 #include "omniprof/core/errors.hpp"
@@ -147,16 +148,22 @@ void register_measure(CLI::App& app, Action& action) {
       measure->add_subcommand("board", "A square board's side per frame, per direction and against distance");
   cmd->add_option("DATASET", o->dataset, "Dataset of board frames")->required();
   cmd->add_option("--sensor", o->sensor, "Calibrated sensor file (default: DATASET/sensor.json)");
-  cmd->add_option("--side", o->side, "The board's true side, metres")->capture_default_str();
+  cmd->add_option("--side", o->side, "The board's true side, metres")
+      ->check(above(0.0))
+      ->capture_default_str();
   cmd->add_option("--direction-tolerance", o->direction_tolerance,
                   "Degrees within which measurements form one direction")
+      ->check(above(0.0, 180.0))
       ->capture_default_str();
   cmd->add_flag("--samples", o->samples, "Also list every measurement");
   cmd->add_option("--plot", o->plot,
                   "Write the side against distance per direction (PNG, like the paper's Figure 12)");
   add_target_options(cmd, o->target);
   cmd->add_flag("--json", o->json, "Print one JSON object on stdout");
-  cmd->callback([&action, o] { action = [o] { return board(*o); }; });
+  cmd->callback([&action, o] {
+    check_target_options(o->target);
+    action = [o] { return board(*o); };
+  });
 }
 
 }  // namespace omniprof::cli

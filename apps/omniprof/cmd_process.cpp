@@ -3,11 +3,10 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include <chrono>
-#include <cstdio>
-
 #include "commands.hpp"
+#include "number_option.hpp"
 #include "omniprof/io/process.hpp"
+#include "progress_line.hpp"
 
 namespace omniprof::cli {
 namespace {
@@ -24,24 +23,6 @@ struct ProcessArgs {
   bool json = false;
 };
 
-// One line rewritten in place, at most a few times a second.
-class ProgressLine {
- public:
-  void operator()(const ProcessProgress& p) {
-    const auto now = std::chrono::steady_clock::now();
-    if (p.frames_done < p.frames_total && now - last_ < std::chrono::milliseconds(250)) return;
-    last_ = now;
-    const double fps = p.seconds > 0 ? static_cast<double>(p.frames_done) / p.seconds : 0.0;
-    fmt::print(stderr, "\rframes {}/{}  {:.1f} frames/s  points {}  skipped {}   ", p.frames_done,
-               p.frames_total, fps, p.points, p.skipped_frames);
-    if (p.frames_done == p.frames_total) fmt::print(stderr, "\n");
-    std::fflush(stderr);
-  }
-
- private:
-  std::chrono::steady_clock::time_point last_{};
-};
-
 int run(const ProcessArgs& args, bool sigma_given) {
   ProcessOptions options;
   options.dataset = args.dataset;
@@ -52,7 +33,15 @@ int run(const ProcessArgs& args, bool sigma_given) {
   options.cloud.color = parse_cloud_color(args.color);
   options.cloud.organized = args.organized;
   options.cloud.crs = args.crs;
-  if (::isatty(STDERR_FILENO) != 0) options.progress = ProgressLine();
+  if (::isatty(STDERR_FILENO) != 0) {
+    options.progress = [line = ProgressLine()](const ProcessProgress& p) mutable {
+      line.update(p.frames_done, p.frames_total, [&] {
+        const double fps = p.seconds > 0 ? static_cast<double>(p.frames_done) / p.seconds : 0.0;
+        return fmt::format("frames {}/{}  {:.1f} frames/s  points {}  skipped {}", p.frames_done,
+                           p.frames_total, fps, p.points, p.skipped_frames);
+      });
+    };
+  }
   const ProcessSummary s = process_dataset(options);
   if (args.json) {
     print_json({{"frames", s.frames},
@@ -102,7 +91,8 @@ void register_process(CLI::App& app, Action& action) {
   cmd->add_option("--crs", args->crs,
                   "LAS: the world frame's coordinate reference system (EPSG:25832), as WKT");
   auto* sigma = cmd->add_option("--max-range-sigma", args->max_range_sigma,
-                                "Drop points whose predicted 1-sigma range error exceeds this, metres");
+                                "Drop points whose predicted 1-sigma range error exceeds this, metres")
+                    ->check(above(0.0));
   cmd->add_option("--threads", args->threads, "Worker threads (0: one per core)")->capture_default_str();
   cmd->add_flag("--json", args->json, "Print one JSON object on stdout");
   cmd->callback(

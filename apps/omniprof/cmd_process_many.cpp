@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "number_option.hpp"
 #include "omniprof/core/errors.hpp"
 
 namespace omniprof::cli {
@@ -97,14 +98,15 @@ void register_process_many(CLI::App& app, Action& action) {
   cmd->add_option("--scheduler", args->scheduler,
                   "Dask scheduler address (tcp://HOST:PORT) or scheduler file");
   cmd->add_option("--workers", args->workers, "Local cluster of N worker processes (default: one per core)")
-      ->check(CLI::PositiveNumber)
+      ->check(number_in(1, 1024))
       ->excludes("--scheduler");
   cmd->add_option("--sensor", args->sensor, "Sensor file for every dataset instead of its sensor.json");
   cmd->add_option("--frames-per-task", args->frames_per_task, "Frames in one Dask task")
-      ->check(CLI::PositiveNumber)
+      ->check(at_least(1))
       ->capture_default_str();
   auto* sigma = cmd->add_option("--max-range-sigma", args->max_range_sigma,
-                                "Drop points whose predicted 1-sigma range error exceeds this, metres");
+                                "Drop points whose predicted 1-sigma range error exceeds this, metres")
+                    ->check(above(0.0));
   cmd->add_flag("--refine", args->refine, "Trajectory refinement per dataset (not available yet)");
   cmd->add_flag("--json", args->json, "Print one JSON object on stdout");
   cmd->callback(

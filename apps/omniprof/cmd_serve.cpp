@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "listen_option.hpp"
+#include "number_option.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/extractor.hpp"
 #include "omniprof/core/frame_source.hpp"
@@ -214,7 +215,7 @@ void register_serve(CLI::App& app, Action& action) {
       ->check(listen_address_validator("--listen"))
       ->capture_default_str();
   cmd->add_option("--rate", a->rate, "Frames per second (default: the recorded timestamps)")
-      ->check(CLI::PositiveNumber);
+      ->check(above(0.0));
   cmd->add_flag("--loop", a->loop, "Start over at the end (the world cloud is cleared)");
   cmd->add_flag("--quiet", a->quiet, "No messages on stderr");
   cmd->add_flag("--json", a->json, "When stopped (SIGINT/SIGTERM), print one JSON object on stdout");

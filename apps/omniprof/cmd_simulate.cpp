@@ -1,19 +1,24 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `omniprof simulate`: a docs/formats.md dataset (plus truth.json) from the virtual sensor.
 #include <fmt/format.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "commands.hpp"
+#include "number_option.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/io/atomic_file.hpp"
 #include "omniprof/io/dataset_writer.hpp"
 #include "omniprof/sim/virtual_sensor.hpp"
+#include "progress_line.hpp"
 
 namespace omniprof::cli {
 namespace {
@@ -122,6 +127,9 @@ int run_simulate(const SimulateOptions& o) {
   const std::vector<PoseSample> odometry = sensor.odometry();
   if (!odometry.empty()) writer.write_odometry(odometry);
   {
+    // On a terminal only, like process: a script's stderr stays for errors.
+    std::optional<ProgressLine> progress;
+    if (::isatty(STDERR_FILENO) != 0) progress.emplace();
     RenderPipeline pipeline(sensor, 3);
     const int bpp = sensor.bit_depth() == 8 ? 1 : 2;
     for (std::size_t k = 0; k < sensor.frame_count(); ++k) {
@@ -134,6 +142,13 @@ int run_simulate(const SimulateOptions& o) {
                            sensor.bit_depth()};
       writer.write_frame(view, sensor.frame_info(k));
       pipeline.give_back(std::move(pixels));
+      if (progress) {
+        progress->update(k + 1, sensor.frame_count(), [&] {
+          const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          return fmt::format("frames {}/{}  {:.1f} frames/s", k + 1, sensor.frame_count(),
+                             static_cast<double>(k + 1) / std::max(seconds, 1e-9));
+        });
+      }
     }
   }
   const std::filesystem::path truth = std::filesystem::path(o.output) / "truth.json";
@@ -170,17 +185,20 @@ void register_simulate(CLI::App& app, Action& action) {
       ->check(CLI::IsMember(simulation_scenes()));
   cmd->add_option("--output,-o", opts->output, "Dataset folder to create")->required();
   cmd->add_option("--frames", opts->frames, "Number of frames (default: the scene's own)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--seed", opts->seed, "Noise seed")->capture_default_str();
+      ->check(number_in(1, 1000000));
+  cmd->add_option("--seed", opts->seed, "Noise seed")
+      ->check(any_number<std::uint64_t>())
+      ->capture_default_str();
   cmd->add_option("--config", opts->config, "Scene JSON file (docs/simulation.md)")->check(CLI::ExistingFile);
   cmd->add_option("--bit-depth", opts->bit_depth, "8, 12 or 16")
+      ->check(number_in(8, 16))
       ->check(CLI::IsMember({8, 12, 16}))
       ->capture_default_str();
   cmd->add_option("--format", opts->format, "png, pgm, tiff or raw")
       ->check(CLI::IsMember({"png", "pgm", "tiff", "raw"}))
       ->capture_default_str();
   cmd->add_option("--read-noise", opts->read_noise, "Read noise, 1-sigma grey levels on the 8-bit scale")
-      ->check(CLI::NonNegativeNumber);
+      ->check(number_in(0.0, 255.0));
   cmd->add_flag("--overwrite", opts->overwrite, "Replace a dataset already in the output folder");
   cmd->add_flag("--json", opts->json, "Print one JSON object on stdout");
   cmd->callback([&action, opts] { action = [opts] { return run_simulate(*opts); }; });

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "number_option.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/io/cloud_reader.hpp"
 #include "omniprof/plot/cloud_view.hpp"
@@ -26,7 +27,8 @@ struct ViewArgs {
 };
 
 int run(const ViewArgs& a, bool cut_given) {
-  const auto cloud = read_cloud(a.cloud);
+  CloudFieldSet fields;
+  const auto cloud = read_cloud(a.cloud, &fields);
   std::vector<Eigen::Vector3f> points;
   std::vector<float> values;
   points.reserve(cloud.size());
@@ -36,6 +38,12 @@ int run(const ViewArgs& a, bool cut_given) {
   o.azimuth_deg = a.azimuth;
   o.elevation_deg = a.elevation;
   if (cut_given) o.cut_above = a.cut_above;
+  // A field the file lacks reads as 0 everywhere: a uniform colour under a made-up scale.
+  if ((a.color_by == "range_sigma" && !fields.range_sigma) ||
+      (a.color_by == "intensity" && !fields.intensity)) {
+    throw ConfigError("color-by",
+                      fmt::format("{} holds no {} field; colour by height or none", a.cloud, a.color_by));
+  }
   if (a.color_by == "range_sigma") {
     for (const auto& p : cloud) values.push_back(p.range_sigma * 1e3F);
     o.value_label = "predicted range sigma (mm)";
@@ -45,8 +53,6 @@ int run(const ViewArgs& a, bool cut_given) {
   } else if (a.color_by == "height") {
     for (const auto& p : cloud) values.push_back(p.z);
     o.value_label = "height z (m)";
-  } else if (a.color_by != "none") {
-    throw ConfigError("color-by", "'" + a.color_by + "' is not one of none, height, intensity, range_sigma");
   }
   write_png(a.output, render_cloud_view(points, values, o));
   if (a.json) {
@@ -64,17 +70,22 @@ void register_view(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("view", "A PNG picture of a point cloud (.ply, .obj, .pcd)");
   cmd->add_option("CLOUD", a->cloud, "Point cloud")->required();
   cmd->add_option("--output,-o", a->output, "PNG file to write")->required();
-  cmd->add_option("--color-by", a->color_by, "none, height, intensity or range_sigma")->capture_default_str();
+  cmd->add_option("--color-by", a->color_by, "none, height, intensity or range_sigma")
+      ->check(CLI::IsMember({"none", "height", "intensity", "range_sigma"}))
+      ->capture_default_str();
   cmd->add_option("--title", a->title, "Title (default: the cloud's file name)");
   cmd->add_option("--width", a->width, "Picture width, pixels")
       ->capture_default_str()
-      ->check(CLI::Range(64, 8192));
+      ->check(number_in(64, 8192));
   cmd->add_option("--height", a->height, "Picture height, pixels")
       ->capture_default_str()
-      ->check(CLI::Range(64, 8192));
+      ->check(number_in(64, 8192));
   cmd->add_option("--azimuth", a->azimuth, "Camera azimuth around +Z from +X, degrees")
+      ->check(number_in(-360.0, 360.0))
       ->capture_default_str();
-  cmd->add_option("--elevation", a->elevation, "Camera elevation, degrees")->capture_default_str();
+  cmd->add_option("--elevation", a->elevation, "Camera elevation, degrees")
+      ->check(number_in(-90.0, 90.0))
+      ->capture_default_str();
   auto* cut = cmd->add_option("--cut-above", a->cut_above, "Leave out points above this height z, metres");
   cmd->add_flag("--json", a->json, "Print one JSON object on stdout");
   cmd->callback([&action, a, cut] { action = [a, cut] { return run(*a, cut->count() > 0); }; });

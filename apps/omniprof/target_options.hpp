@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "number_option.hpp"
 #include "omniprof/calibration/target_edges.hpp"
 #include "omniprof/calibration/target_observations.hpp"
 #include "omniprof/core/errors.hpp"
@@ -26,16 +27,31 @@ struct TargetOptions {
 inline void add_target_options(CLI::App* cmd, TargetOptions& o) {
   cmd->add_option("--threshold", o.threshold,
                   "Grey level above which a pixel is laser light (default: the sensor "
-                  "file's extraction.threshold)");
-  cmd->add_option("--roi", o.roi, "Region of interest u0 v0 u1 v1 (pixels) around the target")->expected(4);
+                  "file's extraction.threshold)")
+      ->check(number_in(0.0, 65535.0));
+  cmd->add_option("--roi", o.roi, "Region of interest u0 v0 u1 v1 (pixels) around the target")
+      ->expected(4)
+      ->check(number_in(0, 65536));
   cmd->add_option("--method", o.method,
                   "Segment-end method: polar (along the line's profile) or ellipse (the paper's)")
       ->check(CLI::IsMember({"polar", "ellipse"}))
       ->capture_default_str();
   cmd->add_option("--min-length", o.min_length, "Shortest segment used, pixels along the line")
+      ->check(above(0.0))
       ->capture_default_str();
   cmd->add_option("--dilation", o.dilation, "Dilation radius joining a broken line, pixels")
+      ->check(number_in(0, 64))
       ->capture_default_str();
+}
+
+/// The checks one value cannot make: an --roi whose corners are inverted or equal is a usage
+/// error, never the whole image. Called from the subcommand's callback, during parsing.
+inline void check_target_options(const TargetOptions& o) {
+  if (!o.roi.empty() && (o.roi[2] <= o.roi[0] || o.roi[3] <= o.roi[1])) {
+    throw CLI::ValidationError(
+        "--roi", fmt::format("{} {} {} {} is empty: give u0 v0 u1 v1 with u1 > u0 and v1 > v0", o.roi[0],
+                             o.roi[1], o.roi[2], o.roi[3]));
+  }
 }
 
 inline EdgeSettings edge_settings(const TargetOptions& o, const SensorConfig& sensor) {

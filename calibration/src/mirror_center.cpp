@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "image.hpp"
+#include "omniprof/calibration/settings_validation.hpp"
 #include "omniprof/core/errors.hpp"
 
 namespace omniprof {
@@ -84,6 +85,7 @@ MirrorFrameFit rejected(MirrorFrameFit fit, MirrorFitStatus status, std::string 
 }  // namespace
 
 MirrorFrameFit fit_mirror(const FrameView& frame, const MirrorFitSettings& settings) {
+  validate(settings);
   const cv::Mat image = detail::as_mat(frame);
   MirrorFrameFit fit;
   cv::Mat binary;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <set>
 
+#include "omniprof/calibration/settings_validation.hpp"
 #include "omniprof/calibration/triangulation.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/sensor_model.hpp"
@@ -150,6 +151,7 @@ double range_error(const SensorConfig& truth, const SensorConfig& other, double 
 ParamEstimate estimate_parameters(const SensorConfig& initial, std::span<const SegmentObservation> segments,
                                   const ParamEstimationSettings& settings) {
   validate(initial);
+  validate(settings);
   const double pixel = initial.camera.pixel_size / initial.magnification;
   const TriangulationParams<double> start{initial.focal_length, initial.baseline, initial.center, pixel};
   ParamEstimate out;

@@ -11,6 +11,7 @@
 
 #include "image.hpp"
 #include "omniprof/calibration/ellipse.hpp"
+#include "omniprof/calibration/settings_validation.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/sensor_model.hpp"
 
@@ -360,8 +361,16 @@ struct TargetEdgeFinder::Impl {
   }
 };
 
+namespace {
+// Before Impl precomputes anything from them.
+const EdgeSettings& checked(const EdgeSettings& settings) {
+  validate(settings);
+  return settings;
+}
+}  // namespace
+
 TargetEdgeFinder::TargetEdgeFinder(const SensorConfig& sensor, const EdgeSettings& settings)
-    : impl_(std::make_unique<Impl>(sensor, settings)) {}
+    : impl_(std::make_unique<Impl>(sensor, checked(settings))) {}
 TargetEdgeFinder::~TargetEdgeFinder() = default;
 const SensorConfig& TargetEdgeFinder::sensor() const { return impl_->sensor; }
 const EdgeSettings& TargetEdgeFinder::settings() const { return impl_->settings; }

@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <string>
 
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/sensor_model.hpp"
@@ -31,6 +33,40 @@ SensorModel trial_model(const DesignSpec& s, double a, double b) {
   return SensorModel(sensor_config_for(s, a, b));
 }
 
+// Readable in messages whatever the magnitude (std::to_string prints 1e300 with 300 digits).
+std::string with_unit(double value, const char* unit) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.6g %s", value, unit);
+  return text;
+}
+std::string millimetres(double metres) { return with_unit(metres * 1e3, "mm"); }
+std::string metres(double value) { return with_unit(value, "m"); }
+
+struct MirrorShape {
+  double a = 0;  ///< curvature, 1/m; 0: no mirror reaches the error
+  double b = 0;  ///< baseline, m
+};
+
+// Eqs. 15 and 14 for a mirror h across seen through pixels of diagonal `diag`, error e at range d.
+MirrorShape mirror_shape(double h, double diag, double d, double e) {
+  const double numerator = h * e - diag * d;
+  if (numerator <= 0) return {};
+  const double a = std::sqrt(numerator / (h * (h + diag) * (h * e + diag * (d + e))));
+  return {a, (2.0 * (1.0 - a * a * h * h) * d - h) / (4.0 * a * h)};
+}
+
+// The largest error below `e` that leaves a positive baseline: b falls from +inf (at the
+// smallest reachable error) as the error grows; bisected on a log scale, since e may be 1e300.
+double largest_error_with_baseline(double h, double diag, double d, double e) {
+  double lo = diag * d / h;
+  double hi = e;
+  for (int i = 0; i < 200 && hi > lo * (1 + 1e-12); ++i) {
+    const double mid = std::sqrt(lo) * std::sqrt(hi);
+    (mirror_shape(h, diag, d, mid).b > 0 ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 }  // namespace
 
 SensorConfig sensor_config_for(const DesignSpec& s, double a, double b) {
@@ -54,26 +90,24 @@ Design compute_design(const DesignSpec& s) {
   const double e = s.max_error;
   const double diag = p * std::numbers::sqrt2;
 
-  // Eq. 15.
-  const double numerator = h * e - diag * d;
-  if (numerator <= 0) {
-    const double needed = diag * d / h;
+  const MirrorShape shape = mirror_shape(h, diag, d, e);
+  if (shape.a == 0) {
     throw ConfigError("max-error",
-                      "no mirror reaches " + std::to_string(e * 1e3) + " mm at " + std::to_string(d) +
-                          " m with this camera and lens: relax --max-error "
-                          "above " +
-                          std::to_string(needed * 1e3) +
-                          " mm, shorten --max-range, or use a camera with more pixels (the limit is "
+                      "no mirror reaches " + millimetres(e) + " at " + metres(d) +
+                          " with this camera and lens: relax --max-error above " + millimetres(diag * d / h) +
+                          ", shorten --max-range, or use a camera with more pixels (the limit is "
                           "sqrt(2) d_MAX / min(W, H), whatever the lens)");
   }
-  const double a = std::sqrt(numerator / (h * (h + diag) * (h * e + diag * (d + e))));
-  // Eq. 14.
-  const double b = (2.0 * (1.0 - a * a * h * h) * d - h) / (4.0 * a * h);
-  if (!(b > 0)) {
-    throw ConfigError("max-range",
-                      "the baseline comes out <= 0: increase --max-range or --max-error, or "
-                      "use a camera with more pixels");
+  if (!(shape.b > 0)) {
+    // The baseline shrinks as the error allowed grows: the mirror this error lets through is
+    // so curved that the laser would sit behind it.
+    throw ConfigError("max-error", "the baseline comes out <= 0: " + millimetres(e) + " at " + metres(d) +
+                                       " is looser than any mirror of this camera needs; give --max-error "
+                                       "at most " +
+                                       millimetres(largest_error_with_baseline(h, diag, d, e)));
   }
+  const double a = shape.a;
+  const double b = shape.b;
 
   Design out;
   out.curvature = a;

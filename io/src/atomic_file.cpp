@@ -66,6 +66,9 @@ void write_file_atomically(const std::filesystem::path& target, std::string_view
 }
 
 std::string read_text_file(const std::filesystem::path& path) {
+  // A directory opens and reads as empty: say what it is, not "empty file".
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw IoError(path.string() + ": is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError("cannot open " + path.string() + ": " + errno_text());
   std::ostringstream buffer;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "omniprof/core/cloud_point.hpp"
+#include "omniprof/io/cloud_reader.hpp"
 
 namespace omniprof::detail {
 
@@ -49,6 +50,11 @@ class PointLayout {
   /// FormatError when a coordinate is missing.
   PointLayout(std::vector<CloudField> fields, std::string file, std::string record);
   const std::vector<CloudField>& fields() const { return fields_; }
+  /// Which optional members the file fills.
+  CloudFieldSet field_set() const {
+    return {index_[Intensity] >= 0, index_[Ray] >= 0, index_[Frame] >= 0, index_[RangeSigma] >= 0,
+            index_[Time] >= 0};
+  }
   /// Record `index` from its binary bytes. Throws FormatError for a ray or frame value
   /// that is not an integer its member holds (a damaged file, not a value to convert).
   CloudPoint decode(const std::uint8_t* bytes, bool swap, std::uint64_t index) const;

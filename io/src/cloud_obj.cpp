@@ -69,7 +69,8 @@ std::unique_ptr<CloudWriter> detail::make_obj_writer(const std::filesystem::path
   return std::make_unique<ObjWriter>(path);
 }
 
-std::vector<CloudPoint> read_obj(const std::filesystem::path& path) {
+std::vector<CloudPoint> read_obj(const std::filesystem::path& path, CloudFieldSet* fields) {
+  if (fields != nullptr) *fields = {};  // `v x y z` only
   const std::string data = read_text_file(path);
   std::vector<CloudPoint> points;
   std::size_t pos = 0;

@@ -212,11 +212,12 @@ std::unique_ptr<CloudWriter> detail::make_pcd_writer(const std::filesystem::path
   return std::make_unique<PcdWriter>(path, options);
 }
 
-std::vector<CloudPoint> read_pcd(const std::filesystem::path& path) {
+std::vector<CloudPoint> read_pcd(const std::filesystem::path& path, CloudFieldSet* fields) {
   const std::string file = path.string();
   const std::string data = read_text_file(path);
   const PcdHeader h = parse_pcd_header(data, file);
   const detail::PointLayout layout(h.fields, file, "point");
+  if (fields != nullptr) *fields = layout.field_set();
   std::vector<CloudPoint> points;
   if (h.data == "binary") {
     const std::size_t have = data.size() - h.body;

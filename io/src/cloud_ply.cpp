@@ -222,7 +222,7 @@ std::unique_ptr<CloudWriter> detail::make_ply_writer(const std::filesystem::path
   return std::make_unique<PlyWriter>(path, options.color);
 }
 
-std::vector<CloudPoint> read_ply(const std::filesystem::path& path) {
+std::vector<CloudPoint> read_ply(const std::filesystem::path& path, CloudFieldSet* fields) {
   const std::string file = path.string();
   const std::string data = read_text_file(path);
   const PlyHeader h = parse_ply_header(data, file);
@@ -231,6 +231,7 @@ std::vector<CloudPoint> read_ply(const std::filesystem::path& path) {
   if (vertex == h.elements.end()) throw FormatError(file + ": no vertex element");
   if (vertex->has_list) throw FormatError(file + ": list properties in the vertex element are not supported");
   const detail::PointLayout layout(vertex->properties, file, "vertex");
+  if (fields != nullptr) *fields = layout.field_set();
   std::vector<CloudPoint> points;
   std::size_t pos = h.body;
   if (h.encoding == PlyEncoding::Ascii) {

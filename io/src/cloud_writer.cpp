@@ -48,14 +48,14 @@ std::unique_ptr<CloudWriter> open_cloud_writer(const std::filesystem::path& path
   return nullptr;
 }
 
-std::vector<CloudPoint> read_cloud(const std::filesystem::path& path) {
+std::vector<CloudPoint> read_cloud(const std::filesystem::path& path, CloudFieldSet* fields) {
   switch (cloud_format_for(path)) {
     case CloudFormat::Obj:
-      return read_obj(path);
+      return read_obj(path, fields);
     case CloudFormat::Ply:
-      return read_ply(path);
+      return read_ply(path, fields);
     case CloudFormat::Pcd:
-      return read_pcd(path);
+      return read_pcd(path, fields);
     case CloudFormat::Las:
     case CloudFormat::Mcap:
       break;

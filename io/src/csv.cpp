@@ -45,6 +45,9 @@ void CsvReader::fail(const std::string& message) const {
 std::int64_t CsvReader::integer(std::string_view field, std::string_view column) const {
   std::int64_t value = 0;
   const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), value);
+  if (ec == std::errc::result_out_of_range && end == field.data() + field.size()) {
+    fail(std::string(column) + " " + std::string(field) + " is out of range (a 64-bit integer)");
+  }
   if (ec != std::errc() || end != field.data() + field.size() || field.empty()) {
     fail(std::string(column) + " '" + std::string(field) + "' is not an integer");
   }

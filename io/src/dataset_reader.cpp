@@ -69,8 +69,13 @@ DatasetReader::DatasetReader(fs::path dir, DatasetReaderOptions options) : dir_(
     if (fs::is_directory(dir_ / "frames", ec)) {
       for (const auto& entry : fs::directory_iterator(dir_ / "frames")) {
         const auto name = entry.path().filename().string();
-        if (name.empty() || name.front() == '.' || !entry.is_regular_file() || !is_image_name(entry.path()))
-          continue;
+        if (name.empty() || name.front() == '.' || !is_image_name(entry.path())) continue;
+        // An image's name on something else is a damaged dataset, not a frame to skip: skipped,
+        // the error would name the frame after it.
+        if (!entry.is_regular_file()) {
+          throw FormatError(fmt::format("{}: {}, not an image file", entry.path().string(),
+                                        entry.is_directory() ? "is a directory" : "is not a regular file"));
+        }
         images_.push_back(entry.path());
       }
       std::sort(images_.begin(), images_.end(), [](const fs::path& a, const fs::path& b) {

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "bindings.hpp"
+#include "keyword_init.hpp"
 #include "numpy_util.hpp"
 #include "omniprof/calibration/board_measurement.hpp"
 #include "omniprof/calibration/calibration_report.hpp"
@@ -20,21 +21,6 @@
 
 namespace omniprof::python {
 namespace {
-
-// Settings(**fields): each keyword sets the attribute of that name; an unknown one is a TypeError.
-template <typename T>
-std::unique_ptr<T> from_kwargs(const py::kwargs& kwargs) {
-  auto out = std::make_unique<T>();
-  py::object self = py::cast(out.get(), py::return_value_policy::reference);
-  for (const auto& [key, value] : kwargs) {
-    if (!py::hasattr(self, key)) {
-      throw py::type_error(
-          py::str("{}: unknown setting '{}'").format(py::type::of(self).attr("__name__"), key));
-    }
-    self.attr(key) = value;
-  }
-  return out;
-}
 
 py::list rejections_list(const std::vector<FrameRejection>& rejected) {
   py::list out;

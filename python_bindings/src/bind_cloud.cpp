@@ -223,7 +223,8 @@ Nothing appears under the requested name until commit() (or a clean exit of the
       },
       py::arg("path"), py::arg("points"), "Writes a whole cloud (.obj, .ply, .pcd) atomically.");
   m.def(
-      "read_cloud", [](const std::filesystem::path& p) { return points_array(read_cloud(p)); },
+      // py::array, so that help() shows numpy.ndarray rather than the C++ record type.
+      "read_cloud", [](const std::filesystem::path& p) -> py::array { return points_array(read_cloud(p)); },
       py::arg("path"),
       "Reads an OBJ, PLY or PCD cloud (ASCII or binary, as OmniProf, PCL and Open3D write them)\n"
       "into a point_dtype structured array (time_ns: the frame's timestamp).");

@@ -4,7 +4,9 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <cmath>
 #include <span>
+#include <string>
 
 #include "bindings.hpp"
 #include "numpy_util.hpp"
@@ -22,6 +24,16 @@ std::vector<PoseSample> samples_from(const py::object& rows) {
   std::vector<PoseSample> out(static_cast<std::size_t>(a.shape(0)));
   auto r = a.unchecked<2>();
   for (py::ssize_t i = 0; i < a.shape(0); ++i) {
+    // NaN or a zero quaternion would interpolate to NaN poses; a timestamp beyond int64 is
+    // undefined to convert.
+    const Eigen::Vector4d q(r(i, 4), r(i, 5), r(i, 6), r(i, 7));
+    bool finite = true;
+    for (py::ssize_t j = 0; j < 8; ++j) finite = finite && std::isfinite(r(i, j));
+    if (!finite || std::abs(r(i, 0)) >= 9.2e18 || q.norm() < 1e-9) {
+      throw ConfigError("odometry", "row " + std::to_string(i) +
+                                        (finite ? " has a timestamp beyond int64 or a zero quaternion"
+                                                : " holds a NaN or infinite value"));
+    }
     auto& s = out[static_cast<std::size_t>(i)];
     s.timestamp_ns = static_cast<std::int64_t>(r(i, 0));
     s.position = {r(i, 1), r(i, 2), r(i, 3)};

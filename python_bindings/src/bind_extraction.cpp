@@ -3,6 +3,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "keyword_init.hpp"
 #include "numpy_util.hpp"
 #include "omniprof/core/extractor.hpp"
 
@@ -11,8 +12,10 @@ namespace omniprof::python {
 py::array_t<Peak> peaks_array(const Profile& p);
 
 void bind_extraction(py::module_& m) {
-  py::class_<ExtractorOptions>(m, "ExtractorOptions", "Tuning of the radial peak extractor.")
-      .def(py::init<>())
+  py::class_<ExtractorOptions>(
+      m, "ExtractorOptions",
+      "Tuning of the radial peak extractor; ExtractorOptions(**fields) sets any of them.")
+      .def(py::init(&from_kwargs<ExtractorOptions>))
       .def_property(
           "selection",
           [](const ExtractorOptions& o) {

@@ -5,6 +5,7 @@
 #include <pybind11/stl/filesystem.h>
 
 #include "bindings.hpp"
+#include "keyword_init.hpp"
 #include "numpy_util.hpp"
 #include "omniprof/core/sensor_model.hpp"
 #include "omniprof/io/sensor_file.hpp"
@@ -12,22 +13,24 @@
 namespace omniprof::python {
 
 void bind_sensor(py::module_& m) {
-  py::class_<CameraGeometry>(m, "CameraGeometry", "Camera size and pixel pitch.")
-      .def(py::init<>())
+  py::class_<CameraGeometry>(m, "CameraGeometry", "Camera size and pixel pitch; CameraGeometry(**fields).")
+      .def(py::init(&from_kwargs<CameraGeometry>))
       .def_readwrite("width", &CameraGeometry::width, "pixels")
       .def_readwrite("height", &CameraGeometry::height, "pixels")
       .def_readwrite("pixel_size", &CameraGeometry::pixel_size, "metres");
 
-  py::class_<ExtractionSettings>(m, "ExtractionSettings", "The sensor file's `extraction` section.")
-      .def(py::init<>())
+  py::class_<ExtractionSettings>(m, "ExtractionSettings",
+                                 "The sensor file's `extraction` section; ExtractionSettings(**fields).")
+      .def(py::init(&from_kwargs<ExtractionSettings>))
       .def_readwrite("rays", &ExtractionSettings::rays, "radial directions over 360 degrees")
       .def_readwrite("threshold", &ExtractionSettings::threshold, "grey levels of the image's bit depth")
       .def_readwrite("r_min", &ExtractionSettings::r_min, "pixels from the mirror centre")
       .def_readwrite("r_max", &ExtractionSettings::r_max, "pixels from the mirror centre");
 
   py::class_<SensorConfig>(m, "SensorConfig",
-                           "Every parameter of one instrument: the sensor file (docs/formats.md).")
-      .def(py::init<>())
+                           "Every parameter of one instrument: the sensor file (docs/formats.md); "
+                           "SensorConfig(**fields).")
+      .def(py::init(&from_kwargs<SensorConfig>))
       .def_readwrite("camera", &SensorConfig::camera, "width, height (pixels), pixel_size (m)")
       .def_readwrite("magnification", &SensorConfig::magnification, "telecentric lens magnification M")
       .def_readwrite("focal_length", &SensorConfig::focal_length, "mirror focus F, metres")

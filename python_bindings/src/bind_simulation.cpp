@@ -62,6 +62,9 @@ py::dict ray_truth_arrays(const VirtualSensor& vs, std::size_t k) {
 
 void bind_simulation(py::module_& m) {
   m.attr("scenes") = py::cast(simulation_scenes());
+  // Registered before VirtualSensor, whose scene_truth returns one: help() then names the
+  // Python class, not omniprof::SceneTruth.
+  py::class_<SceneTruth> truth(m, "SceneTruth", "Ground truth of a simulated dataset (truth.json).");
 
   py::class_<VirtualSensor>(m, "VirtualSensor", R"(Renders frames of a scene through the exact forward model.
 
@@ -129,9 +132,13 @@ frame k as a numpy array; ray_truth(k) gives the true hit/range/radius of every 
       R"(Renders a whole simulated acquisition: {"frames": [numpy images], "timestamps_ns",
 "sensor": SensorConfig (nominal), "truth": truth.json as a dict}.)");
 
-  py::class_<SceneTruth>(m, "SceneTruth", "Ground truth of a simulated dataset (truth.json).")
-      .def_static("load", &SceneTruth::load, py::arg("path"))
-      .def_static("parse", &SceneTruth::parse, py::arg("text"), py::arg("source") = "<string>")
+  truth
+      .def_static("load", &SceneTruth::load, py::arg("path"),
+                  "Reads a truth.json (simulate writes one into each dataset). Raises IoError when it "
+                  "cannot be read, FormatError (naming the file) when it is malformed.")
+      .def_static("parse", &SceneTruth::parse, py::arg("text"), py::arg("source") = "<string>",
+                  "A truth.json given as text (json.dumps(VirtualSensor.truth()), say); `source` names it in "
+                  "the FormatError a malformed one raises.")
       .def_property_readonly("scene_type", &SceneTruth::scene_type,
                              "the scene's name (one of omniprof.scenes)")
       .def_property_readonly(

@@ -33,6 +33,8 @@ std::optional<FetchResult> fetch(FrameSource& source, double timeout_s) {
   if (result.status == FetchStatus::Lost) {
     throw DeviceLostError(source.describe() + ": device lost; the source is reconnecting");
   }
+  // The end of a finite source is not a timeout: a live loop must tell them apart.
+  if (result.status == FetchStatus::EndOfStream) throw py::stop_iteration();
   if (result.status != FetchStatus::Frame) return std::nullopt;
   return result;
 }
@@ -105,7 +107,8 @@ starts acquisition on entry and stops it on exit. Blocking waits release the GIL
             return std::make_unique<Frame>(std::move(r->frame));
           },
           py::arg("timeout") = 1.0, py::keep_alive<0, 1>(),
-          "The next frame, or None after `timeout` seconds or at the end of a finite source.")
+          "The next frame, or None when none arrived within `timeout` seconds; raises StopIteration\n"
+          "at the end of a finite source (replay:, sim: with a frame count), as next(source) does.")
       .def(
           "counters",
           [](const FrameSource& s) {

@@ -92,6 +92,10 @@ inline FrameView image_view(const py::array& image, int bit_depth, py::array& sc
     throw py::value_error("image: expected a 2-D (height, width) array, got " + std::to_string(image.ndim()) +
                           " dimensions");
   }
+  if (bit_depth < 0 || bit_depth > 16) {
+    throw ConfigError("bit_depth", "must be 0 (from the array's dtype or the sensor) or 1 to 16, got " +
+                                       std::to_string(bit_depth));
+  }
   py::array source = image;
   if (image.strides(1) != image.itemsize() || image.strides(0) < image.shape(1) * image.itemsize()) {
     scratch = py::array(image.dtype(), {image.shape(0), image.shape(1)});

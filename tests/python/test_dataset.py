@@ -66,7 +66,8 @@ def test_context_manager_and_end_of_stream(tmp_path):
     with omniprof.open(str(tmp_path / "ds")) as src:
         assert src.next() is not None
         assert src.next() is not None
-        assert src.next(timeout=0.1) is None
+        with pytest.raises(StopIteration):  # the end, not a timeout
+            src.next(timeout=0.1)
         assert src.counters()["completed"] == 2
 
 

@@ -19,10 +19,12 @@ long option_integer(const Uri& uri, const std::string& key, long fallback, long 
   long value = 0;
   const auto& text = it->second;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size() || value < low || value > high) {
-    throw ConfigError("laser." + key, "'" + text + "' is not an integer in [" + std::to_string(low) + ", " +
-                                          std::to_string(high) + "]");
-  }
+  const std::string allowed = "[" + std::to_string(low) + ", " + std::to_string(high) + "]";
+  const bool whole = end == text.data() + text.size() && !text.empty();
+  if (whole && (ec == std::errc::result_out_of_range || (ec == std::errc() && (value < low || value > high))))
+    throw ConfigError("laser." + key, text + " is out of range: allowed " + allowed);
+  if (ec != std::errc() || !whole)
+    throw ConfigError("laser." + key, "'" + text + "' is not an integer in " + allowed);
   return value;
 }
 
