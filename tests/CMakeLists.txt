@@ -224,8 +224,8 @@ if(OMNIPROF_BUILD_PYTHON)
     ENVIRONMENT "OMNIPROF_PYTHONPATH=${CMAKE_BINARY_DIR}/python_bindings;OMNIPROF_FAKE_CAMERA=$<TARGET_FILE:omniprof_fake_camera>;OMNIPROF_FAKE_CAMERA_XML=${CMAKE_CURRENT_SOURCE_DIR}/data/omniprof-fake-camera.xml")
 endif()
 
-# Bad input, one family a case (issue 15): usage errors, numeric values, misleading messages.
-foreach(case usage values messages)
+# Bad input, one family a case (issue 15): usage errors, numeric values, misleading messages, friction.
+foreach(case usage values messages friction)
   add_test(NAME cli_bad_input_${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh ${case}
            $<TARGET_FILE:omniprof> ${CMAKE_CURRENT_BINARY_DIR}/cli_bad_input_${case})
   set_tests_properties(cli_bad_input_${case} PROPERTIES LABELS cli TIMEOUT 300)

@@ -217,8 +217,8 @@ void register_mirror(CLI::App* calibrate, Action& action) {
       ->capture_default_str();
   cmd->add_option("--frames", o->frames, "Live: stop after this many frames")->check(at_least(1));
   cmd->add_option("--duration", o->duration, "Live: stop after this many seconds")->check(above(0.0));
-  cmd->add_option("--interval", o->interval, "Live: seconds between reports")
-      ->check(above(0.0))
+  cmd->add_option("--interval", o->interval, "Live: seconds between reports (0: every frame)")
+      ->check(at_least(0.0))
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "Print one JSON object on stdout");
   cmd->callback([&action, o] {

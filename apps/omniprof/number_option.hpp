@@ -28,7 +28,8 @@ struct NumberBounds {
     const bool low = min != std::numeric_limits<T>::lowest();
     const bool high = max != std::numeric_limits<T>::max();
     const std::string from = fmt::format("{} {}", min_open ? "above" : "at least", min);
-    if (low && high) return min_open ? fmt::format("{} and at most {}", from, max) : fmt::format("from {} to {}", min, max);
+    if (low && high)
+      return min_open ? fmt::format("{} and at most {}", from, max) : fmt::format("from {} to {}", min, max);
     if (low) return from;
     if (high) return fmt::format("at most {}", max);
     return std::is_integral_v<T> ? fmt::format("an integer from {} to {}", min, max) : "a finite number";
@@ -71,7 +72,8 @@ CLI::Validator number_check(NumberBounds<T> bounds) {
       const double value = std::strtod(text.c_str(), &end);
       if (end != text.c_str() + text.size() || std::isspace(static_cast<unsigned char>(text[0])))
         return fmt::format("'{}' is not a number", text);
-      if (!std::isfinite(value)) return fmt::format("{} is not a finite number: allowed {}", text, bounds.text());
+      if (!std::isfinite(value))
+        return fmt::format("{} is not a finite number: allowed {}", text, bounds.text());
       if (!bounds.contains(static_cast<T>(value)))
         return fmt::format("{} is out of range: allowed {}", text, bounds.text());
     }

@@ -24,7 +24,8 @@ std::string path_of(const CLI::App* app) {
   return path.empty() ? "omniprof" : path;
 }
 
-std::string did_you_mean(std::string_view name, const std::vector<std::string>& known, std::string_view prefix) {
+std::string did_you_mean(std::string_view name, const std::vector<std::string>& known,
+                         std::string_view prefix) {
   const std::vector<std::string_view> names(known.begin(), known.end());
   const auto near = suggestion(name, names);
   return near ? fmt::format("; did you mean '{}{}'?", prefix, *near) : std::string();
@@ -62,9 +63,9 @@ std::optional<ErrorReport> unknown_name(CLI::App& root, const std::vector<std::s
     if (!app->get_options([](const CLI::Option* o) { return o->get_positional(); }).empty()) continue;
     std::vector<std::string> names;
     for (const CLI::App* s : subs) names.push_back(s->get_name());
-    return ErrorReport{fmt::format("unknown subcommand '{}' of '{}'{}", arg, path_of(app),
-                                   did_you_mean(arg, names, "")),
-                       arg};
+    return ErrorReport{
+        fmt::format("unknown subcommand '{}' of '{}'{}", arg, path_of(app), did_you_mean(arg, names, "")),
+        arg};
   }
   return std::nullopt;
 }
@@ -83,9 +84,8 @@ ErrorReport usage_error(CLI::App& app, const CLI::ParseError& e, const std::vect
 void print_error(const ErrorReport& report, const char* kind, bool json) {
   std::cerr << "omniprof: " << kind << ": " << report.message << '\n';
   if (!json) return;
-  const nlohmann::json doc = {
-      {"error", report.message},
-      {"key", report.key.empty() ? nlohmann::json() : nlohmann::json(report.key)}};
+  const nlohmann::json doc = {{"error", report.message},
+                              {"key", report.key.empty() ? nlohmann::json() : nlohmann::json(report.key)}};
   std::cout << doc.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
 }
 

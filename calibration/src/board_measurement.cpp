@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "omniprof/calibration/settings_validation.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/sensor_model.hpp"
 
@@ -24,6 +25,7 @@ void mean_std(const std::vector<double>& x, double& mean, double& sd) {
 
 BoardMeasurement measure_board(const SensorConfig& sensor, std::span<const SegmentObservation> segments,
                                const BoardMeasurementSettings& settings) {
+  validate(settings);
   const SensorModel model(sensor);
   BoardMeasurement out;
   out.nominal = settings.nominal;

@@ -6,6 +6,7 @@
 #   values    numeric options: NaN, negative, out of range, inverted: exit 2 naming the option and
 #             the allowed values in words; every numeric option of every subcommand is tried
 #   messages  damaged datasets and files the program names correctly (exit 1)
+#   friction  simulate's progress line on a terminal only; calibrate mirror --live's promise
 # bad_input.sh CASE OMNIPROF WORK
 set -u
 case_name=$1 omniprof=$2 work=$3
@@ -155,6 +156,14 @@ PY
   [ ! -e v.png ] || fail "a refused view wrote its picture"
   "$omniprof" view p.ply --output v.png --color-by intensity > /dev/null || fail "view ply --color-by intensity"
   expect 2 "--color-by" view p.ply --output v.png --color-by colour
+  ;;
+friction)
+  # simulate draws a progress line on a terminal (script(1) gives it one), like process...
+  script -qec "'$omniprof' simulate mirror --output tty --frames 2" /dev/null > tty.txt || fail "simulate on a pty"
+  grep -q "frames 2/2" tty.txt || fail "no progress line on a terminal: $(cat tty.txt)"
+  # ...and nothing on a stderr that is not one.
+  "$omniprof" simulate mirror --output notty --frames 2 > /dev/null 2> notty.txt || fail "simulate"
+  [ ! -s notty.txt ] || fail "progress on a non-terminal stderr: $(cat notty.txt)"
   # calibrate mirror --live on a finite source does not promise to run until Ctrl-C.
   "$omniprof" calibrate mirror --live "sim:mirror?frames=2" > live.txt 2> live_err.txt || fail "live: $(cat live_err.txt)"
   grep -q "until the source ends or is interrupted" live_err.txt || fail "live message: $(cat live_err.txt)"

@@ -46,7 +46,7 @@ def test_help_shows_python_types_and_docstrings():
 
 @pytest.mark.parametrize("bit_depth", [-1, 17, 99])
 def test_bit_depth_is_checked(tmp_path, bit_depth):
-    sensor = omniprof.SensorConfig()
+    sensor = omniprof.default_sensor(64, 48)
     image = np.zeros((sensor.camera.height, sensor.camera.width), np.uint16)
     with pytest.raises(omniprof.ConfigError) as info:
         omniprof.Extractor(sensor).extract(image, bit_depth=bit_depth)
@@ -79,5 +79,5 @@ def test_mirror_settings_are_checked(settings, key):
 
 def test_inverted_roi_is_refused():
     with pytest.raises(omniprof.ConfigError) as info:
-        omniprof.TargetEdgeFinder(omniprof.SensorConfig(), omniprof.EdgeSettings(roi=(500, 500, 100, 100)))
+        omniprof.TargetEdgeFinder(omniprof.default_sensor(), omniprof.EdgeSettings(roi=(500, 500, 100, 100)))
     assert info.value.key == "roi"

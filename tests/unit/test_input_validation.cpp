@@ -68,12 +68,20 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         SettingCase{"mirror threshold NaN", with<MirrorFitSettings>([](auto& s) { s.threshold = kNaN; }),
                     "threshold"},
-        SettingCase{"mirror threshold -5", with<MirrorFitSettings>([](auto& s) { s.threshold = -5; }), "threshold"},
-        SettingCase{"mirror max residual -1", with<MirrorFitSettings>([](auto& s) { s.max_rms_residual = -1; }),
-                    "max_rms_residual"},
-        SettingCase{"edge roi inverted", with<EdgeSettings>([](auto& s) { s.roi = {500, 500, 100, 100}; }), "roi"},
-        SettingCase{"edge roi negative", with<EdgeSettings>([](auto& s) { s.roi = {-5, 0, 100, 100}; }), "roi"},
-        SettingCase{"edge threshold NaN", with<EdgeSettings>([](auto& s) { s.threshold = kNaN; }), "threshold"},
+        SettingCase{"mirror threshold -5", with<MirrorFitSettings>([](auto& s) { s.threshold = -5; }),
+                    "threshold"},
+        SettingCase{"mirror max residual -1",
+                    with<MirrorFitSettings>([](auto& s) { s.max_rms_residual = -1; }), "max_rms_residual"},
+        SettingCase{"edge roi inverted", with<EdgeSettings>([](auto& s) {
+                      s.roi = {500, 500, 100, 100};
+                    }),
+                    "roi"},
+        SettingCase{"edge roi negative", with<EdgeSettings>([](auto& s) {
+                      s.roi = {-5, 0, 100, 100};
+                    }),
+                    "roi"},
+        SettingCase{"edge threshold NaN", with<EdgeSettings>([](auto& s) { s.threshold = kNaN; }),
+                    "threshold"},
         SettingCase{"edge dilation -1", with<EdgeSettings>([](auto& s) { s.dilation = -1; }), "dilation"},
         SettingCase{"loss scale NaN", with<ParamEstimationSettings>([](auto& s) { s.loss_scale = kNaN; }),
                     "loss_scale"},
@@ -81,6 +89,9 @@ INSTANTIATE_TEST_SUITE_P(
                     "min_segments"},
         SettingCase{"max iterations 0", with<ParamEstimationSettings>([](auto& s) { s.max_iterations = 0; }),
                     "max_iterations"},
+        SettingCase{"board direction tolerance -5",
+                    with<BoardMeasurementSettings>([](auto& s) { s.direction_tolerance = -5; }),
+                    "direction_tolerance"},
         SettingCase{"design max error 1e300",
                     [] {
                       DesignSpec spec;
@@ -106,6 +117,7 @@ TEST(SettingsValidation, DefaultsAndTheWholeImagePass) {
   EXPECT_NO_THROW(validate(MirrorFitSettings{}));
   EXPECT_NO_THROW(validate(EdgeSettings{}));  // roi all zero: the whole image
   EXPECT_NO_THROW(validate(ParamEstimationSettings{}));
+  EXPECT_NO_THROW(validate(BoardMeasurementSettings{}));
   EdgeSettings s;
   s.roi = {0, 0, 1300, 1728};
   EXPECT_NO_THROW(validate(s));
@@ -160,7 +172,8 @@ TEST_F(FileMessages, ADirectoryIsNamedAsOne) {
 }
 
 TEST_F(FileMessages, IntegersBeyondInt64AreOutOfRange) {
-  std::ofstream(dir_ / "odometry.csv") << "timestamp_ns,x,y,z,qw,qx,qy,qz\n99999999999999999999,0,0,0,1,0,0,0\n";
+  std::ofstream(dir_ / "odometry.csv")
+      << "timestamp_ns,x,y,z,qw,qx,qy,qz\n99999999999999999999,0,0,0,1,0,0,0\n";
   EXPECT_THAT([&] { read_odometry_csv(dir_ / "odometry.csv"); },
               ::testing::ThrowsMessage<FormatError>(
                   HasSubstr("odometry.csv:2: timestamp_ns 99999999999999999999 is out of range")));
@@ -174,8 +187,8 @@ TEST_F(FileMessages, ADirectoryOrFifoAmongTheFramesIsNamed) {
   const fs::path second = ds / "frames" / "00000001.png";
   fs::remove(second);
   fs::create_directory(second);
-  EXPECT_THAT([&] { DatasetReader{ds}; },
-              ::testing::ThrowsMessage<FormatError>(HasSubstr("00000001.png: is a directory, not an image file")));
+  EXPECT_THAT([&] { DatasetReader{ds}; }, ::testing::ThrowsMessage<FormatError>(
+                                              HasSubstr("00000001.png: is a directory, not an image file")));
   fs::remove(second);
   ASSERT_EQ(::mkfifo(second.c_str(), 0600), 0);
   EXPECT_THAT([&] { DatasetReader{ds}; },
