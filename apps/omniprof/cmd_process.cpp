@@ -8,9 +8,11 @@
 #include <cstdio>
 
 #include "commands.hpp"
+#include "number_option.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/io/process.hpp"
 #include "omniprof/laser/shutdown_signals.hpp"
+#include "progress_line.hpp"
 
 namespace omniprof::cli {
 namespace {
@@ -27,24 +29,6 @@ struct ProcessArgs {
   bool json = false;
 };
 
-// One line rewritten in place, at most a few times a second.
-class ProgressLine {
- public:
-  void operator()(const ProcessProgress& p) {
-    const auto now = std::chrono::steady_clock::now();
-    if (p.frames_done < p.frames_total && now - last_ < std::chrono::milliseconds(250)) return;
-    last_ = now;
-    const double fps = p.seconds > 0 ? static_cast<double>(p.frames_done) / p.seconds : 0.0;
-    fmt::print(stderr, "\rframes {}/{}  {:.1f} frames/s  points {}  skipped {}   ", p.frames_done,
-               p.frames_total, fps, p.points, p.skipped_frames);
-    if (p.frames_done == p.frames_total) fmt::print(stderr, "\n");
-    std::fflush(stderr);
-  }
-
- private:
-  std::chrono::steady_clock::time_point last_{};
-};
-
 int run(const ProcessArgs& args, bool sigma_given) {
   ProcessOptions options;
   options.dataset = args.dataset;
@@ -55,7 +39,15 @@ int run(const ProcessArgs& args, bool sigma_given) {
   options.cloud.color = parse_cloud_color(args.color);
   options.cloud.organized = args.organized;
   options.cloud.crs = args.crs;
-  if (::isatty(STDERR_FILENO) != 0) options.progress = ProgressLine();
+  if (::isatty(STDERR_FILENO) != 0) {
+    options.progress = [line = ProgressLine()](const ProcessProgress& p) mutable {
+      line.update(p.frames_done, p.frames_total, [&] {
+        const double fps = p.seconds > 0 ? static_cast<double>(p.frames_done) / p.seconds : 0.0;
+        return fmt::format("frames {}/{}  {:.1f} frames/s  points {}  skipped {}", p.frames_done,
+                           p.frames_total, fps, p.points, p.skipped_frames);
+      });
+    };
+  }
   // SIGINT/SIGTERM/SIGHUP end the run at the next frame; no output is left, not even
   // its temporary files (docs/reliability.md).
   std::atomic<bool> stop{false};
@@ -117,7 +109,8 @@ void register_process(CLI::App& app, Action& action) {
   cmd->add_option("--crs", args->crs,
                   "LAS: the world frame's coordinate reference system (EPSG:25832), as WKT");
   auto* sigma = cmd->add_option("--max-range-sigma", args->max_range_sigma,
-                                "Drop points whose predicted 1-sigma range error exceeds this, metres");
+                                "Drop points whose predicted 1-sigma range error exceeds this, metres")
+                    ->check(above(0.0));
   cmd->add_option("--threads", args->threads,
                   fmt::format("Worker threads, at most {} (0: one per core)", kMaxProcessThreads))
       ->capture_default_str();
