@@ -238,8 +238,7 @@ add_test(NAME cli_capture_fake_exposure COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/s
          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/capture.sh fake_exposure $<TARGET_FILE:omniprof>
          ${CMAKE_CURRENT_BINARY_DIR}/cli_capture_fake_exposure $<TARGET_FILE:omniprof_fake_camera>
          ${CMAKE_CURRENT_SOURCE_DIR}/data/omniprof-fake-camera.xml)
-# Alone: a second test competing for the 2 cores makes the fake camera drop packets on loopback.
-set_tests_properties(cli_capture_fake_exposure PROPERTIES LABELS "cli;integration" TIMEOUT 300 RUN_SERIAL TRUE)
+set_tests_properties(cli_capture_fake_exposure PROPERTIES LABELS "cli;integration" TIMEOUT 300)
 
 # The parsers' fuzz targets over their corpus (scripts/fuzz.sh runs them under libFuzzer).
 add_subdirectory(fuzz)

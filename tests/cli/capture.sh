@@ -9,6 +9,9 @@
 set -u
 case_name=$1 omniprof=$2 work=$3
 fail() { echo "FAIL [$case_name]: $*" >&2; exit 1; }
+# 60000: a 8192-byte datagram is charged 16 KiB against the loopback receive buffer, so 4 MB
+# frames overflow it; see tests/integration/fake_gv_camera.hpp.
+packet=60000
 json_get() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])" "$1" "$2"; }
 rows() { echo $(( $(wc -l < "$1/frames.csv") - 1 )); }
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
@@ -74,7 +77,7 @@ fake)
   fpid=$!
   for _ in $(seq 100); do grep -q ready fake.txt 2>/dev/null && break; sleep 0.1; done
   read -r _ w h < fake.txt || fail "the fake camera did not start"
-  "$omniprof" capture "aravis:127.0.0.1?packet_socket=false&packet_size=8192&width=$w&height=$h" --rate 5 \
+  "$omniprof" capture "aravis:127.0.0.1?packet_socket=false&packet_size=$packet&width=$w&height=$h" --rate 5 \
       --frames 6 --output d --cloud d/cloud.ply --json --quiet > out.json || { kill $fpid; fail "capture failed"; }
   kill $fpid; wait $fpid
   [ "$(json_get out.json frames)" = 6 ] || fail "frames: $(cat out.json)"
@@ -97,7 +100,7 @@ fake_exposure)
   read -r _ w h < fake.txt || fail "the fake camera did not start"
   finals=""
   for start in 11000 110; do
-    "$omniprof" capture "aravis:127.0.0.1?packet_socket=false&packet_size=8192&width=$w&height=$h&exposure_us=$start" \
+    "$omniprof" capture "aravis:127.0.0.1?packet_socket=false&packet_size=$packet&width=$w&height=$h&exposure_us=$start" \
         --rate 10 --frames 60 --exposure auto --output "d$start" --json --quiet > "out$start.json" \
         || { kill $fpid; fail "capture from $start us failed"; }
     head -1 "d$start/frames.csv" | grep -q '^index,timestamp_ns,exposure_us,' || fail "frames.csv header"

@@ -20,6 +20,10 @@
 namespace omniprof::test {
 
 inline const char* kFakeAddress = "127.0.0.1";
+/// GVSP packet size for streaming whole frames over loopback. Not 8192: such a datagram is
+/// charged 16 KiB against the receive buffer (rmem_max, 4 MiB here), so a 4 MB frame overflows
+/// it and most frames lose packets; 60000-byte datagrams cost little more than their size.
+inline constexpr int kLoopbackPacketSize = 60000;
 
 /// The ground truth: 8-bit brightness of sensor pixel (x, y) in the frame with device id `frame_id`.
 class RingPattern {

@@ -121,11 +121,11 @@ TEST(AravisFake, FullRaisedSensorArrives) {
   c.width = 2320;
   c.height = 1728;
   c.frame_rate = 10;
-  c.packet_size = 8192;
+  c.packet_size = test::kLoopbackPacketSize;
   AravisSource source(c);
-  EXPECT_EQ(source.applied().packet_size, 8192);
+  EXPECT_EQ(source.applied().packet_size, test::kLoopbackPacketSize);
   source.start();
-  // 490 packets a frame over a loaded loopback: the odd frame may lose some (counted, never hidden).
+  // 70 packets a frame over a loaded loopback: the odd frame may lose some (counted, never hidden).
   Frame f;
   for (int i = 0; i < 20 && (f.empty() || f.info().status != FrameStatus::Ok); ++i) f = next_frame(source);
   ASSERT_FALSE(f.empty());

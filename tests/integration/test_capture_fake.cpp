@@ -43,7 +43,7 @@ TEST(CaptureFake, VirtualSensorFramesThroughGigEGiveTheTrueCloud) {
   c.width = sensor.camera.width;
   c.height = sensor.camera.height;
   c.frame_rate = 5;  // 4 MB frames: leave the loaded loopback time to deliver them whole
-  c.packet_size = 8192;
+  c.packet_size = test::kLoopbackPacketSize;
   c.sensor_file = sensor_file;
   AravisSource source(c);
 
