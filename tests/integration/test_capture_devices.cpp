@@ -225,8 +225,8 @@ class CaptureDevices : public ::testing::Test {
     // A lost camera: no reconnection before --lost-timeout.
     const std::string camera =
         "aravis:127.0.0.1?packet_socket=false&packet_size=" + std::to_string(test::kLoopbackPacketSize) +
-        "&width=" + std::to_string(s.camera.width) +
-        "&height=" + std::to_string(s.camera.height) + "&reconnect_min_ms=5000&reconnect_max_ms=5000";
+        "&width=" + std::to_string(s.camera.width) + "&height=" + std::to_string(s.camera.height) +
+        "&reconnect_min_ms=5000&reconnect_max_ms=5000";
     std::vector<std::string> a = {OMNIPROF_CLI,
                                   "capture",
                                   camera,
