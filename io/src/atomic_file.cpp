@@ -84,19 +84,16 @@ void write_file_atomically(const std::filesystem::path& target, std::string_view
 }
 
 std::string read_text_file(const std::filesystem::path& path) {
-  // A directory opens and reads as empty: say what it is, not "empty file".
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw IoError(path.string() + ": is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError("cannot open " + path.string() + ": " + errno_text());
-  // A device or FIFO (/dev/zero) has no end to read to: only regular files, read up to
-  // the size they had when opened.
+  // A directory opens and reads as empty, a device or FIFO (/dev/zero) has no end to read to:
+  // only regular files, read up to the size they had when opened.
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::is_regular_file(status)) {
-    throw IoError("cannot read " + path.string() +
-                  (std::filesystem::is_directory(status) ? ": is a directory" : ": not a regular file"));
+  if (std::filesystem::is_directory(status)) throw IoError(path.string() + ": is a directory, not a file");
+  if (!ec && !std::filesystem::is_regular_file(status)) {
+    throw IoError("cannot read " + path.string() + ": not a regular file");
   }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError("cannot open " + path.string() + ": " + errno_text());
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) throw IoError("cannot read " + path.string() + ": " + ec.message());
   std::string text(size, '\0');
