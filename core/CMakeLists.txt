@@ -13,6 +13,7 @@ omniprof_add_library(NAME omniprof_core EXPORT_NAME core SOURCES
   src/frame_source.cpp
   src/image_format.cpp
   src/known_names.cpp
+  src/number_text.cpp
   src/pose.cpp
   src/pose_match.cpp
   src/reconstruction.cpp

@@ -223,6 +223,11 @@ CaptureStats run_capture(FrameSource& source, const CaptureOptions& o) {
     if (std::mismatch(folder.begin(), folder.end(), dataset.begin(), dataset.end()).first != folder.end())
       check_output_folder(**file);
   }
+  if (const auto input = source.input_folder(); input && paths_overlap(o.output, *input)) {
+    throw ConfigError("output", "'" + o.output.string() + "' overlaps the replayed dataset '" +
+                                    input->string() +
+                                    "' (is it, holds it or lies inside it); choose another folder");
+  }
   const SensorConfig& sensor = source.sensor();
   if (o.exposure.mode != ExposureMode::Off && !o.extract) {
     throw ConfigError("exposure",

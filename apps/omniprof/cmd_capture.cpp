@@ -24,7 +24,6 @@
 #include "omniprof/acquisition/instrument.hpp"
 #include "omniprof/aravis/camera_line_laser.hpp"
 #include "omniprof/core/errors.hpp"
-#include "omniprof/core/uri.hpp"
 #include "omniprof/laser/laser_group_switch.hpp"
 #include "omniprof/laser/shutdown_signals.hpp"
 #include "omniprof/odometry/odometry_pose_feed.hpp"
@@ -60,28 +59,6 @@ struct CaptureArgs {
 
 /// Splits the URI's scheme; open_source() merges the options after '?' over `options`.
 std::string scheme_of(const std::string& uri) { return uri.substr(0, uri.find(':')); }
-
-/// True when `inner` is `outer` or lies inside it (both made absolute, symlinks resolved).
-bool within(const std::filesystem::path& inner, const std::filesystem::path& outer) {
-  const auto resolved = [](const std::filesystem::path& p) {
-    std::filesystem::path r =
-        std::filesystem::weakly_canonical(std::filesystem::absolute(p)).lexically_normal();
-    return r.has_filename() ? r : r.parent_path();  // "x/" is "x"
-  };
-  const auto a = resolved(inner), b = resolved(outer);
-  return std::mismatch(b.begin(), b.end(), a.begin(), a.end()).first == b.end();
-}
-
-/// Refuses an output that is, holds or lies inside the dataset a replay: reads: writing it
-/// would delete or mix into the frames being read.
-void refuse_overlap(const std::string& source, const std::string& output) {
-  if (scheme_of(source) != "replay") return;
-  const Uri uri = parse_uri(source, "SOURCE");
-  if (within(output, uri.target) || within(uri.target, output)) {
-    throw ConfigError("--output", "'" + output + "' overlaps the replayed dataset '" + uri.target +
-                                      "' (is it, holds it or lies inside it); choose another folder");
-  }
-}
 
 /// --set, --mode and --rate as source options (the config file's come under them).
 SourceOptions source_overrides(const CaptureArgs& a) {
@@ -232,7 +209,6 @@ int run(const CaptureArgs& a) {
     throw ConfigError("--odometry",
                       "frames are matched to odometry as they are extracted (drop --no-extract)");
   }
-  refuse_overlap(a.source, a.output);
   InstrumentOptions options = instrument_options(a);
   // Declared before the signal watcher, so that it outlives it: the watcher's action may be
   // switching the lasers off when the watcher is torn down.

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <csignal>
@@ -19,6 +20,7 @@
 #include "omniprof/io/atomic_file.hpp"
 #include "omniprof/io/dataset_writer.hpp"
 #include "omniprof/io/staged_folder.hpp"
+#include "omniprof/laser/shutdown_signals.hpp"
 #include "omniprof/sim/virtual_sensor.hpp"
 #include "progress_line.hpp"
 
@@ -132,6 +134,9 @@ int run_simulate(const SimulateOptions& o) {
   DatasetWriter writer(folder.path(), sensor.sensor(), writer_options);
   const std::vector<PoseSample> odometry = sensor.odometry();
   if (!odometry.empty()) writer.write_odometry(odometry);
+  // SIGINT/SIGTERM/SIGHUP end the run at the next frame; the staged folder goes with it.
+  std::atomic<bool> stop{false};
+  const ShutdownSignals signals([&stop](int) { stop.store(true); });
   {
     // On a terminal only, like process: a script's stderr stays for errors.
     std::optional<ProgressLine> progress;
@@ -139,6 +144,11 @@ int run_simulate(const SimulateOptions& o) {
     RenderPipeline pipeline(sensor, 3);
     const int bpp = sensor.bit_depth() == 8 ? 1 : 2;
     for (std::size_t k = 0; k < sensor.frame_count(); ++k) {
+      if (stop.load()) {
+        fmt::print(stderr, "\nomniprof: {}: interrupted after {} of {} frames; no dataset written\n",
+                   ShutdownSignals::name(signals.signal()), k, sensor.frame_count());
+        return 128 + signals.signal();
+      }
       std::vector<std::uint8_t> pixels = pipeline.take();
       const FrameView view{pixels.data(),
                            sensor.sensor().camera.width,

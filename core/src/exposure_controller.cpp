@@ -5,19 +5,13 @@
 #include <cmath>
 #include <string>
 
+#include "number_text.hpp"
 #include "omniprof/core/errors.hpp"
 
 namespace omniprof {
 namespace {
 
 double gain_factor(double gain_db) { return std::pow(10.0, gain_db / 20.0); }
-
-std::string number(double v) {
-  std::string s = std::to_string(v);
-  s.erase(s.find_last_not_of('0') + 1);
-  if (!s.empty() && s.back() == '.') s.pop_back();
-  return s;
-}
 
 void require(bool ok, const char* key, const std::string& message) {
   if (!ok) throw ConfigError(key, message);
@@ -98,9 +92,10 @@ ExposureController::ExposureController(const ExposureControlConfig& config, cons
   range_.min_us = std::max(config_.min_us, limits.min_us);
   range_.max_us = std::min(config_.max_us, limits.max_us);
   if (range_.min_us > range_.max_us) {
-    throw ConfigError("exposure.range", "[" + number(config_.min_us) + ", " + number(config_.max_us) +
-                                            "] us lies outside what the source takes, [" +
-                                            number(limits.min_us) + ", " + number(limits.max_us) + "] us");
+    throw ConfigError("exposure.range",
+                      "[" + number_text(config_.min_us) + ", " + number_text(config_.max_us) +
+                          "] us lies outside what the source takes, [" + number_text(limits.min_us) + ", " +
+                          number_text(limits.max_us) + "] us");
   }
   // A gain range the source cannot take leaves the gain where the source has it.
   range_.min_gain_db = std::clamp(config_.min_gain_db, limits.min_gain_db, limits.max_gain_db);

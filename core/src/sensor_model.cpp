@@ -5,6 +5,7 @@
 #include <numbers>
 #include <string>
 
+#include "number_text.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/range_equation.hpp"
 
@@ -19,15 +20,15 @@ SensorModel::SensorModel(const SensorConfig& config) : config_(config) {
 
 double SensorModel::range_from_radius(double r) const {
   if (!(r >= 0.0) || !(2.0 * a_ * r < 1.0)) {
-    throw DomainError("radius " + std::to_string(r) + " m is outside the model's domain 0 <= r < " +
-                      std::to_string(singular_radius()) + " m (2ar < 1)");
+    throw DomainError("radius " + number_text(r) + " m is outside the model's domain 0 <= r < " +
+                      number_text(singular_radius()) + " m (2ar < 1)");
   }
   return omniprof::range_from_radius(r, a_, config_.baseline);
 }
 
 double SensorModel::radius_from_range(double rho) const {
   if (!(rho >= 0.0) || !std::isfinite(rho)) {
-    throw DomainError("range " + std::to_string(rho) + " m must be finite and >= 0");
+    throw DomainError("range " + number_text(rho) + " m must be finite and >= 0");
   }
   const double fb = config_.focal_length + config_.baseline;
   return 2.0 * config_.focal_length * rho / (std::hypot(rho, fb) + fb);
@@ -35,7 +36,7 @@ double SensorModel::radius_from_range(double rho) const {
 
 double SensorModel::range_derivative(double r) const {
   const double q = 4.0 * a_ * a_ * r * r;
-  if (!(q < 1.0)) throw DomainError("radius " + std::to_string(r) + " m is at or past the singularity");
+  if (!(q < 1.0)) throw DomainError("radius " + number_text(r) + " m is at or past the singularity");
   return k_ * (1.0 + q) / ((1.0 - q) * (1.0 - q));
 }
 

@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <charconv>
@@ -101,6 +102,19 @@ std::string read_text_file(const std::filesystem::path& path) {
   if (in.bad()) throw IoError("cannot read " + path.string());
   text.resize(static_cast<std::size_t>(in.gcount()));
   return text;
+}
+
+bool paths_overlap(const std::filesystem::path& a, const std::filesystem::path& b) {
+  const auto resolved = [](const std::filesystem::path& p) {
+    std::filesystem::path r =
+        std::filesystem::weakly_canonical(std::filesystem::absolute(p)).lexically_normal();
+    return r.has_filename() ? r : r.parent_path();  // "x/" is "x"
+  };
+  const auto x = resolved(a), y = resolved(b);
+  const auto prefix = [](const std::filesystem::path& inner, const std::filesystem::path& outer) {
+    return std::mismatch(outer.begin(), outer.end(), inner.begin(), inner.end()).first == outer.end();
+  };
+  return prefix(x, y) || prefix(y, x);
 }
 
 void check_output_folder(const std::filesystem::path& target) {

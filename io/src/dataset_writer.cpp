@@ -36,27 +36,59 @@ bool holds_dataset(const fs::path& dir) {
   return fs::is_directory(dir / "frames", ec) && !fs::is_empty(dir / "frames", ec);
 }
 
+void DatasetWriter::set_aside_old_dataset() {
+  // The whole old dataset goes (a frame_poses.csv, truth.json or cloud of it would be taken
+  // for the new one's), but only once the new one holds a frame: until close() it waits
+  // beside the folder, and a capture that records nothing puts it back.
+  std::error_code ec;
+  if (!fs::is_symlink(dir_, ec)) {
+    replaced_ = sibling_path(dir_, ".replaced");
+    fs::rename(dir_, replaced_, ec);
+    if (!ec) return;
+  }
+  // A mount point, the working directory or a link: emptied in place instead.
+  replaced_.clear();
+  for (auto it = fs::directory_iterator(dir_, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
+    fs::remove_all(it->path(), ec);
+    if (ec) break;
+  }
+  if (ec) throw IoError("cannot empty " + dir_.string() + " to overwrite it: " + ec.message());
+}
+
+void DatasetWriter::settle_old_dataset() noexcept {
+  if (replaced_.empty()) return;
+  std::error_code ec;
+  if (frames_ > 0) {
+    fs::remove_all(replaced_, ec);
+  } else if (fs::remove_all(dir_, ec), !ec) {
+    fs::rename(replaced_, dir_, ec);
+  }
+  replaced_.clear();
+}
+
 DatasetWriter::DatasetWriter(fs::path dir, const SensorConfig& sensor, DatasetWriterOptions options)
     : dir_(std::move(dir)), sensor_(sensor), options_(options) {
   validate(sensor_);
   if (options_.png_compression < 0 || options_.png_compression > 9) {
     throw ConfigError("png_compression", "must be between 0 and 9");
   }
-  std::error_code ec;
   if (holds_dataset(dir_)) {
     if (!options_.overwrite) {
       throw IoError(dir_.string() + " already holds a dataset (choose another folder or overwrite it)");
     }
-    // The whole old dataset goes: a frame_poses.csv, truth.json or cloud of it would be
-    // taken for the new one's. Emptied in place: the folder may be a mount point or the
-    // working directory, and a capture records into it as it goes.
-    for (auto it = fs::directory_iterator(dir_, ec); !ec && it != fs::directory_iterator();
-         it.increment(ec)) {
-      fs::remove_all(it->path(), ec);
-      if (ec) break;
-    }
-    if (ec) throw IoError("cannot empty " + dir_.string() + " to overwrite it: " + ec.message());
+    set_aside_old_dataset();
   }
+  try {
+    create_files();
+  } catch (...) {
+    raw_.reset();
+    settle_old_dataset();  // nothing recorded: the old dataset comes back
+    throw;
+  }
+}
+
+void DatasetWriter::create_files() {
+  std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec) throw IoError("cannot create dataset folder " + dir_.string() + ": " + ec.message());
   save_sensor_config(sensor_, dir_ / "sensor.json");
@@ -142,9 +174,9 @@ void DatasetWriter::close() {
     auto raw = std::move(raw_);
     raw->close();
   }
-  if (csv != nullptr && std::fclose(csv) != 0) {
-    throw IoError("cannot write " + (dir_ / "frames.csv").string() + ": " + std::strerror(errno));
-  }
+  const bool closed = csv == nullptr || std::fclose(csv) == 0;
+  settle_old_dataset();
+  if (!closed) throw IoError("cannot write " + (dir_ / "frames.csv").string() + ": " + std::strerror(errno));
 }
 
 }  // namespace omniprof

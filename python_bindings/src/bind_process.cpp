@@ -4,11 +4,15 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <atomic>
+#include <chrono>
 #include <limits>
+#include <optional>
 
 #include "bindings.hpp"
 #include "frame_record.hpp"
 #include "omniprof/core/cloud_point.hpp"
+#include "omniprof/core/errors.hpp"
 #include "omniprof/core/frame_range.hpp"
 #include "omniprof/io/cloud_writer.hpp"
 #include "omniprof/io/dataset_reader.hpp"
@@ -70,6 +74,36 @@ ProcessOptions pipeline_options(std::optional<double> max_range_sigma, int threa
   return o;
 }
 
+/// Runs the pipeline with the GIL released. Every 0.1 s its progress callback (on the calling
+/// thread) takes the GIL back to run Python's signal handlers, so that Ctrl-C raises
+/// KeyboardInterrupt within a frame instead of after the whole dataset.
+template <class Run>
+ProcessSummary run_interruptible(ProcessOptions& o, Run&& run) {
+  std::atomic<bool> stop{false};
+  std::optional<py::error_already_set> raised;
+  auto next_check = std::chrono::steady_clock::now();
+  o.stop = &stop;
+  o.progress = [&](const ProcessProgress&) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next_check) return;
+    next_check = now + std::chrono::milliseconds(100);
+    const py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) {
+      raised.emplace();
+      stop.store(true);
+    }
+  };
+  ProcessSummary s;
+  try {
+    const py::gil_scoped_release release;
+    s = run(o);
+  } catch (const Interrupted&) {
+    if (!raised) throw;
+  }
+  if (raised) throw *raised;
+  return s;
+}
+
 }  // namespace
 
 void bind_process(py::module_& m) {
@@ -85,20 +119,15 @@ void bind_process(py::module_& m) {
         o.cloud.organized = organized;
         o.cloud.color = parse_cloud_color(color);
         o.cloud.crs = crs;
-        ProcessSummary s;
-        {
-          py::gil_scoped_release release;
-          s = process_dataset(o);
-        }
-        return summary_dict(s);
+        return summary_dict(
+            run_interruptible(o, [](const ProcessOptions& run) { return process_dataset(run); }));
       },
       py::arg("dataset"), py::arg("outputs"), py::arg("sensor") = py::none(),
       py::arg("max_range_sigma") = py::none(), py::arg("threads") = 0, py::arg("organized") = false,
       py::arg("color") = "none", py::arg("crs") = "",
       "`omniprof process`: a dataset to clouds (.obj, .ply, .pcd, .las, .mcap by extension), committed "
       "atomically, with its --organized, --color and --crs; returns the summary of `process --json`. The GIL "
-      "is "
-      "released.");
+      "is released; Ctrl-C raises KeyboardInterrupt within a frame and leaves no output.");
   m.def(
       "process_frames",
       [](const DatasetReader& reader, std::size_t begin, std::size_t end,
@@ -107,11 +136,8 @@ void bind_process(py::module_& m) {
         o.frames = FrameRange{begin, end};
         VectorWriter sink;
         CloudWriter* const sinks[] = {&sink};
-        ProcessSummary s;
-        {
-          py::gil_scoped_release release;
-          s = process_frames(reader, o, sinks);
-        }
+        const ProcessSummary s = run_interruptible(
+            o, [&](const ProcessOptions& run) { return process_frames(reader, run, sinks); });
         return py::make_tuple(adopt(sink.take_points()), adopt(sink.take_frames()), summary_dict(s));
       },
       py::arg("reader"), py::arg("begin"), py::arg("end"), py::arg("max_range_sigma") = py::none(),

@@ -2,11 +2,12 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # Bad input and faults as a user meets them (issue 15): bad_inputs.sh CASE OMNIPROF WORK
 #   overlap   an output that is, holds or lies inside the replayed dataset is refused, input intact
-#   stale     --overwrite replaces the whole dataset: no old frame_poses.csv or truth.json survives
+#   stale     --overwrite replaces the whole dataset: no old frame_poses.csv or truth.json survives,
+#             and a capture that records nothing puts the old one back
 #   bounds    --threads beyond the maximum, /dev/zero as a cloud or sensor file: clear errors, no debris
 #   outputs   every output checked before any work: a bad --overlay/--cloud/--mcap leaves nothing
 #   diskfull  simulate on a full disk leaves no half dataset; the next run needs no --overwrite
-#   signals   process on SIGINT/SIGTERM/SIGHUP: exit 128+N, no output, no temporary; SIGKILL's
+#   signals   process (and simulate) on SIGINT/SIGTERM/SIGHUP: exit 128+N, no output, no temporary; SIGKILL's
 #             temporary is removed by the next run
 set -u
 case_name=$1 omniprof=$2 work=$3
@@ -55,7 +56,13 @@ stale)
   [ "$(json_get p.json skipped_frames)" = 0 ] || fail "frames skipped after the overwrite: $(cat p.json)"
   "$omniprof" capture "sim:board?frames=2" --output S --overwrite --quiet || fail "overwrite failed"
   [ -e S/truth.json ] && fail "the old truth.json survived --overwrite"
-  only . S D c.ply p.json
+  # A capture that records nothing (its first frame meets the file-size limit) puts the old
+  # dataset back as it was.
+  before=$(fingerprint S)
+  prlimit --fsize=100000 "$omniprof" capture "sim:corridor?frames=2" --output S --overwrite --quiet 2> err.txt \
+      && fail "capture succeeded past the file-size limit"
+  [ "$(fingerprint S)" = "$before" ] || fail "a capture that recorded nothing did not put the old dataset back"
+  only . S D c.ply p.json err.txt
   ;;
 bounds)
   "$omniprof" capture "sim:board?frames=2" --output d --quiet || fail "capture failed"
@@ -133,6 +140,18 @@ signals)
   compgen -G "out/.c.ply.tmp-*" > /dev/null || fail "SIGKILL left no temporary (nothing to clean)"
   "$omniprof" process base --output out/c.ply > /dev/null || fail "the next run failed"
   only out c.ply
+  # simulate: the staged folder goes with the signal, and an old dataset at the output stays.
+  before=$(fingerprint base)
+  "$omniprof" simulate corridor --frames 300 --output base --overwrite 2> err.txt &
+  pid=$!
+  for _ in $(seq 600); do [ -n "$(ls .base.tmp-*/frames 2> /dev/null)" ] && break; sleep 0.1; done
+  kill -TERM $pid
+  wait $pid
+  rc=$?
+  [ $rc = 143 ] || fail "simulate on SIGTERM: exit status $rc: $(cat err.txt)"
+  grep -q "SIGTERM" err.txt || fail "the message does not name SIGTERM: $(cat err.txt)"
+  compgen -G ".base.tmp-*" > /dev/null && fail "simulate left its staged folder"
+  [ "$(fingerprint base)" = "$before" ] || fail "an interrupted simulate --overwrite changed the old dataset"
   ;;
 *) fail "unknown case" ;;
 esac

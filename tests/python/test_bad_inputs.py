@@ -46,3 +46,36 @@ def test_design_sweep_stops_on_ctrl_c():
     out, _ = child.communicate(timeout=120)
     assert child.returncode == 3, out
     assert "finished" not in out
+
+
+# process() with the GIL released: Ctrl-C ends it within a frame, and no output is left.
+PROCESS_CHILD = """
+import pathlib, sys, threading, time
+import omniprof
+work = pathlib.Path(sys.argv[1])
+omniprof.Instrument("sim:corridor?frames=60").capture(work / "d", extract=False)
+(work / "out").mkdir()
+def announce():  # once process() is writing its temporary file
+    while not list((work / "out").glob(".c.ply.tmp-*")):
+        time.sleep(0.005)
+    print("go", flush=True)
+threading.Thread(target=announce, daemon=True).start()
+try:
+    omniprof.process(work / "d", [work / "out" / "c.ply"], threads=1)
+except KeyboardInterrupt:
+    print("interrupted", sorted(p.name for p in (work / "out").iterdir()), flush=True)
+    sys.exit(3)
+print("finished", flush=True)
+"""
+
+
+def test_process_stops_on_ctrl_c_and_leaves_nothing(tmp_path):
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(p for p in [os.environ.get("OMNIPROF_PYTHONPATH"), *sys.path] if p)
+    child = subprocess.Popen([sys.executable, "-c", PROCESS_CHILD, str(tmp_path)], stdout=subprocess.PIPE,
+                             text=True, env=env)
+    assert child.stdout.readline().strip() == "go"
+    child.send_signal(signal.SIGINT)
+    out, _ = child.communicate(timeout=120)
+    assert child.returncode == 3, out
+    assert out.strip() == "interrupted []"

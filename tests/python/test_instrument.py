@@ -50,6 +50,18 @@ def test_instrument_capture_takes_the_exposure_options(tmp_path):
         inst.capture(tmp_path / "e", exposure="sometimes")
 
 
+def test_a_replay_is_never_captured_into_its_own_dataset(tmp_path):
+    d = tmp_path / "d"
+    omniprof.Instrument("sim:board?frames=2").capture(d)
+    before = sorted(p.name for p in d.iterdir())
+    replay = omniprof.Instrument(f"replay:{d}")
+    for output in (d, d / "sub", tmp_path):  # is it, lies inside it, holds it
+        with pytest.raises(omniprof.ConfigError, match="overlaps the replayed dataset"):
+            replay.capture(output, overwrite=True)
+    assert sorted(p.name for p in d.iterdir()) == before and len(rows(d / "frames.csv")) == 3
+    assert not (d / "sub").exists()
+
+
 @pytest.mark.skipif(not CLI, reason="needs the omniprof program (OMNIPROF_BIN, set by ctest)")
 def test_the_report_has_the_keys_of_capture_json(tmp_path):
     report = omniprof.Instrument("sim:board?frames=2").capture(tmp_path / "p")

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -74,6 +75,22 @@ TEST(SensorModel, SingularityIsADomainError) {
   EXPECT_THROW(m.radius_from_range(INFINITY), DomainError);
   EXPECT_LT(m.radius_from_range(1e12), m.singular_radius());
   EXPECT_THROW(m.range_derivative(m.singular_radius()), DomainError);
+}
+
+TEST(SensorModel, DomainErrorsPrintFarValuesAsNumbers) {
+  const auto m = paper_model();
+  const auto message = [](auto&& call) {
+    try {
+      call();
+    } catch (const DomainError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(message([&] { m.range_from_radius(1e300); }),
+              ::testing::HasSubstr("radius 1e+300 m is outside"));
+  EXPECT_THAT(message([&] { m.radius_from_range(-INFINITY); }), ::testing::HasSubstr("range -inf m must be"));
+  EXPECT_THAT(message([&] { m.range_derivative(-1e300); }), ::testing::HasSubstr("radius -1e+300 m is at"));
 }
 
 TEST(SensorModel, AnalyticDerivativeMatchesNumeric) {

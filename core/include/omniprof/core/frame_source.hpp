@@ -4,6 +4,7 @@
 // all hand out frames through next(timeout).
 #include <chrono>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <iterator>
 #include <map>
@@ -75,6 +76,9 @@ class FrameSource {
   virtual CameraState camera_state() const { return {}; }
   /// Human-readable description ("replay:/data/run1", "aravis:127.0.0.1").
   virtual std::string describe() const = 0;
+  /// The folder the source reads its frames from (a replayed dataset), which nothing may
+  /// write into while it is read; empty for cameras and the simulation.
+  virtual std::optional<std::filesystem::path> input_folder() const { return std::nullopt; }
   /// T_world_base samples the source itself has for its frames (device clock): the
   /// simulation's trajectory, a replayed dataset's odometry.csv. Empty for a camera, whose
   /// odometry comes from a live link. Valid while the source lives.

@@ -43,6 +43,10 @@ void check_output_folder(const std::filesystem::path& target);
 
 /// `<parent>/.<name><tag>-<pid>` for `target` (made absolute, "out/" taken as "out"): a
 /// name beside it, on its file system, that this process owns.
+/// True when one of the paths is the other or lies inside it (made absolute, symlinks
+/// resolved): an output that overlaps an input would delete or mix into what is being read.
+bool paths_overlap(const std::filesystem::path& a, const std::filesystem::path& b);
+
 std::filesystem::path sibling_path(const std::filesystem::path& target, const std::string& tag);
 
 /// Removes the temporary files (and folders) of `target` (`.<name>.tmp-<pid>-<n>`) whose writing

@@ -76,6 +76,7 @@ class DatasetReader final : public FrameSource, private FrameBufferOwner {
   FetchResult next(std::chrono::milliseconds timeout) override;
   SourceCounters counters() const override { return counters_; }
   std::string describe() const override { return "replay:" + dir_.string(); }
+  std::optional<std::filesystem::path> input_folder() const override { return dir_; }
 
  private:
   void release(void* buffer) noexcept override;

@@ -39,6 +39,8 @@ bool holds_dataset(const std::filesystem::path& dir);
 class DatasetWriter {
  public:
   /// Creates the folder and writes sensor.json. Throws IoError (unwritable), ConfigError.
+  /// With `overwrite`, an old dataset in the folder is moved beside it (.NAME.replaced-PID)
+  /// and removed by close() once a frame is written, or put back if none was.
   DatasetWriter(std::filesystem::path dir, const SensorConfig& sensor, DatasetWriterOptions options = {});
   ~DatasetWriter();  ///< closes; never throws
   DatasetWriter(const DatasetWriter&) = delete;
@@ -69,6 +71,11 @@ class DatasetWriter {
   std::unique_ptr<RawFrameWriter> raw_;
   std::vector<unsigned char> encoded_;  // reused encoder output
   std::uint64_t frames_ = 0;
+  std::filesystem::path replaced_;  // the dataset --overwrite replaces, until close()
+
+  void set_aside_old_dataset();
+  void create_files();
+  void settle_old_dataset() noexcept;
 };
 
 }  // namespace omniprof
