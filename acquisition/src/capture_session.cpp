@@ -45,10 +45,11 @@ class Processing {
         raw_path_(std::move(raw)),
         exposure_(exposure) {
     if (exposure.mode() == ExposureMode::Multiple) cycle_.emplace(exposure.cycle_size());
+    CloudWriterOptions cloud;
+    cloud.rays = sensor.extraction.rays;
+    cloud.base_sensor = sensor.mount;
     for (const auto& path : {o.cloud, o.mcap}) {
-      if (path)
-        clouds_.push_back(
-            open_cloud_writer(*path, {.rays = sensor.extraction.rays, .base_sensor = sensor.mount}));
+      if (path) clouds_.push_back(open_cloud_writer(*path, cloud));
     }
     if (!clouds_.empty()) reconstructor_.emplace(sensor);
     thread_ = std::thread([this] { run(); });

@@ -58,9 +58,13 @@ std::string ConfigNode::key_of(std::string_view name) const {
 void ConfigNode::fail(const std::string& message) const { throw ConfigError(key_, message); }
 
 std::string ConfigNode::describe() const {
-  return scalars_ == Scalars::Text && value_->is_string()
-             ? "'" + value_->get<std::string>() + "'"
-             : value_->dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  if (scalars_ != Scalars::Text || !value_->is_string()) {
+    return value_->dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  }
+  std::string quoted = "'";  // built piecewise: GCC 12 warns falsely on "'" + string&&
+  quoted += value_->get<std::string>();
+  quoted += '\'';
+  return quoted;
 }
 
 const json& ConfigNode::object() const {

@@ -41,7 +41,7 @@ overlap)
   refused "overlaps the replayed dataset" "$omniprof" capture replay:x/ --output ./x --overwrite --quiet
   refused "overlaps the replayed dataset" "$omniprof" capture replay:x --output x/sub --quiet
   refused "overlaps the replayed dataset" "$omniprof" capture replay:z/d --output z --overwrite --quiet
-  grep -qF -- "--output" err.txt || fail "the error does not name --output: $(cat err.txt)"
+  grep -qF -- "error: output:" err.txt || fail "the error does not name the output: $(cat err.txt)"
   [ "$(fingerprint x)" = "$before_x" ] && [ "$(fingerprint z)" = "$before_z" ] || fail "the input changed"
   only . x z err.txt
   "$omniprof" capture replay:x --output y --quiet || fail "a replay into another folder failed"

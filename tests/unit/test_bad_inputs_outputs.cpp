@@ -12,6 +12,7 @@
 #include <fstream>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "omniprof/core/errors.hpp"
 #include "omniprof/io/atomic_file.hpp"
@@ -60,12 +61,36 @@ TEST_F(BadOutputs, OverwriteReplacesTheWholeDataset) {
   {
     DatasetWriterOptions o;
     o.overwrite = true;
-    DatasetWriter writer(d, test::ring_sensor(spec), o);
+    const SensorConfig sensor = test::ring_sensor(spec);
+    DatasetWriter writer(d, sensor, o);
     EXPECT_TRUE(fs::exists(d / "sensor.json"));
+    EXPECT_EQ(names(dir_).size(), 2u) << "the old dataset does not wait beside the new one";
+    const std::vector<std::uint8_t> pixels(static_cast<std::size_t>(sensor.camera.width) *
+                                           sensor.camera.height);
+    writer.write_frame({pixels.data(), sensor.camera.width, sensor.camera.height, sensor.camera.width,
+                        PixelFormat::Mono8, 8},
+                       {});
     writer.close();
   }
   EXPECT_EQ(names(d), (std::set<std::string>{"frames", "frames.csv", "sensor.json"}));
   EXPECT_EQ(names(dir_), (std::set<std::string>{"d"})) << "the old dataset was left beside the new one";
+}
+
+TEST_F(BadOutputs, AnOverwriteThatRecordsNothingPutsTheOldDatasetBack) {
+  const test::RingDatasetSpec spec{.frames = 2};
+  const fs::path d = dir_ / "d";
+  test::write_ring_dataset(d, spec);
+  touch(d / "truth.json");
+  const auto before = names(d);
+  {
+    DatasetWriterOptions o;
+    o.overwrite = true;
+    o.format = ImageFormat::Raw;
+    DatasetWriter writer(d, test::ring_sensor(spec), o);
+    EXPECT_TRUE(fs::exists(d / "frames.raw"));
+  }
+  EXPECT_EQ(names(d), before);
+  EXPECT_EQ(names(dir_), (std::set<std::string>{"d"}));
 }
 
 TEST_F(BadOutputs, WithoutOverwriteAnExistingDatasetIsRefusedAndKept) {

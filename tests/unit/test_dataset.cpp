@@ -412,9 +412,15 @@ TEST(DatasetWriter, RefusesToMixIntoAnExistingDatasetUnlessTold) {
   TempDir tmp;
   write_dataset(tmp.path(), ImageFormat::Png, 8, 2);
   EXPECT_THROW(DatasetWriter(tmp.path(), small_sensor()), IoError);
-  { DatasetWriter writer(tmp.path(), small_sensor(), {.format = ImageFormat::Raw, .overwrite = true}); }
+  {
+    DatasetWriter writer(tmp.path(), small_sensor(), {.format = ImageFormat::Raw, .overwrite = true});
+    const auto px = make_pixels(0, 1, 255);
+    writer.write_frame(view_of(px, 8), {.index = 7});
+  }
   EXPECT_FALSE(fs::exists(tmp.path() / "frames"));
-  EXPECT_THAT(error_of([&] { DatasetReader r(tmp.path()); }), HasSubstr("holds no frames"));
+  DatasetReader reader(tmp.path());
+  ASSERT_EQ(reader.size(), 1u);
+  EXPECT_EQ(reader.info(0).index, 7u);
 }
 
 TEST(DatasetWriter, EveryRowHasItsImageWhileWriting) {
