@@ -29,5 +29,9 @@ for corpus in "$root"/tests/fuzz/corpus/*/; do
     grep -E "stat::number_of_executed_units|stat::peak_rss_mb" "$build/fuzz-$name.log" | tr '\n' ' '
     echo
   fi
+  # A crashed target skips its own clean-up of the /dev/shm folder its inputs go to.
+  for dir in /dev/shm/omniprof-fuzz-*; do
+    if [ -d "$dir" ] && ! kill -0 "${dir##*-}" 2> /dev/null; then rm -rf "$dir"; fi
+  done
 done
 exit $status
