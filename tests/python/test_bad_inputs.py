@@ -27,8 +27,8 @@ def test_design_sweep_grids_are_bounded(steps, error):
 CHILD = """
 import sys
 import omniprof
-print("go", flush=True)
 try:
+    print("go", flush=True)  # inside: a Ctrl-C before the sweep starts is caught too
     omniprof.design_sweep(curvature_steps=4000, baseline_steps=4000)
 except KeyboardInterrupt:
     print("interrupted", flush=True)
