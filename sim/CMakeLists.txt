@@ -4,6 +4,7 @@ omniprof_add_library(NAME omniprof_sim EXPORT_NAME sim SOURCES
   src/exposure_response.cpp
   src/frame_renderer.cpp
   src/laser_profile.cpp
+  src/odometry_error.cpp
   src/scene.cpp
   src/scene_library.cpp
   src/scene_truth.cpp

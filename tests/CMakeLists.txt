@@ -56,6 +56,7 @@ omniprof_unit_test(test_target_edges unit/test_target_edges.cpp)
 target_link_libraries(test_target_edges PRIVATE omniprof::calibration ${OpenCV_LIBS})
 omniprof_unit_test(test_virtual_sensor unit/test_virtual_sensor.cpp)
 omniprof_unit_test(test_sim_extraction unit/test_sim_extraction.cpp)
+omniprof_unit_test(test_odometry_error unit/test_odometry_error.cpp)
 
 # Ring datasets with known radii for the pipeline and CLI tests.
 add_library(omniprof_ring_dataset STATIC support/ring_dataset.cpp)

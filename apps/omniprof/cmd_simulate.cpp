@@ -19,6 +19,7 @@
 #include "omniprof/core/errors.hpp"
 #include "omniprof/io/atomic_file.hpp"
 #include "omniprof/io/dataset_writer.hpp"
+#include "omniprof/io/odometry.hpp"
 #include "omniprof/io/staged_folder.hpp"
 #include "omniprof/laser/shutdown_signals.hpp"
 #include "omniprof/sim/virtual_sensor.hpp"
@@ -168,6 +169,7 @@ int run_simulate(const SimulateOptions& o) {
     }
   }
   write_file_atomically(folder.path() / "truth.json", sensor.truth_json());
+  if (sensor.moving()) write_odometry_csv(folder.path() / "truth_trajectory.csv", sensor.true_trajectory());
   writer.close();
   folder.commit();
   const std::filesystem::path truth = std::filesystem::path(o.output) / "truth.json";
@@ -197,7 +199,7 @@ void register_simulate(CLI::App& app, Action& action) {
   auto opts = std::make_shared<SimulateOptions>();
   auto* cmd =
       app.add_subcommand("simulate", "Write a dataset (and its ground truth) from the virtual sensor");
-  cmd->add_option("scene", opts->scene, "corridor, pipe, board, strips or mirror")
+  cmd->add_option("scene", opts->scene, "corridor, lcorridor, pipe, board, strips or mirror")
       ->required()
       ->check(CLI::IsMember(simulation_scenes()));
   cmd->add_option("--output,-o", opts->output, "Dataset folder to create")->required();

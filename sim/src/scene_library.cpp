@@ -42,7 +42,101 @@ void add_wall_objects(Scene& scene, const SimulationConfig& c, double x0, double
                  along_x(), {0.05, 0.25 * span, 0}));
 }
 
+// Local z -> world x, local x -> world y (the second leg's walls).
+Eigen::Matrix3d facing_x() {
+  Eigen::Matrix3d r;
+  r.col(0) = Eigen::Vector3d::UnitY();
+  r.col(1) = Eigen::Vector3d::UnitZ();
+  r.col(2) = Eigen::Vector3d::UnitX();
+  return r;
+}
+
+// Floor and ceiling of one leg: a rectangle between two corners in x and y.
+void add_leg_floor(Scene& scene, const std::string& leg, Eigen::Vector2d lo, Eigen::Vector2d hi, double h) {
+  const Eigen::Vector2d c = 0.5 * (lo + hi);
+  const Eigen::Vector3d half(0.5 * (hi.x() - lo.x()), 0.5 * (hi.y() - lo.y()), 0);
+  const Eigen::Matrix3d id = Eigen::Matrix3d::Identity();
+  scene.add(make(SurfaceKind::Rectangle, leg + " floor", {c.x(), c.y(), 0}, id, half));
+  scene.add(make(SurfaceKind::Rectangle, leg + " ceiling", {c.x(), c.y(), h}, id, half));
+}
+
+// Floor-to-ceiling pillars on both walls of a leg, staggered by half a spacing.
+void add_pillars(Scene& scene, const LCorridorSettings& l, bool along_x, double from, double to,
+                 double wall_a, double wall_b) {
+  if (l.pillar_spacing <= 0) return;
+  const Eigen::Matrix3d id = Eigen::Matrix3d::Identity();
+  int n = 0;
+  for (const double wall : {wall_a, wall_b}) {
+    const double inward = wall > 0.5 * (wall_a + wall_b) ? -1.0 : 1.0;
+    const double across = wall + inward * l.pillar_depth / 2;
+    const double offset = wall == wall_a ? 0.0 : l.pillar_spacing / 2;
+    for (double s = from + l.pillar_spacing / 2 + offset; s < to; s += l.pillar_spacing) {
+      const Eigen::Vector3d centre =
+          along_x ? Eigen::Vector3d(s, across, l.height / 2) : Eigen::Vector3d(across, s, l.height / 2);
+      const Eigen::Vector3d half =
+          along_x ? Eigen::Vector3d(l.pillar_width / 2, l.pillar_depth / 2, l.height / 2)
+                  : Eigen::Vector3d(l.pillar_depth / 2, l.pillar_width / 2, l.height / 2);
+      scene.add(make(SurfaceKind::Box, "pillar " + std::to_string(++n), centre, id, half));
+    }
+  }
+}
+
 }  // namespace
+
+Scene lcorridor_scene(const SimulationConfig& c) {
+  const LCorridorSettings& l = c.lcorridor;
+  const double w2 = l.width / 2;
+  const double h = l.height;
+  const double corner = c.drive.start_x + l.first_leg;
+  const double x0 = c.drive.start_x - 5.0;
+  const double y1 = l.second_leg + 5.0;
+  Scene scene;
+  add_leg_floor(scene, "first leg", {x0, -w2}, {corner + w2, w2}, h);
+  add_leg_floor(scene, "second leg", {corner - w2, w2}, {corner + w2, y1}, h);
+  const auto wall_x = [&](const std::string& name, double y, double from, double to) {
+    scene.add(make(SurfaceKind::Rectangle, name, {0.5 * (from + to), y, h / 2}, facing_y(),
+                   {0.5 * (to - from), h / 2, 0}));
+  };
+  const auto wall_y = [&](const std::string& name, double x, double from, double to) {
+    scene.add(make(SurfaceKind::Rectangle, name, {x, 0.5 * (from + to), h / 2}, facing_x(),
+                   {0.5 * (to - from), h / 2, 0}));
+  };
+  wall_x("first leg outer wall", -w2, x0, corner + w2);
+  wall_x("first leg inner wall", w2, x0, corner - w2);
+  wall_y("second leg outer wall", corner + w2, -w2, y1);
+  wall_y("second leg inner wall", corner - w2, w2, y1);
+  add_pillars(scene, l, true, c.drive.start_x, corner - w2 - l.pillar_width, -w2, w2);
+  add_pillars(scene, l, false, w2 + l.pillar_width, l.second_leg, corner + w2, corner - w2);
+  return scene;
+}
+
+Eigen::Isometry3d lcorridor_pose(const SimulationConfig& c, double seconds) {
+  const LCorridorSettings& l = c.lcorridor;
+  const double s = c.drive.speed * seconds;  // arc length from the start
+  const double straight = l.first_leg - l.turn_radius;
+  const double arc = std::numbers::pi / 2 * l.turn_radius;
+  const double corner = c.drive.start_x + l.first_leg;
+  Eigen::Vector2d p;
+  double yaw = 0;
+  if (s <= straight) {
+    p = {c.drive.start_x + s, 0};
+  } else if (s <= straight + arc) {
+    yaw = (s - straight) / l.turn_radius;
+    p = Eigen::Vector2d(corner - l.turn_radius, l.turn_radius) +
+        l.turn_radius * Eigen::Vector2d(std::sin(yaw), -std::cos(yaw));
+  } else {
+    yaw = std::numbers::pi / 2;
+    p = {corner, l.turn_radius + (s - straight - arc)};
+  }
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  pose.translation() = Eigen::Vector3d(p.x(), p.y(), 0.0);
+  return pose;
+}
+
+Eigen::Isometry3d path_pose(const SimulationConfig& c, double seconds) {
+  return c.scene == "lcorridor" ? lcorridor_pose(c, seconds) : drive_pose(c.drive, seconds);
+}
 
 Eigen::Isometry3d drive_mount(const DriveSettings& d) {
   Eigen::Matrix3d r;

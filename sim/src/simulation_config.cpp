@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 #include "config_document.hpp"
 #include "config_reader.hpp"
@@ -110,6 +111,32 @@ void read_strips(const ConfigNode& s, StripsSettings& strips) {
   }
 }
 
+void read_odometry_error(const ConfigNode& s, OdometryErrorSettings& e) {
+  s.expect_keys({"scale", "heading_bias_deg_per_m", "heading_walk_deg", "jitter_position",
+                 "jitter_rotation_deg", "slip_rate", "slip_length", "seed"});
+  s.read("scale", e.scale);
+  s.read("heading_bias_deg_per_m", e.heading_bias_deg_per_m);
+  s.read("heading_walk_deg", e.heading_walk_deg);
+  s.read("jitter_position", e.jitter_position);
+  s.read("jitter_rotation_deg", e.jitter_rotation_deg);
+  s.read("slip_rate", e.slip_rate);
+  s.read("slip_length", e.slip_length);
+  s.read("seed", e.seed);
+}
+
+void read_lcorridor(const ConfigNode& s, LCorridorSettings& l) {
+  s.expect_keys({"width", "height", "first_leg", "second_leg", "turn_radius", "pillar_spacing",
+                 "pillar_width", "pillar_depth"});
+  s.read("width", l.width);
+  s.read("height", l.height);
+  s.read("first_leg", l.first_leg);
+  s.read("second_leg", l.second_leg);
+  s.read("turn_radius", l.turn_radius);
+  s.read("pillar_spacing", l.pillar_spacing);
+  s.read("pillar_width", l.pillar_width);
+  s.read("pillar_depth", l.pillar_depth);
+}
+
 void read_scene_shapes(const ConfigNode& top, SimulationConfig& c) {
   if (const auto s = top.find("corridor")) {
     s->expect_keys({"width", "height", "objects"});
@@ -117,6 +144,7 @@ void read_scene_shapes(const ConfigNode& top, SimulationConfig& c) {
     s->read("height", c.corridor.height);
     s->read("objects", c.corridor.objects);
   }
+  if (const auto s = top.find("lcorridor")) read_lcorridor(*s, c.lcorridor);
   if (const auto s = top.find("pipe")) {
     s->expect_keys({"radius", "axis_offset"});
     s->read("radius", c.pipe.radius);
@@ -170,8 +198,9 @@ void read_exposure(const ConfigNode& s, ExposureResponse& e) {
 }
 
 void read_sections(const ConfigNode& top, SimulationConfig& c) {
-  top.expect_keys({"scene", "seed", "frames", "frame_rate", "sensor", "truth", "render", "drive", "corridor",
-                   "pipe", "board", "strips", "mirror", "exposure"});
+  top.expect_keys({"scene", "seed", "frames", "frame_rate", "sensor", "truth", "render", "drive",
+                   "odometry_error", "corridor", "lcorridor", "pipe", "board", "strips", "mirror",
+                   "exposure"});
   top.read("seed", c.seed);
   top.read("frames", c.frames);
   top.read("frame_rate", c.frame_rate);
@@ -179,6 +208,7 @@ void read_sections(const ConfigNode& top, SimulationConfig& c) {
   if (const auto truth = top.find("truth")) read_truth(*truth, c.truth);
   if (const auto render = top.find("render")) read_render(*render, c.render);
   if (const auto drive = top.find("drive")) read_drive(*drive, c.drive);
+  if (const auto e = top.find("odometry_error")) read_odometry_error(*e, c.odometry_error);
   read_scene_shapes(top, c);
   if (const auto exposure = top.find("exposure")) read_exposure(*exposure, c.exposure);
 }
@@ -199,18 +229,31 @@ void require(bool ok, const std::string& key, const std::string& message) {
   if (!ok) throw ConfigError(key, message);
 }
 
+void validate_odometry_error(const OdometryErrorSettings& e) {
+  require(std::abs(e.scale) < 0.5, "odometry_error.scale", "must be within +-0.5");
+  require(std::isfinite(e.heading_bias_deg_per_m) && std::abs(e.heading_bias_deg_per_m) < 90,
+          "odometry_error.heading_bias_deg_per_m", "must be within +-90");
+  require(e.heading_walk_deg >= 0, "odometry_error.heading_walk_deg", "must be >= 0");
+  require(e.jitter_position >= 0 && e.jitter_position < 1, "odometry_error.jitter_position",
+          "must be between 0 and 1 m");
+  require(e.jitter_rotation_deg >= 0 && e.jitter_rotation_deg < 30, "odometry_error.jitter_rotation_deg",
+          "must be between 0 and 30 degrees");
+  require(e.slip_rate >= 0, "odometry_error.slip_rate", "must be >= 0");
+  require(e.slip_length >= 0 && e.slip_length < 1, "odometry_error.slip_length", "must be between 0 and 1 m");
+}
+
 }  // namespace
 
 const std::vector<std::string>& simulation_scenes() {
-  static const std::vector<std::string> names{"corridor", "pipe", "board", "strips", "mirror"};
+  static const std::vector<std::string> names{"corridor", "lcorridor", "pipe", "board", "strips", "mirror"};
   return names;
 }
 
 SimulationConfig default_simulation_config(const std::string& scene) {
   const auto& names = simulation_scenes();
   if (std::find(names.begin(), names.end(), scene) == names.end()) {
-    throw ConfigError("scene",
-                      "unknown scene '" + scene + "' (known: corridor, pipe, board, strips, mirror)");
+    throw ConfigError(
+        "scene", "unknown scene '" + scene + "' (known: corridor, lcorridor, pipe, board, strips, mirror)");
   }
   SimulationConfig c;
   c.scene = scene;
@@ -269,6 +312,21 @@ void validate(const SimulationConfig& c) {
           "corridor must be at least 0.2 m");
   require(d.sensor_height > 0 && d.sensor_height < c.corridor.height, "drive.sensor_height",
           "must lie between floor and ceiling");
+  const auto& lc = c.lcorridor;
+  require(lc.width > 0.5 && lc.height > 0.5, "lcorridor.width", "the L corridor must be at least 0.5 m");
+  require(lc.turn_radius > 0.1 && lc.turn_radius < lc.width, "lcorridor.turn_radius",
+          "must be between 0.1 m and the corridor's width");
+  require(lc.first_leg > lc.turn_radius && lc.second_leg > lc.turn_radius, "lcorridor.first_leg",
+          "both legs must be longer than the turn radius");
+  require(lc.pillar_spacing >= 0, "lcorridor.pillar_spacing", "must be >= 0");
+  require(lc.pillar_width > 0 && lc.pillar_depth > 0 && lc.pillar_depth < lc.width / 4,
+          "lcorridor.pillar_depth",
+          "pillars must be > 0 and stand off the wall by less than a quarter of the width");
+  if (c.scene == "lcorridor") {
+    require(d.sensor_height > 0 && d.sensor_height < lc.height, "drive.sensor_height",
+            "must lie between floor and ceiling");
+  }
+  validate_odometry_error(c.odometry_error);
   require(c.pipe.radius > 0.1, "pipe.radius", "must be > 0.1 m");
   require(c.pipe.axis_offset.norm() < c.pipe.radius / 2, "pipe.axis_offset",
           "must be less than half the radius");
@@ -308,6 +366,11 @@ int simulation_frame_count(const SimulationConfig& c) {
   if (c.frames > 0) return c.frames;
   if (c.scene == "corridor") return 400;
   if (c.scene == "pipe") return 200;
+  if (c.scene == "lcorridor") {
+    const auto& l = c.lcorridor;
+    const double length = l.first_leg + l.second_leg + (std::numbers::pi / 2 - 2) * l.turn_radius;
+    return static_cast<int>(length / c.drive.frame_spacing) + 1;
+  }
   if (c.scene == "board") return static_cast<int>(c.board.distances.size() * c.board.alphas_deg.size());
   if (c.scene == "strips") return 2 * c.strips.positions;
   return 5;  // mirror

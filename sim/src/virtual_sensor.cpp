@@ -7,6 +7,7 @@
 
 #include "frame_renderer.hpp"
 #include "laser_profile.hpp"
+#include "odometry_error.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/sensor_model.hpp"
 #include "scene_library.hpp"
@@ -49,7 +50,7 @@ struct VirtualSensor::Impl {
 
   double seconds(std::size_t k) const { return static_cast<double>(k) / rate; }
   Eigen::Isometry3d base(std::size_t k) const {
-    return moving ? sim::drive_pose(config.drive, seconds(k)) : Eigen::Isometry3d::Identity();
+    return moving ? sim::path_pose(config, seconds(k)) : Eigen::Isometry3d::Identity();
   }
   Eigen::Isometry3d world_sensor(std::size_t k) const { return base(k) * truth.mount; }
   void check(std::size_t k) const {
@@ -70,7 +71,7 @@ VirtualSensor::VirtualSensor(SimulationConfig config) : impl_(std::make_unique<I
   m.config = std::move(config);
   const SimulationConfig& c = m.config;
   m.frames = static_cast<std::size_t>(simulation_frame_count(c));
-  m.moving = c.scene == "corridor" || c.scene == "pipe";
+  m.moving = c.scene == "corridor" || c.scene == "lcorridor" || c.scene == "pipe";
   m.has_laser = c.scene != "mirror";
   m.rate = frame_rate_of(c, m.moving);
   m.exposure = {std::min(c.exposure.reference_us, 1e6 / m.rate), 0.0};
@@ -109,6 +110,8 @@ VirtualSensor::VirtualSensor(SimulationConfig config) : impl_(std::make_unique<I
     const double length = c.drive.speed * m.seconds(m.frames - 1);
     m.scenes.push_back(c.scene == "corridor" ? sim::corridor_scene(c, scan_x, length)
                                              : sim::pipe_scene(c, scan_x, length));
+  } else if (c.scene == "lcorridor") {
+    m.scenes.push_back(sim::lcorridor_scene(c));
   } else if (c.scene == "board") {
     const std::size_t nd = c.board.distances.size();
     for (const double alpha : c.board.alphas_deg) {
@@ -193,12 +196,17 @@ std::vector<PoseSample> VirtualSensor::odometry() const {
   const double first = -0.1;
   const double last = m.seconds(m.frames - 1) + 0.1;
   for (double t = first; t <= last + period; t += period) {
-    const Eigen::Isometry3d pose = sim::drive_pose(m.config.drive, t);
-    PoseSample s;
-    s.timestamp_ns = kFirstFrameNs + static_cast<std::int64_t>(std::llround(t * 1e9));
-    s.position = pose.translation();
-    s.rotation = Eigen::Quaterniond(pose.linear()).normalized();
-    samples.push_back(s);
+    samples.push_back(sim::pose_sample(kFirstFrameNs + static_cast<std::int64_t>(std::llround(t * 1e9)),
+                                       sim::path_pose(m.config, t)));
+  }
+  return sim::corrupt_odometry(samples, m.config.odometry_error);
+}
+
+std::vector<PoseSample> VirtualSensor::true_trajectory() const {
+  std::vector<PoseSample> samples;
+  if (!impl_->moving) return samples;
+  for (std::size_t k = 0; k < impl_->frames; ++k) {
+    samples.push_back(sim::pose_sample(frame_info(k).device_timestamp_ns, impl_->base(k)));
   }
   return samples;
 }

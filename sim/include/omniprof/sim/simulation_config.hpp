@@ -53,6 +53,38 @@ struct CorridorSettings {
   bool objects = true;  ///< two boxes and a pipe on the walls (paper Figure 14)
 };
 
+/// The L-shaped corridor: a first leg along +x, a quarter turn to the left and a
+/// second leg along +y, with pillars standing on the walls (structure along the track).
+struct LCorridorSettings {
+  double width = 2.0;           ///< metres
+  double height = 2.5;          ///< metres
+  double first_leg = 6.0;       ///< start of the drive to the corner (centre lines' crossing), metres
+  double second_leg = 6.0;      ///< corner to the end of the drive, metres
+  double turn_radius = 1.0;     ///< of the base's path through the corner, metres
+  double pillar_spacing = 2.0;  ///< along each wall, metres (0: no pillars)
+  double pillar_width = 0.3;    ///< along the wall, metres
+  double pillar_depth = 0.1;    ///< standing off the wall, metres
+};
+
+/// How odometry.csv departs from the true trajectory (all zero: exact odometry).
+/// Dead reckoning of the true increments with a scale error, a heading-rate bias, a
+/// heading random walk and occasional slips, plus white jitter on each sample.
+struct OdometryErrorSettings {
+  double scale = 0;                   ///< relative error of the distance travelled (0.01: 1 %)
+  double heading_bias_deg_per_m = 0;  ///< yaw drift per metre travelled
+  double heading_walk_deg = 0;        ///< yaw random walk, degrees per sqrt(metre)
+  double jitter_position = 0;         ///< per-sample 1-sigma on x, y, z of the base, metres
+  double jitter_rotation_deg = 0;     ///< per-sample 1-sigma on roll, pitch, yaw, degrees
+  double slip_rate = 0;               ///< slips per metre travelled (Poisson)
+  double slip_length = 0.02;          ///< distance a slip adds to the odometry, metres
+  std::uint64_t seed = 1;
+
+  bool active() const {
+    return scale != 0 || heading_bias_deg_per_m != 0 || heading_walk_deg != 0 || jitter_position != 0 ||
+           jitter_rotation_deg != 0 || slip_rate != 0;
+  }
+};
+
 struct PipeSettings {
   double radius = 0.5;                       ///< metres
   Eigen::Vector2d axis_offset{0.03, -0.02};  ///< pipe axis (y, z) relative to the sensor's path
@@ -92,7 +124,7 @@ struct MirrorSettings {
 };
 
 struct SimulationConfig {
-  std::string scene = "corridor";  ///< corridor, pipe, board, strips, mirror
+  std::string scene = "corridor";  ///< corridor, lcorridor, pipe, board, strips, mirror
   std::uint64_t seed = 1;
   int frames = 0;         ///< 0: the scene's own count
   double frame_rate = 0;  ///< frames/s of the timestamps; 0: drive speed / spacing, else 25
@@ -100,7 +132,9 @@ struct SimulationConfig {
   SensorConfig truth;     ///< true: used for rendering, written to truth.json
   RenderSettings render;
   DriveSettings drive;
+  OdometryErrorSettings odometry_error;
   CorridorSettings corridor;
+  LCorridorSettings lcorridor;
   PipeSettings pipe;
   BoardSettings board;
   StripsSettings strips;

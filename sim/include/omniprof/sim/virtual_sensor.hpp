@@ -58,7 +58,7 @@ class VirtualSensor {
   /// The sensor used for rendering.
   const SensorConfig& true_sensor() const;
   std::size_t frame_count() const;
-  bool moving() const;  ///< corridor and pipe drive; the others are static
+  bool moving() const;  ///< corridor, lcorridor and pipe drive; the others are static
   int bit_depth() const;
   PixelFormat pixel_format() const;
   /// Bytes of one tightly packed frame.
@@ -71,8 +71,11 @@ class VirtualSensor {
   const Scene& scene(std::size_t index) const;
   std::size_t scene_count() const;
   std::size_t scene_index(std::size_t index) const;
-  /// Odometry samples (T_world_base) spanning every frame; empty for static scenes.
+  /// Odometry samples (T_world_base) spanning every frame, as odometry.csv holds
+  /// them: the true drive with the scene's `odometry_error`; empty for static scenes.
   std::vector<PoseSample> odometry() const;
+  /// The true T_world_base at each frame's time (truth_trajectory.csv); empty for static scenes.
+  std::vector<PoseSample> true_trajectory() const;
 
   /// Exact truth on each of the sensor's N rays (docs/model.md).
   std::vector<RayTruth> ray_truth(std::size_t index) const;
