@@ -9,6 +9,9 @@ omniprof_add_library(NAME omniprof_calibration EXPORT_NAME calibration SOURCES
   src/settings_validation.cpp
   src/target_edges.cpp
   src/target_observations.cpp
+  src/surface_grid.cpp
+  src/trajectory_refiner.cpp
+  src/refined_process.cpp
   COMPONENTS core io
   PACKAGES "Ceres" "fmt" "nlohmann_json 3" "OpenCV 4 COMPONENTS core imgproc imgcodecs"
   PKGCONFIG fmt opencv4

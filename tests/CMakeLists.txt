@@ -98,6 +98,9 @@ set_tests_properties(cli_arg_order PROPERTIES LABELS cli)
 add_test(NAME cli_corridor COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_corridor -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/corridor.cmake)
 set_tests_properties(cli_corridor PROPERTIES LABELS cli)
+add_test(NAME cli_refine COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_refine -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/refine.cmake)
+set_tests_properties(cli_refine PROPERTIES LABELS cli)
 add_test(NAME cli_calibrate_args COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_calibrate_args -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate_args.cmake)
 set_tests_properties(cli_calibrate_args PROPERTIES LABELS cli)
@@ -294,3 +297,11 @@ if(NODE_EXECUTABLE AND NPM_EXECUTABLE)
       FIXTURES_REQUIRED "formats_clouds;npm" ENVIRONMENT "OMNIPROF_CLOUDS=${OMNIPROF_CLOUDS}")
   endforeach()
 endif()
+
+# Trajectory refinement on virtual drives (ray truth, no rendering).
+add_library(omniprof_drive_profiles STATIC support/drive_profiles.cpp)
+omniprof_program_settings(omniprof_drive_profiles)
+target_include_directories(omniprof_drive_profiles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(omniprof_drive_profiles PUBLIC omniprof::core omniprof::sim omniprof::calibration)
+omniprof_unit_test(test_trajectory_refiner unit/test_trajectory_refiner.cpp)
+target_link_libraries(test_trajectory_refiner PRIVATE omniprof_drive_profiles)

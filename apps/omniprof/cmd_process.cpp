@@ -6,9 +6,12 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <optional>
 
 #include "commands.hpp"
 #include "number_option.hpp"
+#include "omniprof/calibration/refined_process.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/io/process.hpp"
 #include "omniprof/laser/shutdown_signals.hpp"
@@ -27,7 +30,32 @@ struct ProcessArgs {
   double max_range_sigma = 0;
   int threads = 0;
   bool json = false;
+  bool refine = false;
+  std::string trajectory;
 };
+
+nlohmann::json report_json(const RefinerReport& r, const std::string& trajectory) {
+  nlohmann::json windows = nlohmann::json::array();
+  for (const auto& w : r.windows) {
+    windows.push_back({{"first_frame", w.first},
+                       {"frames", w.count},
+                       {"iterations", w.iterations},
+                       {"residuals", w.residuals},
+                       {"rms_before", w.rms_before},
+                       {"rms_after", w.rms_after},
+                       {"degenerate", w.degenerate}});
+  }
+  return {{"trajectory", trajectory},         {"windows", windows},
+          {"window_count", r.windows.size()}, {"degenerate_windows", r.degenerate_windows},
+          {"iterations", r.iterations},       {"rms_before", r.rms_before},
+          {"rms_after", r.rms_after},         {"seconds", r.seconds}};
+}
+
+// trajectory.csv beside the first output unless --trajectory says where.
+std::string trajectory_path(const ProcessArgs& args) {
+  if (!args.trajectory.empty()) return args.trajectory;
+  return (std::filesystem::path(args.outputs.front()).parent_path() / "trajectory.csv").string();
+}
 
 int run(const ProcessArgs& args, bool sigma_given) {
   ProcessOptions options;
@@ -53,36 +81,55 @@ int run(const ProcessArgs& args, bool sigma_given) {
   std::atomic<bool> stop{false};
   const ShutdownSignals signals([&stop](int) { stop.store(true); });
   options.stop = &stop;
+  std::optional<RefinedProcessResult> refined;
   ProcessSummary s;
   try {
-    s = process_dataset(options);
+    if (args.refine) {
+      RefinedProcessOptions r;
+      r.refiner.threads = std::max(1, args.threads);
+      r.trajectory = trajectory_path(args);
+      refined = process_refined(options, r);
+      s = refined->summary;
+    } else {
+      s = process_dataset(options);
+    }
   } catch (const Interrupted& e) {
     fmt::print(stderr, "\nomniprof: {}: {}; no output written\n", ShutdownSignals::name(signals.signal()),
                e.what());
     return 128 + signals.signal();
   }
   if (args.json) {
-    print_json({{"frames", s.frames},
-                {"points", s.points},
-                {"skipped_frames", s.skipped_frames},
-                {"processed_frames", s.processed_frames},
-                {"incomplete_frames", s.incomplete_frames},
-                {"filtered_points", s.filtered_points},
-                {"invalid_points", s.invalid_points},
-                {"rays_in_fan", s.rays_in_fan},
-                {"rays_with_peak", s.rays_with_peak},
-                {"min_frame_coverage", s.min_frame_coverage},
-                {"ignored_tail", s.ignored_tail},
-                {"threads", s.threads},
-                {"seconds", s.seconds},
-                {"fps", s.fps},
-                {"outputs", args.outputs}});
+    nlohmann::json doc{{"frames", s.frames},
+                       {"points", s.points},
+                       {"skipped_frames", s.skipped_frames},
+                       {"processed_frames", s.processed_frames},
+                       {"incomplete_frames", s.incomplete_frames},
+                       {"filtered_points", s.filtered_points},
+                       {"invalid_points", s.invalid_points},
+                       {"rays_in_fan", s.rays_in_fan},
+                       {"rays_with_peak", s.rays_with_peak},
+                       {"min_frame_coverage", s.min_frame_coverage},
+                       {"ignored_tail", s.ignored_tail},
+                       {"threads", s.threads},
+                       {"seconds", s.seconds},
+                       {"fps", s.fps},
+                       {"outputs", args.outputs}};
+    if (refined) doc["refinement"] = report_json(refined->report, trajectory_path(args));
+    print_json(doc);
   } else {
     fmt::print("{} frames ({} processed, {} outside the odometry span) -> {} points\n", s.frames,
                s.processed_frames, s.skipped_frames, s.points);
     if (s.filtered_points > 0) fmt::print("{} points above --max-range-sigma dropped\n", s.filtered_points);
     fmt::print("{:.2f} s, {:.1f} frames/s on {} threads\n", s.seconds, s.fps, s.threads);
     for (const auto& output : args.outputs) fmt::print("wrote {}\n", output);
+    if (refined) {
+      const auto& r = refined->report;
+      fmt::print(
+          "refined {} windows ({} with directions left to odometry), residual RMS {:.3f} -> {:.3f} mm, "
+          "{:.2f} s\n",
+          r.windows.size(), r.degenerate_windows, r.rms_before * 1e3, r.rms_after * 1e3, r.seconds);
+      fmt::print("wrote {}\n", trajectory_path(args));
+    }
   }
   return 0;
 }
@@ -115,6 +162,13 @@ void register_process(CLI::App& app, Action& action) {
                   fmt::format("Worker threads, at most {} (0: one per core)", kMaxProcessThreads))
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "Print one JSON object on stdout");
+  auto* refine = cmd->add_flag(
+      "--refine", args->refine,
+      "Correct the odometry by registering the profiles (docs/reconstruction.md); writes trajectory.csv");
+  cmd->add_option(
+         "--trajectory", args->trajectory,
+         "Where --refine writes the refined trajectory (default: trajectory.csv beside the first output)")
+      ->needs(refine);
   cmd->callback(
       [&action, args, sigma] { action = [args, sigma] { return run(*args, sigma->count() > 0); }; });
 }

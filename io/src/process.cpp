@@ -22,6 +22,14 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+void write_frame(std::span<CloudWriter* const> writers, const CloudFrame& frame,
+                 std::span<const CloudPoint> points) {
+  for (auto* writer : writers) {
+    writer->begin_frame(frame);
+    writer->write(points);
+  }
+}
+
 // One frame's result, in a ring of slots that the workers fill and the writer empties.
 struct Slot {
   bool ready = false;
@@ -46,6 +54,8 @@ class Pipeline {
         reconstructor_(reader.sensor(), options.reconstruction),
         threads_(threads),
         slots_(static_cast<std::size_t>(2 * threads + 2)) {}
+
+  std::vector<SensorFrameCloud>& held() { return held_; }
 
   ProcessSummary run() {
     const auto start = Clock::now();
@@ -116,7 +126,8 @@ class Pipeline {
           extractor_.extract(view, info, profile);
           slot->rays_in_fan = profile.rays_in_fan;
           slot->rays_with_peak = profile.rays_with_peak;
-          slot->counts = reconstructor_.to_world(profile, world_base, slot->points);
+          slot->counts = options_.refine ? reconstructor_.to_sensor(profile, slot->points)
+                                         : reconstructor_.to_world(profile, world_base, slot->points);
         }
         const std::lock_guard lock(mutex_);
         slot->ready = true;
@@ -143,9 +154,10 @@ class Pipeline {
       if (slot.skipped) {
         ++s.skipped_frames;
       } else {
-        for (auto& writer : writers_) {
-          writer->begin_frame(slot.frame);
-          writer->write(slot.points);
+        if (options_.refine) {
+          held_.push_back({slot.frame, std::move(slot.points)});
+        } else {
+          write_frame(writers_, slot.frame, slot.points);
         }
         ++s.processed_frames;
         s.incomplete_frames += slot.incomplete ? 1 : 0;
@@ -188,7 +200,23 @@ class Pipeline {
   std::condition_variable changed_;
   std::size_t written_ = 0;  // frames of the range written; guarded by mutex_
   std::exception_ptr error_;
+  std::vector<SensorFrameCloud> held_;  // with options.refine: the frames until the last one
 };
+
+// The held sensor-frame points through their (refined) poses, in frame order.
+void write_posed(std::vector<SensorFrameCloud>& frames, const Eigen::Isometry3d& mount,
+                 std::span<CloudWriter* const> writers) {
+  for (auto& held : frames) {
+    const Eigen::Isometry3d pose = held.frame.world_base * mount;
+    for (auto& p : held.points) {
+      const Eigen::Vector3f w = (pose * Eigen::Vector3d(p.x, p.y, p.z)).cast<float>();
+      p.x = w.x();
+      p.y = w.y();
+      p.z = w.z();
+    }
+    write_frame(writers, held.frame, held.points);
+  }
+}
 
 }  // namespace
 
@@ -207,7 +235,12 @@ ProcessSummary process_frames(const DatasetReader& reader, const ProcessOptions&
                           ? options.threads
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   Pipeline pipeline(options, reader, writers, range, threads);
-  return pipeline.run();
+  ProcessSummary summary = pipeline.run();
+  if (options.refine) {
+    options.refine(pipeline.held(), reader.sensor());
+    write_posed(pipeline.held(), reader.sensor().mount, writers);
+  }
+  return summary;
 }
 
 ProcessSummary process_dataset(const ProcessOptions& options) {

@@ -31,6 +31,13 @@ struct ProcessProgress {
   double seconds = 0;
 };
 
+/// One profile's points in the sensor frame with its odometry pose, as handed to
+/// ProcessOptions::refine.
+struct SensorFrameCloud {
+  CloudFrame frame;                ///< index, time and odometry pose T_world_base
+  std::vector<CloudPoint> points;  ///< sensor frame
+};
+
 struct ProcessOptions {
   std::filesystem::path dataset;
   /// One or more clouds (.obj, .ply, .pcd, .las, .mcap), written together from the same points.
@@ -49,6 +56,10 @@ struct ProcessOptions {
   std::optional<FrameRange> frames;
   /// Called on the calling thread after each frame; keep it cheap.
   std::function<void(const ProcessProgress&)> progress;
+  /// When set, the processed frames are held in the sensor frame until the last one,
+  /// handed to `refine` with the sensor file in use (it may change their world_base),
+  /// then posed and written.
+  std::function<void(std::vector<SensorFrameCloud>&, const SensorConfig&)> refine;
 };
 
 struct ProcessSummary {

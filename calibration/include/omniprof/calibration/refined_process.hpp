@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+// `omniprof process --refine`: the processing pipeline with the odometry corrected by
+// TrajectoryRefiner between extraction and writing (docs/reconstruction.md).
+#include <filesystem>
+#include <vector>
+
+#include "omniprof/calibration/trajectory_refiner.hpp"
+#include "omniprof/core/pose.hpp"
+#include "omniprof/io/process.hpp"
+
+namespace omniprof {
+
+struct RefinedProcessOptions {
+  RefinerOptions refiner;
+  int point_stride = 8;  ///< every n-th point of a profile is registered (all are written)
+  /// Refined T_world_base at the frame times (odometry.csv layout); empty: none written.
+  std::filesystem::path trajectory;
+};
+
+struct RefinedProcessResult {
+  ProcessSummary summary;
+  RefinerReport report;
+  std::vector<PoseSample> trajectory;  ///< refined base poses of the processed frames
+};
+
+/// process_dataset() with refinement; writes `refined.trajectory` atomically after the clouds.
+RefinedProcessResult process_refined(ProcessOptions options, const RefinedProcessOptions& refined);
+
+/// The profiles the refiner registers: every `point_stride`-th point of each frame.
+std::vector<ScanProfile> scan_profiles(const std::vector<SensorFrameCloud>& frames, int point_stride);
+
+}  // namespace omniprof

@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "omniprof/calibration/refined_process.hpp"
+
+#include "omniprof/core/errors.hpp"
+#include "omniprof/io/odometry.hpp"
+
+namespace omniprof {
+
+std::vector<ScanProfile> scan_profiles(const std::vector<SensorFrameCloud>& frames, int point_stride) {
+  if (point_stride < 1) throw ConfigError("point_stride", "must be >= 1");
+  std::vector<ScanProfile> profiles;
+  profiles.reserve(frames.size());
+  for (const auto& f : frames) {
+    ScanProfile p;
+    p.timestamp_ns = f.frame.timestamp_ns;
+    p.world_base = f.frame.world_base;
+    for (std::size_t i = 0; i < f.points.size(); i += static_cast<std::size_t>(point_stride)) {
+      p.points.emplace_back(f.points[i].x, f.points[i].y, f.points[i].z);
+    }
+    profiles.push_back(std::move(p));
+  }
+  return profiles;
+}
+
+RefinedProcessResult process_refined(ProcessOptions options, const RefinedProcessOptions& refined) {
+  if (refined.point_stride < 1) throw ConfigError("point_stride", "must be >= 1");
+  RefinedProcessResult result;
+  const TrajectoryRefiner check(Eigen::Isometry3d::Identity(),
+                                refined.refiner);  // bad options fail before any work
+  options.refine = [&](std::vector<SensorFrameCloud>& frames, const SensorConfig& sensor) {
+    const TrajectoryRefiner refiner(sensor.mount, refined.refiner);
+    const auto poses = refiner.refine(scan_profiles(frames, refined.point_stride), &result.report);
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      frames[i].frame.world_base = poses[i];
+      PoseSample sample;
+      sample.timestamp_ns = frames[i].frame.timestamp_ns;
+      sample.position = poses[i].translation();
+      sample.rotation = Eigen::Quaterniond(poses[i].linear()).normalized();
+      result.trajectory.push_back(sample);
+    }
+  };
+  result.summary = process_dataset(options);
+  if (!refined.trajectory.empty()) write_odometry_csv(refined.trajectory, result.trajectory);
+  return result;
+}
+
+}  // namespace omniprof

@@ -1,0 +1,357 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "omniprof/calibration/trajectory_refiner.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "omniprof/core/errors.hpp"
+#include "pose_residuals.hpp"
+#include "surface_grid.hpp"
+
+namespace omniprof {
+namespace {
+
+using Knot = std::array<double, 6>;
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr const char* kDirectionNames[6] = {"roll", "pitch", "yaw", "x", "y", "z"};
+
+Eigen::Isometry3d correction(const Knot& x) {
+  const Eigen::Vector3d w(x[0], x[1], x[2]);
+  Eigen::Isometry3d e = Eigen::Isometry3d::Identity();
+  if (w.norm() > 0) e.linear() = Eigen::AngleAxisd(w.norm(), w / w.norm()).toRotationMatrix();
+  e.translation() = Eigen::Vector3d(x[3], x[4], x[5]);
+  return e;
+}
+
+struct Correspondence {
+  std::size_t frame;
+  const Eigen::Vector3d* q;  // base frame
+  calib::PlanePatch patch;
+};
+
+// The drive being refined: odometry, the profiles' points in the base frame, the knots.
+class Drive {
+ public:
+  Drive(const std::vector<ScanProfile>& profiles, const Eigen::Isometry3d& base_sensor, int spacing)
+      : profiles_(profiles), spacing_(spacing) {
+    points_.resize(profiles.size());
+    for (std::size_t f = 0; f < profiles.size(); ++f) {
+      for (const auto& p : profiles[f].points) points_[f].push_back(base_sensor * p.cast<double>());
+    }
+    knots_.assign((profiles.size() - 1) / spacing + 2, Knot{});
+  }
+
+  std::size_t frames() const { return profiles_.size(); }
+  std::size_t knots() const { return (frames() - 1) / spacing_ + ((frames() - 1) % spacing_ ? 2 : 1); }
+  std::size_t knot_frame(std::size_t j) const { return std::min(j * spacing_, frames() - 1); }
+  const Eigen::Isometry3d& odometry(std::size_t f) const { return profiles_[f].world_base; }
+  const std::vector<Eigen::Vector3d>& points(std::size_t f) const { return points_[f]; }
+  Knot& knot(std::size_t j) { return knots_[j]; }
+
+  // The knot before a frame and the weight of the one after it.
+  std::pair<std::size_t, double> segment(std::size_t f) const {
+    const std::size_t j = f / spacing_;
+    const std::size_t f0 = knot_frame(j);
+    if (f == f0) return {j, 0.0};
+    return {j, static_cast<double>(f - f0) / static_cast<double>(knot_frame(j + 1) - f0)};
+  }
+  Eigen::Isometry3d pose(std::size_t f) const {
+    const auto [j, s] = segment(f);
+    Knot x = knots_[j];
+    if (s > 0) {
+      for (int i = 0; i < 6; ++i) x[i] = (1 - s) * knots_[j][i] + s * knots_[j + 1][i];
+    }
+    return odometry(f) * correction(x);
+  }
+
+ private:
+  const std::vector<ScanProfile>& profiles_;
+  std::size_t spacing_;
+  std::vector<std::vector<Eigen::Vector3d>> points_;
+  std::vector<Knot> knots_;
+};
+
+void validate(const RefinerOptions& o) {
+  const auto require = [](bool ok, const char* key, const char* what) {
+    if (!ok) throw ConfigError(key, what);
+  };
+  require(o.window_frames >= 2, "window_frames", "must be >= 2");
+  require(o.knot_spacing >= 1 && o.knot_spacing <= o.window_frames, "knot_spacing",
+          "must be between 1 and window_frames");
+  require(o.neighbour_frames >= 1, "neighbour_frames", "must be >= 1");
+  require(o.passes >= 1 && o.rounds >= 1 && o.max_iterations >= 1, "passes",
+          "passes, rounds, iterations >= 1");
+  require(o.significance >= 0, "significance", "must be >= 0");
+  require(o.planarity > 0 && o.planarity < 1, "planarity", "must be in (0, 1)");
+  require(o.search_radius > 0 && o.max_distance > 0 && o.point_sigma > 0 && o.loss_scale > 0, "search_radius",
+          "radii, sigmas and the loss scale must be > 0");
+  require(o.jitter_position > 0 && o.jitter_rotation_deg > 0 && o.drift_position >= 0 &&
+              o.drift_rotation_deg >= 0,
+          "jitter_position", "the odometry jitter must be > 0 and its drift >= 0");
+  require(o.lever > 0 && o.degeneracy_ratio > 0 && o.degeneracy_ratio < 1 && o.knot_degeneracy_ratio > 0 &&
+              o.knot_degeneracy_ratio < 1,
+          "degeneracy_ratio", "must be in (0, 1); the lever > 0");
+  require(o.threads >= 1, "threads", "must be >= 1");
+}
+
+std::size_t rank(const std::vector<Vector6>& directions) {
+  if (directions.empty()) return 0;
+  Eigen::MatrixXd m(directions.size(), 6);
+  for (std::size_t i = 0; i < directions.size(); ++i)
+    m.row(static_cast<Eigen::Index>(i)) = directions[i].normalized();
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(m);
+  lu.setThreshold(1e-6);
+  return static_cast<std::size_t>(lu.rank());
+}
+
+class WindowSolver {
+ public:
+  WindowSolver(Drive& drive, const RefinerOptions& o) : drive_(drive), o_(o), grid_(o.search_radius) {}
+
+  RefinerWindow solve(std::size_t first_knot, std::size_t end_knot) {
+    RefinerWindow w;
+    const std::size_t fa = drive_.knot_frame(first_knot);
+    const std::size_t fb = end_knot >= drive_.knots() ? drive_.frames() : drive_.knot_frame(end_knot);
+    w.first = fa;
+    w.count = fb - fa;
+    const std::size_t end = std::min(end_knot, drive_.knots());
+    const std::vector<Knot> start(&drive_.knot(first_knot), &drive_.knot(first_knot) + (end - first_knot));
+    std::vector<Correspondence> matches;
+    std::size_t free_parameters = 0;
+    for (int round = 0; round < o_.rounds; ++round) {
+      matches = correspond(fa, fb);
+      if (round == 0) w.rms_before = rms(matches);
+      w.residuals = matches.size();
+      if (matches.size() < 6) break;
+      const auto locks = degenerate(matches, first_knot, end, w);
+      free_parameters = 0;
+      for (const auto& l : locks) free_parameters += 6 - rank(l);
+      w.iterations += run(matches, locks, first_knot, end_knot);
+    }
+    keep_if_significant(matches, start, first_knot, free_parameters);
+    w.rms_after = rms(matches);
+    return w;
+  }
+
+ private:
+  // An update must explain clearly more than fitting the noise would (which lowers
+  // the sum of squares by about one sigma^2 a free parameter); otherwise the window
+  // keeps its previous state, so clean odometry stays as it is.
+  void keep_if_significant(const std::vector<Correspondence>& matches, const std::vector<Knot>& start,
+                           std::size_t first_knot, std::size_t free_parameters) {
+    if (matches.empty()) return;
+    const std::vector<Knot> solved(&drive_.knot(first_knot), &drive_.knot(first_knot) + start.size());
+    const double n = static_cast<double>(matches.size());
+    const double after = std::pow(rms(matches), 2) * n;
+    std::copy(start.begin(), start.end(), &drive_.knot(first_knot));
+    const double before = std::pow(rms(matches), 2) * n;
+    const double noise = std::max(after / n, o_.point_sigma * o_.point_sigma * 1e-4);
+    if ((before - after) / noise > o_.significance * static_cast<double>(free_parameters)) {
+      std::copy(solved.begin(), solved.end(), &drive_.knot(first_knot));
+    }
+  }
+
+  std::vector<Correspondence> correspond(std::size_t fa, std::size_t fb) {
+    const std::size_t n = static_cast<std::size_t>(o_.neighbour_frames);
+    const std::size_t ga = fa > n ? fa - n : 0;
+    const std::size_t gb = std::min(drive_.frames(), fb + n);
+    grid_.clear();
+    for (std::size_t f = ga; f < gb; ++f) {
+      const Eigen::Isometry3d pose = drive_.pose(f);
+      for (const auto& q : drive_.points(f)) grid_.add(pose * q, static_cast<std::uint32_t>(f));
+    }
+    const calib::PatchQuery query{.radius = o_.search_radius, .planarity = o_.planarity};
+    std::vector<Correspondence> out;
+    for (std::size_t f = fa; f < fb; ++f) {
+      const Eigen::Isometry3d pose = drive_.pose(f);
+      for (const auto& q : drive_.points(f)) {
+        const Eigen::Vector3d x = pose * q;
+        const auto patch = grid_.patch(x, static_cast<std::uint32_t>(f), query);
+        if (patch && std::abs(patch->normal.dot(x - patch->centroid)) < o_.max_distance) {
+          out.push_back({f, &q, *patch});
+        }
+      }
+    }
+    return out;
+  }
+
+  double rms(const std::vector<Correspondence>& matches) const {
+    if (matches.empty()) return 0;
+    double sum = 0;
+    for (const auto& m : matches)
+      sum += std::pow(m.patch.normal.dot(drive_.pose(m.frame) * *m.q - m.patch.centroid), 2);
+    return std::sqrt(sum / static_cast<double>(matches.size()));
+  }
+
+  // d(n . x) / d(omega * lever, v) of one correspondence, in the base frame of its
+  // odometry pose (or of `reference`, a rotation of the world).
+  Vector6 jacobian(const Correspondence& m, const Eigen::Matrix3d& reference) const {
+    const Eigen::Isometry3d pose = drive_.pose(m.frame);
+    const Eigen::Vector3d n = reference.transpose() * m.patch.normal;
+    const Eigen::Vector3d arm = reference.transpose() * (pose.linear() * *m.q);
+    Vector6 j;
+    j << arm.cross(n) / o_.lever, n;
+    return j;
+  }
+
+  // Eigenvectors of an information matrix whose eigenvalues fall below `ratio` of the
+  // largest (all of them for an empty one), as locks of (omega, v).
+  std::vector<Vector6> weak_directions(const Eigen::Matrix<double, 6, 6>& h, double ratio,
+                                       std::vector<std::string>* names) const {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(h);
+    const double largest = eig.eigenvalues()(5);
+    const double weight = 1.0 / (0.01 * o_.point_sigma);  // far stiffer than any point
+    std::vector<Vector6> locks;
+    for (int i = 0; i < 6 && !(eig.eigenvalues()(i) > ratio * largest); ++i) {
+      Vector6 v = eig.eigenvectors().col(i);
+      if (names) {
+        int dominant = 0;
+        v.cwiseAbs().maxCoeff(&dominant);
+        names->push_back(kDirectionNames[dominant]);
+      }
+      v.head<3>() /= o_.lever;  // (omega * lever, v) -> (omega, v)
+      locks.push_back(weight * v);
+    }
+    return locks;
+  }
+
+  // Eigen-analysis of the registration's normal equations: the window's common
+  // correction (reported) and each knot's own; weak directions keep the odometry.
+  std::vector<std::vector<Vector6>> degenerate(const std::vector<Correspondence>& matches,
+                                               std::size_t first_knot, std::size_t end_knot,
+                                               RefinerWindow& w) const {
+    const std::size_t fa = drive_.knot_frame(first_knot);
+    const std::size_t fb = std::min(end_knot, drive_.knots() - 1);
+    const Eigen::Matrix3d reference = drive_.odometry((fa + drive_.knot_frame(fb)) / 2).linear();
+    Eigen::Matrix<double, 6, 6> common = Eigen::Matrix<double, 6, 6>::Zero();
+    std::vector<Eigen::Matrix<double, 6, 6>> own(end_knot - first_knot, Eigen::Matrix<double, 6, 6>::Zero());
+    for (const auto& m : matches) {
+      const Vector6 jc = jacobian(m, reference);
+      common += jc * jc.transpose();
+      const Vector6 jo = jacobian(m, drive_.odometry(m.frame).linear());
+      const auto [j, s] = drive_.segment(m.frame);
+      if (j >= first_knot && j < end_knot) own[j - first_knot] += (1 - s) * (1 - s) * jo * jo.transpose();
+      if (s > 0 && j + 1 < end_knot) own[j + 1 - first_knot] += s * s * jo * jo.transpose();
+    }
+    w.degenerate.clear();
+    const auto shared = weak_directions(common, o_.degeneracy_ratio, &w.degenerate);
+    std::vector<std::vector<Vector6>> locks(own.size());
+    for (std::size_t k = 0; k < own.size(); ++k) {
+      locks[k] = weak_directions(own[k], o_.knot_degeneracy_ratio, nullptr);
+      locks[k].insert(locks[k].end(), shared.begin(), shared.end());
+    }
+    return locks;
+  }
+
+  int run(const std::vector<Correspondence>& matches, const std::vector<std::vector<Vector6>>& locks,
+          std::size_t first_knot, std::size_t end_knot) {
+    ceres::Problem::Options po;
+    po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(po);
+    ceres::CauchyLoss loss(o_.loss_scale);
+    for (const auto& m : matches) add_point(problem, loss, m);
+    const std::size_t last = std::min(end_knot, drive_.knots() - 1);
+    for (std::size_t j = first_knot > 0 ? first_knot - 1 : 0; j < last; ++j) add_increment(problem, j);
+    for (std::size_t j = first_knot; j < std::min(end_knot, drive_.knots()); ++j) {
+      for (const auto& lock : locks[j - first_knot]) {
+        problem.AddResidualBlock(
+            new ceres::AutoDiffCostFunction<calib::DirectionLock, 1, 6>(new calib::DirectionLock{lock}),
+            nullptr, drive_.knot(j).data());
+      }
+    }
+    for (std::size_t j = 0; j < drive_.knots(); ++j) {
+      double* block = drive_.knot(j).data();
+      if (problem.HasParameterBlock(block) && (j < first_knot || j >= end_knot))
+        problem.SetParameterBlockConstant(block);
+    }
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    so.max_num_iterations = o_.max_iterations;
+    so.num_threads = o_.threads;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    return static_cast<int>(summary.iterations.size());
+  }
+
+  void add_point(ceres::Problem& problem, ceres::LossFunction& loss, const Correspondence& m) {
+    const Eigen::Isometry3d& odo = drive_.odometry(m.frame);
+    const auto [j, s] = drive_.segment(m.frame);
+    auto* cost =
+        new calib::PointToPlane{*m.q, odo.linear().transpose() * m.patch.normal,
+                                m.patch.normal.dot(m.patch.centroid - odo.translation()), s, o_.point_sigma};
+    if (s == 0) {
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<calib::PointToPlane, 1, 6>(cost), &loss,
+                               drive_.knot(j).data());
+    } else {
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<calib::PointToPlane, 1, 6, 6>(cost), &loss,
+                               drive_.knot(j).data(), drive_.knot(j + 1).data());
+    }
+  }
+
+  void add_increment(ceres::Problem& problem, std::size_t j) {
+    const Eigen::Isometry3d z =
+        drive_.odometry(drive_.knot_frame(j)).inverse() * drive_.odometry(drive_.knot_frame(j + 1));
+    const double d = z.translation().norm();
+    const double sr =
+        std::hypot(std::sqrt(2.0) * o_.jitter_rotation_deg * kDeg, o_.drift_rotation_deg * kDeg * d);
+    const double sp = std::hypot(std::sqrt(2.0) * o_.jitter_position, o_.drift_position * d);
+    auto* cost = new calib::IncrementPrior{z.linear().transpose(), z.translation(), sr, sp};
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<calib::IncrementPrior, 6, 6, 6>(cost), nullptr,
+                             drive_.knot(j).data(), drive_.knot(j + 1).data());
+  }
+
+  Drive& drive_;
+  const RefinerOptions& o_;
+  calib::SurfaceGrid grid_;
+};
+
+}  // namespace
+
+TrajectoryRefiner::TrajectoryRefiner(const Eigen::Isometry3d& base_sensor, RefinerOptions options)
+    : base_sensor_(base_sensor), options_(options) {
+  validate(options_);
+}
+
+std::vector<Eigen::Isometry3d> TrajectoryRefiner::refine(const std::vector<ScanProfile>& profiles,
+                                                         RefinerReport* report) const {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<Eigen::Isometry3d> out;
+  RefinerReport r;
+  if (profiles.size() >= 2) {
+    Drive drive(profiles, base_sensor_, options_.knot_spacing);
+    WindowSolver solver(drive, options_);
+    const std::size_t step = static_cast<std::size_t>(options_.window_frames / options_.knot_spacing);
+    std::vector<RefinerWindow> first_pass;
+    for (int pass = 0; pass < options_.passes; ++pass) {
+      r.windows.clear();
+      for (std::size_t k = 0; k < drive.knots(); k += step) r.windows.push_back(solver.solve(k, k + step));
+      if (pass == 0) first_pass = r.windows;
+    }
+    double before = 0, after = 0;
+    std::size_t n_before = 0, n_after = 0;
+    for (std::size_t i = 0; i < r.windows.size(); ++i) {
+      before += std::pow(first_pass[i].rms_before, 2) * static_cast<double>(first_pass[i].residuals);
+      after += std::pow(r.windows[i].rms_after, 2) * static_cast<double>(r.windows[i].residuals);
+      n_before += first_pass[i].residuals;
+      n_after += r.windows[i].residuals;
+      r.iterations += r.windows[i].iterations;
+      r.degenerate_windows += r.windows[i].degenerate.empty() ? 0 : 1;
+    }
+    r.rms_before = n_before > 0 ? std::sqrt(before / static_cast<double>(n_before)) : 0;
+    r.rms_after = n_after > 0 ? std::sqrt(after / static_cast<double>(n_after)) : 0;
+    for (std::size_t f = 0; f < drive.frames(); ++f) out.push_back(drive.pose(f));
+  } else {
+    for (const auto& p : profiles) out.push_back(p.world_base);
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (report) *report = std::move(r);
+  return out;
+}
+
+}  // namespace omniprof

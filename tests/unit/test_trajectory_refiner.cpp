@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Trajectory refinement on virtual drives with known truth (docs/reconstruction.md).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "drive_profiles.hpp"
+#include "omniprof/calibration/trajectory_refiner.hpp"
+#include "omniprof/core/errors.hpp"
+
+using namespace omniprof;
+
+namespace {
+
+SimulationConfig corridor(int frames) {
+  SimulationConfig c = default_simulation_config("corridor");
+  c.frames = frames;
+  return c;
+}
+
+std::vector<Eigen::Isometry3d> odometry_poses(const std::vector<ScanProfile>& profiles) {
+  std::vector<Eigen::Isometry3d> out;
+  for (const auto& p : profiles) out.push_back(p.world_base);
+  return out;
+}
+
+}  // namespace
+
+TEST(TrajectoryRefiner, JitteredCorridorGetsCloserToTheTruth) {
+  SimulationConfig c = corridor(240);
+  c.odometry_error.jitter_position = 0.005;
+  c.odometry_error.jitter_rotation_deg = 0.3;
+  c.odometry_error.scale = 0.01;
+  const VirtualSensor sensor(c);
+  const auto profiles = test::drive_profiles(sensor, 8, 0.0002);
+  const Eigen::Isometry3d mount = sensor.sensor().mount;
+  RefinerReport report;
+  const auto refined = TrajectoryRefiner(mount).refine(profiles, &report);
+  const double before = test::rms_to_truth(sensor, profiles, odometry_poses(profiles), mount);
+  const double after = test::rms_to_truth(sensor, profiles, refined, mount);
+  std::printf(
+      "jittered corridor: point error to truth RMS %.3f mm -> %.3f mm; residual %.3f -> %.3f mm, "
+      "%zu windows (%zu degenerate), %d iterations, %.2f s\n",
+      before * 1e3, after * 1e3, report.rms_before * 1e3, report.rms_after * 1e3, report.windows.size(),
+      report.degenerate_windows, report.iterations, report.seconds);
+  EXPECT_LT(after, 0.35 * before);  // 6.2 -> 1.5 mm when written (docs/reconstruction.md)
+  EXPECT_LT(report.rms_after, report.rms_before);
+  // The straight corridor says nothing along its axis: every window leaves x to the odometry.
+  EXPECT_EQ(report.degenerate_windows, report.windows.size());
+  for (const auto& w : report.windows)
+    EXPECT_NE(std::find(w.degenerate.begin(), w.degenerate.end(), "x"), w.degenerate.end());
+}
+
+TEST(TrajectoryRefiner, CleanOdometryLeavesTheCloudAlone) {
+  const VirtualSensor sensor(corridor(160));
+  const auto profiles = test::drive_profiles(sensor, 8, 0.0002);
+  const Eigen::Isometry3d mount = sensor.sensor().mount;
+  const auto refined = TrajectoryRefiner(mount).refine(profiles);
+  const double moved = test::rms_between(profiles, odometry_poses(profiles), refined, mount);
+  std::printf("clean corridor: refinement moved the points by %.4f mm RMS\n", moved * 1e3);
+  EXPECT_LT(moved, 0.05e-3);
+}
+
+TEST(TrajectoryRefiner, BadOptionsAreNamed) {
+  RefinerOptions o;
+  o.window_frames = 1;
+  EXPECT_THROW(TrajectoryRefiner(Eigen::Isometry3d::Identity(), o), ConfigError);
+  o = {};
+  o.degeneracy_ratio = 2;
+  try {
+    TrajectoryRefiner refiner(Eigen::Isometry3d::Identity(), o);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "degeneracy_ratio");
+  }
+}
