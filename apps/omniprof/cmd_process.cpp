@@ -34,23 +34,6 @@ struct ProcessArgs {
   std::string trajectory;
 };
 
-nlohmann::json report_json(const RefinerReport& r, const std::string& trajectory) {
-  nlohmann::json windows = nlohmann::json::array();
-  for (const auto& w : r.windows) {
-    windows.push_back({{"first_frame", w.first},
-                       {"frames", w.count},
-                       {"iterations", w.iterations},
-                       {"residuals", w.residuals},
-                       {"rms_before", w.rms_before},
-                       {"rms_after", w.rms_after},
-                       {"degenerate", w.degenerate}});
-  }
-  return {{"trajectory", trajectory},         {"windows", windows},
-          {"window_count", r.windows.size()}, {"degenerate_windows", r.degenerate_windows},
-          {"iterations", r.iterations},       {"rms_before", r.rms_before},
-          {"rms_after", r.rms_after},         {"seconds", r.seconds}};
-}
-
 // trajectory.csv beside the first output unless --trajectory says where.
 std::string trajectory_path(const ProcessArgs& args) {
   if (!args.trajectory.empty()) return args.trajectory;
@@ -114,7 +97,10 @@ int run(const ProcessArgs& args, bool sigma_given) {
                        {"seconds", s.seconds},
                        {"fps", s.fps},
                        {"outputs", args.outputs}};
-    if (refined) doc["refinement"] = report_json(refined->report, trajectory_path(args));
+    if (refined) {
+      doc["refinement"] = nlohmann::json::parse(refiner_report_json(refined->report));
+      doc["refinement"]["trajectory"] = trajectory_path(args);
+    }
     print_json(doc);
   } else {
     fmt::print("{} frames ({} processed, {} outside the odometry span) -> {} points\n", s.frames,

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/calibration/refined_process.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include "omniprof/core/errors.hpp"
 #include "omniprof/io/odometry.hpp"
 
@@ -20,6 +22,27 @@ std::vector<ScanProfile> scan_profiles(const std::vector<SensorFrameCloud>& fram
     profiles.push_back(std::move(p));
   }
   return profiles;
+}
+
+std::string refiner_report_json(const RefinerReport& r) {
+  nlohmann::json windows = nlohmann::json::array();
+  for (const auto& w : r.windows) {
+    windows.push_back({{"first_frame", w.first},
+                       {"frames", w.count},
+                       {"iterations", w.iterations},
+                       {"residuals", w.residuals},
+                       {"rms_before", w.rms_before},
+                       {"rms_after", w.rms_after},
+                       {"degenerate", w.degenerate}});
+  }
+  const nlohmann::json doc{{"windows", windows},
+                           {"window_count", r.windows.size()},
+                           {"degenerate_windows", r.degenerate_windows},
+                           {"iterations", r.iterations},
+                           {"rms_before", r.rms_before},
+                           {"rms_after", r.rms_after},
+                           {"seconds", r.seconds}};
+  return doc.dump();
 }
 
 RefinedProcessResult process_refined(ProcessOptions options, const RefinedProcessOptions& refined) {

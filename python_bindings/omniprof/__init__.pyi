@@ -163,10 +163,40 @@ def read_odometry(path: str | os.PathLike[str]) -> npt.NDArray[np.float64]: ...
 odometry_dtype: np.dtype[Any]
 def process(dataset: str | os.PathLike[str], outputs: list[str | os.PathLike[str]],
             sensor: Optional[str | os.PathLike[str]] = None, max_range_sigma: Optional[float] = None,
-            threads: int = 0, organized: bool = False, color: str = "none", crs: str = "") -> dict[str, Any]: ...
+            threads: int = 0, organized: bool = False, color: str = "none", crs: str = "",
+            refine: bool = False, trajectory: Optional[str | os.PathLike[str]] = None,
+            refiner: Optional[RefinerOptions] = None) -> dict[str, Any]: ...
 def process_frames(reader: DatasetReader, begin: int, end: int, max_range_sigma: Optional[float] = None,
                    threads: int = 1) -> tuple[npt.NDArray[Any], npt.NDArray[Any], dict[str, Any]]: ...
 def split_frames(frames: int, frames_per_task: int) -> list[tuple[int, int]]: ...
+
+class RefinerOptions:
+    window_frames: int
+    knot_spacing: int
+    neighbour_frames: int
+    passes: int
+    rounds: int
+    max_iterations: int
+    search_radius: float
+    planarity: float
+    max_distance: float
+    point_sigma: float
+    loss_scale: float
+    jitter_position: float
+    jitter_rotation_deg: float
+    drift_position: float
+    drift_rotation_deg: float
+    lever: float
+    degeneracy_ratio: float
+    knot_degeneracy_ratio: float
+    significance: float
+    threads: int
+    def __init__(self, **fields: Any) -> None: ...
+
+class TrajectoryRefiner:
+    def __init__(self, base_sensor: npt.ArrayLike, options: RefinerOptions = ...) -> None: ...
+    def refine(self, world_base: list[npt.ArrayLike], points: list[npt.ArrayLike],
+               timestamps_ns: list[int]) -> tuple[list[npt.NDArray[np.float64]], dict[str, Any]]: ...
 def write_odometry(path: str | os.PathLike[str], rows: npt.ArrayLike) -> None: ...
 def pose_at(odometry: npt.ArrayLike, timestamp_ns: int) -> Optional[npt.NDArray[np.float64]]: ...
 

@@ -11,6 +11,7 @@
 
 #include "bindings.hpp"
 #include "frame_record.hpp"
+#include "omniprof/calibration/refined_process.hpp"
 #include "omniprof/core/cloud_point.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/frame_range.hpp"
@@ -104,6 +105,18 @@ ProcessSummary run_interruptible(ProcessOptions& o, Run&& run) {
   return s;
 }
 
+// process(refine=True): the summary with the `refinement` object of `process --refine --json`.
+py::dict process_refined_dict(ProcessOptions& o, RefinedProcessOptions refined) {
+  RefinedProcessResult result;
+  const ProcessSummary s = run_interruptible(o, [&](const ProcessOptions& run) {
+    result = process_refined(run, refined);
+    return result.summary;
+  });
+  py::dict d = summary_dict(s);
+  d["refinement"] = py::module_::import("json").attr("loads")(refiner_report_json(result.report));
+  return d;
+}
+
 }  // namespace
 
 void bind_process(py::module_& m) {
@@ -111,7 +124,8 @@ void bind_process(py::module_& m) {
       "process",
       [](const std::filesystem::path& dataset, const std::vector<std::filesystem::path>& outputs,
          std::optional<std::filesystem::path> sensor, std::optional<double> max_range_sigma, int threads,
-         bool organized, const std::string& color, const std::string& crs) {
+         bool organized, const std::string& color, const std::string& crs, bool refine,
+         std::optional<std::filesystem::path> trajectory, std::optional<RefinerOptions> refiner) {
         ProcessOptions o = pipeline_options(max_range_sigma, threads);
         o.dataset = dataset;
         o.outputs = outputs;
@@ -119,14 +133,25 @@ void bind_process(py::module_& m) {
         o.cloud.organized = organized;
         o.cloud.color = parse_cloud_color(color);
         o.cloud.crs = crs;
+        if (refine) {
+          RefinedProcessOptions r;
+          if (refiner) r.refiner = *refiner;
+          if (trajectory) r.trajectory = *trajectory;
+          return process_refined_dict(o, r);
+        }
+        if (trajectory || refiner)
+          throw ConfigError(trajectory ? "trajectory" : "refiner", "needs refine=True");
         return summary_dict(
             run_interruptible(o, [](const ProcessOptions& run) { return process_dataset(run); }));
       },
       py::arg("dataset"), py::arg("outputs"), py::arg("sensor") = py::none(),
       py::arg("max_range_sigma") = py::none(), py::arg("threads") = 0, py::arg("organized") = false,
-      py::arg("color") = "none", py::arg("crs") = "",
+      py::arg("color") = "none", py::arg("crs") = "", py::arg("refine") = false,
+      py::arg("trajectory") = py::none(), py::arg("refiner") = py::none(),
       "`omniprof process`: a dataset to clouds (.obj, .ply, .pcd, .las, .mcap by extension), committed "
-      "atomically, with its --organized, --color and --crs; returns the summary of `process --json`. The GIL "
+      "atomically, with its --organized, --color and --crs; returns the summary of `process --json`. "
+      "refine=True corrects the odometry first (RefinerOptions `refiner`; the refined trajectory written to "
+      "`trajectory` if given) and adds its `refinement` report. The GIL "
       "is released; Ctrl-C raises KeyboardInterrupt within a frame and leaves no output.");
   m.def(
       "process_frames",

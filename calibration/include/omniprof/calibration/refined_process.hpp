@@ -3,6 +3,7 @@
 // `omniprof process --refine`: the processing pipeline with the odometry corrected by
 // TrajectoryRefiner between extraction and writing (docs/reconstruction.md).
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "omniprof/calibration/trajectory_refiner.hpp"
@@ -26,6 +27,10 @@ struct RefinedProcessResult {
 
 /// process_dataset() with refinement; writes `refined.trajectory` atomically after the clouds.
 RefinedProcessResult process_refined(ProcessOptions options, const RefinedProcessOptions& refined);
+
+/// The `refinement` object of `omniprof process --refine --json` without "trajectory", as
+/// JSON text (docs/reconstruction.md).
+std::string refiner_report_json(const RefinerReport& report);
 
 /// The profiles the refiner registers: every `point_stride`-th point of each frame.
 std::vector<ScanProfile> scan_profiles(const std::vector<SensorFrameCloud>& frames, int point_stride);
