@@ -31,3 +31,7 @@ endif()
 # The live server's cost to the producer with several clients (run in a network namespace).
 omniprof_benchmark(bench_live bench_live.cpp)
 target_link_libraries(bench_live PRIVATE omniprof::live Boost::headers)
+
+# Trajectory refinement against extraction on a 400-frame drive.
+omniprof_benchmark(bench_refine bench_refine.cpp)
+target_link_libraries(bench_refine PRIVATE omniprof::calibration)

@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Trajectory refinement against extraction (docs/reconstruction.md): a 400-frame corridor
+// drive with jittered odometry, processed on 2 threads with and without --refine. The issue
+// asks that refining take less time than extracting: compare BM_ProcessRefined - BM_Process
+// with BM_Process.
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <vector>
+
+#include "omniprof/calibration/refined_process.hpp"
+#include "omniprof/io/dataset_writer.hpp"
+#include "omniprof/io/process.hpp"
+#include "omniprof/sim/virtual_sensor.hpp"
+
+using namespace omniprof;
+
+namespace {
+
+// The drive as a raw dataset under the temporary folder, written once and removed at exit.
+struct Drive {
+  Drive();
+  ~Drive() {
+    std::error_code ignored;
+    std::filesystem::remove_all(dir, ignored);
+  }
+  std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("omniprof-bench-refine-" + std::to_string(getpid()));
+};
+
+Drive::Drive() {
+  SimulationConfig config = default_simulation_config("corridor");
+  config.frames = 400;
+  config.odometry_error.jitter_position = 0.005;
+  config.odometry_error.jitter_rotation_deg = 0.3;
+  config.odometry_error.scale = 0.01;
+  VirtualSensor sensor(config);
+  DatasetWriterOptions options;
+  options.format = ImageFormat::Raw;
+  options.overwrite = true;
+  DatasetWriter writer(dir, sensor.sensor(), options);
+  writer.write_odometry(sensor.odometry());
+  std::vector<std::uint8_t> pixels(sensor.frame_bytes());
+  const int stride = sensor.sensor().camera.width * (sensor.bit_depth() == 8 ? 1 : 2);
+  for (std::size_t k = 0; k < sensor.frame_count(); ++k) {
+    sensor.render(k, pixels.data(), stride);
+    const FrameView view{pixels.data(), sensor.sensor().camera.width, sensor.sensor().camera.height,
+                         stride,        sensor.pixel_format(),        sensor.bit_depth()};
+    writer.write_frame(view, sensor.frame_info(k));
+  }
+  writer.close();
+}
+
+const std::filesystem::path& drive() {
+  static const Drive d;
+  return d.dir;
+}
+
+ProcessOptions process_options() {
+  ProcessOptions o;
+  o.dataset = drive();
+  o.outputs = {drive() / "cloud.ply"};
+  o.threads = 2;
+  return o;
+}
+
+void BM_Process(benchmark::State& state) {
+  const ProcessOptions o = process_options();
+  for (auto _ : state) benchmark::DoNotOptimize(process_dataset(o));
+  state.counters["frames"] = 400;
+}
+
+void BM_ProcessRefined(benchmark::State& state) {
+  const ProcessOptions o = process_options();
+  RefinedProcessOptions refined;
+  refined.refiner.threads = 2;
+  for (auto _ : state) {
+    const RefinedProcessResult r = process_refined(o, refined);
+    state.counters["refine_seconds"] = r.report.seconds;
+    state.counters["rms_after_mm"] = r.report.rms_after * 1e3;
+  }
+}
+
+}  // namespace
+
+BENCHMARK(BM_Process)->Unit(benchmark::kSecond)->Iterations(3);
+BENCHMARK(BM_ProcessRefined)->Unit(benchmark::kSecond)->Iterations(3);
