@@ -2,6 +2,7 @@
 // Trajectory refinement on virtual drives with known truth (docs/reconstruction.md).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "drive_profiles.hpp"
@@ -26,29 +27,37 @@ std::vector<Eigen::Isometry3d> odometry_poses(const std::vector<ScanProfile>& pr
 
 }  // namespace
 
-TEST(TrajectoryRefiner, JitteredCorridorGetsCloserToTheTruth) {
-  SimulationConfig c = corridor(240);
-  c.odometry_error.jitter_position = 0.005;
-  c.odometry_error.jitter_rotation_deg = 0.3;
-  c.odometry_error.scale = 0.01;
-  const VirtualSensor sensor(c);
-  const auto profiles = test::drive_profiles(sensor, 8, 0.0002);
-  const Eigen::Isometry3d mount = sensor.sensor().mount;
-  RefinerReport report;
-  const auto refined = TrajectoryRefiner(mount).refine(profiles, &report);
-  const double before = test::rms_to_truth(sensor, profiles, odometry_poses(profiles), mount);
-  const double after = test::rms_to_truth(sensor, profiles, refined, mount);
-  std::printf(
-      "jittered corridor: point error to truth RMS %.3f mm -> %.3f mm; residual %.3f -> %.3f mm, "
-      "%zu windows (%zu degenerate), %d iterations, %.2f s\n",
-      before * 1e3, after * 1e3, report.rms_before * 1e3, report.rms_after * 1e3, report.windows.size(),
-      report.degenerate_windows, report.iterations, report.seconds);
-  EXPECT_LT(after, 0.35 * before);  // 6.2 -> 1.5 mm when written (docs/reconstruction.md)
-  EXPECT_LT(report.rms_after, report.rms_before);
-  // The straight corridor says nothing along its axis: every window leaves x to the odometry.
-  EXPECT_EQ(report.degenerate_windows, report.windows.size());
-  for (const auto& w : report.windows)
-    EXPECT_NE(std::find(w.degenerate.begin(), w.degenerate.end(), "x"), w.degenerate.end());
+// The corridor (jitter 5 mm / 0.3 deg, 1 % scale) over five odometry seeds: the
+// world error RMS over all of them <= 1 mm, each drive at least 4 times better than before.
+TEST(TrajectoryRefiner, JitteredCorridorGetsWithinAMillimetreOfTheTruth) {
+  double squares = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    SimulationConfig c = corridor(240);
+    c.odometry_error.jitter_position = 0.005;
+    c.odometry_error.jitter_rotation_deg = 0.3;
+    c.odometry_error.scale = 0.01;
+    c.odometry_error.seed = seed;
+    const VirtualSensor sensor(c);
+    const auto profiles = test::drive_profiles(sensor, 8, 0.0002);
+    const Eigen::Isometry3d mount = sensor.sensor().mount;
+    RefinerReport report;
+    const auto refined = TrajectoryRefiner(mount).refine(profiles, &report);
+    const double before = test::rms_to_truth(sensor, profiles, odometry_poses(profiles), mount);
+    const double after = test::rms_to_truth(sensor, profiles, refined, mount);
+    std::printf(
+        "jittered corridor, seed %d: point error to truth RMS %.3f mm -> %.3f mm; residual %.3f -> %.3f mm, "
+        "%zu windows (%zu degenerate), %d iterations, %.2f s\n",
+        static_cast<int>(seed), before * 1e3, after * 1e3, report.rms_before * 1e3, report.rms_after * 1e3,
+        report.windows.size(), report.degenerate_windows, report.iterations, report.seconds);
+    EXPECT_LT(after, 0.25 * before) << "seed " << seed;
+    EXPECT_LT(report.rms_after, report.rms_before);
+    // The straight corridor says nothing along its axis: every window leaves x to the odometry.
+    EXPECT_EQ(report.degenerate_windows, report.windows.size());
+    for (const auto& w : report.windows)
+      EXPECT_NE(std::find(w.degenerate.begin(), w.degenerate.end(), "x"), w.degenerate.end());
+    squares += after * after;
+  }
+  EXPECT_LE(std::sqrt(squares / 5), 1e-3);
 }
 
 TEST(TrajectoryRefiner, CleanOdometryLeavesTheCloudAlone) {

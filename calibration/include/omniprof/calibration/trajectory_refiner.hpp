@@ -22,17 +22,19 @@ struct ScanProfile {
 };
 
 struct RefinerOptions {
-  int window_frames = 40;       ///< profiles solved together
-  int knot_spacing = 1;         ///< profiles between knots of the correction (1: a knot each)
-  int neighbour_frames = 30;    ///< profiles on either side whose points build the surfaces
-  int passes = 2;               ///< sweeps of the window over the drive
-  int rounds = 3;               ///< correspondence searches per window and pass
-  int max_iterations = 8;       ///< Ceres iterations per round
-  double search_radius = 0.05;  ///< surface patch radius around a point, metres
-  double planarity = 0.05;      ///< a patch is flat when its smallest / middle eigenvalue is below this
-  double max_distance = 0.03;   ///< farther from the patch's plane: no correspondence, metres
-  double point_sigma = 0.001;   ///< 1-sigma of a point-to-plane residual, metres
-  double loss_scale = 2.0;      ///< Cauchy loss scale, in point sigmas
+  int window_frames = 80;     ///< profiles solved together
+  int knot_spacing = 1;       ///< profiles between knots of the correction (1: a knot each)
+  int neighbour_frames = 30;  ///< profiles on either side whose points build the surfaces
+  int passes = 2;             ///< sweeps of the window over the drive
+  int rounds = 3;             ///< correspondence searches per window and pass
+  int max_iterations = 8;     ///< Ceres iterations per round
+  /// Surface patch radius around a point, metres. Patches much smaller than the drive's
+  /// jitter wavelength let the registration bend the walls with the jitter.
+  double search_radius = 0.12;
+  double planarity = 0.01;     ///< a patch is flat when its smallest / middle eigenvalue is below this
+  double max_distance = 0.03;  ///< farther from the patch's plane: no correspondence, metres
+  double point_sigma = 0.001;  ///< 1-sigma of a point-to-plane residual, metres
+  double loss_scale = 2.0;     ///< Cauchy loss scale, in point sigmas
   /// Stated odometry uncertainty: per-sample jitter of the base pose (1 sigma) ...
   double jitter_position = 0.005;    ///< metres
   double jitter_rotation_deg = 0.3;  ///< degrees
