@@ -38,8 +38,8 @@ bool holds_dataset(const fs::path& dir) {
 
 void DatasetWriter::set_aside_old_dataset() {
   // The whole old dataset goes (a frame_poses.csv, truth.json or cloud of it would be taken
-  // for the new one's), but only once the new one holds a frame: until close() it waits
-  // beside the folder, and a capture that records nothing puts it back.
+  // for the new one's). It waits beside the folder until close(), so a killed capture
+  // leaves it whole; only a new dataset that cannot be created at all puts it back.
   std::error_code ec;
   if (!fs::is_symlink(dir_, ec)) {
     replaced_ = sibling_path(dir_, ".replaced");
@@ -55,10 +55,10 @@ void DatasetWriter::set_aside_old_dataset() {
   if (ec) throw IoError("cannot empty " + dir_.string() + " to overwrite it: " + ec.message());
 }
 
-void DatasetWriter::settle_old_dataset() noexcept {
+void DatasetWriter::settle_old_dataset(bool put_back) noexcept {
   if (replaced_.empty()) return;
   std::error_code ec;
-  if (frames_ > 0) {
+  if (!put_back) {
     fs::remove_all(replaced_, ec);
   } else if (fs::remove_all(dir_, ec), !ec) {
     fs::rename(replaced_, dir_, ec);
@@ -82,7 +82,7 @@ DatasetWriter::DatasetWriter(fs::path dir, const SensorConfig& sensor, DatasetWr
     create_files();
   } catch (...) {
     raw_.reset();
-    settle_old_dataset();  // nothing recorded: the old dataset comes back
+    settle_old_dataset(true);  // no new dataset at all: the old one comes back
     throw;
   }
 }
@@ -175,7 +175,9 @@ void DatasetWriter::close() {
     raw->close();
   }
   const bool closed = csv == nullptr || std::fclose(csv) == 0;
-  settle_old_dataset();
+  // Even without a frame: the caller may still write its files (lasers.json, frame_poses.csv)
+  // into the folder, which must then be the new dataset's.
+  settle_old_dataset(false);
   if (!closed) throw IoError("cannot write " + (dir_ / "frames.csv").string() + ": " + std::strerror(errno));
 }
 

@@ -3,7 +3,7 @@
 # Bad input and faults as a user meets them (issue 15): bad_inputs.sh CASE OMNIPROF WORK
 #   overlap   an output that is, holds or lies inside the replayed dataset is refused, input intact
 #   stale     --overwrite replaces the whole dataset: no old frame_poses.csv or truth.json survives,
-#             and a capture that records nothing puts the old one back
+#             even when the new capture records nothing
 #   bounds    --threads beyond the maximum, /dev/zero as a cloud or sensor file: clear errors, no debris
 #   outputs   every output checked before any work: a bad --overlay/--cloud/--mcap leaves nothing
 #   diskfull  simulate on a full disk leaves no half dataset; the next run needs no --overwrite
@@ -56,12 +56,11 @@ stale)
   [ "$(json_get p.json skipped_frames)" = 0 ] || fail "frames skipped after the overwrite: $(cat p.json)"
   "$omniprof" capture "sim:board?frames=2" --output S --overwrite --quiet || fail "overwrite failed"
   [ -e S/truth.json ] && fail "the old truth.json survived --overwrite"
-  # A capture that records nothing (its first frame meets the file-size limit) puts the old
-  # dataset back as it was.
-  before=$(fingerprint S)
+  # A capture that records nothing (its first frame meets the file-size limit) still
+  # replaces the old dataset, and leaves nothing of it beside the folder.
   prlimit --fsize=100000 "$omniprof" capture "sim:corridor?frames=2" --output S --overwrite --quiet 2> err.txt \
       && fail "capture succeeded past the file-size limit"
-  [ "$(fingerprint S)" = "$before" ] || fail "a capture that recorded nothing did not put the old dataset back"
+  [ "$(wc -l < S/frames.csv)" = 1 ] || fail "frames.csv of the failed capture: $(cat S/frames.csv)"
   only . S D c.ply p.json err.txt
   ;;
 bounds)

@@ -76,20 +76,21 @@ TEST_F(BadOutputs, OverwriteReplacesTheWholeDataset) {
   EXPECT_EQ(names(dir_), (std::set<std::string>{"d"})) << "the old dataset was left beside the new one";
 }
 
-TEST_F(BadOutputs, AnOverwriteThatRecordsNothingPutsTheOldDatasetBack) {
+TEST_F(BadOutputs, AnOverwriteThatRecordsNothingStillReplacesTheOldDataset) {
+  // What the caller writes after close() (lasers.json, frame_poses.csv) must not land in
+  // the old dataset.
   const test::RingDatasetSpec spec{.frames = 2};
   const fs::path d = dir_ / "d";
   test::write_ring_dataset(d, spec);
   touch(d / "truth.json");
-  const auto before = names(d);
   {
     DatasetWriterOptions o;
     o.overwrite = true;
     o.format = ImageFormat::Raw;
     DatasetWriter writer(d, test::ring_sensor(spec), o);
-    EXPECT_TRUE(fs::exists(d / "frames.raw"));
+    EXPECT_EQ(names(dir_).size(), 2u) << "the old dataset does not wait beside the new one";
   }
-  EXPECT_EQ(names(d), before);
+  EXPECT_EQ(names(d), (std::set<std::string>{"frames.raw", "frames.csv", "sensor.json"}));
   EXPECT_EQ(names(dir_), (std::set<std::string>{"d"}));
 }
 

@@ -40,7 +40,7 @@ class DatasetWriter {
  public:
   /// Creates the folder and writes sensor.json. Throws IoError (unwritable), ConfigError.
   /// With `overwrite`, an old dataset in the folder is moved beside it (.NAME.replaced-PID)
-  /// and removed by close() once a frame is written, or put back if none was.
+  /// and removed by close(); it is put back only when the new one cannot be created.
   DatasetWriter(std::filesystem::path dir, const SensorConfig& sensor, DatasetWriterOptions options = {});
   ~DatasetWriter();  ///< closes; never throws
   DatasetWriter(const DatasetWriter&) = delete;
@@ -75,7 +75,7 @@ class DatasetWriter {
 
   void set_aside_old_dataset();
   void create_files();
-  void settle_old_dataset() noexcept;
+  void settle_old_dataset(bool put_back) noexcept;
 };
 
 }  // namespace omniprof
