@@ -13,7 +13,7 @@ omniprof_benchmark(bench_io bench_io.cpp)
 if(OMNIPROF_BUILD_TESTS)
   add_executable(bench_extract bench_extract.cpp)
   omniprof_program_settings(bench_extract)
-  target_link_libraries(bench_extract PRIVATE omniprof::core omniprof_extract_baselines omniprof_synthetic_frame benchmark::benchmark
+  target_link_libraries(bench_extract PRIVATE omniprof::core omniprof::sim omniprof_extract_baselines omniprof_synthetic_frame benchmark::benchmark
                                         ${OpenCV_LIBS})
 endif()
 omniprof_benchmark(bench_sim bench_sim.cpp)

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Radial peak extraction on a full camera frame (2320 x 1728 Mono8, a 270-degree line):
 // (a) one plain read pass (the memory floor), (b) the OpenCV way done well, (c) the
-// Extractor on one thread (and on a frame lit everywhere), (d) batches on a thread pool. Prints the ratios at
-// the end.
+// Extractor on one thread (and on a frame lit everywhere), (d) batches on a thread pool,
+// (e) the virtual sensor's corridor frame clean and under the field conditions (lamps, a
+// secondary reflection, glints, speckle, blur, defects), ours against the OpenCV way.
+// Prints the ratios at the end.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -15,6 +17,7 @@
 #include "extract_baselines.hpp"
 #include "omniprof/core/extract_batch.hpp"
 #include "omniprof/core/extractor.hpp"
+#include "omniprof/sim/virtual_sensor.hpp"
 #include "synthetic_frame.hpp"
 
 using namespace omniprof;
@@ -53,6 +56,53 @@ struct Scene {
 const Scene& scene() {
   static const Scene s;
   return s;
+}
+
+// Frame 47 of the corridor drive: a lamp crosses the line, the reflection spans 80 degrees.
+struct CorridorFrame {
+  SensorConfig sensor;
+  std::vector<std::uint8_t> pixels;
+  FrameView view;
+
+  explicit CorridorFrame(const std::string& conditions) {
+    SimulationConfig c = default_simulation_config("corridor");
+    apply_conditions_preset(c, conditions);
+    VirtualSensor sim(c);
+    sensor = sim.sensor();
+    pixels.resize(sim.frame_bytes());
+    view = sim.render(47, pixels.data(), sensor.camera.width);
+  }
+};
+
+const CorridorFrame& corridor(bool field) {
+  static const CorridorFrame clean("clean");
+  static const CorridorFrame rough("field");
+  return field ? rough : clean;
+}
+
+void BM_ExtractorCorridor(benchmark::State& state) {
+  const CorridorFrame& f = corridor(state.range(0) != 0);
+  ExtractorOptions options;
+  options.selection = PeakSelection::Continuity;
+  const Extractor ex(f.sensor, options);
+  Profile out;
+  for (auto _ : state) {
+    ex.extract(f.view, {}, out);
+    benchmark::DoNotOptimize(out.peaks.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["peaks"] = static_cast<double>(out.peaks.size());
+}
+
+void BM_OpenCvRemapCorridor(benchmark::State& state) {
+  const CorridorFrame& f = corridor(state.range(0) != 0);
+  RemapExtractor remap(f.sensor);
+  Profile out;
+  for (auto _ : state) {
+    remap.extract(f.view, out);
+    benchmark::DoNotOptimize(out.peaks.data());
+  }
+  state.SetItemsProcessed(state.iterations());
 }
 
 double mean_abs_error(const Profile& p) {
@@ -124,6 +174,8 @@ BENCHMARK(BM_MemoryFloor)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvRemap)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Extractor)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ExtractorLitWidely)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ExtractorCorridor)->ArgName("field")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OpenCvRemapCorridor)->ArgName("field")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ExtractBatch)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Collects frames per second by benchmark name to print the ratios after the table.
@@ -154,6 +206,15 @@ class RatioReporter : public benchmark::ConsoleReporter {
     const double t2 = get("BM_ExtractBatch/2/real_time");
     if (t1 > 0 && t2 > 0)
       std::printf("batch: 1 thread %.0f fps, 2 threads %.0f fps (%.2fx)\n", t1, t2, t2 / t1);
+    const double clean = get("BM_ExtractorCorridor/field:0");
+    const double field = get("BM_ExtractorCorridor/field:1");
+    const double cv_field = get("BM_OpenCvRemapCorridor/field:1");
+    if (clean > 0 && field > 0 && cv_field > 0) {
+      std::printf(
+          "corridor: clean %.0f fps, field %.0f fps (%.2fx the time), OpenCV way on field %.0f fps (ours "
+          "%.2fx faster)\n",
+          clean, field, clean / field, cv_field, field / cv_field);
+    }
   }
 
  private:

@@ -2,6 +2,8 @@
 omniprof_add_library(NAME omniprof_sim EXPORT_NAME sim SOURCES
   src/cloud_error.cpp
   src/exposure_response.cpp
+  src/field_effects.cpp
+  src/field_render.cpp
   src/frame_renderer.cpp
   src/laser_profile.cpp
   src/odometry_error.cpp

@@ -57,6 +57,7 @@ target_link_libraries(test_target_edges PRIVATE omniprof::calibration ${OpenCV_L
 omniprof_unit_test(test_virtual_sensor unit/test_virtual_sensor.cpp)
 omniprof_unit_test(test_sim_extraction unit/test_sim_extraction.cpp)
 omniprof_unit_test(test_odometry_error unit/test_odometry_error.cpp)
+omniprof_unit_test(test_field_extraction unit/test_field_extraction.cpp)
 
 # Ring datasets with known radii for the pipeline and CLI tests.
 add_library(omniprof_ring_dataset STATIC support/ring_dataset.cpp)
@@ -101,6 +102,9 @@ set_tests_properties(cli_corridor PROPERTIES LABELS cli)
 add_test(NAME cli_refine COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_refine -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/refine.cmake)
 set_tests_properties(cli_refine PROPERTIES LABELS cli)
+add_test(NAME cli_corridor_field COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_corridor_field -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/corridor_field.cmake)
+set_tests_properties(cli_corridor_field PROPERTIES LABELS cli)
 add_test(NAME cli_calibrate_args COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_calibrate_args -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate_args.cmake)
 set_tests_properties(cli_calibrate_args PROPERTIES LABELS cli)

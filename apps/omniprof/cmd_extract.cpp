@@ -39,7 +39,8 @@ std::string to_csv(const Profile& p) {
 }
 
 // The frame in colour with the search band (r_min, r_max), the fan's edges and one dot a
-// peak: green, orange when ambiguous, red when saturated.
+// peak: green, orange when ambiguous, red when saturated; the candidates not chosen (a
+// reflection, a glint, a lamp's edge) as magenta rings, so one sees why a ray chose what it chose.
 void write_overlay(const FrameView& frame, const SensorConfig& sensor, const Profile& p, AtomicFile& file) {
   const bool mono8 = frame.format == PixelFormat::Mono8;
   const cv::Mat raw(frame.height, frame.width, mono8 ? CV_8UC1 : CV_16UC1,
@@ -66,6 +67,10 @@ void write_overlay(const FrameView& frame, const SensorConfig& sensor, const Pro
              cv::LINE_AA, shift);
   }
   const int dot = std::max(2, frame.width / 600);
+  const cv::Scalar rejected(255, 0, 255);  // BGR: magenta
+  for (const RejectedPeak& k : p.rejected) {
+    cv::circle(img, at(k.radius, model.ray_angle(k.ray)), dot << shift, rejected, thick, cv::LINE_AA, shift);
+  }
   for (const Peak& k : p.peaks) {
     const cv::Scalar colour = k.saturated   ? cv::Scalar(0, 0, 255)
                               : k.ambiguous ? cv::Scalar(0, 165, 255)
@@ -84,7 +89,8 @@ void write_overlay(const FrameView& frame, const SensorConfig& sensor, const Pro
   label(1, fmt::format("peak ({})", p.rays_with_peak - p.saturated - p.ambiguous), cv::Scalar(0, 255, 0));
   label(2, fmt::format("saturated ({})", p.saturated), cv::Scalar(0, 0, 255));
   label(3, fmt::format("ambiguous ({})", p.ambiguous), cv::Scalar(0, 165, 255));
-  label(4, "r_min, r_max, fan", band);
+  label(4, fmt::format("rejected candidate ({})", p.rejected.size()), rejected);
+  label(5, "r_min, r_max, fan", band);
   std::vector<std::uint8_t> png;
   if (!cv::imencode(".png", img, png)) throw IoError(file.target().string() + ": cannot encode the overlay");
   file.write(png.data(), png.size());
@@ -100,7 +106,8 @@ void register_extract(CLI::App& app, Action& action) {
   cmd->add_option("--sensor", opts->sensor, "Sensor file (default: the paper's design for the image's size)");
   cmd->add_option("--output", opts->output, "Profile CSV to write")->required();
   cmd->add_option("--overlay", opts->overlay, "PNG to write with the peaks drawn on the frame");
-  cmd->add_option("--selection", opts->selection, "Peak a ray reports: strongest, nearest or farthest")
+  cmd->add_option("--selection", opts->selection,
+                  "Peak a ray reports: strongest, nearest, farthest or continuity")
       ->capture_default_str();
   cmd->add_option("--max-width", opts->max_width, "Cap on the centre-of-mass window, pixels")
       ->check(number_in(1, 4096))
@@ -120,6 +127,7 @@ void register_extract(CLI::App& app, Action& action) {
       AtomicFile csv(opts->output);
       std::optional<AtomicFile> overlay;
       if (!opts->overlay.empty()) overlay.emplace(opts->overlay);
+      eo.keep_rejected = !opts->overlay.empty();
       const ImageInput in = load_image_input(opts->image, opts->sensor);
       const Extractor extractor(in.sensor, eo);
       const Profile p = extractor.extract(in.frame.view());

@@ -28,6 +28,7 @@ struct ProcessArgs {
   bool organized = false;
   std::string crs;
   double max_range_sigma = 0;
+  std::string selection = "strongest";
   int threads = 0;
   bool json = false;
   bool refine = false;
@@ -46,6 +47,7 @@ int run(const ProcessArgs& args, bool sigma_given) {
   options.outputs.assign(args.outputs.begin(), args.outputs.end());
   if (!args.sensor.empty()) options.sensor = args.sensor;
   if (sigma_given) options.reconstruction.max_range_sigma = args.max_range_sigma;
+  options.extraction.selection = parse_peak_selection(args.selection);
   options.threads = args.threads;
   options.cloud.color = parse_cloud_color(args.color);
   options.cloud.organized = args.organized;
@@ -144,6 +146,9 @@ void register_process(CLI::App& app, Action& action) {
   auto* sigma = cmd->add_option("--max-range-sigma", args->max_range_sigma,
                                 "Drop points whose predicted 1-sigma range error exceeds this, metres")
                     ->check(above(0.0));
+  cmd->add_option("--selection", args->selection,
+                  "Peak a ray reports: strongest, nearest, farthest or continuity (docs/extraction.md)")
+      ->capture_default_str();
   cmd->add_option("--threads", args->threads,
                   fmt::format("Worker threads, at most {} (0: one per core)", kMaxProcessThreads))
       ->capture_default_str();

@@ -33,6 +33,7 @@ struct SimulateOptions {
   std::string output;
   std::string config;
   std::string format = "png";
+  std::string conditions = "clean";
   int frames = 0;
   std::uint64_t seed = 1;
   int bit_depth = 8;
@@ -118,8 +119,10 @@ class RenderPipeline {
 int run_simulate(const SimulateOptions& o) {
   // A file-size limit must fail the write (and the staged folder be removed), not kill us.
   std::signal(SIGXFSZ, SIG_IGN);
-  SimulationConfig config =
-      o.config.empty() ? default_simulation_config(o.scene) : load_simulation_config(o.scene, o.config);
+  // The preset first: the scene file and the flags override single values of it.
+  SimulationConfig config = default_simulation_config(o.scene);
+  apply_conditions_preset(config, o.conditions);
+  if (!o.config.empty()) apply_simulation_file(config, o.config);
   if (o.frames > 0) config.frames = o.frames;
   config.seed = o.seed;
   config.render.bit_depth = o.bit_depth;
@@ -182,6 +185,7 @@ int run_simulate(const SimulateOptions& o) {
                 {"format", o.format},
                 {"bit_depth", sensor.bit_depth()},
                 {"seed", config.seed},
+                {"conditions", o.conditions},
                 {"odometry_samples", odometry.size()},
                 {"truth", truth.string()},
                 {"seconds", seconds}});
@@ -218,6 +222,11 @@ void register_simulate(CLI::App& app, Action& action) {
       ->capture_default_str();
   cmd->add_option("--read-noise", opts->read_noise, "Read noise, 1-sigma grey levels on the 8-bit scale")
       ->check(number_in(0.0, 255.0));
+  cmd->add_option("--conditions", opts->conditions,
+                  "clean, or field: speckle, lamps, reflections, dark and white stretches, blur, defects "
+                  "(docs/simulation.md)")
+      ->check(CLI::IsMember({"clean", "field"}))
+      ->capture_default_str();
   cmd->add_flag("--overwrite", opts->overwrite, "Replace a dataset already in the output folder");
   cmd->add_flag("--json", opts->json, "Print one JSON object on stdout");
   cmd->callback([&action, opts] { action = [opts] { return run_simulate(*opts); }; });

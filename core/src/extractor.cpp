@@ -11,6 +11,9 @@
 
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/sensor_model.hpp"
+#include "peak_centre.hpp"
+#include "peak_continuity.hpp"
+#include "ray_samples.hpp"
 
 namespace omniprof {
 namespace {
@@ -22,8 +25,6 @@ constexpr float kReach = 1.5F;
 constexpr float kNearCentre = 3.0F;
 // Columns per block of the candidate scan.
 constexpr int kBlock = 32;
-// Columns the scan clears with one vectorised max when they are dark, as most are.
-constexpr int kDarkBlock = 8 * kBlock;
 // Worst error of fast_atan2 (about 1e-5 rad) with a wide margin.
 constexpr float kAtanSlack = 1e-3F;
 
@@ -74,6 +75,27 @@ Reach reach_of_run(float dxa, float dxb, float dy, int rays) {
   return out;
 }
 
+// Smallest of N pixels; a fixed trip count the compiler turns into packed min instructions.
+template <typename P, int N>
+P block_min(const P* p) {
+  P m = std::numeric_limits<P>::max();
+  for (int k = 0; k < N; ++k) m = std::min(m, p[k]);
+  return m;
+}
+
+template <typename P>
+void range_min_max(const P* begin, const P* end, P& lo, P& hi) {
+  lo = *begin;
+  hi = *begin;
+  for (const P* p = begin; p < end; ++p) {
+    lo = std::min(lo, *p);
+    hi = std::max(hi, *p);
+  }
+}
+
+// Columns the scan clears with one vectorised max when they are dark, as most are.
+constexpr int kDarkBlock = 8 * kBlock;
+
 // Largest of N pixels; a fixed trip count the compiler turns into packed max instructions.
 template <typename P, int N>
 P block_max(const P* p) {
@@ -82,24 +104,95 @@ P block_max(const P* p) {
   return m;
 }
 
-template <typename P>
-P range_max(const P* begin, const P* end) {
-  P m = 0;
-  for (const P* p = begin; p < end; ++p) m = std::max(m, *p);
-  return m;
-}
+// Columns and rows of a background tile of the candidate scan.
+constexpr int kTile = 32;
+// A block is then one row of one tile.
+static_assert(kTile == kBlock);
+// Candidates kept per ray (the highest).
+constexpr int kCandidates = 4;
+// Peaks narrower than this (second moment, samples^2) are single pixels: hot pixels, not light.
+constexpr double kSpikeMoment = 0.45;
+// Continuity: the most a line's radius moves from one ray to the next, pixels.
+constexpr float kContinuityStep = 3.0F;
+
+// Pixels from the brightest pixel of a candidate block to the ones it must outshine: beyond
+// a line's half width (3 sigma of the widest defocus the field preset renders).
+constexpr int kBumpReach = 8;
+// A line's pixels next to its crest keep 60 % of its height (1-sigma >= 1 px); a hot pixel's
+// fall to the background.
+constexpr float kNeighbourShare = 0.3F;
 
 // Per-thread scratch: grows to the largest configuration seen, then never allocates.
 struct Scratch {
-  std::vector<std::uint64_t> bins;  // per in-fan ray: radial bins that may exceed the threshold
+  std::vector<std::uint64_t> bins;  // per in-fan ray: radial bins that may hold a peak sample
   std::vector<float> lo;            // per in-fan ray: the nearest and farthest such sample
   std::vector<float> hi;
   std::vector<float> samples;
+  std::vector<float> background;  // per sample of the current ray
+  std::vector<float> prefix;      // sliding-minimum work space
+  std::vector<float> suffix;
+  std::vector<std::uint16_t> block_max;    // per scan block
+  std::vector<std::uint16_t> block_min;    // per scan block
+  std::vector<std::uint16_t> tile_minima;  // kTile per tile of a row of tiles: its rows' minima
+  std::vector<int> tile_count;             // per tile of a row of tiles
+  std::vector<std::uint16_t> tile_level;   // per tile of a row of tiles: the median, once needed
+  std::vector<std::uint8_t> tile_median;   // per tile of a row of tiles: tile_level holds it
+  std::vector<std::uint16_t> tile_low;     // per tile of a row of tiles: the least of its rows' minima
+  std::vector<std::uint8_t> tile_bright;   // per tile of a row of tiles: a block above the threshold
+  std::vector<extraction::Run> runs;       // kCandidates per in-fan ray
+  extraction::CandidateTable table;
+  std::vector<std::int32_t> choice;
+  std::vector<std::int32_t> credible;  // per in-fan ray, under continuity
+
+  void reserve(std::size_t rays, std::size_t samples_per_ray, std::size_t blocks, std::size_t tiles_x) {
+    const auto grow = [](auto& v, std::size_t n) {
+      if (v.size() < n) v.resize(n);
+    };
+    grow(bins, rays);
+    grow(lo, rays);
+    grow(hi, rays);
+    grow(choice, rays);
+    grow(credible, rays);
+    grow(runs, rays * kCandidates);
+    table.per_ray = kCandidates;
+    table.reserve(rays);
+    for (auto* v : {&samples, &background, &prefix, &suffix}) grow(*v, samples_per_ray);
+    grow(block_max, blocks);
+    grow(block_min, blocks);
+    grow(tile_minima, tiles_x * kTile);
+    grow(tile_count, tiles_x);
+    grow(tile_level, tiles_x);
+    grow(tile_low, tiles_x);
+    grow(tile_median, tiles_x);
+    grow(tile_bright, tiles_x);
+  }
 };
 
 Scratch& scratch() {
   thread_local Scratch s;
   return s;
+}
+
+// bg[i] = max(min x[i - w .. i], min x[i .. i + w]) for i in [0, n), windows clipped to
+// [0, n) (van Herk / Gil-Werman: three passes whatever w).
+void sliding_background(const float* x, int n, int w, float* pre, float* suf, float* bg) {
+  const int span = w + 1;
+  for (int b = 0; b < n; b += span) {  // blocks of w + 1: running minima from either end
+    const int e = std::min(b + span, n) - 1;
+    pre[b] = x[b];
+    for (int i = b + 1; i <= e; ++i) pre[i] = std::min(pre[i - 1], x[i]);
+    suf[e] = x[e];
+    for (int i = e - 1; i >= b; --i) suf[i] = std::min(suf[i + 1], x[i]);
+  }
+  const int lo = std::min(w, n);
+  const int hi = std::max(n - w, lo);
+  for (int i = 0; i < lo; ++i)
+    bg[i] = std::max(pre[i], i + w <= n - 1 ? std::min(suf[i], pre[i + w]) : std::min(suf[i], pre[n - 1]));
+  for (int i = lo; i < hi; ++i) bg[i] = std::max(std::min(suf[i - w], pre[i]), std::min(suf[i], pre[i + w]));
+  for (int i = hi; i < n; ++i) {
+    const float left = i - w >= 0 ? std::min(suf[i - w], pre[i]) : pre[i];
+    bg[i] = std::max(left, std::min(suf[i], pre[n - 1]));
+  }
 }
 
 }  // namespace
@@ -108,7 +201,22 @@ PeakSelection parse_peak_selection(const std::string& name) {
   if (name == "strongest") return PeakSelection::Strongest;
   if (name == "nearest") return PeakSelection::Nearest;
   if (name == "farthest") return PeakSelection::Farthest;
-  throw ConfigError("selection", "'" + name + "' is not one of strongest, nearest, farthest");
+  if (name == "continuity") return PeakSelection::Continuity;
+  throw ConfigError("selection", "'" + name + "' is not one of strongest, nearest, farthest, continuity");
+}
+
+std::string peak_selection_name(PeakSelection selection) {
+  switch (selection) {
+    case PeakSelection::Nearest:
+      return "nearest";
+    case PeakSelection::Farthest:
+      return "farthest";
+    case PeakSelection::Continuity:
+      return "continuity";
+    case PeakSelection::Strongest:
+      break;
+  }
+  return "strongest";
 }
 
 Extractor::Extractor(const SensorConfig& sensor, ExtractorOptions options)
@@ -197,6 +305,9 @@ Extractor::Extractor(const SensorConfig& sensor, ExtractorOptions options)
       }
     }
   }
+  for (const Span& span : spans_)
+    blocks_ += static_cast<std::size_t>((span.end - span.begin + kBlock - 1) / kBlock);
+  tiles_x_ = (width + kTile - 1) / kTile;
 }
 
 Profile Extractor::extract(const FrameView& frame, const FrameInfo& info) const {
@@ -222,6 +333,7 @@ void Extractor::extract(const FrameView& frame, const FrameInfo& info, Profile& 
   out.rays_total = rays_total_;
   out.rays_in_fan = static_cast<int>(rays_.size());
   out.peaks.clear();
+  out.rejected.clear();
   if (frame.format == PixelFormat::Mono8) {
     extract_typed<std::uint8_t>(frame, out);
   } else {
@@ -237,412 +349,106 @@ void Extractor::extract(const FrameView& frame, const FrameInfo& info, Profile& 
 
 namespace {
 
-// Reads one frame of pixel type P; all positions it is given are inside the image.
-template <typename P>
-struct Pixels {
-  const std::uint8_t* data;
-  std::ptrdiff_t stride;
-  int width;
-  int height;
+using extraction::Pixels;
+using extraction::RaySamples;
+using extraction::Run;
 
-  const P* row(int v) const { return reinterpret_cast<const P*>(data + v * stride); }
-
-  // Bilinear value at (u, v) in the lerp form, so a flat (saturated) patch reads exactly flat.
-  float bilinear(float u, float v) const {
-    const int x0 = static_cast<int>(u);  // u, v >= 0: truncation is floor
-    const int y0 = static_cast<int>(v);
-    const float fx = u - static_cast<float>(x0);
-    const float fy = v - static_cast<float>(y0);
-    const int dx = x0 + 1 < width ? 1 : 0;
-    const P* r0 = row(y0);
-    const P* r1 = y0 + 1 < height ? row(y0 + 1) : r0;
-    const float p00 = r0[x0];
-    const float p01 = r0[x0 + dx];
-    const float p10 = r1[x0];
-    const float p11 = r1[x0 + dx];
-    const float top = p00 + fx * (p01 - p00);
-    const float bottom = p10 + fx * (p11 - p10);
-    return top + fy * (bottom - top);
-  }
-
-  // The largest of the (up to four) pixels a bilinear sample at (u, v) reads.
-  int support_max(float u, float v) const {
-    const int x0 = static_cast<int>(u);
-    const int y0 = static_cast<int>(v);
-    const int x1 = std::min(x0 + 1, width - 1);
-    const int y1 = std::min(y0 + 1, height - 1);
-    return std::max({static_cast<int>(row(y0)[x0]), static_cast<int>(row(y0)[x1]),
-                     static_cast<int>(row(y1)[x0]), static_cast<int>(row(y1)[x1])});
-  }
-};
-
-// One ray's samples, computed on demand into a contiguous range of the scratch buffer.
-template <typename P>
-class RaySamples {
- public:
-  RaySamples(const Pixels<P>& px, float* buffer, float cx, float cy, float r_min, float c, float s,
-             int k_begin, int k_end)
-      : px_(px),
-        buf_(buffer),
-        cx_(cx),
-        cy_(cy),
-        r_min_(r_min),
-        c_(c),
-        s_(s),
-        k_begin_(k_begin),
-        k_end_(k_end) {
-    // u(k) and v(k) are monotonic in k, so the ray's ends bound every sample.
-    const auto inside = [&](int k) {
-      return u(k) >= 0.0F && v(k) >= 0.0F && u(k) < static_cast<float>(px.width - 1) &&
-             v(k) < static_cast<float>(px.height - 1);
-    };
-    interior_ = k_begin < k_end && inside(k_begin) && inside(k_end - 1) && px.stride % sizeof(P) == 0;
-  }
-
-  int begin() const { return k_begin_; }
-  int end() const { return k_end_; }
-  bool valid(int k) const { return k >= k_begin_ && k < k_end_; }
-  float u(int k) const { return cx_ + (r_min_ + static_cast<float>(k)) * c_; }
-  float v(int k) const { return cy_ + (r_min_ + static_cast<float>(k)) * s_; }
-
-  // Makes samples [a, b] (clipped to the ray) available; returns the clipped range.
-  void ensure(int a, int b) {
-    a = std::max(a, k_begin_);
-    b = std::min(b, k_end_ - 1);
-    if (a > b) return;
-    if (lo_ > hi_ || b < lo_ - 1 || a > hi_ + 1) {  // disjoint: start a new range
-      fill(a, b);
-      lo_ = a;
-      hi_ = b;
-      return;
-    }
-    if (a < lo_) {
-      fill(a, lo_ - 1);
-      lo_ = a;
-    }
-    if (b > hi_) {
-      fill(hi_ + 1, b);
-      hi_ = b;
-    }
-  }
-  float operator[](int k) const { return buf_[k]; }
-  int support_max(int k) const { return px_.support_max(u(k), v(k)); }
-
- private:
-  void fill(int a, int b) {
-    if (!interior_ || b - a < 16) {  // short stretches (the usual laser line) gain nothing
-      for (int k = a; k <= b; ++k) buf_[k] = px_.bilinear(u(k), v(k));
-      return;
-    }
-    // Away from the image's last row and column the four pixels are always there: the
-    // positions and weights of a chunk are computed in one vectorisable pass, the pixels
-    // read in a second. Same arithmetic as Pixels::bilinear, so the same values.
-    constexpr int kChunk = 64;
-    const std::ptrdiff_t row = px_.stride / static_cast<std::ptrdiff_t>(sizeof(P));
-    const P* base = px_.row(0);
-    std::array<std::ptrdiff_t, kChunk> at;  // written before read: no zeroing per call
-    std::array<float, kChunk> fx;
-    std::array<float, kChunk> fy;
-    for (int k0 = a; k0 <= b; k0 += kChunk) {
-      const int n = std::min(kChunk, b - k0 + 1);
-      for (int i = 0; i < n; ++i) {
-        const float uk = u(k0 + i);
-        const float vk = v(k0 + i);
-        const int x0 = static_cast<int>(uk);
-        const int y0 = static_cast<int>(vk);
-        fx[i] = uk - static_cast<float>(x0);
-        fy[i] = vk - static_cast<float>(y0);
-        at[i] = y0 * row + x0;
-      }
-      for (int i = 0; i < n; ++i) {
-        const P* p = base + at[i];
-        const float p00 = p[0];
-        const float p01 = p[1];
-        const float p10 = p[row];
-        const float p11 = p[row + 1];
-        const float top = p00 + fx[i] * (p01 - p00);
-        const float bottom = p10 + fx[i] * (p11 - p10);
-        buf_[k0 + i] = top + fy[i] * (bottom - top);
-      }
-    }
-  }
-
-  const Pixels<P>& px_;
-  float* buf_;
-  float cx_, cy_, r_min_, c_, s_;
-  int k_begin_, k_end_;
-  bool interior_ = false;  // every sample's four pixels exist
-  int lo_ = 0;
-  int hi_ = -1;
-};
-
-// A run of samples above the threshold, merged across gaps narrower than min_separation.
-struct Run {
-  int first = 0;
-  int last = 0;
-  float max = 0;
-  int max_first = 0;  // the first plateau of the maximum
-  int max_last = 0;
-};
-
-// The centre of mass of one run (docs/extraction.md): a window symmetric about the
-// current centre, as wide as the farther threshold crossing, with fractional edge
-// samples, over intensity minus the mean of the samples just outside it; iterated.
-template <typename P>
-bool measure(RaySamples<P>& ray, const Run& run, float threshold, const ExtractorOptions& opt, int max_value,
-             float r_min, Peak& peak) {
-  ray.ensure(run.first - 1, run.last + 1);
-  const double t = threshold;
-  const double xl = run.first - 1 + (t - ray[run.first - 1]) / (ray[run.first] - ray[run.first - 1]);
-  const double xr = run.last + (ray[run.last] - t) / (ray[run.last] - ray[run.last + 1]);
-  // Start from the middle of a flat top, or the parabola through the top three samples.
-  double p = 0.5 * (run.max_first + run.max_last);
-  if (run.max_first == run.max_last) {
-    const double y0 = ray[run.max_first - 1];
-    const double y1 = ray[run.max_first];
-    const double y2 = ray[run.max_first + 1];
-    const double curvature = y0 - 2 * y1 + y2;
-    if (curvature < 0) p += std::clamp(0.5 * (y0 - y2) / curvature, -0.5, 0.5);
-  }
-  const double h = std::clamp(std::max(p - xl, xr - p), 1.0, 0.5 * opt.max_width);
-  const int nb = opt.background_samples;
-
-  // One step of the fixed point: the centre of mass over [c - h, c + h], with the sums
-  // that give Peak::sum and Peak::sigma.
-  double s0 = 0;
-  double spread = 0;
-  double background = 0;
-  const auto step = [&](double c, double& next) {
-    const double a = c - h;
-    const double b = c + h;
-    const int ka = static_cast<int>(std::ceil(a - 0.5));
-    const int kb = static_cast<int>(std::floor(b + 0.5));
-    ray.ensure(ka - nb, kb + nb);
-    double left = 0;
-    double right = 0;
-    int nl = 0;
-    int nr = 0;
-    for (int j = 1; j <= nb; ++j) {
-      if (ray.valid(ka - j)) {
-        left += ray[ka - j];
-        ++nl;
-      }
-      if (ray.valid(kb + j)) {
-        right += ray[kb + j];
-        ++nr;
-      }
-    }
-    if (nl > 0 && nr > 0) {
-      background = 0.5 * (left / nl + right / nr);
-    } else if (nl + nr > 0) {
-      background = (left + right) / (nl + nr);
-    } else {
-      background = 0;
-    }
-    double m0 = 0;
-    double m1 = 0;
-    double m2 = 0;
-    for (int k = std::max(ka, ray.begin()); k <= std::min(kb, ray.end() - 1); ++k) {
-      // Fraction of the sample's cell [k - 1/2, k + 1/2] inside the window.
-      const double w = std::min(b, k + 0.5) - std::max(a, k - 0.5);
-      if (w <= 0) continue;
-      const double value = w * (ray[k] - background);
-      m0 += value;
-      m1 += value * k;
-      m2 += w * w * (k - c) * (k - c);
-    }
-    if (!(m0 > 0)) return false;
-    next = std::clamp(m1 / m0, xl, xr);
-    s0 = m0;
-    spread = m2;
-    return true;
-  };
-  // The map contracts linearly near its fixed point, so after two steps Aitken's
-  // extrapolation lands on it; further plain steps only where that is not yet within 1e-3 px.
-  double c0 = p;
-  double c1 = 0;
-  double c2 = 0;
-  if (!step(c0, c1) || !step(c1, c2)) return false;
-  double c = c2;
-  for (int iter = 0; iter < 4 && std::abs(c2 - c1) >= 1e-3; ++iter) {
-    const double d1 = c1 - c0;
-    const double d2 = c2 - c1;
-    const double g = d1 != 0 ? d2 / d1 : 0.0;
-    if (g > -0.8 && g < 0.8) {
-      c = std::clamp(c2 + d2 * g / (1 - g), xl, xr);
-      break;
-    }
-    c0 = c1;
-    c1 = c2;
-    if (!step(c1, c2)) return false;
-    c = c2;
-  }
-  peak.radius = r_min + c;
-  peak.intensity = static_cast<float>(run.max - background);
-  peak.width = static_cast<float>(2 * h);
-  peak.sum = static_cast<float>(s0);
-  peak.sigma = static_cast<float>(opt.noise_sigma * std::sqrt(spread) / s0);
-  peak.saturated = ray.support_max(run.max_first) >= max_value || ray.support_max(run.max_last) >= max_value;
-  return true;
-}
-
-// Whether a quarter or more of a sparse grid of the scanned pixels (every 16th row and
-// column) is above the threshold: a frame lit far and wide (a lamp, a test pattern), not
-// by a line. Every ray is then sampled whole at once; mapping such a frame block by block
-// would only run into the budget after most of the work. A wrong guess costs time, never
-// a different result.
-template <typename P, typename Spans>
-bool lit_widely(const Pixels<P>& px, const Spans& spans, P level) {
-  std::size_t seen = 0;
-  std::size_t bright = 0;
-  for (const auto& span : spans) {
-    if (span.row % 16 != 0) continue;
-    const P* row = px.row(span.row);
-    for (int u = (span.begin + 15) / 16 * 16; u < span.end; u += 16) {
-      ++seen;
-      bright += row[u] > level ? 1 : 0;
-    }
-  }
-  return seen > 0 && 4 * bright >= seen;
-}
-
-// What the candidate scan needs of the extractor's fan.
-struct FanBins {
-  const std::int32_t* slot = nullptr;  // ray index -> position in the fan, or -1
-  std::size_t n_fan = 0;
-  int rays_total = 0;
-  int samples = 0;
-  int bin_samples = 1;  // samples per bit of a ray's candidate mask
-  float r_min = 0;
-};
-
-// Marks, on every in-fan ray a bright run can reach, the radial bins it can reach.
-void mark_reach(const Reach& reach, const FanBins& fan, Scratch& tmp) {
-  const float k_lo = std::max(reach.r_lo - fan.r_min, 0.0F);
-  const float k_hi = reach.r_hi - fan.r_min;
-  if (k_hi < 0.0F || k_lo > static_cast<float>(fan.samples - 1)) return;
-  const int b0 = static_cast<int>(k_lo) / fan.bin_samples;
-  const int b1 = std::min(static_cast<int>(k_hi), fan.samples - 1) / fan.bin_samples;
-  const std::uint64_t bits = (b1 == 63 ? ~0ULL : (2ULL << b1) - 1) & ~((1ULL << b0) - 1);
-  const auto add = [&](std::size_t s) {
-    tmp.bins[s] |= bits;
-    tmp.lo[s] = std::min(tmp.lo[s], k_lo);
-    tmp.hi[s] = std::max(tmp.hi[s], k_hi);
-  };
-  if (reach.all_rays || reach.j_hi - reach.j_lo + 1 >= fan.rays_total) {
-    for (std::size_t s = 0; s < fan.n_fan; ++s) add(s);
-    return;
-  }
-  const std::int64_t n = fan.rays_total;
-  std::int64_t i = ((reach.j_lo % n) + n) % n;
-  for (std::int64_t j = reach.j_lo; j <= reach.j_hi; ++j) {
-    const std::int32_t s = fan.slot[static_cast<std::size_t>(i)];
-    if (s >= 0) add(static_cast<std::size_t>(s));
-    if (++i == n) i = 0;
-  }
-}
-
-// A frame bright nearly everywhere is cheaper to sample densely than to map block by block.
-void mark_every_ray_whole(const FanBins& fan, Scratch& tmp) {
-  std::fill_n(tmp.bins.begin(), fan.n_fan, ~0ULL);
-  std::fill_n(tmp.lo.begin(), fan.n_fan, 0.0F);
-  std::fill_n(tmp.hi.begin(), fan.n_fan, static_cast<float>(fan.samples));
-}
-
-// 1. Candidate scan: the bright blocks of the annulus tell each ray which of its 64 radial
-//    bins can hold a sample above the threshold; the others are known dark without being read.
-template <typename P, typename Spans>
-void scan_candidates(const Pixels<P>& px, const Spans& spans, P level, float cx, float cy, const FanBins& fan,
-                     Scratch& tmp) {
-  if (lit_widely(px, spans, level)) {
-    mark_every_ray_whole(fan, tmp);
-    return;
-  }
-  const std::size_t block_budget = 16 * fan.n_fan + 1024;
-  std::size_t bright_blocks = 0;
-  for (const auto& span : spans) {
-    const P* row = px.row(span.row);
-    const float dy = static_cast<float>(span.row) - cy;
-    for (int u0 = span.begin; u0 < span.end; u0 += kBlock) {
-      const int u1 = std::min(u0 + kBlock, span.end);
-      if (u1 - u0 == kBlock && u0 + kDarkBlock <= span.end && block_max<P, kDarkBlock>(row + u0) <= level) {
-        u0 += kDarkBlock - kBlock;  // a whole dark stretch at once
-        continue;
-      }
-      if ((u1 - u0 == kBlock ? block_max<P, kBlock>(row + u0) : range_max(row + u0, row + u1)) <= level)
-        continue;
-      int first = u0;
-      while (row[first] <= level) ++first;
-      int last = u1 - 1;
-      while (row[last] <= level) --last;
-      mark_reach(
-          reach_of_run(static_cast<float>(first) - cx, static_cast<float>(last) - cx, dy, fan.rays_total),
-          fan, tmp);
-      if (++bright_blocks > block_budget) break;
-    }
-    if (bright_blocks > block_budget) {
-      mark_every_ray_whole(fan, tmp);
-      return;
-    }
-  }
-}
-
-// The complete runs of one ray as they close, and the one the selection rule keeps.
-struct RunChoice {
-  int k_begin = 0;  // a run touching either end of the ray is cut off: its centre cannot be measured
+// Which samples of one ray were marked by the scan, and the ray's own settings.
+struct RayScan {
+  std::uint64_t bins = 0;
+  float lo = 0;
+  float hi = 0;
+  int bin = 1;
+  int k_begin = 0;
   int k_end = 0;
-  PeakSelection selection = PeakSelection::Strongest;
-  Run best;
-  int peaks = 0;
-  bool have_best = false;
-
-  void close(const Run& run) {
-    if (run.first <= k_begin || run.last >= k_end - 1) return;
-    ++peaks;
-    const bool take = !have_best || (selection == PeakSelection::Strongest && run.max > best.max) ||
-                      selection == PeakSelection::Farthest;
-    if (take) {
-      best = run;
-      have_best = true;
-    }
-  }
 };
 
-// 2. One ray: samples its candidate bins `bins` (trimmed to [lo, hi]), finds the runs above
-//    the threshold and returns which one the selection keeps.
+// The credible peaks of one ray (at most kCandidates, the highest kept) and how many there were.
+struct RayPeaks {
+  Run* runs = nullptr;
+  int kept = 0;
+  int credible = 0;
+};
+
+// A single hot pixel lifts at most two samples of a ray, a line at least three: its second
+// moment about the top tells them apart.
 template <typename P>
-RunChoice choose_run(RaySamples<P>& ray, std::uint64_t bins, float lo, float hi, int bin, float threshold,
-                     const ExtractorOptions& options, RunChoice choice) {
+bool is_spike(const RaySamples<P>& ray, const Run& run, float base) {
+  if (run.last - run.first > 2) return false;
+  double m0 = 0;
+  double m2 = 0;
+  for (int d = -2; d <= 2; ++d) {
+    const int k = run.max_first + d;
+    if (!ray.valid(k)) continue;
+    const double v = std::max(0.0F, ray[k] - base);
+    m0 += v;
+    m2 += v * d * d;
+  }
+  return m0 > 0 && m2 / m0 < kSpikeMoment;
+}
+
+void keep_highest(RayPeaks& peaks, const Run& run) {
+  ++peaks.credible;
+  if (peaks.kept < kCandidates) {
+    peaks.runs[peaks.kept++] = run;
+    return;
+  }
+  Run* low = std::min_element(peaks.runs, peaks.runs + kCandidates,
+                              [](const Run& a, const Run& b) { return a.height < b.height; });
+  if (run.height > low->height) *low = run;
+}
+
+// Samples the marked bins of a ray and collects its peaks: runs of samples more than
+// `threshold` above their local background (sliding_background over +-w samples),
+// merged across gaps narrower than min_separation.
+template <typename P>
+void find_peaks(RaySamples<P>& ray, const RayScan& scan, float threshold, int w, int min_separation,
+                Scratch& tmp, RayPeaks& peaks) {
   Run current;
   bool open = false;
   int gap = 0;
-  int next = choice.k_begin;  // first sample not yet classified
+  const float* bg = tmp.background.data();
+  // A run touching the end of the ray is cut off: its centre cannot be measured.
+  const auto close = [&](Run run) {
+    if (run.first <= scan.k_begin || run.last >= scan.k_end - 1) return;
+    if (is_spike(ray, run, bg[run.max_first])) return;
+    run.position = 0.5F * static_cast<float>(run.max_first + run.max_last);
+    keep_highest(peaks, run);
+  };
+  std::uint64_t bins = scan.bins;
+  int next = scan.k_begin;  // first sample not yet classified
   while (bins != 0) {
-    // One group of consecutive candidate bins; everything between groups is dark.
+    // One group of consecutive candidate bins; everything between groups is background.
     const int b0 = std::countr_zero(bins);
     const int b1 = b0 + std::countr_one(bins >> b0);  // one past the group
     bins = b1 >= 64 ? 0 : bins & (~0ULL << b1);
-    // The outermost groups are trimmed to the nearest and farthest marked sample.
-    const int ka = std::max({b0 * bin, choice.k_begin, static_cast<int>(std::ceil(lo))});
-    const int kb = std::min({b1 * bin, choice.k_end, static_cast<int>(std::floor(hi)) + 1}) - 1;
+    const int ka = std::max({b0 * scan.bin, scan.k_begin, static_cast<int>(std::ceil(scan.lo))});
+    const int kb = std::min({b1 * scan.bin, scan.k_end, static_cast<int>(std::floor(scan.hi)) + 1}) - 1;
     if (ka > kb) continue;
     if (ka > next && open) {
       gap += ka - next;
-      if (gap >= options.min_separation) {
-        choice.close(current);
+      if (gap >= min_separation) {
+        close(current);
         open = false;
         gap = 0;
       }
     }
-    ray.ensure(ka, kb);
+    // The background of every sample of the group sees its whole +-w neighbourhood.
+    const int ea = std::max(ka - w, scan.k_begin);
+    const int eb = std::min(kb + w, scan.k_end - 1);
+    ray.ensure(ea, eb);
+    sliding_background(&tmp.samples[static_cast<std::size_t>(ea)], eb - ea + 1, w, tmp.prefix.data(),
+                       tmp.suffix.data(), &tmp.background[static_cast<std::size_t>(ea)]);
     for (int k = ka; k <= kb; ++k) {
       const float value = ray[k];
-      if (value > threshold) {
+      const float above = value - bg[k];
+      if (above > threshold) {
         if (!open) {
-          current = Run{k, k, value, k, k};
+          current = Run{k, k, value, above, k, k, 0};
           open = true;
         } else {
           current.last = k;
+          current.height = std::max(current.height, above);
           if (value > current.max) {
             current.max = value;
             current.max_first = current.max_last = k;
@@ -651,66 +457,297 @@ RunChoice choose_run(RaySamples<P>& ray, std::uint64_t bins, float lo, float hi,
           }
         }
         gap = 0;
-      } else if (open && ++gap >= options.min_separation) {
-        choice.close(current);
+      } else if (open && ++gap >= min_separation) {
+        close(current);
         open = false;
         gap = 0;
       }
     }
     next = kb + 1;
   }
-  if (open) choice.close(current);
-  return choice;
+  if (open) close(current);
 }
 
-// Sizes the scratch for `n_fan` rays of `samples` samples and clears the candidate bins.
-void reset_candidates(Scratch& tmp, std::size_t n_fan, int samples) {
-  if (tmp.bins.size() < n_fan) {
-    tmp.bins.resize(n_fan);
-    tmp.lo.resize(n_fan);
-    tmp.hi.resize(n_fan);
+// The run a ray reports under strongest, nearest or farthest (runs are in radial order).
+const Run* select_run(const RayPeaks& peaks, PeakSelection selection) {
+  if (peaks.kept == 0) return nullptr;
+  const Run* best = &peaks.runs[0];
+  for (int i = 1; i < peaks.kept; ++i) {
+    const Run& r = peaks.runs[i];
+    const bool farther = r.first > best->first;
+    if ((selection == PeakSelection::Farthest && farther) ||
+        (selection == PeakSelection::Nearest && !farther) ||
+        (selection != PeakSelection::Farthest && selection != PeakSelection::Nearest &&
+         (r.height > best->height || (r.height == best->height && !farther)))) {
+      best = &r;
+    }
   }
-  if (tmp.samples.size() < static_cast<std::size_t>(samples))
-    tmp.samples.resize(static_cast<std::size_t>(samples));
-  std::fill_n(tmp.bins.begin(), n_fan, 0);
-  std::fill_n(tmp.lo.begin(), n_fan, static_cast<float>(samples));
-  std::fill_n(tmp.hi.begin(), n_fan, -1.0F);
+  return best;
+}
+
+void add_rejected(Profile& out, std::int32_t ray, const RayPeaks& peaks, const Run* chosen, float r_min) {
+  for (int i = 0; i < peaks.kept; ++i) {
+    if (&peaks.runs[i] == chosen) continue;
+    out.rejected.push_back({ray, r_min + peaks.runs[i].position, peaks.runs[i].height});
+  }
+}
+
+// What marking needs of the extractor's geometry.
+struct BinMap {
+  const std::vector<std::int32_t>& slot;  // ray index -> in-fan slot, or -1
+  std::size_t n_fan;
+  int rays_total;
+  int samples;
+  int bin;
+  float r_min;
+};
+
+// Marks the radial bins a candidate block can reach on every in-fan ray passing near it.
+void mark_rays(const Reach& reach, const BinMap& map, Scratch& tmp) {
+  const float k_lo = std::max(reach.r_lo - map.r_min, 0.0F);
+  const float k_hi = reach.r_hi - map.r_min;
+  if (k_hi < 0.0F || k_lo > static_cast<float>(map.samples - 1)) return;
+  const int b0 = static_cast<int>(k_lo) / map.bin;
+  const int b1 = std::min(static_cast<int>(k_hi), map.samples - 1) / map.bin;
+  const std::uint64_t bits = (b1 == 63 ? ~0ULL : (2ULL << b1) - 1) & ~((1ULL << b0) - 1);
+  const auto add = [&](std::size_t s) {
+    tmp.bins[s] |= bits;
+    tmp.lo[s] = std::min(tmp.lo[s], k_lo);
+    tmp.hi[s] = std::max(tmp.hi[s], k_hi);
+  };
+  if (reach.all_rays || reach.j_hi - reach.j_lo + 1 >= map.rays_total) {
+    for (std::size_t s = 0; s < map.n_fan; ++s) add(s);
+    return;
+  }
+  const std::int64_t n = map.rays_total;
+  std::int64_t i = ((reach.j_lo % n) + n) % n;
+  for (std::int64_t j = reach.j_lo; j <= reach.j_hi; ++j) {
+    const std::int32_t s = map.slot[static_cast<std::size_t>(i)];
+    if (s >= 0) add(static_cast<std::size_t>(s));
+    if (++i == n) i = 0;
+  }
+}
+
+// Whether the middle u of a candidate block's brightest pixels on row v can be a line's:
+// it stands out of the pixels kBumpReach away on both sides along its row or its column
+// (a lamp's soft edge or a gradient rises on one side only, a line falls on both), and its
+// four neighbours are not all near the background (a hot pixel). Half the threshold
+// leaves room for the noise of single pixels.
+template <typename P>
+bool could_be_line(const Pixels<P>& px, int u, int v, float base, float threshold) {
+  const auto at = [&](int x, int y) {
+    return static_cast<float>(px.row(std::clamp(y, 0, px.height - 1))[std::clamp(x, 0, px.width - 1)]);
+  };
+  const float peak = at(u, v);
+  const float near = base + kNeighbourShare * (peak - base);
+  if (at(u - 1, v) < near && at(u + 1, v) < near && at(u, v - 1) < near && at(u, v + 1) < near) return false;
+  const float margin = 0.5F * threshold;
+  return peak - std::max(at(u - kBumpReach, v), at(u + kBumpReach, v)) > margin ||
+         peak - std::max(at(u, v - kBumpReach), at(u, v + kBumpReach)) > margin;
+}
+
+// The middle of the brightest pixels of row[u0, u1).
+template <typename P>
+int brightest(const P* row, int u0, int u1, P max) {
+  int first = u0;
+  while (row[first] != max) ++first;
+  int last = u1 - 1;
+  while (row[last] != max) --last;
+  return (first + last) / 2;
 }
 
 }  // namespace
+
+// The candidate scan (docs/extraction.md, "Finding the peak"), one row of tiles at a time
+// so that its pixels are still in cache when read again: a block of a row is a candidate
+// when a pixel exceeds its level by the threshold; the rays passing near it get its radial
+// bins marked. Returns false when so many blocks are candidates that every ray is better
+// sampled whole.
+template <typename P>
+bool Extractor::scan(const FrameView& frame) const {
+  Scratch& tmp = scratch();
+  const Pixels<P> px{frame.data, frame.stride, frame.width, frame.height};
+  const float threshold = static_cast<float>(sensor_.extraction.threshold);
+  // A stretch of kDarkBlock columns at or below the threshold (most of a frame) holds no
+  // candidate whatever its level, and its blocks' minima count as 0: lower, hence safe.
+  const P dark = static_cast<P>(std::floor(threshold));
+  const std::size_t budget = 16 * rays_.size() + 1024;
+  std::size_t candidates = 0;
+  const float cx = static_cast<float>(sensor_.center.x());
+  const float cy = static_cast<float>(sensor_.center.y());
+  const BinMap bins{slot_,    rays_.size(), rays_total_,
+                    samples_, bin_samples_, static_cast<float>(sensor_.extraction.r_min)};
+  const auto tiles_x = static_cast<std::size_t>(tiles_x_);
+  std::size_t b = 0;   // first block of the current row of tiles
+  std::size_t s0 = 0;  // its first span
+  while (s0 < spans_.size()) {
+    const int tile_row = spans_[s0].row / kTile;
+    std::size_t s1 = s0;
+    while (s1 < spans_.size() && spans_[s1].row / kTile == tile_row) ++s1;
+    // 1. Every block's maximum and minimum; each tile collects its rows' minima (a block
+    //    is one row of one tile).
+    std::fill_n(tmp.tile_count.begin(), tiles_x, 0);
+    std::fill_n(tmp.tile_bright.begin(), tiles_x, 0);
+    std::size_t e = b;
+    for (std::size_t s = s0; s < s1; ++s) {
+      const Span& span = spans_[s];
+      const P* row = px.row(span.row);
+      int dark_from = span.begin;  // where a dark stretch may begin: not inside one just found lit
+      for (int u0 = span.begin; u0 < span.end; u0 += kBlock, ++e) {
+        const auto tile = static_cast<std::size_t>(u0 / kTile);
+        const bool stretch = u0 >= dark_from && u0 + kDarkBlock <= span.end;
+        if (stretch) dark_from = u0 + kDarkBlock;
+        if (stretch && block_max<P, kDarkBlock>(row + u0) <= dark) {
+          for (int j = 0; j < kDarkBlock / kBlock; ++j) {
+            tmp.block_max[e + static_cast<std::size_t>(j)] = 0;
+            tmp.block_min[e + static_cast<std::size_t>(j)] = 0;
+            tmp.tile_minima[(tile + static_cast<std::size_t>(j)) * kTile +
+                            tmp.tile_count[tile + static_cast<std::size_t>(j)]++] = 0;
+          }
+          e += kDarkBlock / kBlock - 1;
+          u0 += kDarkBlock - kBlock;
+          continue;
+        }
+        // A block at or below the threshold is no candidate either, and its minimum counts as 0.
+        const bool whole = u0 + kBlock <= span.end;
+        P lo = 0;
+        P hi = 0;
+        if (!whole) {
+          range_min_max(row + u0, row + span.end, lo, hi);
+        } else if ((hi = block_max<P, kBlock>(row + u0)) > dark) {
+          lo = block_min<P, kBlock>(row + u0);
+        }
+        if (hi <= dark) lo = 0;
+        tmp.block_max[e] = hi;
+        tmp.block_min[e] = lo;
+        tmp.tile_bright[tile] |= hi > dark ? 1 : 0;
+        tmp.tile_minima[tile * kTile + tmp.tile_count[tile]++] = lo;
+      }
+    }
+    // 2. A tile's level is the median of its rows' minima: about 2 noise sigmas below the
+    //    background, where the minimum of all its pixels lies more than 3 below, and
+    //    untouched by a line filling a few rows. A block takes its own minimum when lower
+    //    (the dark side of a lamp's edge or of a gradient). The median is taken only for a
+    //    block that exceeds the least of the minima by the threshold (few do).
+    for (std::size_t t = 0; t < tiles_x; ++t) {
+      const int n = tmp.tile_count[t];
+      if (n == 0 || !tmp.tile_bright[t]) continue;  // no block there can be a candidate
+      const std::uint16_t* m = &tmp.tile_minima[t * kTile];
+      tmp.tile_low[t] = *std::min_element(m, m + n);
+      tmp.tile_median[t] = 0;
+    }
+    const auto tile_level = [&](std::size_t t) {
+      if (!tmp.tile_median[t]) {
+        std::uint16_t* m = &tmp.tile_minima[t * kTile];
+        const int n = tmp.tile_count[t];
+        std::nth_element(m, m + n / 2, m + n);
+        tmp.tile_level[t] = m[n / 2];
+        tmp.tile_median[t] = 1;
+      }
+      return tmp.tile_level[t];
+    };
+    // 3. The candidate blocks tell the rays passing near them which radial bins to sample.
+    e = b;
+    for (std::size_t s = s0; s < s1; ++s) {
+      const Span& span = spans_[s];
+      const P* row = px.row(span.row);
+      for (int u0 = span.begin; u0 < span.end; u0 += kBlock, ++e) {
+        if (tmp.block_max[e] <= dark) continue;
+        const auto tile = static_cast<std::size_t>(u0 / kTile);
+        const auto hi = static_cast<float>(tmp.block_max[e]);
+        const auto low = static_cast<float>(tmp.tile_low[tile]);
+        if (hi <= std::floor(low + threshold)) continue;  // no level of this tile makes it a candidate
+        const int u1 = std::min(u0 + kBlock, span.end);
+        const int top = brightest(row, u0, u1, static_cast<P>(tmp.block_max[e]));
+        if (!could_be_line(px, top, span.row, low, threshold)) continue;
+        const std::uint16_t base = std::min(tmp.block_min[e], tile_level(tile));
+        const float level =
+            std::floor(static_cast<float>(base) + threshold);  // pixel > level <=> pixel > base + threshold
+        if (hi <= level) continue;
+        if (++candidates > budget) return false;
+        int first = u0;
+        while (static_cast<float>(row[first]) <= level) ++first;
+        int last = u1 - 1;
+        while (static_cast<float>(row[last]) <= level) --last;
+        mark_rays(reach_of_run(static_cast<float>(first) - cx, static_cast<float>(last) - cx,
+                               static_cast<float>(span.row) - cy, rays_total_),
+                  bins, tmp);
+      }
+    }
+    b = e;
+    s0 = s1;
+  }
+  return true;
+}
 
 template <typename P>
 void Extractor::extract_typed(const FrameView& frame, Profile& out) const {
   const std::size_t n_fan = rays_.size();
   if (n_fan == 0 || samples_ == 0) return;
+  const int max_value = frame.max_value();
+  const float threshold = static_cast<float>(sensor_.extraction.threshold);
+  if (threshold >= static_cast<float>(max_value)) return;  // nothing can rise above it
   Scratch& tmp = scratch();
-  reset_candidates(tmp, n_fan, samples_);
+  tmp.reserve(n_fan, static_cast<std::size_t>(samples_), blocks_, static_cast<std::size_t>(tiles_x_));
+  std::fill_n(tmp.bins.begin(), n_fan, 0);
+  std::fill_n(tmp.lo.begin(), n_fan, static_cast<float>(samples_));
+  std::fill_n(tmp.hi.begin(), n_fan, -1.0F);
+  if (!scan<P>(frame)) {
+    std::fill_n(tmp.bins.begin(), n_fan, ~0ULL);
+    std::fill_n(tmp.lo.begin(), n_fan, 0.0F);
+    std::fill_n(tmp.hi.begin(), n_fan, static_cast<float>(samples_));
+  }
 
   const Pixels<P> px{frame.data, frame.stride, frame.width, frame.height};
-  const float threshold = static_cast<float>(sensor_.extraction.threshold);
-  const int max_value = frame.max_value();
-  if (threshold >= static_cast<float>(max_value)) return;  // nothing can rise above it
-  const P level = static_cast<P>(std::floor(threshold));   // pixel > threshold <=> pixel > level
   const float cx = static_cast<float>(sensor_.center.x());
   const float cy = static_cast<float>(sensor_.center.y());
   const float r_min = static_cast<float>(sensor_.extraction.r_min);
-  const FanBins fan{slot_.data(), n_fan, rays_total_, samples_, bin_samples_, r_min};
-  scan_candidates(px, spans_, level, cx, cy, fan, tmp);
-
-  // 2. Per ray: sample the candidate bins, find the runs above the threshold, select
-  //    one and measure its centre of mass.
-  for (std::size_t s = 0; s < n_fan; ++s) {
-    if (tmp.bins[s] == 0) continue;
+  const int w = std::max(options_.max_width / 2, 2);
+  const extraction::MeasureParams mp{
+      options_.max_width, options_.noise_sigma, options_.background_samples, w, max_value, r_min};
+  const bool continuity = options_.selection == PeakSelection::Continuity;
+  const auto ray_at = [&](std::size_t s) {
     const RayGeometry& g = geometry_[s];
-    RaySamples<P> ray(px, tmp.samples.data(), cx, cy, r_min, g.cos_phi, g.sin_phi, g.k_begin, g.k_end);
-    const RunChoice choice = choose_run(ray, tmp.bins[s], tmp.lo[s], tmp.hi[s], bin_samples_, threshold,
-                                        options_, RunChoice{g.k_begin, g.k_end, options_.selection});
-    if (!choice.have_best) continue;
-
+    return RaySamples<P>(px, tmp.samples.data(), cx, cy, r_min, g.cos_phi, g.sin_phi, g.k_begin, g.k_end);
+  };
+  const auto report = [&](std::size_t s, RaySamples<P>& ray, const RayPeaks& peaks, const Run* run) {
+    if (options_.keep_rejected) add_rejected(out, rays_[s], peaks, run, r_min);
+    if (run == nullptr) return;
     Peak peak;
     peak.ray = rays_[s];
-    peak.ambiguous = choice.peaks > 1;
-    if (measure(ray, choice.best, threshold, options_, max_value, r_min, peak)) out.peaks.push_back(peak);
+    peak.ambiguous = peaks.credible > 1;
+    if (extraction::measure(ray, *run, mp, peak)) out.peaks.push_back(peak);
+  };
+
+  // Per ray: the candidate bins sampled, the peaks found; one selected and measured now,
+  // or, under continuity, once every ray's candidates are known.
+  for (std::size_t s = 0; s < n_fan; ++s) {
+    RayPeaks peaks{&tmp.runs[s * kCandidates], 0, 0};
+    tmp.table.count[s] = 0;
+    if (tmp.bins[s] == 0) continue;
+    const RayGeometry& g = geometry_[s];
+    RaySamples<P> ray = ray_at(s);
+    find_peaks(ray, RayScan{tmp.bins[s], tmp.lo[s], tmp.hi[s], bin_samples_, g.k_begin, g.k_end}, threshold,
+               w, options_.min_separation, tmp, peaks);
+    if (!continuity) {
+      if (peaks.credible > 0) report(s, ray, peaks, select_run(peaks, options_.selection));
+      continue;
+    }
+    tmp.table.count[s] = peaks.kept;
+    tmp.credible[s] = peaks.credible;
+    for (int i = 0; i < peaks.kept; ++i) {
+      tmp.table.position[s * kCandidates + static_cast<std::size_t>(i)] = peaks.runs[i].position;
+      tmp.table.height[s * kCandidates + static_cast<std::size_t>(i)] = peaks.runs[i].height;
+    }
+  }
+  if (!continuity) return;
+  std::copy(rays_.begin(), rays_.end(), tmp.table.ray.begin());
+  extraction::choose_by_continuity(tmp.table, n_fan, kContinuityStep, tmp.choice);
+  for (std::size_t s = 0; s < n_fan; ++s) {
+    if (tmp.table.count[s] == 0) continue;
+    RayPeaks peaks{&tmp.runs[s * kCandidates], tmp.table.count[s], tmp.credible[s]};
+    RaySamples<P> ray = ray_at(s);
+    report(s, ray, peaks, tmp.choice[s] < 0 ? nullptr : &peaks.runs[tmp.choice[s]]);
   }
 }
 

@@ -17,14 +17,9 @@ void bind_extraction(py::module_& m) {
       "Tuning of the radial peak extractor; ExtractorOptions(**fields) sets any of them.")
       .def(py::init(&from_kwargs<ExtractorOptions>))
       .def_property(
-          "selection",
-          [](const ExtractorOptions& o) {
-            return o.selection == PeakSelection::Strongest ? "strongest"
-                   : o.selection == PeakSelection::Nearest ? "nearest"
-                                                           : "farthest";
-          },
+          "selection", [](const ExtractorOptions& o) { return peak_selection_name(o.selection); },
           [](ExtractorOptions& o, const std::string& s) { o.selection = parse_peak_selection(s); },
-          "which peak a ray reports: 'strongest', 'nearest' or 'farthest'")
+          "which peak a ray reports: 'strongest', 'nearest', 'farthest' or 'continuity'")
       .def_readwrite("max_width", &ExtractorOptions::max_width, "pixels: cap on the centre-of-mass window")
       .def_readwrite("noise_sigma", &ExtractorOptions::noise_sigma, "grey levels, drives the peaks' sigma")
       .def_readwrite("min_separation", &ExtractorOptions::min_separation,

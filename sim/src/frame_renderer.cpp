@@ -62,14 +62,18 @@ double edge_coverage(double d, double sigma) {
 }
 
 FrameRenderer::FrameRenderer(const SensorConfig& truth, const RenderSettings& settings, const Ellipse& rim,
-                             double inside_level)
+                             double inside_level, std::uint64_t seed)
     : truth_(truth),
       settings_(settings),
       rim_(rim),
       width_(truth.camera.width),
       height_(truth.camera.height),
       scale_(((1 << settings.bit_depth) - 1) / 255.0),
-      max_value_((1 << settings.bit_depth) - 1) {
+      max_value_((1 << settings.bit_depth) - 1),
+      effects_(settings.conditions, truth.fan_start_deg * std::numbers::pi / 180,
+               (truth.fan_end_deg - truth.fan_start_deg) * std::numbers::pi / 180,
+               static_cast<std::size_t>(truth.camera.width) * static_cast<std::size_t>(truth.camera.height),
+               seed) {
   const double angle = rim.angle_deg * std::numbers::pi / 180.0;
   rim_cos_ = std::cos(angle);
   rim_sin_ = std::sin(angle);
@@ -118,13 +122,18 @@ void FrameRenderer::build_background(const Ellipse& rim, double inside_level) {
   const double margin = kCutoff * std::max(settings_.edge_blur, 0.5);
   const double lens_in2 = std::pow(std::max(lens - margin, 0.0), 2);
   const double lens_out2 = std::pow(lens + margin, 2);
+  const auto& light = settings_.conditions.ambient_light;
+  const double rise = light.gradient_angle_deg * std::numbers::pi / 180;
+  const double half_span = std::max(rim.major, 1.0);
   for (int v = 0; v < height_; ++v) {
     float* row = background_.data() + static_cast<std::size_t>(v) * static_cast<std::size_t>(width_);
     for (int u = 0; u < width_; ++u) {
       const double xl = u - cx;  // the lens reflection sits on the mirror axis
       const double yl = v - cy;
       const double r2 = xl * xl + yl * yl;
-      double inside = inside_level;
+      // Daylight: a linear rise across the mirror's diameter.
+      const double along = std::clamp((std::cos(rise) * xl + std::sin(rise) * yl) / half_span, -1.0, 1.0);
+      double inside = inside_level + light.gradient * 0.5 * (1 + along);
       if (lens > 0 && r2 < lens_out2) {
         const double cover = r2 < lens_in2 ? 1.0 : edge_coverage(std::sqrt(r2) - lens, settings_.edge_blur);
         inside += cover * (settings_.lens_level - inside_level);
@@ -152,6 +161,8 @@ double FrameRenderer::line_value(const LaserProfile& profile, double u, double v
   double psi_base = std::atan2(y, x) - profile.fan_start();
   psi_base -= two_pi * std::floor(psi_base / two_pi);
   const double width = profile.fan_width();
+  const double phi = std::atan2(y, x);
+  const double ghost_level = settings_.conditions.reflections.ghost_level;
   // Ends fade over the blur: reach a few sigmas of arc beyond them.
   const double sigma_max = sigma_at(r) + settings_.defocus_rate * kCutoff * settings_.line_sigma;
   const double reach = kCutoff * sigma_max / r;
@@ -175,12 +186,18 @@ double FrameRenderer::line_value(const LaserProfile& profile, double u, double v
       }
       const double sigma = sigma_at(r_line);
       const double dr = r - r_line;
-      if (std::abs(dr) > kCutoff * sigma) continue;
+      const double ghost = ghost_level > 0 ? ghost_level * effects_.ghost_weight(phi) : 0.0;
+      const double dg = dr - settings_.conditions.reflections.ghost_offset;
+      const bool near_line = std::abs(dr) <= kCutoff * sigma;
+      if (!near_line && (ghost <= 0 || std::abs(dg) > kCutoff * sigma)) continue;
       double along = 1.0;  // fading at free ends, over the arc length at this pixel's radius
       if (p.free0) along *= normal_cdf((psi - p.psi0) * r / sigma);
       if (p.free1) along *= normal_cdf((p.psi1 - psi) * r / sigma);
-      value += settings_.line_peak * (settings_.line_sigma / sigma) * along *
-               std::exp(-dr * dr / (2 * sigma * sigma));
+      const double grain = effects_.line_factor(psi, psi * r_line);
+      const double level = settings_.line_peak * (settings_.line_sigma / sigma) * along;
+      if (near_line) value += level * grain * std::exp(-dr * dr / (2 * sigma * sigma));
+      // The reflection keeps its own surface's reflectivity: it can outshine a dark stretch.
+      if (ghost > 0) value += level * ghost * std::exp(-dg * dg / (2 * sigma * sigma));
     }
   }
   return value;
@@ -212,10 +229,14 @@ void FrameRenderer::mark_tiles(const LaserProfile& profile) {
     const LineSample& s = samples[j];
     if (s.label < 0 || s.radius > rim_outer + kCutoff * sigma_at(s.radius)) continue;
     const double phi = profile.fan_start() + s.psi;
-    const double half = kCutoff * sigma_at(s.radius) + 2.0;
+    const double half = kCutoff * sigma_at(s.radius) + 2.0 + settings_.conditions.motion_blur;
     const double u = cx + s.radius * std::cos(phi);
     const double v = cy + s.radius * std::sin(phi);
     mark_square(u, v, half);
+    if (effects_.has_ghost() && effects_.ghost_weight(phi) > 0) {
+      const double rg = s.radius + settings_.conditions.reflections.ghost_offset;
+      mark_square(cx + rg * std::cos(phi), cy + rg * std::sin(phi), half);
+    }
     if (j + 1 < samples.size() && samples[j + 1].label == s.label) {
       // Steep stretches (grazing incidence) move far radially between samples: fill the gap.
       const LineSample& n = samples[j + 1];
@@ -235,9 +256,10 @@ void FrameRenderer::mark_tiles(const LaserProfile& profile) {
   }
 }
 
-void FrameRenderer::render(const LaserProfile* profile, std::uint64_t noise_seed, std::uint8_t* data,
-                           std::ptrdiff_t stride) {
+void FrameRenderer::render(const LaserProfile* profile, std::uint64_t noise_seed, double drive_x,
+                           std::uint8_t* data, std::ptrdiff_t stride) {
   const auto w = static_cast<std::size_t>(width_);
+  effects_.set_frame(drive_x, noise_seed);
   if (profile != nullptr) {
     mark_tiles(*profile);
     for (const int t : tiles_) {
@@ -245,7 +267,7 @@ void FrameRenderer::render(const LaserProfile* profile, std::uint64_t noise_seed
       const int v0 = (t / tiles_x_) * kTile;
       for (int v = v0; v < std::min(v0 + kTile, height_); ++v) {
         for (int u = u0; u < std::min(u0 + kTile, width_); ++u) {
-          const double value = line_value(*profile, u, v);
+          const double value = blurred_line_value(*profile, u, v);
           if (value <= 0.0) continue;
           double cover = rim_coverage(u - rim_.center.x(), v - rim_.center.y()) * photometry_.line;
           if (photometry_.sectors != nullptr) {
@@ -258,6 +280,9 @@ void FrameRenderer::render(const LaserProfile* profile, std::uint64_t noise_seed
       }
     }
   }
+
+  draw_lamps(drive_x);
+  if (profile != nullptr) draw_glints(*profile, noise_seed);
 
   SplitMix rng{noise_seed};
   const auto noise = static_cast<float>(settings_.read_noise * scale_) * photometry_.noise;
@@ -284,6 +309,8 @@ void FrameRenderer::render(const LaserProfile* profile, std::uint64_t noise_seed
       }
     }
   }
+
+  apply_defects(data, stride);
 
   for (const int t : tiles_) {
     const int u0 = (t % tiles_x_) * kTile;

@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "field_effects.hpp"
 #include "laser_profile.hpp"
 #include "omniprof/sim/simulation_config.hpp"
 #include "omniprof/sim/virtual_sensor.hpp"
@@ -25,11 +26,13 @@ struct Photometry {
 class FrameRenderer {
  public:
   /// `rim`: the mirror rim ellipse (pixels); `inside_level`: brightness inside it (8-bit scale).
+  /// `seed`: the simulation's (fixes the sensor defects).
   FrameRenderer(const SensorConfig& truth, const RenderSettings& settings, const Ellipse& rim,
-                double inside_level);
+                double inside_level, std::uint64_t seed);
 
-  /// Renders into `data`; `profile` null draws no laser. `noise_seed` fixes the noise.
-  void render(const LaserProfile* profile, std::uint64_t noise_seed, std::uint8_t* data,
+  /// Renders into `data`; `profile` null draws no laser. `noise_seed` fixes the noise and
+  /// the grain; `drive_x` (metres travelled) places the lamps and reflectivity stretches.
+  void render(const LaserProfile* profile, std::uint64_t noise_seed, double drive_x, std::uint8_t* data,
               std::ptrdiff_t stride);
 
   /// Scaling for the frames rendered from now on.
@@ -39,12 +42,21 @@ class FrameRenderer {
   double sigma_at(double r) const;
   /// Noise-free line intensity (8-bit scale, before rim masking) at pixel (u, v).
   double line_value(const LaserProfile& profile, double u, double v) const;
+  /// The same, averaged along the arc over the motion blur.
+  double blurred_line_value(const LaserProfile& profile, double u, double v) const;
+  /// Weight 0..1 of the secondary reflection at image angle phi (radians).
+  double ghost_weight(double phi) const { return effects_.ghost_weight(phi); }
 
  private:
   void build_background(const Ellipse& rim, double inside_level);
   void mark_tiles(const LaserProfile& profile);
   void mark_square(double u, double v, double half);
   double rim_coverage(double x, double y) const;
+  // Field conditions drawn on top of the line (field_render.cpp).
+  void draw_lamps(double drive_x);
+  void draw_glints(const LaserProfile& profile, std::uint64_t seed);
+  void add_patch(int u0, int v0, int u1, int v1, const auto& value);
+  void apply_defects(std::uint8_t* data, std::ptrdiff_t stride) const;
 
   SensorConfig truth_;
   RenderSettings settings_;
@@ -64,6 +76,7 @@ class FrameRenderer {
   std::vector<int> tiles_;
   int tiles_x_;
   int tiles_y_;
+  FieldEffects effects_;
   std::array<float, 65536> gauss_{};  // inverse normal CDF at the midpoints of 2^16 bins
 };
 

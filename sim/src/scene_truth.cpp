@@ -147,6 +147,38 @@ Ellipse read_mirror_ellipse(const ConfigNode& node) {
   return e;
 }
 
+// The field conditions as rendered; the secondary reflection is labelled as not the line
+// (ray_truth's ghost_radius).
+json conditions_json(const FieldConditions& f) {
+  const auto& a = f.ambient_light;
+  const auto& g = f.reflections;
+  return json{
+      {"speckle", {{"contrast", f.speckle.contrast}, {"correlation", f.speckle.correlation}}},
+      {"ambient_light",
+       {{"gradient", a.gradient},
+        {"gradient_angle_deg", a.gradient_angle_deg},
+        {"lamp_level", a.lamp_level},
+        {"lamp_radius", a.lamp_radius},
+        {"lamp_edge", a.lamp_edge},
+        {"lamp_spacing", a.lamp_spacing},
+        {"lamp_phi_deg", a.lamp_phi_deg}}},
+      {"reflections",
+       {{"ghost_level", g.ghost_level},
+        {"ghost_offset", g.ghost_offset},
+        {"ghost_start_deg", g.ghost_start_deg},
+        {"ghost_end_deg", g.ghost_end_deg},
+        {"glints", g.glints},
+        {"glint_level", g.glint_level},
+        {"ghost_is_line", false}}},
+      {"reflectivity",
+       {{"dark", f.reflectivity.dark},
+        {"bright", f.reflectivity.bright},
+        {"period", f.reflectivity.period},
+        {"length", f.reflectivity.length}}},
+      {"motion_blur", f.motion_blur},
+      {"defects", {{"hot_fraction", f.defects.hot_fraction}, {"dead_fraction", f.defects.dead_fraction}}}};
+}
+
 }  // namespace
 
 namespace sim {
@@ -235,7 +267,8 @@ std::string truth_document(const VirtualSensor& sensor) {
         {"focus_radius", r.focus_radius},
         {"defocus_rate", r.defocus_rate},
         {"occlusion", r.occlusion},
-        {"levels", "8-bit scale"}}},
+        {"levels", "8-bit scale"},
+        {"conditions", conditions_json(r.conditions)}}},
       {"scenes", scenes},
       {"frames", frames},
   };

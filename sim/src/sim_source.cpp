@@ -10,9 +10,9 @@
 namespace omniprof {
 namespace {
 
-const std::vector<std::string_view> kSimOptions = {"frames",     "seed",        "config",    "bit_depth",
-                                                   "read_noise", "line_sigma",  "line_peak", "rate",
-                                                   "buffers",    "exposure_us", "gain_db"};
+const std::vector<std::string_view> kSimOptions = {"frames",    "seed",       "config",      "conditions",
+                                                   "bit_depth", "read_noise", "line_sigma",  "line_peak",
+                                                   "rate",      "buffers",    "exposure_us", "gain_db"};
 
 }  // namespace
 
@@ -20,8 +20,10 @@ SimulationConfig simulation_config_from_options(const std::string& scene, const 
   const nlohmann::json doc = ConfigNode::options_document(options);
   const ConfigNode o(doc, "", ConfigNode::Scalars::Text);
   o.expect_keys(kSimOptions, "sim: option");
+  // The preset first: the scene file and the other options override single values of it.
   SimulationConfig c = default_simulation_config(scene);
-  if (const auto config = o.find("config")) c = load_simulation_config(scene, config->string());
+  if (const auto conditions = o.find("conditions")) apply_conditions_preset(c, conditions->string());
+  if (const auto config = o.find("config")) apply_simulation_file(c, config->string());
   o.read("frames", c.frames);
   o.read("seed", c.seed);
   o.read("bit_depth", c.render.bit_depth);

@@ -58,10 +58,56 @@ void read_sensor(const ConfigNode& node, SimulationConfig& c) {
   c.truth = truth;
 }
 
+// The field conditions inside "render" (docs/simulation.md, "Field conditions").
+void read_conditions(const ConfigNode& render, FieldConditions& f) {
+  if (const auto s = render.find("speckle")) {
+    s->expect_keys({"contrast", "correlation"});
+    s->read("contrast", f.speckle.contrast);
+    s->read("correlation", f.speckle.correlation);
+  }
+  if (const auto s = render.find("ambient_light")) {
+    s->expect_keys({"gradient", "gradient_angle_deg", "lamp_level", "lamp_radius", "lamp_edge",
+                    "lamp_spacing", "lamp_phi_deg"});
+    auto& a = f.ambient_light;
+    s->read("gradient", a.gradient);
+    s->read("gradient_angle_deg", a.gradient_angle_deg);
+    s->read("lamp_level", a.lamp_level);
+    s->read("lamp_radius", a.lamp_radius);
+    s->read("lamp_edge", a.lamp_edge);
+    s->read("lamp_spacing", a.lamp_spacing);
+    s->read("lamp_phi_deg", a.lamp_phi_deg);
+  }
+  if (const auto s = render.find("reflections")) {
+    s->expect_keys(
+        {"ghost_level", "ghost_offset", "ghost_start_deg", "ghost_end_deg", "glints", "glint_level"});
+    auto& r = f.reflections;
+    s->read("ghost_level", r.ghost_level);
+    s->read("ghost_offset", r.ghost_offset);
+    s->read("ghost_start_deg", r.ghost_start_deg);
+    s->read("ghost_end_deg", r.ghost_end_deg);
+    s->read("glints", r.glints);
+    s->read("glint_level", r.glint_level);
+  }
+  if (const auto s = render.find("reflectivity")) {
+    s->expect_keys({"dark", "bright", "period", "length"});
+    s->read("dark", f.reflectivity.dark);
+    s->read("bright", f.reflectivity.bright);
+    s->read("period", f.reflectivity.period);
+    s->read("length", f.reflectivity.length);
+  }
+  if (const auto s = render.find("defects")) {
+    s->expect_keys({"hot_fraction", "dead_fraction"});
+    s->read("hot_fraction", f.defects.hot_fraction);
+    s->read("dead_fraction", f.defects.dead_fraction);
+  }
+  render.read("motion_blur", f.motion_blur);
+}
+
 void read_render(const ConfigNode& s, RenderSettings& r) {
   s.expect_keys({"bit_depth", "line_sigma", "line_peak", "ambient", "outside_level", "read_noise",
                  "lens_radius", "lens_level", "rim_radius", "edge_blur", "focus_radius", "defocus_rate",
-                 "occlusion"});
+                 "occlusion", "speckle", "ambient_light", "reflections", "reflectivity", "motion_blur",
+                 "defects"});
   s.read("bit_depth", r.bit_depth);
   s.read("line_sigma", r.line_sigma);
   s.read("line_peak", r.line_peak);
@@ -75,6 +121,7 @@ void read_render(const ConfigNode& s, RenderSettings& r) {
   s.read("focus_radius", r.focus_radius);
   s.read("defocus_rate", r.defocus_rate);
   s.read("occlusion", r.occlusion);
+  read_conditions(s, r.conditions);
 }
 
 void read_drive(const ConfigNode& s, DriveSettings& d) {
@@ -242,6 +289,33 @@ void validate_odometry_error(const OdometryErrorSettings& e) {
   require(e.slip_length >= 0 && e.slip_length < 1, "odometry_error.slip_length", "must be between 0 and 1 m");
 }
 
+void validate_conditions(const FieldConditions& f) {
+  require(f.speckle.contrast >= 0 && f.speckle.contrast <= 1, "render.speckle.contrast",
+          "must be between 0 and 1");
+  require(f.speckle.correlation >= 0.5, "render.speckle.correlation", "must be >= 0.5 pixels");
+  const auto& a = f.ambient_light;
+  require(a.gradient >= 0 && a.lamp_level >= 0, "render.ambient_light.gradient", "levels must be >= 0");
+  require(a.lamp_radius > 0 && a.lamp_edge >= 0, "render.ambient_light.lamp_radius", "must be > 0 pixels");
+  require(a.lamp_spacing > 0, "render.ambient_light.lamp_spacing", "must be > 0 metres");
+  const auto& r = f.reflections;
+  require(r.ghost_level >= 0 && r.ghost_level <= 4, "render.reflections.ghost_level",
+          "must be between 0 and 4");
+  require(std::abs(r.ghost_offset) >= 1, "render.reflections.ghost_offset",
+          "must be at least 1 pixel either way");
+  require(r.ghost_end_deg > r.ghost_start_deg, "render.reflections.ghost_end_deg",
+          "must exceed ghost_start_deg");
+  require(r.glints >= 0 && r.glints <= 10000, "render.reflections.glints", "must be between 0 and 10000");
+  require(r.glint_level >= 0, "render.reflections.glint_level", "must be >= 0");
+  const auto& s = f.reflectivity;
+  require(s.dark >= 0 && s.bright >= 0, "render.reflectivity.dark", "factors must be >= 0");
+  require(s.period > 0 && s.length >= 0 && 2 * s.length <= s.period, "render.reflectivity.length",
+          "stretches must be >= 0 and fit twice in the period");
+  require(f.motion_blur >= 0 && f.motion_blur <= 50, "render.motion_blur", "must be between 0 and 50 pixels");
+  const auto& d = f.defects;
+  require(d.hot_fraction >= 0 && d.dead_fraction >= 0 && d.hot_fraction + d.dead_fraction <= 0.01,
+          "render.defects.hot_fraction", "fractions must be >= 0 and at most 1 % together");
+}
+
 }  // namespace
 
 const std::vector<std::string>& simulation_scenes() {
@@ -274,9 +348,13 @@ void apply_simulation_json(SimulationConfig& config, const std::string& json_tex
   apply_simulation_document(config, parse_config_document(json_text, source, "scene file"), source);
 }
 
+void apply_simulation_file(SimulationConfig& config, const std::string& json_path) {
+  apply_simulation_document(config, load_config_document(json_path, "scene file"), json_path);
+}
+
 SimulationConfig load_simulation_config(const std::string& scene, const std::string& json_path) {
   SimulationConfig config = default_simulation_config(scene);
-  apply_simulation_document(config, load_config_document(json_path, "scene file"), json_path);
+  apply_simulation_file(config, json_path);
   return config;
 }
 
@@ -301,6 +379,7 @@ void validate(const SimulationConfig& c) {
   require(r.edge_blur >= 0, "render.edge_blur", "must be >= 0");
   require(r.defocus_rate >= 0 && r.defocus_rate <= 1, "render.defocus_rate", "must be between 0 and 1");
   require(r.focus_radius >= 0, "render.focus_radius", "must be >= 0");
+  validate_conditions(r.conditions);
   const auto& d = c.drive;
   require(d.speed > 0, "drive.speed", "must be > 0");
   require(d.frame_spacing > 0, "drive.frame_spacing", "must be > 0");

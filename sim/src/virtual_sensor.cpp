@@ -59,6 +59,12 @@ struct VirtualSensor::Impl {
                                      std::to_string(frames) + " frames");
     }
   }
+  // Metres travelled at frame k (lamps and reflectivity stretches pass with it); static
+  // scenes step 1 cm a frame so their frames differ too.
+  double drive_x(std::size_t k) const {
+    if (!moving) return 0.01 * static_cast<double>(k);
+    return (world_sensor(k) * Eigen::Vector3d(0, 0, -truth.baseline)).x();
+  }
   const sim::LaserProfile& trace(std::size_t k) {
     profile->trace(scenes[frame_scene[k]], world_sensor(k), config.render.occlusion);
     return *profile;
@@ -134,7 +140,7 @@ VirtualSensor::VirtualSensor(SimulationConfig config) : impl_(std::make_unique<I
     }
   }
   m.profile = std::make_unique<sim::LaserProfile>(*m.model, rim_radius);
-  m.renderer = std::make_unique<sim::FrameRenderer>(render_truth, c.render, m.rim, inside);
+  m.renderer = std::make_unique<sim::FrameRenderer>(render_truth, c.render, m.rim, inside, c.seed);
 }
 
 VirtualSensor::~VirtualSensor() = default;
@@ -232,6 +238,8 @@ std::vector<RayTruth> VirtualSensor::ray_truth(std::size_t index) const {
     t.range = hit->t;
     t.radius = m.model->pixel_radius_from_range(hit->t);
     t.surface = hit->surface;
+    const double ghost = m.config.render.conditions.reflections.ghost_level * m.renderer->ghost_weight(phi);
+    if (ghost > 0) t.ghost_radius = t.radius + m.config.render.conditions.reflections.ghost_offset;
   }
   return out;
 }
@@ -287,7 +295,7 @@ FrameView VirtualSensor::render(std::size_t index, std::uint8_t* data, std::ptrd
   photometry.noise = static_cast<float>(std::pow(10.0, m.exposure.gain_db / 20.0));
   photometry.sectors = response.sectors.empty() ? nullptr : &response;
   m.renderer->set_photometry(photometry);
-  m.renderer->render(profile, mix(m.config.seed, index), data, stride);
+  m.renderer->render(profile, mix(m.config.seed, index), m.drive_x(index), data, stride);
   FrameView view;
   view.data = data;
   view.width = m.truth.camera.width;

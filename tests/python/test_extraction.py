@@ -167,8 +167,10 @@ def test_extractor_options_change_the_result(corridor):
     o = omniprof.ExtractorOptions()
     o.noise_sigma *= 2
     e = omniprof.Extractor(vs.sensor, o)
-    # The predicted sigma scales with the noise.
-    assert np.median(e.extract(frames[0]).peaks["sigma"]) == pytest.approx(2 * np.median(base["sigma"]), rel=1e-3)
+    # The predicted sigma grows with the noise floor, at most in proportion: where the
+    # background samples show more noise than the floor, that noise counts (docs/extraction.md).
+    doubled = np.median(e.extract(frames[0]).peaks["sigma"])
+    assert np.median(base["sigma"]) * 1.05 < doubled <= 2 * np.median(base["sigma"]) * (1 + 1e-6)
     assert e.sensor.camera.width == vs.sensor.camera.width
     o = omniprof.ExtractorOptions()
     o.max_width, o.min_separation, o.background_samples = 3, 2, 4

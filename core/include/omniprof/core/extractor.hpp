@@ -18,6 +18,9 @@ enum class PeakSelection : std::uint8_t {
   Strongest,  ///< the highest maximum (ties: the nearest)
   Nearest,    ///< the one closest to the mirror centre
   Farthest,   ///< the one farthest from the mirror centre
+  /// The one continuing the neighbouring rays' line furthest (ties: the strongest): a
+  /// secondary reflection or a glint loses even where it is brighter.
+  Continuity,
 };
 
 struct ExtractorOptions {
@@ -26,10 +29,13 @@ struct ExtractorOptions {
   double noise_sigma = 2.0;    ///< grey levels (image's own depth), drives Peak::sigma
   int min_separation = 3;      ///< below-threshold samples that split two peaks on one ray
   int background_samples = 3;  ///< samples each side of the window that set the local background
+  bool keep_rejected = false;  ///< fill Profile::rejected with the candidates not chosen
 };
 
-/// Parses "strongest", "nearest", "farthest"; throws ConfigError with key "selection".
+/// Parses "strongest", "nearest", "farthest", "continuity"; throws ConfigError with key "selection".
 PeakSelection parse_peak_selection(const std::string& name);
+/// The name parse_peak_selection reads.
+std::string peak_selection_name(PeakSelection selection);
 
 class Extractor {
  public:
@@ -65,6 +71,8 @@ class Extractor {
   };
   template <typename Pixel>
   void extract_typed(const FrameView& frame, Profile& out) const;
+  template <typename P>
+  bool scan(const FrameView& frame) const;
 
   SensorConfig sensor_;
   ExtractorOptions options_;
@@ -75,6 +83,8 @@ class Extractor {
   std::vector<RayGeometry> geometry_;  // parallel to rays_
   std::vector<std::int32_t> slot_;     // ray index -> position in rays_, or -1
   std::vector<Span> spans_;            // pixels that can touch an in-fan sample
+  std::size_t blocks_ = 0;             // scan blocks in all spans
+  int tiles_x_ = 0;                    // background tiles a row of tiles
 };
 
 }  // namespace omniprof

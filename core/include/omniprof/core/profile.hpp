@@ -19,6 +19,13 @@ struct Peak {
   bool ambiguous = false;  ///< another peak above threshold lies on the same ray
 };
 
+/// A peak a ray held but did not report (ExtractorOptions::keep_rejected).
+struct RejectedPeak {
+  std::int32_t ray = 0;
+  float radius = 0;     ///< rough centre, pixels from the mirror centre
+  float intensity = 0;  ///< above the local background
+};
+
 struct Profile {
   FrameInfo frame;      ///< index and timestamps of the source frame
   int rays_total = 0;   ///< N
@@ -27,7 +34,8 @@ struct Profile {
   int rays_without_peak = 0;  ///< in-fan rays with no peak
   int saturated = 0;
   int ambiguous = 0;
-  std::vector<Peak> peaks;  ///< ordered by ray; capacity kept across frames
+  std::vector<Peak> peaks;             ///< ordered by ray; capacity kept across frames
+  std::vector<RejectedPeak> rejected;  ///< only with ExtractorOptions::keep_rejected
 };
 
 }  // namespace omniprof

@@ -11,6 +11,7 @@
 
 #include "omniprof/core/sensor_config.hpp"
 #include "omniprof/sim/exposure_response.hpp"
+#include "omniprof/sim/field_conditions.hpp"
 
 namespace omniprof {
 
@@ -32,6 +33,7 @@ struct RenderSettings {
   /// Off by default: an object on a wall then hides 2-3 % of the rays of the frames
   /// just before the laser reaches it.
   bool occlusion = false;
+  FieldConditions conditions;  ///< all off by default (docs/simulation.md)
 };
 
 /// The robot's drive through corridor and pipe: along +x at constant speed with a
@@ -155,8 +157,16 @@ SimulationConfig default_simulation_config(const std::string& scene);
 /// `source` names it in errors. A "scene" key restarts from that scene's defaults.
 void apply_simulation_json(SimulationConfig& config, const std::string& json_text, const std::string& source);
 
+/// The same from a JSON or YAML scene file (size and depth capped).
+void apply_simulation_file(SimulationConfig& config, const std::string& json_path);
+
 /// Loads a JSON scene file onto the defaults of the scene it names (or `scene`).
 SimulationConfig load_simulation_config(const std::string& scene, const std::string& json_path);
+
+/// Applies a conditions preset: "clean" (leaves `config` as it is) or "field" (every field
+/// condition on, with the read noise and defocus of a field camera); ConfigError
+/// "conditions" otherwise.
+void apply_conditions_preset(SimulationConfig& config, const std::string& name);
 
 /// Validates; throws ConfigError naming the key.
 void validate(const SimulationConfig& config);

@@ -24,6 +24,9 @@ struct RayTruth {
   double range = 0;   ///< rho, metres in the laser plane
   double radius = 0;  ///< image radius of the line centre, pixels (eq. 5)
   int surface = -1;   ///< index into the frame's scene
+  /// Image radius of the secondary reflection on this ray (render.conditions.reflections),
+  /// which is not the line; 0 where there is none.
+  double ghost_radius = 0;
 };
 
 /// One end of a continuous piece of the laser line.

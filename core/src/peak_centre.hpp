@@ -1,0 +1,193 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+// The centre of one peak along a ray (docs/extraction.md, "The estimator"): a window as
+// wide as the line itself, symmetric about the estimate, over the samples minus a
+// straight background through the samples just outside it; internal to the extractor.
+#include <algorithm>
+#include <cmath>
+
+#include "omniprof/core/profile.hpp"
+#include "ray_samples.hpp"
+
+namespace omniprof::extraction {
+
+// Samples a Gaussian line of 1-sigma s holds within +-kWindowSigmas s: 99 %, and the
+// truncation is symmetric about the estimate, so it costs no bias.
+constexpr double kWindowSigmas = 2.5;
+constexpr double kFwhmPerSigma = 2.3548;
+
+// Candidate peak: samples above the background estimate by more than the threshold.
+struct Run {
+  int first = 0;
+  int last = 0;
+  float max = 0;      // highest sample
+  float height = 0;   // highest sample above the local background
+  int max_first = 0;  // the first plateau of the maximum
+  int max_last = 0;
+  float position = 0;  // rough centre, samples (the top's middle)
+};
+
+struct MeasureParams {
+  int max_width = 32;
+  double noise_sigma = 2;
+  int background_samples = 3;
+  int background_window = 16;  // samples each side of a sample whose minimum is its background
+  int max_value = 255;
+  float r_min = 0;
+};
+
+// The background under sample k: the larger of the minima over the w samples to each side.
+// A ramp or a wide patch is its own background; a feature narrower than w stands out of it.
+template <typename P>
+float local_background(RaySamples<P>& ray, int k, int w) {
+  ray.ensure(k - w, k + w);
+  float left = ray[k];
+  float right = ray[k];
+  for (int j = 1; j <= w; ++j) {
+    if (ray.valid(k - j)) left = std::min(left, ray[k - j]);
+    if (ray.valid(k + j)) right = std::min(right, ray[k + j]);
+  }
+  return std::max(left, right);
+}
+
+// Where the samples fall through `level` going from `from` in direction `dir`, interpolated.
+template <typename P>
+double crossing(const RaySamples<P>& ray, int from, int dir, double level, int limit) {
+  int k = from;
+  while (ray.valid(k + dir) && std::abs(k + dir - from) <= limit && ray[k + dir] > level) k += dir;
+  if (!ray.valid(k + dir) || std::abs(k + dir - from) > limit) return k;
+  const double a = ray[k];
+  const double b = ray[k + dir];
+  return k + dir * (a - level) / (a - b);
+}
+
+// Sums of one fixed-point step over the window [c - h, c + h].
+struct WindowSums {
+  double m0 = 0;           // sum of w (I - B)
+  double m1 = 0;           // sum of w (I - B) k
+  double spread = 0;       // sum of w^2 (k - c)^2: noise propagation
+  double moment = 0;       // sum of w (k - c)^2: background slope propagation
+  double background = 0;   // B at c
+  double noise = 0;        // rms of the background samples about their side means
+  double slope_sigma = 0;  // uncertainty of the background's slope per unit noise
+};
+
+template <typename P>
+bool window_sums(RaySamples<P>& ray, double c, double h, int nb, WindowSums& out) {
+  const double a = c - h;
+  const double b = c + h;
+  const int ka = static_cast<int>(std::ceil(a - 0.5));
+  const int kb = static_cast<int>(std::floor(b + 0.5));
+  ray.ensure(ka - nb, kb + nb);
+  double sl = 0, sr = 0, ql = 0, qr = 0, pl = 0, pr = 0;
+  int nl = 0, nr = 0;
+  for (int j = 1; j <= nb; ++j) {
+    if (ray.valid(ka - j)) {
+      sl += ray[ka - j];
+      ql += static_cast<double>(ray[ka - j]) * ray[ka - j];
+      pl += ka - j;
+      ++nl;
+    }
+    if (ray.valid(kb + j)) {
+      sr += ray[kb + j];
+      qr += static_cast<double>(ray[kb + j]) * ray[kb + j];
+      pr += kb + j;
+      ++nr;
+    }
+  }
+  if (nl + nr == 0) return false;
+  // A straight background through both sides' means: unbiased on a gradient.
+  double slope = 0;
+  double offset = (sl + sr) / (nl + nr);
+  if (nl > 0 && nr > 0) {
+    slope = (sr / nr - sl / nl) / (pr / nr - pl / nl);
+    offset = sl / nl - slope * (pl / nl);
+  }
+  const auto level = [&](double k) { return offset + slope * k; };
+  const double ss = (nl > 0 ? ql - sl * sl / nl : 0) + (nr > 0 ? qr - sr * sr / nr : 0);
+  const int dof = nl + nr - (nl > 0 ? 1 : 0) - (nr > 0 ? 1 : 0);
+  out = {};
+  out.noise = dof > 0 ? std::sqrt(std::max(ss, 0.0) / dof) : 0.0;
+  out.slope_sigma = nl > 0 && nr > 0 ? std::sqrt(1.0 / nl + 1.0 / nr) / (pr / nr - pl / nl) : 0.0;
+  out.background = level(c);
+  for (int k = std::max(ka, ray.begin()); k <= std::min(kb, ray.end() - 1); ++k) {
+    const double w = std::min(b, k + 0.5) - std::max(a, k - 0.5);  // the cell's fraction inside
+    if (w <= 0) continue;
+    const double value = w * (ray[k] - level(k));
+    out.m0 += value;
+    out.m1 += value * k;
+    out.spread += w * w * (k - c) * (k - c);
+    out.moment += w * (k - c) * (k - c);
+  }
+  return out.m0 > 0;
+}
+
+// The start point: the middle of a flat top, or the vertex of the parabola through the top three.
+template <typename P>
+double top_of(const RaySamples<P>& ray, const Run& run) {
+  double p = 0.5 * (run.max_first + run.max_last);
+  if (run.max_first == run.max_last && ray.valid(run.max_first - 1) && ray.valid(run.max_first + 1)) {
+    const double y0 = ray[run.max_first - 1];
+    const double y1 = ray[run.max_first];
+    const double y2 = ray[run.max_first + 1];
+    const double curvature = y0 - 2 * y1 + y2;
+    if (curvature < 0) p += std::clamp(0.5 * (y0 - y2) / curvature, -0.5, 0.5);
+  }
+  return p;
+}
+
+template <typename P>
+bool measure(RaySamples<P>& ray, const Run& run, const MeasureParams& opt, Peak& peak) {
+  const int w = opt.background_window;
+  ray.ensure(run.first - w, run.last + w);
+  const int mid = (run.max_first + run.max_last) / 2;
+  const double base = local_background(ray, mid, w);
+  // The window comes from the line's own width: its full width at half height.
+  const double half = base + 0.5 * (run.max - base);
+  const double xl = crossing(ray, run.max_first, -1, half, w);
+  const double xr = crossing(ray, run.max_last, +1, half, w);
+  const double h = std::clamp(kWindowSigmas * (xr - xl) / kFwhmPerSigma, 1.5, 0.5 * opt.max_width);
+  const double p = top_of(ray, run);
+  const int nb = opt.background_samples;
+
+  // The map contracts linearly near its fixed point, so after two steps Aitken's
+  // extrapolation lands on it; further plain steps only where that is not yet within 1e-3 px.
+  WindowSums sums;
+  const auto step = [&](double c, double& next) {
+    if (!window_sums(ray, c, h, nb, sums)) return false;
+    next = std::clamp(sums.m1 / sums.m0, p - h, p + h);
+    return true;
+  };
+  double c0 = p;
+  double c1 = 0;
+  double c2 = 0;
+  if (!step(c0, c1) || !step(c1, c2)) return false;
+  double c = c2;
+  for (int iter = 0; iter < 4 && std::abs(c2 - c1) >= 1e-3; ++iter) {
+    const double d1 = c1 - c0;
+    const double d2 = c2 - c1;
+    const double g = d1 != 0 ? d2 / d1 : 0.0;
+    if (g > -0.8 && g < 0.8) {
+      c = std::clamp(c2 + d2 * g / (1 - g), p - h, p + h);
+      break;
+    }
+    c0 = c1;
+    c1 = c2;
+    if (!step(c1, c2)) return false;
+    c = c2;
+  }
+  // Noise: the configured floor, or what the background samples show when it is more.
+  const double s = std::max(opt.noise_sigma, 2.5 * sums.noise);
+  const double from_noise = s * std::sqrt(sums.spread) / sums.m0;
+  const double from_slope = s * sums.slope_sigma * sums.moment / sums.m0;
+  peak.radius = opt.r_min + c;
+  peak.intensity = static_cast<float>(run.max - sums.background);
+  peak.width = static_cast<float>(2 * h);
+  peak.sum = static_cast<float>(sums.m0);
+  peak.sigma = static_cast<float>(std::hypot(from_noise, from_slope));
+  peak.saturated =
+      ray.support_max(run.max_first) >= opt.max_value || ray.support_max(run.max_last) >= opt.max_value;
+  return true;
+}
+
+}  // namespace omniprof::extraction

@@ -1,0 +1,133 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "peak_continuity.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <utility>
+
+namespace omniprof::extraction {
+namespace {
+
+// Rays a chain may bridge (a dark, speckled stretch loses the line on a few), and how far
+// it may move over them: `step` to the next ray, 1 px a ray more across a gap.
+constexpr int kMaxGap = 24;
+constexpr float kGapSlope = 1.0F;
+// Chosen rays each side that vouch for where the line runs (their median position).
+constexpr int kWitnesses = 3;
+
+// Where the chosen line runs on one side of slot s: the median position of the nearest
+// kWitnesses chosen slots (so one stray reflection cannot mislead it) and how many rays away.
+struct Witness {
+  float position = 0;
+  std::int32_t rays = 0;
+  bool found = false;
+};
+
+Witness witness(const CandidateTable& t, std::size_t slots, const std::vector<std::int32_t>& choice,
+                std::size_t s, int dir) {
+  std::array<std::pair<float, std::int32_t>, kWitnesses> seen{};
+  int n = 0;
+  for (std::ptrdiff_t q = static_cast<std::ptrdiff_t>(s) + dir;
+       q >= 0 && q < static_cast<std::ptrdiff_t>(slots) && n < kWitnesses; q += dir) {
+    const auto qs = static_cast<std::size_t>(q);
+    const std::int32_t rays = std::abs(t.ray[qs] - t.ray[s]);
+    if (rays > kMaxGap) break;
+    if (choice[qs] < 0) continue;
+    seen[static_cast<std::size_t>(n++)] = {
+        t.position[qs * static_cast<std::size_t>(t.per_ray) + static_cast<std::size_t>(choice[qs])], rays};
+  }
+  if (n < kWitnesses) return {};
+  std::sort(seen.begin(), seen.end());
+  return {seen[1].first, seen[1].second, true};
+}
+
+// A choice both sides' lines disagree with, where they agree with each other, is a stray
+// (a reflection on a ray that lost the line): the ray takes its candidate on their line, or none.
+void drop_strays(const CandidateTable& t, std::size_t slots, float step, std::vector<std::int32_t>& choice) {
+  const auto tolerance = [&](std::int32_t rays) { return step + kGapSlope * static_cast<float>(rays - 1); };
+  for (std::size_t s = 0; s < slots; ++s) {
+    if (choice[s] < 0) continue;
+    const Witness l = witness(t, slots, choice, s, -1);
+    const Witness r = witness(t, slots, choice, s, +1);
+    if (!l.found || !r.found || std::abs(l.position - r.position) > tolerance(l.rays + r.rays)) continue;
+    const auto fits = [&](int a) {
+      const float p = t.position[s * static_cast<std::size_t>(t.per_ray) + static_cast<std::size_t>(a)];
+      return std::abs(p - l.position) <= tolerance(l.rays) || std::abs(p - r.position) <= tolerance(r.rays);
+    };
+    if (fits(choice[s])) continue;
+    choice[s] = -1;
+    for (int a = 0; a < t.count[s]; ++a) {
+      if (fits(a)) choice[s] = a;
+    }
+  }
+}
+
+// Longest chain ending at each candidate, walking the slots in direction dir (+1 or -1).
+void chain_lengths(CandidateTable& t, std::size_t slots, float step, int dir,
+                   std::vector<std::int32_t>& len) {
+  const auto n = static_cast<std::ptrdiff_t>(slots);
+  const int k = t.per_ray;
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const std::ptrdiff_t s = dir > 0 ? i : n - 1 - i;
+    for (int a = 0; a < t.count[static_cast<std::size_t>(s)]; ++a) {
+      const std::size_t ca = static_cast<std::size_t>(s * k + a);
+      std::int32_t best = 0;
+      // The nearest earlier slot holding a close candidate continues the chain.
+      for (int d = 1; d <= kMaxGap && best == 0; ++d) {
+        const std::ptrdiff_t q = s - dir * d;
+        if (q < 0 || q >= n) break;
+        const std::int32_t rays_apart =
+            std::abs(t.ray[static_cast<std::size_t>(s)] - t.ray[static_cast<std::size_t>(q)]);
+        if (rays_apart > kMaxGap) break;
+        for (int b = 0; b < t.count[static_cast<std::size_t>(q)]; ++b) {
+          const std::size_t cb = static_cast<std::size_t>(q * k + b);
+          if (std::abs(t.position[ca] - t.position[cb]) <=
+              step + kGapSlope * static_cast<float>(rays_apart - 1)) {
+            best = std::max(best, len[cb]);
+          }
+        }
+      }
+      len[ca] = best + 1;
+    }
+  }
+}
+
+}  // namespace
+
+void CandidateTable::reserve(std::size_t slots) {
+  const std::size_t n = slots * static_cast<std::size_t>(per_ray);
+  if (ray.size() < slots) {
+    ray.resize(slots);
+    count.resize(slots);
+  }
+  if (position.size() < n) {
+    position.resize(n);
+    height.resize(n);
+    left.resize(n);
+    right.resize(n);
+  }
+}
+
+void choose_by_continuity(CandidateTable& t, std::size_t slots, float step,
+                          std::vector<std::int32_t>& choice) {
+  chain_lengths(t, slots, step, +1, t.left);
+  chain_lengths(t, slots, step, -1, t.right);
+  for (std::size_t s = 0; s < slots; ++s) {
+    std::int32_t pick = -1;
+    std::int32_t best = 0;
+    for (int a = 0; a < t.count[s]; ++a) {
+      const std::size_t c = s * static_cast<std::size_t>(t.per_ray) + static_cast<std::size_t>(a);
+      const std::int32_t length = t.left[c] + t.right[c] - 1;
+      const std::size_t p = s * static_cast<std::size_t>(t.per_ray) + static_cast<std::size_t>(pick);
+      if (pick < 0 || length > best || (length == best && t.height[c] > t.height[p])) {
+        pick = a;
+        best = length;
+      }
+    }
+    choice[s] = pick;
+  }
+  drop_strays(t, slots, step, choice);
+}
+
+}  // namespace omniprof::extraction

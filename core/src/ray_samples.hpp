@@ -1,0 +1,151 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+// Bilinear samples along one ray of a frame, computed on demand (docs/extraction.md,
+// "Rays and samples"); internal to the extractor.
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+namespace omniprof::extraction {
+
+// Reads one frame of pixel type P; all positions it is given are inside the image.
+template <typename P>
+struct Pixels {
+  const std::uint8_t* data;
+  std::ptrdiff_t stride;
+  int width;
+  int height;
+
+  const P* row(int v) const { return reinterpret_cast<const P*>(data + v * stride); }
+
+  // Bilinear value at (u, v) in the lerp form, so a flat (saturated) patch reads exactly flat.
+  float bilinear(float u, float v) const {
+    const int x0 = static_cast<int>(u);  // u, v >= 0: truncation is floor
+    const int y0 = static_cast<int>(v);
+    const float fx = u - static_cast<float>(x0);
+    const float fy = v - static_cast<float>(y0);
+    const int dx = x0 + 1 < width ? 1 : 0;
+    const P* r0 = row(y0);
+    const P* r1 = y0 + 1 < height ? row(y0 + 1) : r0;
+    const float p00 = r0[x0];
+    const float p01 = r0[x0 + dx];
+    const float p10 = r1[x0];
+    const float p11 = r1[x0 + dx];
+    const float top = p00 + fx * (p01 - p00);
+    const float bottom = p10 + fx * (p11 - p10);
+    return top + fy * (bottom - top);
+  }
+
+  // The largest of the (up to four) pixels a bilinear sample at (u, v) reads.
+  int support_max(float u, float v) const {
+    const int x0 = static_cast<int>(u);
+    const int y0 = static_cast<int>(v);
+    const int x1 = std::min(x0 + 1, width - 1);
+    const int y1 = std::min(y0 + 1, height - 1);
+    return std::max({static_cast<int>(row(y0)[x0]), static_cast<int>(row(y0)[x1]),
+                     static_cast<int>(row(y1)[x0]), static_cast<int>(row(y1)[x1])});
+  }
+};
+
+// One ray's samples, computed on demand into a contiguous range of the scratch buffer.
+template <typename P>
+class RaySamples {
+ public:
+  RaySamples(const Pixels<P>& px, float* buffer, float cx, float cy, float r_min, float c, float s,
+             int k_begin, int k_end)
+      : px_(px),
+        buf_(buffer),
+        cx_(cx),
+        cy_(cy),
+        r_min_(r_min),
+        c_(c),
+        s_(s),
+        k_begin_(k_begin),
+        k_end_(k_end) {
+    // u(k) and v(k) are monotonic in k, so the ray's ends bound every sample.
+    const auto inside = [&](int k) {
+      return u(k) >= 0.0F && v(k) >= 0.0F && u(k) < static_cast<float>(px.width - 1) &&
+             v(k) < static_cast<float>(px.height - 1);
+    };
+    interior_ = k_begin < k_end && inside(k_begin) && inside(k_end - 1) && px.stride % sizeof(P) == 0;
+  }
+
+  int begin() const { return k_begin_; }
+  int end() const { return k_end_; }
+  bool valid(int k) const { return k >= k_begin_ && k < k_end_; }
+  float u(int k) const { return cx_ + (r_min_ + static_cast<float>(k)) * c_; }
+  float v(int k) const { return cy_ + (r_min_ + static_cast<float>(k)) * s_; }
+
+  // Makes samples [a, b] (clipped to the ray) available; returns the clipped range.
+  void ensure(int a, int b) {
+    a = std::max(a, k_begin_);
+    b = std::min(b, k_end_ - 1);
+    if (a > b) return;
+    if (lo_ > hi_ || b < lo_ - 1 || a > hi_ + 1) {  // disjoint: start a new range
+      fill(a, b);
+      lo_ = a;
+      hi_ = b;
+      return;
+    }
+    if (a < lo_) {
+      fill(a, lo_ - 1);
+      lo_ = a;
+    }
+    if (b > hi_) {
+      fill(hi_ + 1, b);
+      hi_ = b;
+    }
+  }
+  float operator[](int k) const { return buf_[k]; }
+  int support_max(int k) const { return px_.support_max(u(k), v(k)); }
+
+ private:
+  void fill(int a, int b) {
+    if (!interior_ || b - a < 16) {  // short stretches (the usual laser line) gain nothing
+      for (int k = a; k <= b; ++k) buf_[k] = px_.bilinear(u(k), v(k));
+      return;
+    }
+    // Away from the image's last row and column the four pixels are always there: the
+    // positions and weights of a chunk are computed in one vectorisable pass, the pixels
+    // read in a second. Same arithmetic as Pixels::bilinear, so the same values.
+    constexpr int kChunk = 64;
+    const std::ptrdiff_t row = px_.stride / static_cast<std::ptrdiff_t>(sizeof(P));
+    const P* base = px_.row(0);
+    std::array<std::ptrdiff_t, kChunk> at;  // written before read: no zeroing per call
+    std::array<float, kChunk> fx;
+    std::array<float, kChunk> fy;
+    for (int k0 = a; k0 <= b; k0 += kChunk) {
+      const int n = std::min(kChunk, b - k0 + 1);
+      for (int i = 0; i < n; ++i) {
+        const float uk = u(k0 + i);
+        const float vk = v(k0 + i);
+        const int x0 = static_cast<int>(uk);
+        const int y0 = static_cast<int>(vk);
+        fx[i] = uk - static_cast<float>(x0);
+        fy[i] = vk - static_cast<float>(y0);
+        at[i] = y0 * row + x0;
+      }
+      for (int i = 0; i < n; ++i) {
+        const P* p = base + at[i];
+        const float p00 = p[0];
+        const float p01 = p[1];
+        const float p10 = p[row];
+        const float p11 = p[row + 1];
+        const float top = p00 + fx[i] * (p01 - p00);
+        const float bottom = p10 + fx[i] * (p11 - p10);
+        buf_[k0 + i] = top + fy[i] * (bottom - top);
+      }
+    }
+  }
+
+  const Pixels<P>& px_;
+  float* buf_;
+  float cx_, cy_, r_min_, c_, s_;
+  int k_begin_, k_end_;
+  bool interior_ = false;  // every sample's four pixels exist
+  int lo_ = 0;
+  int hi_ = -1;
+};
+
+}  // namespace omniprof::extraction
