@@ -5,6 +5,7 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -23,8 +24,6 @@ namespace {
 constexpr float kReach = 1.5F;
 // Pixels this close to the centre may touch any ray.
 constexpr float kNearCentre = 3.0F;
-// Columns per block of the candidate scan.
-constexpr int kBlock = 32;
 // Worst error of fast_atan2 (about 1e-5 rad) with a wide margin.
 constexpr float kAtanSlack = 1e-3F;
 
@@ -43,7 +42,8 @@ float fast_atan2(float y, float x) {
   return y < 0 ? -a : a;
 }
 
-// The rays and radii a horizontal run of pixels [ua, ub] on one row can influence.
+// The rays and radii the pixels of a rectangle [dx0, dx1] x [dy0, dy1] (relative to the
+// mirror centre) can influence.
 struct Reach {
   float r_lo = 0;
   float r_hi = 0;
@@ -52,75 +52,58 @@ struct Reach {
   bool all_rays = false;
 };
 
-Reach reach_of_run(float dxa, float dxb, float dy, int rays) {
+Reach reach_of_rect(float dx0, float dx1, float dy0, float dy1, int rays) {
   Reach out;
-  const float far2 = std::max(dxa * dxa, dxb * dxb);
-  const float near2 = (dxa <= 0.0F && dxb >= 0.0F) ? 0.0F : std::min(dxa * dxa, dxb * dxb);
-  const float r_near = std::sqrt(near2 + dy * dy);
+  const auto nearest = [](float a, float b) {
+    return a <= 0.0F && b >= 0.0F ? 0.0F : std::min(a * a, b * b);
+  };
+  const float r_near = std::sqrt(nearest(dx0, dx1) + nearest(dy0, dy1));
   out.r_lo = r_near - kReach;
-  out.r_hi = std::sqrt(far2 + dy * dy) + kReach;
+  out.r_hi = std::sqrt(std::max(dx0 * dx0, dx1 * dx1) + std::max(dy0 * dy0, dy1 * dy1)) + kReach;
   if (r_near < kNearCentre) {
     out.all_rays = true;
     return out;
   }
-  // A horizontal run that misses the centre spans less than pi without wrapping.
-  const float ta = fast_atan2(dy, dxa);
-  const float tb = fast_atan2(dy, dxb);
+  // A rectangle that misses the centre spans less than pi; left of the centre across the
+  // negative x axis atan2 jumps from pi to -pi, so there angles are taken in (0, 2 pi).
+  const bool across_cut = dx1 < 0.0F && dy0 < 0.0F && dy1 >= 0.0F;
+  float lo = std::numeric_limits<float>::max();
+  float hi = std::numeric_limits<float>::lowest();
+  for (const float dy : {dy0, dy1}) {
+    for (const float dx : {dx0, dx1}) {
+      float a = fast_atan2(dy, dx);
+      if (across_cut && a < 0.0F) a += 2.0F * std::numbers::pi_v<float>;
+      lo = std::min(lo, a);
+      hi = std::max(hi, a);
+    }
+  }
   // asin(x) <= x (1 + x^2 / 5) for x <= 1/2, which r_near >= 3 guarantees.
   const float x = kReach / r_near;
   const float delta = x * (1.0F + 0.2F * x * x) + kAtanSlack;
   const float scale = static_cast<float>(rays) / (2.0F * std::numbers::pi_v<float>);
-  out.j_lo = static_cast<std::int64_t>(std::floor((std::min(ta, tb) - delta) * scale));
-  out.j_hi = static_cast<std::int64_t>(std::ceil((std::max(ta, tb) + delta) * scale));
+  out.j_lo = static_cast<std::int64_t>(std::floor((lo - delta) * scale));
+  out.j_hi = static_cast<std::int64_t>(std::ceil((hi + delta) * scale));
   return out;
 }
 
-// Smallest of N pixels; a fixed trip count the compiler turns into packed min instructions.
-template <typename P, int N>
-P block_min(const P* p) {
-  P m = std::numeric_limits<P>::max();
-  for (int k = 0; k < N; ++k) m = std::min(m, p[k]);
-  return m;
-}
+// The candidate scan's cells: kCellRows rows by kCellCols columns, one vector of 8-bit
+// pixels wide, so a cell's maximum and minimum take one packed max and min a row.
+constexpr int kCellRows = 8;
+constexpr int kCellCols = 16;
+// A line's pixels next to its crest keep 60 % of its height (1-sigma >= 1 px); a hot pixel's
+// fall to the background.
+constexpr int kShareNumerator = 3;  // 30 %
+constexpr int kShareDenominator = 10;
+// Pixels from a candidate's crest to the ones it must outshine: beyond a line's half width
+// (3 sigma of the widest defocus the field preset renders).
+constexpr int kBumpReach = 8;
 
-template <typename P>
-void range_min_max(const P* begin, const P* end, P& lo, P& hi) {
-  lo = *begin;
-  hi = *begin;
-  for (const P* p = begin; p < end; ++p) {
-    lo = std::min(lo, *p);
-    hi = std::max(hi, *p);
-  }
-}
-
-// Columns the scan clears with one vectorised max when they are dark, as most are.
-constexpr int kDarkBlock = 8 * kBlock;
-
-// Largest of N pixels; a fixed trip count the compiler turns into packed max instructions.
-template <typename P, int N>
-P block_max(const P* p) {
-  P m = 0;
-  for (int k = 0; k < N; ++k) m = std::max(m, p[k]);
-  return m;
-}
-
-// Columns and rows of a background tile of the candidate scan.
-constexpr int kTile = 32;
-// A block is then one row of one tile.
-static_assert(kTile == kBlock);
 // Candidates kept per ray (the highest).
 constexpr int kCandidates = 4;
 // Peaks narrower than this (second moment, samples^2) are single pixels: hot pixels, not light.
 constexpr double kSpikeMoment = 0.45;
 // Continuity: the most a line's radius moves from one ray to the next, pixels.
 constexpr float kContinuityStep = 3.0F;
-
-// Pixels from the brightest pixel of a candidate block to the ones it must outshine: beyond
-// a line's half width (3 sigma of the widest defocus the field preset renders).
-constexpr int kBumpReach = 8;
-// A line's pixels next to its crest keep 60 % of its height (1-sigma >= 1 px); a hot pixel's
-// fall to the background.
-constexpr float kNeighbourShare = 0.3F;
 
 // Per-thread scratch: grows to the largest configuration seen, then never allocates.
 struct Scratch {
@@ -131,20 +114,15 @@ struct Scratch {
   std::vector<float> background;  // per sample of the current ray
   std::vector<float> prefix;      // sliding-minimum work space
   std::vector<float> suffix;
-  std::vector<std::uint16_t> block_max;    // per scan block
-  std::vector<std::uint16_t> block_min;    // per scan block
-  std::vector<std::uint16_t> tile_minima;  // kTile per tile of a row of tiles: its rows' minima
-  std::vector<int> tile_count;             // per tile of a row of tiles
-  std::vector<std::uint16_t> tile_level;   // per tile of a row of tiles: the median, once needed
-  std::vector<std::uint8_t> tile_median;   // per tile of a row of tiles: tile_level holds it
-  std::vector<std::uint16_t> tile_low;     // per tile of a row of tiles: the least of its rows' minima
-  std::vector<std::uint8_t> tile_bright;   // per tile of a row of tiles: a block above the threshold
-  std::vector<extraction::Run> runs;       // kCandidates per in-fan ray
+  std::vector<std::uint16_t> cell_max;    // per cell of the scan grid (0 where not scanned)
+  std::vector<std::uint16_t> cell_floor;  // per cell (the largest value where not scanned)
+  std::vector<std::uint16_t> row_floor;   // per cell: the least floor of it and its left and right
+  std::vector<extraction::Run> runs;      // kCandidates per in-fan ray
   extraction::CandidateTable table;
   std::vector<std::int32_t> choice;
   std::vector<std::int32_t> credible;  // per in-fan ray, under continuity
 
-  void reserve(std::size_t rays, std::size_t samples_per_ray, std::size_t blocks, std::size_t tiles_x) {
+  void reserve(std::size_t rays, std::size_t samples_per_ray, std::size_t cells) {
     const auto grow = [](auto& v, std::size_t n) {
       if (v.size() < n) v.resize(n);
     };
@@ -157,14 +135,9 @@ struct Scratch {
     table.per_ray = kCandidates;
     table.reserve(rays);
     for (auto* v : {&samples, &background, &prefix, &suffix}) grow(*v, samples_per_ray);
-    grow(block_max, blocks);
-    grow(block_min, blocks);
-    grow(tile_minima, tiles_x * kTile);
-    grow(tile_count, tiles_x);
-    grow(tile_level, tiles_x);
-    grow(tile_low, tiles_x);
-    grow(tile_median, tiles_x);
-    grow(tile_bright, tiles_x);
+    grow(cell_max, cells);
+    grow(cell_floor, cells);
+    grow(row_floor, cells);
   }
 };
 
@@ -275,8 +248,8 @@ Extractor::Extractor(const SensorConfig& sensor, ExtractorOptions options)
     geometry_.push_back(g);
   }
 
-  // The pixels worth scanning: blocks of a row that can lift a sample of an in-fan ray
-  // between r_min and r_max above the threshold. in_fan_prefix[j] counts in-fan rays below j
+  // The pixels worth scanning: cells that can lift a sample of an in-fan ray between
+  // r_min and r_max above the threshold. in_fan_prefix[j] counts in-fan rays below j
   // over two turns, so a wrapped ray range is checked in O(1).
   std::vector<int> in_fan_prefix(2 * static_cast<std::size_t>(rays_total_) + 1, 0);
   for (std::size_t j = 0; j < 2 * static_cast<std::size_t>(rays_total_); ++j) {
@@ -291,23 +264,25 @@ Extractor::Extractor(const SensorConfig& sensor, ExtractorOptions options)
   };
   const float r_in = static_cast<float>(ex.r_min);
   const float r_out = static_cast<float>(ex.r_min + (samples_ - 1));
-  for (int v = 0; v < height && samples_ > 0; ++v) {
-    const float dy = static_cast<float>(v - cy);
-    for (int u0 = 0; u0 < width; u0 += kBlock) {
-      const int u1 = std::min(u0 + kBlock, width) - 1;
+  cells_x_ = (width + kCellCols - 1) / kCellCols;
+  bands_ = (height + kCellRows - 1) / kCellRows;
+  for (int band = 0; band < bands_ && samples_ > 0; ++band) {
+    const int v0 = band * kCellRows;
+    const int v1 = std::min(v0 + kCellRows, height) - 1;
+    for (int c = 0; c < cells_x_; ++c) {
+      const int u0 = c * kCellCols;
+      const int u1 = std::min(u0 + kCellCols, width) - 1;
       const Reach reach =
-          reach_of_run(static_cast<float>(u0 - cx), static_cast<float>(u1 - cx), dy, rays_total_);
+          reach_of_rect(static_cast<float>(u0 - cx), static_cast<float>(u1 - cx), static_cast<float>(v0 - cy),
+                        static_cast<float>(v1 - cy), rays_total_);
       if (reach.r_hi < r_in || reach.r_lo > r_out || !any_in_fan(reach)) continue;
-      if (!spans_.empty() && spans_.back().row == v && spans_.back().end == u0) {
-        spans_.back().end = u1 + 1;
+      if (!cell_runs_.empty() && cell_runs_.back().band == band && cell_runs_.back().end == c) {
+        ++cell_runs_.back().end;
       } else {
-        spans_.push_back({v, u0, u1 + 1});
+        cell_runs_.push_back({band, c, c + 1});
       }
     }
   }
-  for (const Span& span : spans_)
-    blocks_ += static_cast<std::size_t>((span.end - span.begin + kBlock - 1) / kBlock);
-  tiles_x_ = (width + kTile - 1) / kTile;
 }
 
 Profile Extractor::extract(const FrameView& frame, const FrameInfo& info) const {
@@ -528,154 +503,239 @@ void mark_rays(const Reach& reach, const BinMap& map, Scratch& tmp) {
   }
 }
 
-// Whether the middle u of a candidate block's brightest pixels on row v can be a line's:
-// it stands out of the pixels kBumpReach away on both sides along its row or its column
-// (a lamp's soft edge or a gradient rises on one side only, a line falls on both), and its
-// four neighbours are not all near the background (a hot pixel). Half the threshold
-// leaves room for the noise of single pixels.
+// 16 bytes of pixels as one vector (GCC's vector extensions: packed max and min on any target).
 template <typename P>
-bool could_be_line(const Pixels<P>& px, int u, int v, float base, float threshold) {
-  const auto at = [&](int x, int y) {
-    return static_cast<float>(px.row(std::clamp(y, 0, px.height - 1))[std::clamp(x, 0, px.width - 1)]);
-  };
-  const float peak = at(u, v);
-  const float near = base + kNeighbourShare * (peak - base);
-  if (at(u - 1, v) < near && at(u + 1, v) < near && at(u, v - 1) < near && at(u, v + 1) < near) return false;
-  const float margin = 0.5F * threshold;
-  return peak - std::max(at(u - kBumpReach, v), at(u + kBumpReach, v)) > margin ||
-         peak - std::max(at(u, v - kBumpReach), at(u, v + kBumpReach)) > margin;
+struct Lanes {
+  using V [[gnu::vector_size(16)]] = P;
+  static constexpr int kCount = 16 / sizeof(P);
+  static V load(const P* p) {
+    V v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
+  static V max(V a, V b) { return a > b ? a : b; }
+  static V min(V a, V b) { return a < b ? a : b; }
+};
+
+// The largest (smallest) of a vector's lanes, folding its halves onto each other: log2
+// steps of packed max (min) instead of one step a lane.
+template <bool Max, typename P, int N, typename V>
+P fold(V v) {
+  if constexpr (N == 1) {
+    return v[0];
+  } else {
+    using H [[gnu::vector_size(N / 2 * sizeof(P))]] = P;
+    H lo;
+    H hi;
+    std::memcpy(&lo, &v, sizeof lo);
+    std::memcpy(&hi, reinterpret_cast<const std::uint8_t*>(&v) + sizeof lo, sizeof hi);
+    return fold<Max, P, N / 2>(Max ? (lo > hi ? lo : hi) : (lo < hi ? lo : hi));
+  }
 }
 
-// The middle of the brightest pixels of row[u0, u1).
+// Maximum and floor of one cell, its top-left pixel at `p`: per lane over the rows first,
+// then across the lanes. The floor is the least of the lanes' second smallest values, so
+// that a dead pixel does not pull a cell's background to 0. A cell narrower than
+// kCellCols (the image's last column of cells) is read pixel by pixel.
 template <typename P>
-int brightest(const P* row, int u0, int u1, P max) {
-  int first = u0;
-  while (row[first] != max) ++first;
-  int last = u1 - 1;
-  while (row[last] != max) --last;
-  return (first + last) / 2;
+void cell_range(const P* p, std::ptrdiff_t stride, int rows, int cols, std::uint16_t& hi,
+                std::uint16_t& floor) {
+  const auto row = [&](int r) {
+    return reinterpret_cast<const P*>(reinterpret_cast<const std::uint8_t*>(p) + r * stride);
+  };
+  if (cols < kCellCols || rows < 2) {
+    P h = p[0];
+    P least = std::numeric_limits<P>::max();
+    P second = least;
+    for (int r = 0; r < rows; ++r) {
+      for (int k = 0; k < cols; ++k) {
+        const P v = row(r)[k];
+        h = std::max(h, v);
+        second = std::min(second, std::max(least, v));
+        least = std::min(least, v);
+      }
+    }
+    hi = h;
+    floor = rows * cols > 1 ? second : least;
+    return;
+  }
+  using L = Lanes<P>;
+  constexpr int kVectors = kCellCols / L::kCount;
+  std::array<typename L::V, kVectors> mx;
+  std::array<typename L::V, kVectors> least;
+  std::array<typename L::V, kVectors> second;
+  for (int j = 0; j < kVectors; ++j) {
+    const typename L::V a = L::load(row(0) + j * L::kCount);
+    const typename L::V b = L::load(row(1) + j * L::kCount);
+    mx[j] = second[j] = L::max(a, b);
+    least[j] = L::min(a, b);
+  }
+  for (int r = 2; r < rows; ++r) {
+    for (int j = 0; j < kVectors; ++j) {
+      const typename L::V v = L::load(row(r) + j * L::kCount);
+      mx[j] = L::max(mx[j], v);
+      second[j] = L::min(second[j], L::max(least[j], v));
+      least[j] = L::min(least[j], v);
+    }
+  }
+  for (int j = 1; j < kVectors; ++j) {
+    mx[0] = L::max(mx[0], mx[j]);
+    second[0] = L::min(second[0], second[j]);
+  }
+  hi = fold<true, P, L::kCount>(mx[0]);
+  floor = fold<false, P, L::kCount>(second[0]);
+}
+
+// The pixels of a candidate cell that can be a line's.
+struct Box {
+  int u0 = 0;
+  int u1 = -1;  // u1 < u0: none
+  int v0 = 0;
+  int v1 = -1;
+};
+
+// The pixels of a frame as the candidate scan's tests read them (clamped to the image).
+template <typename P>
+struct Neighbourhood {
+  const Pixels<P>& px;
+
+  int at(int u, int v) const {
+    return px.row(std::clamp(v, 0, px.height - 1))[std::clamp(u, 0, px.width - 1)];
+  }
+  // Not alone: a 4-neighbour keeps 30 % of its height above `base` (a line's
+  // pixels next to its crest keep 60 %, 1-sigma >= 1 px; a hot pixel's fall to the base).
+  bool backed(int u, int v, int value, int base) const {
+    const int best = std::max({at(u - 1, v), at(u + 1, v), at(u, v - 1), at(u, v + 1)});
+    return kShareDenominator * (best - base) >= kShareNumerator * (value - base);
+  }
+  // Stands out of the pixels kBumpReach away on both sides along its row or its column,
+  // as a line's crest does: a lamp's soft edge, a gradient or the rim of the mirror's
+  // image rises on one side only.
+  bool stands_out(int u, int v, int value, float margin) const {
+    const int along_row = value - std::max(at(u - kBumpReach, v), at(u + kBumpReach, v));
+    const int along_column = value - std::max(at(u, v - kBumpReach), at(u, v + kBumpReach));
+    return static_cast<float>(std::max(along_row, along_column)) > margin;
+  }
+};
+
+// The part of the cell [u0, u_end) x [v0, v_end) that can lift a sample of a line: the
+// bounding box of its pixels above `level` that are backed, or none (u1 < u0) when its
+// brightest such pixel does not stand out (half the threshold leaves room for the noise
+// of single pixels). Most cells that are no candidate (a lamp, the rim, a gradient) are
+// told by their brightest pixel `hi` alone.
+template <typename P>
+Box candidate_box(const Neighbourhood<P>& n, int u0, int u_end, int v0, int v_end, int hi, int level,
+                  int base, float threshold) {
+  Box box{std::numeric_limits<int>::max(), -1, std::numeric_limits<int>::max(), -1};
+  const float margin = 0.5F * threshold;
+  for (int v = v0; v < v_end; ++v) {
+    const P* row = n.px.row(v);
+    const P* at = std::find(row + u0, row + u_end, static_cast<P>(hi));
+    if (at == row + u_end) continue;
+    const int u = static_cast<int>(at - row);
+    if (!n.backed(u, v, hi, base)) break;  // a hot pixel: look at every pixel
+    if (!n.stands_out(u, v, hi, margin)) return box;
+    break;
+  }
+  int top = -1;
+  int top_u = 0;
+  int top_v = 0;
+  const auto counts = [&](const P* row, int u, int v) {
+    return row[u] > level && n.backed(u, v, row[u], base);
+  };
+  for (int v = v0; v < v_end; ++v) {
+    const P* row = n.px.row(v);
+    // A row's first and last counted pixels bound the box; between them only the crest is sought.
+    int first = u0;
+    while (first < u_end && !counts(row, first, v)) ++first;
+    if (first == u_end) continue;
+    int last = u_end - 1;
+    while (!counts(row, last, v)) --last;
+    box.u0 = std::min(box.u0, first);
+    box.u1 = std::max(box.u1, last);
+    box.v0 = std::min(box.v0, v);
+    box.v1 = v;
+    for (int u = first; u <= last; ++u) {
+      if (row[u] > top && (u == first || u == last || counts(row, u, v))) {
+        top = row[u];
+        top_u = u;
+        top_v = v;
+      }
+    }
+  }
+  if (top >= 0 && !n.stands_out(top_u, top_v, top, margin)) box.u1 = -1;
+  return box;
 }
 
 }  // namespace
 
-// The candidate scan (docs/extraction.md, "Finding the peak"), one row of tiles at a time
-// so that its pixels are still in cache when read again: a block of a row is a candidate
-// when a pixel exceeds its level by the threshold; the rays passing near it get its radial
-// bins marked. Returns false when so many blocks are candidates that every ray is better
-// sampled whole.
+// The candidate scan (docs/extraction.md, "Finding the peak"): every cell's maximum and
+// minimum in one pass over the pixels that can touch an in-fan sample, then a cell is a
+// candidate when its maximum exceeds the least minimum of the 3 x 3 cells around it by
+// more than the threshold; the rays passing near a candidate get its radial bins marked.
+// Returns false when so many cells are candidates that every ray is better sampled whole.
 template <typename P>
 bool Extractor::scan(const FrameView& frame) const {
   Scratch& tmp = scratch();
   const Pixels<P> px{frame.data, frame.stride, frame.width, frame.height};
   const float threshold = static_cast<float>(sensor_.extraction.threshold);
-  // A stretch of kDarkBlock columns at or below the threshold (most of a frame) holds no
-  // candidate whatever its level, and its blocks' minima count as 0: lower, hence safe.
-  const P dark = static_cast<P>(std::floor(threshold));
-  const std::size_t budget = 16 * rays_.size() + 1024;
+  // A peak stands above its background by the threshold, so above the threshold itself.
+  const auto dark = static_cast<std::uint16_t>(std::floor(threshold));
+  const auto cells = static_cast<std::size_t>(cells_x_) * static_cast<std::size_t>(bands_);
+  // Cells not scanned take no part: no maximum, and a floor that never is the least.
+  std::fill_n(tmp.cell_max.begin(), cells, 0);
+  std::fill_n(tmp.cell_floor.begin(), cells, std::numeric_limits<std::uint16_t>::max());
+  for (const CellRun& run : cell_runs_) {
+    const int v0 = run.band * kCellRows;
+    const int rows = std::min(kCellRows, frame.height - v0);
+    const P* row = px.row(v0);
+    const std::size_t at = static_cast<std::size_t>(run.band) * static_cast<std::size_t>(cells_x_);
+    for (int c = run.begin; c < run.end; ++c) {
+      const int u0 = c * kCellCols;
+      cell_range(row + u0, frame.stride, rows, std::min(kCellCols, frame.width - u0),
+                 tmp.cell_max[at + static_cast<std::size_t>(c)],
+                 tmp.cell_floor[at + static_cast<std::size_t>(c)]);
+    }
+  }
+  // A cell's background is the least floor of the 3 x 3 cells around it: first across.
+  const auto nx = static_cast<std::size_t>(cells_x_);
+  for (std::size_t i = 0; i < cells; i += nx) {
+    const std::uint16_t* f = &tmp.cell_floor[i];
+    std::uint16_t* r = &tmp.row_floor[i];
+    for (std::size_t c = 0; c < nx; ++c)
+      r[c] = std::min({f[c], f[c > 0 ? c - 1 : c], f[c + 1 < nx ? c + 1 : c]});
+  }
+
+  const std::size_t budget = 4 * rays_.size() + 256;
   std::size_t candidates = 0;
   const float cx = static_cast<float>(sensor_.center.x());
   const float cy = static_cast<float>(sensor_.center.y());
   const BinMap bins{slot_,    rays_.size(), rays_total_,
                     samples_, bin_samples_, static_cast<float>(sensor_.extraction.r_min)};
-  const auto tiles_x = static_cast<std::size_t>(tiles_x_);
-  std::size_t b = 0;   // first block of the current row of tiles
-  std::size_t s0 = 0;  // its first span
-  while (s0 < spans_.size()) {
-    const int tile_row = spans_[s0].row / kTile;
-    std::size_t s1 = s0;
-    while (s1 < spans_.size() && spans_[s1].row / kTile == tile_row) ++s1;
-    // 1. Every block's maximum and minimum; each tile collects its rows' minima (a block
-    //    is one row of one tile).
-    std::fill_n(tmp.tile_count.begin(), tiles_x, 0);
-    std::fill_n(tmp.tile_bright.begin(), tiles_x, 0);
-    std::size_t e = b;
-    for (std::size_t s = s0; s < s1; ++s) {
-      const Span& span = spans_[s];
-      const P* row = px.row(span.row);
-      int dark_from = span.begin;  // where a dark stretch may begin: not inside one just found lit
-      for (int u0 = span.begin; u0 < span.end; u0 += kBlock, ++e) {
-        const auto tile = static_cast<std::size_t>(u0 / kTile);
-        const bool stretch = u0 >= dark_from && u0 + kDarkBlock <= span.end;
-        if (stretch) dark_from = u0 + kDarkBlock;
-        if (stretch && block_max<P, kDarkBlock>(row + u0) <= dark) {
-          for (int j = 0; j < kDarkBlock / kBlock; ++j) {
-            tmp.block_max[e + static_cast<std::size_t>(j)] = 0;
-            tmp.block_min[e + static_cast<std::size_t>(j)] = 0;
-            tmp.tile_minima[(tile + static_cast<std::size_t>(j)) * kTile +
-                            tmp.tile_count[tile + static_cast<std::size_t>(j)]++] = 0;
-          }
-          e += kDarkBlock / kBlock - 1;
-          u0 += kDarkBlock - kBlock;
-          continue;
-        }
-        // A block at or below the threshold is no candidate either, and its minimum counts as 0.
-        const bool whole = u0 + kBlock <= span.end;
-        P lo = 0;
-        P hi = 0;
-        if (!whole) {
-          range_min_max(row + u0, row + span.end, lo, hi);
-        } else if ((hi = block_max<P, kBlock>(row + u0)) > dark) {
-          lo = block_min<P, kBlock>(row + u0);
-        }
-        if (hi <= dark) lo = 0;
-        tmp.block_max[e] = hi;
-        tmp.block_min[e] = lo;
-        tmp.tile_bright[tile] |= hi > dark ? 1 : 0;
-        tmp.tile_minima[tile * kTile + tmp.tile_count[tile]++] = lo;
-      }
+  const Neighbourhood<P> near{px};
+  for (const CellRun& run : cell_runs_) {
+    const std::size_t at = static_cast<std::size_t>(run.band) * nx;
+    const std::size_t up = run.band > 0 ? at - nx : at;
+    const std::size_t down = run.band + 1 < bands_ ? at + nx : at;
+    for (int c = run.begin; c < run.end; ++c) {
+      const auto k = static_cast<std::size_t>(c);
+      const std::uint16_t hi = tmp.cell_max[at + k];
+      if (hi <= dark) continue;
+      const std::uint16_t low =
+          std::min({tmp.row_floor[up + k], tmp.row_floor[at + k], tmp.row_floor[down + k]});
+      const float level = std::floor(static_cast<float>(low) + threshold);  // pixel > level <=> above
+      if (static_cast<float>(hi) <= level) continue;
+      const int u0 = c * kCellCols;
+      const int v0 = run.band * kCellRows;
+      const Box box =
+          candidate_box(near, u0, std::min(u0 + kCellCols, frame.width), v0,
+                        std::min(v0 + kCellRows, frame.height), hi, static_cast<int>(level), low, threshold);
+      if (box.u1 < box.u0) continue;  // hot pixels, edges
+      if (++candidates > budget) return false;
+      mark_rays(reach_of_rect(static_cast<float>(box.u0) - cx, static_cast<float>(box.u1) - cx,
+                              static_cast<float>(box.v0) - cy, static_cast<float>(box.v1) - cy, rays_total_),
+                bins, tmp);
     }
-    // 2. A tile's level is the median of its rows' minima: about 2 noise sigmas below the
-    //    background, where the minimum of all its pixels lies more than 3 below, and
-    //    untouched by a line filling a few rows. A block takes its own minimum when lower
-    //    (the dark side of a lamp's edge or of a gradient). The median is taken only for a
-    //    block that exceeds the least of the minima by the threshold (few do).
-    for (std::size_t t = 0; t < tiles_x; ++t) {
-      const int n = tmp.tile_count[t];
-      if (n == 0 || !tmp.tile_bright[t]) continue;  // no block there can be a candidate
-      const std::uint16_t* m = &tmp.tile_minima[t * kTile];
-      tmp.tile_low[t] = *std::min_element(m, m + n);
-      tmp.tile_median[t] = 0;
-    }
-    const auto tile_level = [&](std::size_t t) {
-      if (!tmp.tile_median[t]) {
-        std::uint16_t* m = &tmp.tile_minima[t * kTile];
-        const int n = tmp.tile_count[t];
-        std::nth_element(m, m + n / 2, m + n);
-        tmp.tile_level[t] = m[n / 2];
-        tmp.tile_median[t] = 1;
-      }
-      return tmp.tile_level[t];
-    };
-    // 3. The candidate blocks tell the rays passing near them which radial bins to sample.
-    e = b;
-    for (std::size_t s = s0; s < s1; ++s) {
-      const Span& span = spans_[s];
-      const P* row = px.row(span.row);
-      for (int u0 = span.begin; u0 < span.end; u0 += kBlock, ++e) {
-        if (tmp.block_max[e] <= dark) continue;
-        const auto tile = static_cast<std::size_t>(u0 / kTile);
-        const auto hi = static_cast<float>(tmp.block_max[e]);
-        const auto low = static_cast<float>(tmp.tile_low[tile]);
-        if (hi <= std::floor(low + threshold)) continue;  // no level of this tile makes it a candidate
-        const int u1 = std::min(u0 + kBlock, span.end);
-        const int top = brightest(row, u0, u1, static_cast<P>(tmp.block_max[e]));
-        if (!could_be_line(px, top, span.row, low, threshold)) continue;
-        const std::uint16_t base = std::min(tmp.block_min[e], tile_level(tile));
-        const float level =
-            std::floor(static_cast<float>(base) + threshold);  // pixel > level <=> pixel > base + threshold
-        if (hi <= level) continue;
-        if (++candidates > budget) return false;
-        int first = u0;
-        while (static_cast<float>(row[first]) <= level) ++first;
-        int last = u1 - 1;
-        while (static_cast<float>(row[last]) <= level) --last;
-        mark_rays(reach_of_run(static_cast<float>(first) - cx, static_cast<float>(last) - cx,
-                               static_cast<float>(span.row) - cy, rays_total_),
-                  bins, tmp);
-      }
-    }
-    b = e;
-    s0 = s1;
   }
   return true;
 }
@@ -688,7 +748,8 @@ void Extractor::extract_typed(const FrameView& frame, Profile& out) const {
   const float threshold = static_cast<float>(sensor_.extraction.threshold);
   if (threshold >= static_cast<float>(max_value)) return;  // nothing can rise above it
   Scratch& tmp = scratch();
-  tmp.reserve(n_fan, static_cast<std::size_t>(samples_), blocks_, static_cast<std::size_t>(tiles_x_));
+  tmp.reserve(n_fan, static_cast<std::size_t>(samples_),
+              static_cast<std::size_t>(cells_x_) * static_cast<std::size_t>(bands_));
   std::fill_n(tmp.bins.begin(), n_fan, 0);
   std::fill_n(tmp.lo.begin(), n_fan, static_cast<float>(samples_));
   std::fill_n(tmp.hi.begin(), n_fan, -1.0F);

@@ -63,9 +63,9 @@ class Extractor {
     std::int32_t k_begin = 0;  ///< first sample whose bilinear support is inside the image
     std::int32_t k_end = 0;    ///< one past the last such sample (k_begin == k_end: none)
   };
-  /// Columns [begin, end) of one row the candidate scan reads.
-  struct Span {
-    std::int32_t row = 0;
+  /// Cells [begin, end) of one band of the candidate scan's grid that it reads.
+  struct CellRun {
+    std::int32_t band = 0;
     std::int32_t begin = 0;
     std::int32_t end = 0;
   };
@@ -82,9 +82,9 @@ class Extractor {
   std::vector<std::int32_t> rays_;     // in-fan ray indices
   std::vector<RayGeometry> geometry_;  // parallel to rays_
   std::vector<std::int32_t> slot_;     // ray index -> position in rays_, or -1
-  std::vector<Span> spans_;            // pixels that can touch an in-fan sample
-  std::size_t blocks_ = 0;             // scan blocks in all spans
-  int tiles_x_ = 0;                    // background tiles a row of tiles
+  std::vector<CellRun> cell_runs_;     // the cells that can touch an in-fan sample
+  int cells_x_ = 0;                    // cells a band of the scan grid
+  int bands_ = 0;                      // bands of the scan grid
 };
 
 }  // namespace omniprof
