@@ -120,7 +120,9 @@ struct Scratch {
   std::vector<extraction::Run> runs;      // kCandidates per in-fan ray
   extraction::CandidateTable table;
   std::vector<std::int32_t> choice;
-  std::vector<std::int32_t> credible;  // per in-fan ray, under continuity
+  std::vector<std::int32_t> credible;     // per in-fan ray, under continuity
+  std::vector<Peak> measured;             // kCandidates per in-fan ray, under continuity
+  std::vector<std::uint8_t> measured_ok;  // parallel to measured: measure() succeeded
 
   void reserve(std::size_t rays, std::size_t samples_per_ray, std::size_t cells) {
     const auto grow = [](auto& v, std::size_t n) {
@@ -132,6 +134,8 @@ struct Scratch {
     grow(choice, rays);
     grow(credible, rays);
     grow(runs, rays * kCandidates);
+    grow(measured, rays * kCandidates);
+    grow(measured_ok, rays * kCandidates);
     table.per_ray = kCandidates;
     table.reserve(rays);
     for (auto* v : {&samples, &background, &prefix, &suffix}) grow(*v, samples_per_ray);
@@ -767,38 +771,40 @@ void Extractor::extract_typed(const FrameView& frame, Profile& out) const {
   const extraction::MeasureParams mp{
       options_.max_width, options_.noise_sigma, options_.background_samples, w, max_value, r_min};
   const bool continuity = options_.selection == PeakSelection::Continuity;
-  const auto ray_at = [&](std::size_t s) {
-    const RayGeometry& g = geometry_[s];
-    return RaySamples<P>(px, tmp.samples.data(), cx, cy, r_min, g.cos_phi, g.sin_phi, g.k_begin, g.k_end);
-  };
-  const auto report = [&](std::size_t s, RaySamples<P>& ray, const RayPeaks& peaks, const Run* run) {
-    if (options_.keep_rejected) add_rejected(out, rays_[s], peaks, run, r_min);
-    if (run == nullptr) return;
-    Peak peak;
+  const auto measured = [&](std::size_t s, RaySamples<P>& ray, const RayPeaks& peaks, const Run& run,
+                            Peak& peak) {
+    peak = Peak{};
     peak.ray = rays_[s];
     peak.ambiguous = peaks.credible > 1;
-    if (extraction::measure(ray, *run, mp, peak)) out.peaks.push_back(peak);
+    return extraction::measure(ray, run, mp, peak);
   };
 
-  // Per ray: the candidate bins sampled, the peaks found; one selected and measured now,
-  // or, under continuity, once every ray's candidates are known.
+  // Per ray: the candidate bins sampled, the peaks found; one selected and measured, or,
+  // under continuity, every candidate measured while its samples are at hand and one
+  // chosen once every ray's candidates are known.
   for (std::size_t s = 0; s < n_fan; ++s) {
     RayPeaks peaks{&tmp.runs[s * kCandidates], 0, 0};
     tmp.table.count[s] = 0;
     if (tmp.bins[s] == 0) continue;
     const RayGeometry& g = geometry_[s];
-    RaySamples<P> ray = ray_at(s);
+    RaySamples<P> ray(px, tmp.samples.data(), cx, cy, r_min, g.cos_phi, g.sin_phi, g.k_begin, g.k_end);
     find_peaks(ray, RayScan{tmp.bins[s], tmp.lo[s], tmp.hi[s], bin_samples_, g.k_begin, g.k_end}, threshold,
                w, options_.min_separation, tmp, peaks);
     if (!continuity) {
-      if (peaks.credible > 0) report(s, ray, peaks, select_run(peaks, options_.selection));
+      if (peaks.credible == 0) continue;
+      const Run* run = select_run(peaks, options_.selection);
+      if (options_.keep_rejected) add_rejected(out, rays_[s], peaks, run, r_min);
+      Peak peak;
+      if (run != nullptr && measured(s, ray, peaks, *run, peak)) out.peaks.push_back(peak);
       continue;
     }
     tmp.table.count[s] = peaks.kept;
     tmp.credible[s] = peaks.credible;
     for (int i = 0; i < peaks.kept; ++i) {
-      tmp.table.position[s * kCandidates + static_cast<std::size_t>(i)] = peaks.runs[i].position;
-      tmp.table.height[s * kCandidates + static_cast<std::size_t>(i)] = peaks.runs[i].height;
+      const std::size_t at = s * kCandidates + static_cast<std::size_t>(i);
+      tmp.table.position[at] = peaks.runs[i].position;
+      tmp.table.height[at] = peaks.runs[i].height;
+      tmp.measured_ok[at] = measured(s, ray, peaks, peaks.runs[i], tmp.measured[at]) ? 1 : 0;
     }
   }
   if (!continuity) return;
@@ -806,9 +812,13 @@ void Extractor::extract_typed(const FrameView& frame, Profile& out) const {
   extraction::choose_by_continuity(tmp.table, n_fan, kContinuityStep, tmp.choice);
   for (std::size_t s = 0; s < n_fan; ++s) {
     if (tmp.table.count[s] == 0) continue;
-    RayPeaks peaks{&tmp.runs[s * kCandidates], tmp.table.count[s], tmp.credible[s]};
-    RaySamples<P> ray = ray_at(s);
-    report(s, ray, peaks, tmp.choice[s] < 0 ? nullptr : &peaks.runs[tmp.choice[s]]);
+    const std::int32_t choice = tmp.choice[s];
+    if (options_.keep_rejected) {
+      const RayPeaks peaks{&tmp.runs[s * kCandidates], tmp.table.count[s], tmp.credible[s]};
+      add_rejected(out, rays_[s], peaks, choice < 0 ? nullptr : &peaks.runs[choice], r_min);
+    }
+    const std::size_t at = s * kCandidates + static_cast<std::size_t>(choice);
+    if (choice >= 0 && tmp.measured_ok[at]) out.peaks.push_back(tmp.measured[at]);
   }
 }
 

@@ -72,12 +72,19 @@ struct WindowSums {
   double slope_sigma = 0;  // uncertainty of the background's slope per unit noise
 };
 
+// A straight background through the means of the nb samples either side of the window
+// [ka, kb]: unbiased on a gradient.
+struct BackgroundFit {
+  int ka = 0;
+  int kb = -1;  // kb < ka: not fitted yet
+  double offset = 0;
+  double slope = 0;
+  double noise = 0;        // rms of the background samples about their side means
+  double slope_sigma = 0;  // uncertainty of the slope per unit noise
+};
+
 template <typename P>
-bool window_sums(RaySamples<P>& ray, double c, double h, int nb, WindowSums& out) {
-  const double a = c - h;
-  const double b = c + h;
-  const int ka = static_cast<int>(std::ceil(a - 0.5));
-  const int kb = static_cast<int>(std::floor(b + 0.5));
+bool fit_background(RaySamples<P>& ray, int ka, int kb, int nb, BackgroundFit& fit) {
   ray.ensure(ka - nb, kb + nb);
   double sl = 0, sr = 0, ql = 0, qr = 0, pl = 0, pr = 0;
   int nl = 0, nr = 0;
@@ -96,24 +103,36 @@ bool window_sums(RaySamples<P>& ray, double c, double h, int nb, WindowSums& out
     }
   }
   if (nl + nr == 0) return false;
-  // A straight background through both sides' means: unbiased on a gradient.
-  double slope = 0;
-  double offset = (sl + sr) / (nl + nr);
+  fit = {ka, kb};
+  fit.offset = (sl + sr) / (nl + nr);
   if (nl > 0 && nr > 0) {
-    slope = (sr / nr - sl / nl) / (pr / nr - pl / nl);
-    offset = sl / nl - slope * (pl / nl);
+    fit.slope = (sr / nr - sl / nl) / (pr / nr - pl / nl);
+    fit.offset = sl / nl - fit.slope * (pl / nl);
   }
-  const auto level = [&](double k) { return offset + slope * k; };
   const double ss = (nl > 0 ? ql - sl * sl / nl : 0) + (nr > 0 ? qr - sr * sr / nr : 0);
   const int dof = nl + nr - (nl > 0 ? 1 : 0) - (nr > 0 ? 1 : 0);
+  fit.noise = dof > 0 ? std::sqrt(std::max(ss, 0.0) / dof) : 0.0;
+  fit.slope_sigma = nl > 0 && nr > 0 ? std::sqrt(1.0 / nl + 1.0 / nr) / (pr / nr - pl / nl) : 0.0;
+  return true;
+}
+
+// One fixed-point step's sums over the window [c - h, c + h]; the background is refitted
+// only when the window's samples change (most steps move c by a fraction of a sample).
+template <typename P>
+bool window_sums(RaySamples<P>& ray, double c, double h, int nb, BackgroundFit& fit, WindowSums& out) {
+  const double a = c - h;
+  const double b = c + h;
+  const int ka = static_cast<int>(std::ceil(a - 0.5));
+  const int kb = static_cast<int>(std::floor(b + 0.5));
+  if ((ka != fit.ka || kb != fit.kb) && !fit_background(ray, ka, kb, nb, fit)) return false;
   out = {};
-  out.noise = dof > 0 ? std::sqrt(std::max(ss, 0.0) / dof) : 0.0;
-  out.slope_sigma = nl > 0 && nr > 0 ? std::sqrt(1.0 / nl + 1.0 / nr) / (pr / nr - pl / nl) : 0.0;
-  out.background = level(c);
+  out.noise = fit.noise;
+  out.slope_sigma = fit.slope_sigma;
+  out.background = fit.offset + fit.slope * c;
   for (int k = std::max(ka, ray.begin()); k <= std::min(kb, ray.end() - 1); ++k) {
     const double w = std::min(b, k + 0.5) - std::max(a, k - 0.5);  // the cell's fraction inside
     if (w <= 0) continue;
-    const double value = w * (ray[k] - level(k));
+    const double value = w * (ray[k] - (fit.offset + fit.slope * k));
     out.m0 += value;
     out.m1 += value * k;
     out.spread += w * w * (k - c) * (k - c);
@@ -153,8 +172,9 @@ bool measure(RaySamples<P>& ray, const Run& run, const MeasureParams& opt, Peak&
   // The map contracts linearly near its fixed point, so after two steps Aitken's
   // extrapolation lands on it; further plain steps only where that is not yet within 1e-3 px.
   WindowSums sums;
+  BackgroundFit fit;
   const auto step = [&](double c, double& next) {
-    if (!window_sums(ray, c, h, nb, sums)) return false;
+    if (!window_sums(ray, c, h, nb, fit, sums)) return false;
     next = std::clamp(sums.m1 / sums.m0, p - h, p + h);
     return true;
   };
@@ -184,7 +204,7 @@ bool measure(RaySamples<P>& ray, const Run& run, const MeasureParams& opt, Peak&
   peak.intensity = static_cast<float>(run.max - sums.background);
   peak.width = static_cast<float>(2 * h);
   peak.sum = static_cast<float>(sums.m0);
-  peak.sigma = static_cast<float>(std::hypot(from_noise, from_slope));
+  peak.sigma = static_cast<float>(std::sqrt(from_noise * from_noise + from_slope * from_slope));
   peak.saturated =
       ray.support_max(run.max_first) >= opt.max_value || ray.support_max(run.max_last) >= opt.max_value;
   return true;
