@@ -15,6 +15,10 @@ namespace omniprof::extraction {
 // truncation is symmetric about the estimate, so it costs no bias.
 constexpr double kWindowSigmas = 2.5;
 constexpr double kFwhmPerSigma = 2.3548;
+// The estimator's own error, pixels: bilinear sampling and the window's discrete edges
+// leave about this much on noise-free lines (docs/extraction.md, "Uncertainty"); it bounds
+// Peak::sigma from below.
+constexpr double kEstimatorFloor = 0.02;
 
 // Candidate peak: samples above the background estimate by more than the threshold.
 struct Run {
@@ -204,7 +208,8 @@ bool measure(RaySamples<P>& ray, const Run& run, const MeasureParams& opt, Peak&
   peak.intensity = static_cast<float>(run.max - sums.background);
   peak.width = static_cast<float>(2 * h);
   peak.sum = static_cast<float>(sums.m0);
-  peak.sigma = static_cast<float>(std::sqrt(from_noise * from_noise + from_slope * from_slope));
+  peak.sigma = static_cast<float>(
+      std::sqrt(from_noise * from_noise + from_slope * from_slope + kEstimatorFloor * kEstimatorFloor));
   peak.saturated =
       ray.support_max(run.max_first) >= opt.max_value || ray.support_max(run.max_last) >= opt.max_value;
   return true;
