@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <utility>
 
 namespace omniprof::extraction {
@@ -15,6 +16,16 @@ constexpr int kMaxGap = 24;
 constexpr float kGapSlope = 1.0F;
 // Chosen rays each side that vouch for where the line runs (their median position).
 constexpr int kWitnesses = 3;
+// A reflection's radial offset from its line, samples: at least kMinOffset (nearer is the
+// line's own width), at most kMaxOffset, seen on kMinReflectedRays rays of a frame, and
+// matched within kOffsetTolerance.
+constexpr int kMinOffset = 4;
+constexpr int kMaxOffset = 64;
+constexpr int kMinReflectedRays = 20;
+constexpr float kOffsetTolerance = 2.0F;
+// The chain a line under its reflection must be on, and the neighbouring rays that must
+// show the pair, rays (a piece of line, not a glint).
+constexpr int kMinLineRays = 5;
 
 // Where the chosen line runs on one side of slot s: the median position of the nearest
 // kWitnesses chosen slots (so one stray reflection cannot mislead it) and how many rays away.
@@ -93,6 +104,66 @@ void chain_lengths(CandidateTable& t, std::size_t slots, float step, int dir,
   }
 }
 
+// A secondary reflection runs at a fixed radial offset from the line over its part of the
+// fan, so the offsets from the chosen candidates to the others have a mode there (the
+// choices being right on nearly every ray). Where a ray's choice has another candidate at
+// minus that offset and brighter, the choice is that candidate's reflection (a short piece of line whose
+// reflection runs on into the next piece forms the longer chain): the ray takes the line.
+void prefer_lines_to_their_reflections(CandidateTable& t, std::size_t slots,
+                                       std::vector<std::int32_t>& choice) {
+  std::array<int, 2 * kMaxOffset + 1> votes{};
+  const auto k = static_cast<std::size_t>(t.per_ray);
+  for (std::size_t s = 0; s < slots; ++s) {
+    if (choice[s] < 0) continue;
+    const float chosen = t.position[s * k + static_cast<std::size_t>(choice[s])];
+    for (int a = 0; a < t.count[s]; ++a) {
+      const int off = static_cast<int>(std::lround(t.position[s * k + static_cast<std::size_t>(a)] - chosen));
+      if (a != choice[s] && std::abs(off) >= kMinOffset && std::abs(off) <= kMaxOffset)
+        ++votes[static_cast<std::size_t>(off + kMaxOffset)];
+    }
+  }
+  int mode = 0;
+  int best = 0;
+  for (int off = -kMaxOffset + 1; off < kMaxOffset; ++off) {
+    const auto i = static_cast<std::size_t>(off + kMaxOffset);
+    const int n = votes[i - 1] + votes[i] + votes[i + 1];
+    if (n > best) {
+      best = n;
+      mode = off;
+    }
+  }
+  if (best < kMinReflectedRays) return;
+  // The rays whose choice has a brighter candidate on a line at minus the offset...
+  for (std::size_t s = 0; s < slots; ++s) {
+    t.under[s] = -1;
+    if (choice[s] < 0) continue;
+    const std::size_t cc = s * k + static_cast<std::size_t>(choice[s]);
+    for (int a = 0; a < t.count[s]; ++a) {
+      const std::size_t ca = s * k + static_cast<std::size_t>(a);
+      if (a != choice[s] && t.height[ca] > t.height[cc] && t.left[ca] + t.right[ca] - 1 >= kMinLineRays &&
+          std::abs(t.position[ca] - t.position[cc] + static_cast<float>(mode)) <= kOffsetTolerance) {
+        t.under[s] = a;
+        break;
+      }
+    }
+  }
+  // ...switch to it where they form a run of kMinLineRays neighbouring rays (a piece of
+  // line and its reflection side by side, not a stray pair of peaks).
+  std::size_t s = 0;
+  while (s < slots) {
+    if (t.under[s] < 0) {
+      ++s;
+      continue;
+    }
+    std::size_t e = s + 1;
+    while (e < slots && t.under[e] >= 0 && t.ray[e] - t.ray[e - 1] == 1) ++e;
+    if (e - s >= static_cast<std::size_t>(kMinLineRays)) {
+      for (std::size_t q = s; q < e; ++q) choice[q] = t.under[q];
+    }
+    s = e;
+  }
+}
+
 }  // namespace
 
 void CandidateTable::reserve(std::size_t slots) {
@@ -100,6 +171,7 @@ void CandidateTable::reserve(std::size_t slots) {
   if (ray.size() < slots) {
     ray.resize(slots);
     count.resize(slots);
+    under.resize(slots);
   }
   if (position.size() < n) {
     position.resize(n);
@@ -128,6 +200,7 @@ void choose_by_continuity(CandidateTable& t, std::size_t slots, float step,
     choice[s] = pick;
   }
   drop_strays(t, slots, step, choice);
+  prefer_lines_to_their_reflections(t, slots, choice);
 }
 
 }  // namespace omniprof::extraction

@@ -16,6 +16,7 @@ struct CandidateTable {
   std::vector<float> height;        // above the local background
   std::vector<std::int32_t> left;   // scratch: chain lengths
   std::vector<std::int32_t> right;
+  std::vector<std::int32_t> under;  // scratch: per slot, the line under a chosen reflection
 
   /// Sizes for `slots` rays (allocates only when it grows).
   void reserve(std::size_t slots);
@@ -25,8 +26,9 @@ struct CandidateTable {
 /// change by at most `step` samples to the next ray (across up to 23 rays without a
 /// candidate, 1 sample more a ray); ties go to the higher.
 /// A choice that the chosen lines on both sides (where they agree) do not continue is
-/// replaced by the ray's candidate on their line, or by none. Writes -1 for slots without
-/// a choice.
+/// replaced by the ray's candidate on their line, or by none. Where the frame shows a
+/// reflection at a fixed radial offset and a run of rays chose it over a brighter line,
+/// those rays take the line. Writes -1 for slots without a choice.
 void choose_by_continuity(CandidateTable& table, std::size_t slots, float step,
                           std::vector<std::int32_t>& choice);
 

@@ -103,9 +103,7 @@ TEST(FieldExtraction, CorridorFieldFramesMeetTheTargets) {
   EXPECT_GE(e.found, 0.99);
   EXPECT_LE(e.mean_abs, 0.05);
   EXPECT_LE(std::abs(e.mean), 0.01);
-  // Issue 14 asks for <= 0.1 %; reached: 0.23 % (a box face whose reflection runs on into
-  // the next piece of the line, docs/extraction.md "Failure modes").
-  EXPECT_LE(e.ghost, 0.003);
+  EXPECT_LE(e.ghost, 0.001);
   EXPECT_LE(e.beyond_3_sigma, 0.01);
 }
 
