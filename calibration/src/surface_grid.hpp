@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
-// World points of many profiles in a hash grid, and the local plane they form
-// around a query point (the surfaces of trajectory refinement).
+// World points of many profiles sorted into cells, and the local plane they form
+// around query points (the surfaces of trajectory refinement).
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
-#include <unordered_map>
 #include <vector>
+
+namespace omniprof {
+class ThreadPool;
+}
 
 namespace omniprof::calib {
 
@@ -16,32 +19,61 @@ struct PlanePatch {
 };
 
 struct PatchQuery {
-  double radius = 0.03;     ///< metres
   double planarity = 0.25;  ///< smallest / middle eigenvalue at most this
   int min_points = 8;
   std::uint32_t gap = 1;  ///< use only profiles at least this many indices from the query's
 };
 
+/// A point whose patch is wanted, and the profile it belongs to.
+struct PatchPoint {
+  Eigen::Vector3d point;
+  std::uint32_t frame = 0;
+};
+
 class SurfaceGrid {
  public:
-  explicit SurfaceGrid(double cell) : cell_(cell) {}
+  /// Patches of `radius` metres; the cells are half of it, so a patch reads the 5x5x5
+  /// cells around its point's cell.
+  explicit SurfaceGrid(double radius) : radius_(radius), cell_(radius / 2) {}
 
-  void clear() { cells_.clear(); }
+  void clear();
   void add(const Eigen::Vector3d& point, std::uint32_t frame);
-  /// The plane through the points near `point` of profiles far enough from `frame`;
-  /// nullopt where they are too few, all on a line, or not flat.
-  std::optional<PlanePatch> patch(const Eigen::Vector3d& point, std::uint32_t frame,
-                                  const PatchQuery& query) const;
+  /// Sorts the points added since clear() into their cells; before patches().
+  void build();
+  /// For each query: the plane through the points within the radius of profiles far
+  /// enough from its own; nullopt where they are too few, all on a line, or not flat.
+  /// Queries in the same cell share the cell look-ups; `pool` runs cells in parallel.
+  void patches(const std::vector<PatchPoint>& queries, const PatchQuery& query, ThreadPool& pool,
+               std::vector<std::optional<PlanePatch>>& out);
 
  private:
   struct Entry {
     Eigen::Vector3f point;
     std::uint32_t frame;
+    std::uint64_t key;
   };
-  std::uint64_t key(const Eigen::Vector3d& p, int dx = 0, int dy = 0, int dz = 0) const;
+  struct Span {
+    std::uint32_t begin = 0, end = 0;
+    Eigen::Vector3d low;  // the cell's corner
+  };
+  static constexpr int kReach = 2;
+  static constexpr int kSpans = (2 * kReach + 1) * (2 * kReach + 1) * (2 * kReach + 1);
 
+  std::uint64_t key(const Eigen::Vector3d& p) const;
+  Eigen::Vector3i cell(const Eigen::Vector3d& p) const;
+  Span span(const Eigen::Vector3i& c) const;
+  void patches_of_cell(std::size_t group, const std::vector<PatchPoint>& queries, const PatchQuery& q,
+                       std::vector<std::optional<PlanePatch>>& out) const;
+  std::optional<PlanePatch> patch(const PatchPoint& p, const Span* spans, const PatchQuery& q) const;
+
+  double radius_;
   double cell_;
-  std::unordered_map<std::uint64_t, std::vector<Entry>> cells_;
+  std::vector<Entry> entries_;         // sorted by key after build()
+  std::vector<std::uint64_t> keys_;    // the occupied cells, ascending
+  std::vector<std::uint32_t> starts_;  // their first entries, and entries_.size()
+  std::vector<std::uint64_t> query_keys_;
+  std::vector<std::uint32_t> order_;   // queries sorted by cell
+  std::vector<std::uint32_t> groups_;  // where each cell's queries start in order_, and order_.size()
 };
 
 }  // namespace omniprof::calib

@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "omniprof/core/errors.hpp"
+#include "omniprof/core/thread_pool.hpp"
 #include "pose_residuals.hpp"
 #include "surface_grid.hpp"
 
@@ -112,7 +113,8 @@ std::size_t rank(const std::vector<Vector6>& directions) {
 
 class WindowSolver {
  public:
-  WindowSolver(Drive& drive, const RefinerOptions& o) : drive_(drive), o_(o), grid_(o.search_radius) {}
+  WindowSolver(Drive& drive, const RefinerOptions& o)
+      : drive_(drive), o_(o), grid_(o.search_radius), pool_(o.threads) {}
 
   RefinerWindow solve(std::size_t first_knot, std::size_t end_knot) {
     RefinerWindow w;
@@ -166,16 +168,22 @@ class WindowSolver {
       const Eigen::Isometry3d pose = drive_.pose(f);
       for (const auto& q : drive_.points(f)) grid_.add(pose * q, static_cast<std::uint32_t>(f));
     }
-    const calib::PatchQuery query{.radius = o_.search_radius, .planarity = o_.planarity};
-    std::vector<Correspondence> out;
+    grid_.build();
+    queries_.clear();
     for (std::size_t f = fa; f < fb; ++f) {
       const Eigen::Isometry3d pose = drive_.pose(f);
+      for (const auto& q : drive_.points(f)) queries_.push_back({pose * q, static_cast<std::uint32_t>(f)});
+    }
+    grid_.patches(queries_, {.planarity = o_.planarity}, pool_, patches_);
+    std::vector<Correspondence> out;
+    std::size_t i = 0;
+    for (std::size_t f = fa; f < fb; ++f) {
       for (const auto& q : drive_.points(f)) {
-        const Eigen::Vector3d x = pose * q;
-        const auto patch = grid_.patch(x, static_cast<std::uint32_t>(f), query);
-        if (patch && std::abs(patch->normal.dot(x - patch->centroid)) < o_.max_distance) {
+        const auto& patch = patches_[i];
+        if (patch && std::abs(patch->normal.dot(queries_[i].point - patch->centroid)) < o_.max_distance) {
           out.push_back({f, &q, *patch});
         }
+        ++i;
       }
     }
     return out;
@@ -309,6 +317,9 @@ class WindowSolver {
   Drive& drive_;
   const RefinerOptions& o_;
   calib::SurfaceGrid grid_;
+  ThreadPool pool_;
+  std::vector<calib::PatchPoint> queries_;
+  std::vector<std::optional<calib::PlanePatch>> patches_;
 };
 
 }  // namespace

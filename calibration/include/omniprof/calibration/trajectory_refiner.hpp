@@ -47,7 +47,7 @@ struct RefinerOptions {
   /// A window's update is kept only if it lowers the point-to-plane sum of squares by
   /// more than this many noise variances per free parameter (0: always kept).
   double significance = 10.0;
-  int threads = 1;  ///< Ceres threads
+  int threads = 1;  ///< threads of the surface fits and of Ceres
 };
 
 /// The outcome of one window (last pass).
