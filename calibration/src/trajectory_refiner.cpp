@@ -9,16 +9,16 @@
 #include <cmath>
 #include <numbers>
 
+#include "chain_problem.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/thread_pool.hpp"
-#include "pose_residuals.hpp"
 #include "surface_grid.hpp"
 
 namespace omniprof {
 namespace {
 
-using Knot = std::array<double, 6>;
-using Vector6 = Eigen::Matrix<double, 6, 1>;
+using calib::Knot;
+using calib::Vector6;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr const char* kDirectionNames[6] = {"roll", "pitch", "yaw", "x", "y", "z"};
 
@@ -54,6 +54,7 @@ class Drive {
   const Eigen::Isometry3d& odometry(std::size_t f) const { return profiles_[f].world_base; }
   const std::vector<Eigen::Vector3d>& points(std::size_t f) const { return points_[f]; }
   Knot& knot(std::size_t j) { return knots_[j]; }
+  std::vector<Knot>& knot_values() { return knots_; }
 
   // The knot before a frame and the weight of the one after it.
   std::pair<std::size_t, double> segment(std::size_t f) const {
@@ -259,59 +260,34 @@ class WindowSolver {
 
   int run(const std::vector<Correspondence>& matches, const std::vector<std::vector<Vector6>>& locks,
           std::size_t first_knot, std::size_t end_knot) {
-    ceres::Problem::Options po;
-    po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    ceres::Problem problem(po);
-    ceres::CauchyLoss loss(o_.loss_scale);
-    for (const auto& m : matches) add_point(problem, loss, m);
+    problem_.clear();
+    problem_.point_sigma = o_.point_sigma;
+    problem_.loss_scale = o_.loss_scale;
+    for (const auto& m : matches) add_point(m);
     const std::size_t last = std::min(end_knot, drive_.knots() - 1);
-    for (std::size_t j = first_knot > 0 ? first_knot - 1 : 0; j < last; ++j) add_increment(problem, j);
-    for (std::size_t j = first_knot; j < std::min(end_knot, drive_.knots()); ++j) {
-      for (const auto& lock : locks[j - first_knot]) {
-        problem.AddResidualBlock(
-            new ceres::AutoDiffCostFunction<calib::DirectionLock, 1, 6>(new calib::DirectionLock{lock}),
-            nullptr, drive_.knot(j).data());
-      }
+    for (std::size_t j = first_knot > 0 ? first_knot - 1 : 0; j < last; ++j) add_increment(j);
+    const std::size_t end = std::min(end_knot, drive_.knots());
+    for (std::size_t j = first_knot; j < end; ++j) {
+      for (const auto& lock : locks[j - first_knot]) problem_.locks.push_back({j, lock});
     }
-    for (std::size_t j = 0; j < drive_.knots(); ++j) {
-      double* block = drive_.knot(j).data();
-      if (problem.HasParameterBlock(block) && (j < first_knot || j >= end_knot))
-        problem.SetParameterBlockConstant(block);
-    }
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-    so.max_num_iterations = o_.max_iterations;
-    so.num_threads = o_.threads;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    return static_cast<int>(summary.iterations.size());
+    return calib::solve_chain(problem_, drive_.knot_values(), first_knot, end, o_.max_iterations);
   }
 
-  void add_point(ceres::Problem& problem, ceres::LossFunction& loss, const Correspondence& m) {
+  void add_point(const Correspondence& m) {
     const Eigen::Isometry3d& odo = drive_.odometry(m.frame);
     const auto [j, s] = drive_.segment(m.frame);
-    auto* cost =
-        new calib::PointToPlane{*m.q, odo.linear().transpose() * m.patch.normal,
-                                m.patch.normal.dot(m.patch.centroid - odo.translation()), s, o_.point_sigma};
-    if (s == 0) {
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<calib::PointToPlane, 1, 6>(cost), &loss,
-                               drive_.knot(j).data());
-    } else {
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<calib::PointToPlane, 1, 6, 6>(cost), &loss,
-                               drive_.knot(j).data(), drive_.knot(j + 1).data());
-    }
+    problem_.points.push_back({j, s, *m.q, odo.linear().transpose() * m.patch.normal,
+                               m.patch.normal.dot(m.patch.centroid - odo.translation())});
   }
 
-  void add_increment(ceres::Problem& problem, std::size_t j) {
+  void add_increment(std::size_t j) {
     const Eigen::Isometry3d z =
         drive_.odometry(drive_.knot_frame(j)).inverse() * drive_.odometry(drive_.knot_frame(j + 1));
     const double d = z.translation().norm();
     const double sr =
         std::hypot(std::sqrt(2.0) * o_.jitter_rotation_deg * kDeg, o_.drift_rotation_deg * kDeg * d);
     const double sp = std::hypot(std::sqrt(2.0) * o_.jitter_position, o_.drift_position * d);
-    auto* cost = new calib::IncrementPrior{z.linear().transpose(), z.translation(), sr, sp};
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<calib::IncrementPrior, 6, 6, 6>(cost), nullptr,
-                             drive_.knot(j).data(), drive_.knot(j + 1).data());
+    problem_.increments.push_back({j, z.linear().transpose(), z.translation(), sr, sp});
   }
 
   Drive& drive_;
@@ -320,6 +296,7 @@ class WindowSolver {
   ThreadPool pool_;
   std::vector<calib::PatchPoint> queries_;
   std::vector<std::optional<calib::PlanePatch>> patches_;
+  calib::ChainProblem problem_;
 };
 
 }  // namespace
