@@ -20,9 +20,9 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
 // A profile's correction: its rotation, the rotation's right Jacobian (d R(omega + d) =
 // R(omega) Exp(J_r d)) and its translation.
 struct Correction {
-  Eigen::Matrix3d r;
-  Eigen::Matrix3d jr;
-  Eigen::Vector3d v;
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d jr = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
 };
 
 Correction correction(const Knot& a, const Knot& b, double s) {
@@ -38,7 +38,8 @@ Correction correction(const Knot& a, const Knot& b, double s) {
     c.jr = Eigen::Matrix3d::Identity() - 0.5 * k;
   } else {
     c.r = Eigen::AngleAxisd(t, w / t).toRotationMatrix();
-    c.jr = Eigen::Matrix3d::Identity() - (1 - std::cos(t)) / (t * t) * k + (t - std::sin(t)) / (t * t * t) * k * k;
+    c.jr = Eigen::Matrix3d::Identity() - (1 - std::cos(t)) / (t * t) * k +
+           (t - std::sin(t)) / (t * t * t) * k * k;
   }
   return c;
 }
@@ -60,7 +61,9 @@ void for_each_point(const ChainProblem& p, const std::vector<Knot>& knots, F&& f
   }
 }
 
-Eigen::Map<const Eigen::Vector3d> part(const Knot& k, int at) { return Eigen::Map<const Eigen::Vector3d>(&k[at]); }
+Eigen::Map<const Eigen::Vector3d> part(const Knot& k, int at) {
+  return Eigen::Map<const Eigen::Vector3d>(&k[at]);
+}
 
 Vector6 increment_residual(const IncrementTerm& t, const Knot& a, const Knot& b) {
   Vector6 e;
@@ -76,8 +79,10 @@ double lock_residual(const LockTerm& t, const Knot& a) {
 double cost(const ChainProblem& p, const std::vector<Knot>& knots) {
   const double b = p.loss_scale * p.loss_scale;
   double sum = 0;
-  for_each_point(p, knots, [&](const PointTerm&, const Correction&, double r) { sum += b * std::log1p(r * r / b); });
-  for (const auto& t : p.increments) sum += increment_residual(t, knots[t.knot], knots[t.knot + 1]).squaredNorm();
+  for_each_point(p, knots,
+                 [&](const PointTerm&, const Correction&, double r) { sum += b * std::log1p(r * r / b); });
+  for (const auto& t : p.increments)
+    sum += increment_residual(t, knots[t.knot], knots[t.knot + 1]).squaredNorm();
   for (const auto& t : p.locks) sum += std::pow(lock_residual(t, knots[t.knot]), 2);
   return 0.5 * sum;
 }
@@ -171,7 +176,9 @@ bool solve_step(const NormalEquations& n, double lambda, std::vector<Vector6>& s
 int solve_chain(const ChainProblem& problem, std::vector<Knot>& knots, std::size_t first, std::size_t end,
                 int max_iterations) {
   if (end <= first) return 0;
-  NormalEquations n{.first = first, .end = end};
+  NormalEquations n;
+  n.first = first;
+  n.end = end;
   linearise(problem, knots, n);
   double current = cost(problem, knots);
   double lambda = 1e-4;

@@ -29,20 +29,43 @@ std::uint64_t SurfaceGrid::key(const Eigen::Vector3d& p) const { return pack(cel
 void SurfaceGrid::clear() { entries_.clear(); }
 
 void SurfaceGrid::add(const Eigen::Vector3d& point, std::uint32_t frame) {
-  entries_.push_back({point.cast<float>(), frame, key(point)});
+  entries_.push_back({point, frame, key(point)});
 }
 
 void SurfaceGrid::build() {
   std::sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) { return a.key < b.key; });
   keys_.clear();
   starts_.clear();
+  xs_.clear();
+  ys_.clear();
+  zs_.clear();
+  frames_.clear();
+  Eigen::Vector3d low = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < entries_.size(); ++i) {
     if (i == 0 || entries_[i].key != entries_[i - 1].key) {
+      pad();
       keys_.push_back(entries_[i].key);
-      starts_.push_back(static_cast<std::uint32_t>(i));
+      starts_.push_back(static_cast<std::uint32_t>(xs_.size()));
+      low = cell(entries_[i].point).cast<double>() * cell_;
     }
+    const Eigen::Vector3f local = (entries_[i].point - low).cast<float>();
+    xs_.push_back(local.x());
+    ys_.push_back(local.y());
+    zs_.push_back(local.z());
+    frames_.push_back(static_cast<float>(entries_[i].frame));
   }
-  starts_.push_back(static_cast<std::uint32_t>(entries_.size()));
+  pad();
+  starts_.push_back(static_cast<std::uint32_t>(xs_.size()));
+}
+
+// Fills the last cell up to a multiple of four with points no radius reaches.
+void SurfaceGrid::pad() {
+  while (xs_.size() % 4 != 0) {
+    xs_.push_back(1e30F);
+    ys_.push_back(0);
+    zs_.push_back(0);
+    frames_.push_back(0);
+  }
 }
 
 SurfaceGrid::Span SurfaceGrid::span(const Eigen::Vector3i& c) const {
@@ -95,13 +118,45 @@ void SurfaceGrid::patches_of_cell(std::size_t group, const std::vector<PatchPoin
     out[order_[i]] = patch(queries[order_[i]], spans.data(), q);
 }
 
+// Sums over the points of a patch relative to its query point: well conditioned.
+struct SurfaceGrid::Moments {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+  double n = 0;
+};
+
+// Four points at a time (the cells are padded to fours), in float lanes: a cell's
+// coordinates are local to its corner, so float keeps about 10 nm; the lanes are summed
+// into the double moments once per cell.
+void SurfaceGrid::add_cell(const Span& span, const PatchPoint& p, const PatchQuery& q, Moments& m) const {
+  using Lanes = Eigen::Array4f;
+  const Eigen::Vector3f at = (p.point - span.low).cast<float>();
+  const auto r2 = static_cast<float>(radius_ * radius_);
+  const auto frame = static_cast<float>(p.frame);
+  const auto gap = static_cast<float>(q.gap);
+  Lanes sx = Lanes::Zero(), sy = sx, sz = sx, xx = sx, xy = sx, xz = sx, yy = sx, yz = sx, zz = sx, n = sx;
+  for (std::uint32_t i = span.begin; i < span.end; i += 4) {
+    const Lanes dx = Eigen::Map<const Lanes>(&xs_[i]) - at.x();
+    const Lanes dy = Eigen::Map<const Lanes>(&ys_[i]) - at.y();
+    const Lanes dz = Eigen::Map<const Lanes>(&zs_[i]) - at.z();
+    const Lanes inside =
+        ((dx * dx + dy * dy + dz * dz <= r2) && ((Eigen::Map<const Lanes>(&frames_[i]) - frame).abs() >= gap))
+            .select(Lanes::Ones(), Lanes::Zero());
+    const Lanes mx = inside * dx, my = inside * dy, mz = inside * dz;
+    sx += mx, sy += my, sz += mz, n += inside;
+    xx += mx * dx, xy += mx * dy, xz += mx * dz, yy += my * dy, yz += my * dz, zz += mz * dz;
+  }
+  m.sum += Eigen::Vector3d(sx.sum(), sy.sum(), sz.sum());
+  Eigen::Matrix3d outer;
+  outer << xx.sum(), xy.sum(), xz.sum(), xy.sum(), yy.sum(), yz.sum(), xz.sum(), yz.sum(), zz.sum();
+  m.outer += outer;
+  m.n += n.sum();
+}
+
 std::optional<PlanePatch> SurfaceGrid::patch(const PatchPoint& p, const Span* spans,
                                              const PatchQuery& q) const {
   const double r2 = radius_ * radius_;
-  // Scalar sums of the relative coordinates (well conditioned) and the six distinct
-  // products: the compiler keeps them in registers, an Eigen 3x3 it would not.
-  double sx = 0, sy = 0, sz = 0, xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
-  int n = 0;
+  Moments m;
   for (int s = 0; s < kSpans; ++s) {
     const Span& span = spans[s];
     if (span.begin == span.end) continue;
@@ -109,21 +164,11 @@ std::optional<PlanePatch> SurfaceGrid::patch(const PatchPoint& p, const Span* sp
     const Eigen::Vector3d gap =
         (span.low - p.point).cwiseMax(p.point - span.low - Eigen::Vector3d::Constant(cell_)).cwiseMax(0.0);
     if (gap.squaredNorm() > r2) continue;
-    for (std::uint32_t i = span.begin; i < span.end; ++i) {
-      const Entry& e = entries_[i];
-      const std::uint32_t apart = e.frame > p.frame ? e.frame - p.frame : p.frame - e.frame;
-      if (apart < q.gap) continue;
-      const double dx = e.point.x() - p.point.x(), dy = e.point.y() - p.point.y(),
-                   dz = e.point.z() - p.point.z();
-      if (dx * dx + dy * dy + dz * dz > r2) continue;
-      sx += dx, sy += dy, sz += dz;
-      xx += dx * dx, xy += dx * dy, xz += dx * dz, yy += dy * dy, yz += dy * dz, zz += dz * dz;
-      ++n;
-    }
+    add_cell(span, p, q, m);
   }
-  const Eigen::Vector3d sum(sx, sy, sz);
-  Eigen::Matrix3d outer;
-  outer << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+  const Eigen::Vector3d& sum = m.sum;
+  const Eigen::Matrix3d& outer = m.outer;
+  const int n = static_cast<int>(m.n);
   if (n < q.min_points) return std::nullopt;
   const Eigen::Vector3d mean = sum / n;
   const Eigen::Matrix3d cov = outer / n - mean * mean.transpose();

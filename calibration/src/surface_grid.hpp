@@ -48,7 +48,7 @@ class SurfaceGrid {
 
  private:
   struct Entry {
-    Eigen::Vector3f point;
+    Eigen::Vector3d point;
     std::uint32_t frame;
     std::uint64_t key;
   };
@@ -64,13 +64,19 @@ class SurfaceGrid {
   Span span(const Eigen::Vector3i& c) const;
   void patches_of_cell(std::size_t group, const std::vector<PatchPoint>& queries, const PatchQuery& q,
                        std::vector<std::optional<PlanePatch>>& out) const;
+  struct Moments;
+  void pad();
+  void add_cell(const Span& span, const PatchPoint& p, const PatchQuery& q, Moments& m) const;
   std::optional<PlanePatch> patch(const PatchPoint& p, const Span* spans, const PatchQuery& q) const;
 
   double radius_;
   double cell_;
-  std::vector<Entry> entries_;         // sorted by key after build()
+  std::vector<Entry> entries_;  // sorted by key after build()
+  // The points of each cell, relative to its corner, padded to a multiple of four (a
+  // frame index is exact in a float up to 2^24).
+  std::vector<float> xs_, ys_, zs_, frames_;
   std::vector<std::uint64_t> keys_;    // the occupied cells, ascending
-  std::vector<std::uint32_t> starts_;  // their first entries, and entries_.size()
+  std::vector<std::uint32_t> starts_;  // their first points in xs_..., and the end
   std::vector<std::uint64_t> query_keys_;
   std::vector<std::uint32_t> order_;   // queries sorted by cell
   std::vector<std::uint32_t> groups_;  // where each cell's queries start in order_, and order_.size()
