@@ -172,7 +172,8 @@ std::optional<PlanePatch> SurfaceGrid::patch(const PatchPoint& p, const Span* sp
   if (n < q.min_points) return std::nullopt;
   const Eigen::Vector3d mean = sum / n;
   const Eigen::Matrix3d cov = outer / n - mean * mean.transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(cov);
   const Eigen::Vector3d l = eig.eigenvalues();  // ascending
   // Two spread directions (not one profile's line) and a thin third.
   if (!(l(1) > r2 / 100) || l(0) > q.planarity * l(1)) return std::nullopt;

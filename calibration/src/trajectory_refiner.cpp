@@ -193,15 +193,27 @@ class WindowSolver {
   double rms(const std::vector<Correspondence>& matches) const {
     if (matches.empty()) return 0;
     double sum = 0;
-    for (const auto& m : matches)
-      sum += std::pow(m.patch.normal.dot(drive_.pose(m.frame) * *m.q - m.patch.centroid), 2);
+    for_each_posed(matches, [&](const Correspondence& m, const Eigen::Isometry3d& pose) {
+      sum += std::pow(m.patch.normal.dot(pose * *m.q - m.patch.centroid), 2);
+    });
     return std::sqrt(sum / static_cast<double>(matches.size()));
+  }
+
+  // f(match, its profile's pose), the pose computed once a profile (matches come grouped).
+  template <class F>
+  void for_each_posed(const std::vector<Correspondence>& matches, F&& f) const {
+    std::size_t frame = drive_.frames();
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    for (const auto& m : matches) {
+      if (m.frame != frame) pose = drive_.pose(frame = m.frame);
+      f(m, pose);
+    }
   }
 
   // d(n . x) / d(omega * lever, v) of one correspondence, in the base frame of its
   // odometry pose (or of `reference`, a rotation of the world).
-  Vector6 jacobian(const Correspondence& m, const Eigen::Matrix3d& reference) const {
-    const Eigen::Isometry3d pose = drive_.pose(m.frame);
+  Vector6 jacobian(const Correspondence& m, const Eigen::Isometry3d& pose,
+                   const Eigen::Matrix3d& reference) const {
     const Eigen::Vector3d n = reference.transpose() * m.patch.normal;
     const Eigen::Vector3d arm = reference.transpose() * (pose.linear() * *m.q);
     Vector6 j;
@@ -240,14 +252,14 @@ class WindowSolver {
     const Eigen::Matrix3d reference = drive_.odometry((fa + drive_.knot_frame(fb)) / 2).linear();
     Eigen::Matrix<double, 6, 6> common = Eigen::Matrix<double, 6, 6>::Zero();
     std::vector<Eigen::Matrix<double, 6, 6>> own(end_knot - first_knot, Eigen::Matrix<double, 6, 6>::Zero());
-    for (const auto& m : matches) {
-      const Vector6 jc = jacobian(m, reference);
+    for_each_posed(matches, [&](const Correspondence& m, const Eigen::Isometry3d& pose) {
+      const Vector6 jc = jacobian(m, pose, reference);
       common += jc * jc.transpose();
-      const Vector6 jo = jacobian(m, drive_.odometry(m.frame).linear());
+      const Vector6 jo = jacobian(m, pose, drive_.odometry(m.frame).linear());
       const auto [j, s] = drive_.segment(m.frame);
       if (j >= first_knot && j < end_knot) own[j - first_knot] += (1 - s) * (1 - s) * jo * jo.transpose();
       if (s > 0 && j + 1 < end_knot) own[j + 1 - first_knot] += s * s * jo * jo.transpose();
-    }
+    });
     w.degenerate.clear();
     const auto shared = weak_directions(common, o_.degeneracy_ratio, &w.degenerate);
     std::vector<std::vector<Vector6>> locks(own.size());
