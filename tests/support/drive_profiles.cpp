@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "drive_profiles.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
+#include <map>
 #include <random>
+#include <tuple>
 
 #include "omniprof/core/sensor_model.hpp"
 
@@ -57,6 +60,45 @@ double rms_between(const std::vector<ScanProfile>& profiles, const std::vector<E
     }
   }
   return std::sqrt(sum / static_cast<double>(n));
+}
+
+double corridor_wall_thickness(const VirtualSensor& sensor, const std::vector<ScanProfile>& profiles,
+                               const std::vector<Eigen::Isometry3d>& world_base, double patch) {
+  const double w = sensor.config().corridor.width, h = sensor.config().corridor.height;
+  const Eigen::Isometry3d& mount = sensor.sensor().mount;
+  // (surface, patch along x, patch across) -> the points; surfaces: left, right, floor, ceiling.
+  std::map<std::tuple<int, int, int>, std::vector<Eigen::Vector3d>> patches;
+  for (std::size_t k = 0; k < profiles.size(); ++k) {
+    const Eigen::Isometry3d truth = sensor.base_pose(k) * mount, posed = world_base[k] * mount;
+    for (const auto& p : profiles[k].points) {
+      const Eigen::Vector3d t = truth * p.cast<double>();
+      // Within 1 mm (5 sigma of the range noise) of a plane: not on the objects.
+      const int surface = std::abs(t.y() - w / 2) < 1e-3   ? 0
+                          : std::abs(t.y() + w / 2) < 1e-3 ? 1
+                          : std::abs(t.z()) < 1e-3         ? 2
+                          : std::abs(t.z() - h) < 1e-3     ? 3
+                                                           : -1;
+      if (surface < 0) continue;
+      const double across = surface < 2 ? t.z() : t.y();
+      patches[{surface, static_cast<int>(std::floor(t.x() / patch)),
+               static_cast<int>(std::floor(across / patch))}]
+          .push_back(posed * p.cast<double>());
+    }
+  }
+  double sum = 0;
+  std::size_t n = 0;
+  for (const auto& [where, points] : patches) {
+    if (points.size() < 100) continue;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& p : points) mean += p;
+    mean /= static_cast<double>(points.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& p : points) cov += (p - mean) * (p - mean).transpose();
+    const Eigen::Vector3d normal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
+    for (const auto& p : points) sum += std::pow(normal.dot(p - mean), 2);
+    n += points.size();
+  }
+  return n > 0 ? std::sqrt(sum / static_cast<double>(n)) : 0;
 }
 
 }  // namespace omniprof::test

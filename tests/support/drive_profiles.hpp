@@ -22,4 +22,11 @@ double rms_to_truth(const VirtualSensor& sensor, const std::vector<ScanProfile>&
 double rms_between(const std::vector<ScanProfile>& profiles, const std::vector<Eigen::Isometry3d>& a,
                    const std::vector<Eigen::Isometry3d>& b, const Eigen::Isometry3d& base_sensor);
 
+/// The corridor's local wall thickness: the points of its walls, floor and ceiling
+/// (told apart by where the true trajectory puts them) posed by `world_base`, cut into
+/// square patches of `patch` metres along each surface; the RMS of their distances to each
+/// patch's best-fit plane, over all patches of at least 100 points.
+double corridor_wall_thickness(const VirtualSensor& sensor, const std::vector<ScanProfile>& profiles,
+                               const std::vector<Eigen::Isometry3d>& world_base, double patch);
+
 }  // namespace omniprof::test
