@@ -8,6 +8,7 @@
 #include "drive_profiles.hpp"
 #include "omniprof/calibration/trajectory_refiner.hpp"
 #include "omniprof/core/errors.hpp"
+#include "omniprof/plot/plot.hpp"
 
 using namespace omniprof;
 
@@ -84,6 +85,54 @@ TEST(TrajectoryRefiner, JitteredCorridorWallsAreThinAgain) {
     squares += after * after;
   }
   EXPECT_LE(std::sqrt(squares / 5), 0.6e-3);
+}
+
+// docs/reconstruction.md's figure: a horizontal cut through the corridor's left wall
+// (1.4-1.6 m high) before and after refinement, as the offset of each point from the
+// true wall. Written to refine_cross_section.png in the test's folder
+// (build/tests); docs/figures/refine_cross_section.png is a copy.
+TEST(TrajectoryRefiner, WallCrossSectionFigure) {
+  SimulationConfig c = corridor(400);
+  c.odometry_error.jitter_position = 0.005;
+  c.odometry_error.jitter_rotation_deg = 0.3;
+  c.odometry_error.scale = 0.01;
+  c.odometry_error.seed = 1;
+  const VirtualSensor sensor(c);
+  const auto profiles = test::drive_profiles(sensor, 8, 0.0002);
+  const Eigen::Isometry3d mount = sensor.sensor().mount;
+  const auto refined = TrajectoryRefiner(mount).refine(profiles);
+  const double wall = c.corridor.width / 2;
+  PlotSeries before{
+      .label = "odometry", .line = LineStyle::None, .marker = Marker::Circle, .marker_size = 1.5};
+  PlotSeries after{.label = "refined", .line = LineStyle::None, .marker = Marker::Circle, .marker_size = 1.5};
+  for (std::size_t k = 0; k < profiles.size(); ++k) {
+    for (const auto& p : profiles[k].points) {
+      const Eigen::Vector3d t = sensor.base_pose(k) * mount * p.cast<double>();
+      if (std::abs(t.y() - wall) > 1e-3 || t.z() < 1.4 || t.z() > 1.6) continue;  // on the wall, in the cut
+      for (auto [series, pose] :
+           {std::pair{&before, profiles[k].world_base}, std::pair{&after, refined[k]}}) {
+        const Eigen::Vector3d x = pose * mount * p.cast<double>();
+        series->x.push_back(x.x());
+        series->y.push_back((x.y() - wall) * 1e3);
+      }
+    }
+  }
+  const auto rms = [](const std::vector<double>& v) {
+    double sum = 0;
+    for (double e : v) sum += e * e;
+    return std::sqrt(sum / static_cast<double>(v.size()));
+  };
+  ASSERT_GT(after.y.size(), 500U);
+  std::printf("left wall cut: %zu points, offset from the true wall %.2f mm -> %.2f mm RMS\n", after.y.size(),
+              rms(before.y), rms(after.y));
+  EXPECT_LT(rms(after.y), 0.2 * rms(before.y));
+  LinePlot plot;
+  plot.figure.title = "Corridor left wall, 1.4-1.6 m high: jittered odometry and after refinement";
+  plot.x.title = "along the corridor x (m)";
+  plot.y.title = "offset from the true wall (mm)";
+  plot.series = {before, after};
+  plot.legend = LegendPosition::TopRight;
+  write_png("refine_cross_section.png", render_line_plot(plot));
 }
 
 TEST(TrajectoryRefiner, CleanOdometryLeavesTheCloudAlone) {
