@@ -73,6 +73,9 @@ int run(const ProcessArgs& args, bool sigma_given) {
       RefinedProcessOptions r;
       r.refiner.threads = std::max(1, args.threads);
       r.trajectory = trajectory_path(args);
+      r.refining = [](std::size_t frames) {
+        fmt::print(stderr, "refining the trajectory of {} frames\n", frames);
+      };
       refined = process_refined(options, r);
       s = refined->summary;
     } else {

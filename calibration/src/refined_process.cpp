@@ -50,8 +50,11 @@ RefinedProcessResult process_refined(ProcessOptions options, const RefinedProces
   RefinedProcessResult result;
   const TrajectoryRefiner check(Eigen::Isometry3d::Identity(),
                                 refined.refiner);  // bad options fail before any work
+  RefinerOptions refiner_options = refined.refiner;
+  if (refiner_options.stop == nullptr) refiner_options.stop = options.stop;
   options.refine = [&](std::vector<SensorFrameCloud>& frames, const SensorConfig& sensor) {
-    const TrajectoryRefiner refiner(sensor.mount, refined.refiner);
+    if (refined.refining) refined.refining(frames.size());
+    const TrajectoryRefiner refiner(sensor.mount, refiner_options);
     const auto poses = refiner.refine(scan_profiles(frames, refined.point_stride), &result.report);
     for (std::size_t i = 0; i < frames.size(); ++i) {
       frames[i].frame.world_base = poses[i];

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "omniprof/calibration/trajectory_refiner.hpp"
 
+#include <fmt/format.h>
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
@@ -128,6 +130,10 @@ class WindowSolver {
     std::vector<Correspondence> matches;
     std::size_t free_parameters = 0;
     for (int round = 0; round < o_.rounds; ++round) {
+      if (o_.stop != nullptr && o_.stop->load()) {
+        throw Interrupted(fmt::format("interrupted while refining the trajectory at profile {} of {}", fa,
+                                      drive_.frames()));
+      }
       matches = correspond(fa, fb);
       if (round == 0) w.rms_before = rms(matches);
       w.residuals = matches.size();

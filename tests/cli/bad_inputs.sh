@@ -7,8 +7,8 @@
 #   bounds    --threads beyond the maximum, /dev/zero as a cloud or sensor file: clear errors, no debris
 #   outputs   every output checked before any work: a bad --overlay/--cloud/--mcap leaves nothing
 #   diskfull  simulate on a full disk leaves no half dataset; the next run needs no --overwrite
-#   signals   process (and simulate) on SIGINT/SIGTERM/SIGHUP: exit 128+N, no output, no temporary; SIGKILL's
-#             temporary is removed by the next run
+#   signals   process (also while --refine refines, and simulate) on SIGINT/SIGTERM/SIGHUP: exit 128+N,
+#             no output, no temporary; SIGKILL's temporary is removed by the next run
 set -u
 case_name=$1 omniprof=$2 work=$3
 fail() { echo "FAIL [$case_name]: $*" >&2; exit 1; }
@@ -108,13 +108,18 @@ diskfull)
   ;;
 signals)
   # A dataset slow enough to interrupt: one corridor frame, 300 times (no odometry: all processed).
+  # (And one of 120 for --refine.)
   "$omniprof" simulate corridor --frames 1 --output base > /dev/null || fail "simulate failed"
-  mkdir -p big/frames && cp base/sensor.json big/
-  echo "index,timestamp_ns,host_timestamp_ns,status,bit_depth" > big/frames.csv
-  for i in $(seq 0 299); do
-    ln base/frames/00000000.png "big/frames/$(printf %08d "$i").png"
-    echo "$i,$((i * 40000000)),$((i * 40000000)),ok,8" >> big/frames.csv
-  done
+  repeat_frame() {
+    mkdir -p "$1/frames" && cp base/sensor.json "$1/"
+    echo "index,timestamp_ns,host_timestamp_ns,status,bit_depth" > "$1/frames.csv"
+    for i in $(seq 0 $(($2 - 1))); do
+      ln base/frames/00000000.png "$1/frames/$(printf %08d "$i").png"
+      echo "$i,$((i * 40000000)),$((i * 40000000)),ok,8" >> "$1/frames.csv"
+    done
+  }
+  repeat_frame big 300
+  repeat_frame mid 120
   mkdir out
   wait_for_temporary() {
     for _ in $(seq 600); do compgen -G "out/.c.ply.tmp-*" > /dev/null && return 0; sleep 0.1; done
@@ -131,6 +136,24 @@ signals)
     grep -q "SIG$sig" err.txt || fail "the message does not name SIG$sig: $(cat err.txt)"
     only out
   done
+  # process --refine in its refinement stage: the signal follows its "refining" line at once
+  # (stderr through a pipe, no polling), while the refiner works on the 120 frames.
+  mkfifo stages
+  for sig in INT TERM HUP; do
+    "$omniprof" process mid --threads 2 --output out/c.ply --refine 2> stages &
+    pid=$!
+    exec 3< stages
+    while read -r line <&3; do [[ $line == refining* ]] && break; done
+    kill -$sig $pid
+    cat <&3 > err.txt
+    exec 3<&-
+    wait $pid
+    rc=$?
+    [ $rc = $((128 + $(kill -l $sig))) ] || fail "--refine, SIG$sig: exit status $rc: $(cat err.txt)"
+    grep -q "SIG$sig.*refining the trajectory" err.txt || fail "--refine: the message does not say SIG$sig while refining: $(cat err.txt)"
+    only out
+  done
+  rm stages
   "$omniprof" process big --threads 1 --output out/c.ply 2> err.txt &
   pid=$!
   wait_for_temporary

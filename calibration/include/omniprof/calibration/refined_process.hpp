@@ -3,6 +3,7 @@
 // `omniprof process --refine`: the processing pipeline with the odometry corrected by
 // TrajectoryRefiner between extraction and writing (docs/reconstruction.md).
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,9 @@ struct RefinedProcessOptions {
   int point_stride = 8;  ///< every n-th point of a profile is registered (all are written)
   /// Refined T_world_base at the frame times (odometry.csv layout); empty: none written.
   std::filesystem::path trajectory;
+  /// Called with the number of frames when refinement begins (after the last frame is
+  /// extracted), e.g. to say so: it is a silent stage of some seconds.
+  std::function<void(std::size_t frames)> refining;
 };
 
 struct RefinedProcessResult {
@@ -26,6 +30,7 @@ struct RefinedProcessResult {
 };
 
 /// process_dataset() with refinement; writes `refined.trajectory` atomically after the clouds.
+/// options.stop also ends the refinement (Interrupted; nothing is left under the outputs).
 RefinedProcessResult process_refined(ProcessOptions options, const RefinedProcessOptions& refined);
 
 /// The `refinement` object of `omniprof process --refine --json` without "trajectory", as

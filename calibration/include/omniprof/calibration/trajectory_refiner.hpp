@@ -8,6 +8,7 @@
 // window's geometry does not determine (the axis of a straight corridor) are left
 // to the odometry and reported.
 #include <Eigen/Geometry>
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -47,7 +48,10 @@ struct RefinerOptions {
   /// A window's update is kept only if it lowers the point-to-plane sum of squares by
   /// more than this many noise variances per free parameter (0: always kept).
   double significance = 10.0;
-  int threads = 1;  ///< threads of the surface fits and of Ceres
+  int threads = 1;  ///< threads of the surface fits
+  /// When set and it becomes true, refine() ends with Interrupted (checked before each
+  /// correspondence search, every few tens of milliseconds).
+  const std::atomic<bool>* stop = nullptr;
 };
 
 /// The outcome of one window (last pass).
@@ -77,6 +81,7 @@ class TrajectoryRefiner {
   TrajectoryRefiner(const Eigen::Isometry3d& base_sensor, RefinerOptions options = {});
 
   /// Refined T_world_base of each profile (same order); `profiles` sorted in time.
+  /// Throws Interrupted when options.stop is raised.
   std::vector<Eigen::Isometry3d> refine(const std::vector<ScanProfile>& profiles,
                                         RefinerReport* report = nullptr) const;
 
