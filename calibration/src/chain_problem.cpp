@@ -5,6 +5,9 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
+#include <numeric>
+
+#include "omniprof/core/thread_pool.hpp"
 
 namespace omniprof::calib {
 namespace {
@@ -44,21 +47,27 @@ Correction correction(const Knot& a, const Knot& b, double s) {
   return c;
 }
 
-// Calls f(term, correction, residual) for every point, the correction evaluated once
-// per profile (the points come grouped).
+// Calls f(part, term, correction, residual) for every point, on the pool's threads, each
+// thread taking one contiguous part of the points; the correction is evaluated once per
+// profile (the points come grouped).
 template <class F>
-void for_each_point(const ChainProblem& p, const std::vector<Knot>& knots, F&& f) {
-  Correction c;
-  std::size_t knot = std::numeric_limits<std::size_t>::max();
-  double s = -1;
-  for (const PointTerm& t : p.points) {
-    if (t.knot != knot || t.s != s) {
-      knot = t.knot;
-      s = t.s;
-      c = correction(knots[knot], s > 0 ? knots[knot + 1] : knots[knot], s);
+void for_each_point(const ChainProblem& p, const std::vector<Knot>& knots, ThreadPool& pool, F&& f) {
+  const auto parts = static_cast<std::size_t>(pool.size());
+  pool.parallel_for(parts, [&](std::size_t part) {
+    Correction c;
+    std::size_t knot = std::numeric_limits<std::size_t>::max();
+    double s = -1;
+    const std::size_t begin = part * p.points.size() / parts, end = (part + 1) * p.points.size() / parts;
+    for (std::size_t i = begin; i < end; ++i) {
+      const PointTerm& t = p.points[i];
+      if (t.knot != knot || t.s != s) {
+        knot = t.knot;
+        s = t.s;
+        c = correction(knots[knot], s > 0 ? knots[knot + 1] : knots[knot], s);
+      }
+      f(part, t, c, (t.normal.dot(c.r * t.q + c.v) - t.offset) / p.point_sigma);
     }
-    f(t, c, (t.normal.dot(c.r * t.q + c.v) - t.offset) / p.point_sigma);
-  }
+  });
 }
 
 Eigen::Map<const Eigen::Vector3d> part(const Knot& k, int at) {
@@ -76,11 +85,13 @@ double lock_residual(const LockTerm& t, const Knot& a) {
   return t.direction.dot(Eigen::Map<const Vector6>(a.data()));
 }
 
-double cost(const ChainProblem& p, const std::vector<Knot>& knots) {
+double cost(const ChainProblem& p, const std::vector<Knot>& knots, ThreadPool& pool) {
   const double b = p.loss_scale * p.loss_scale;
-  double sum = 0;
-  for_each_point(p, knots,
-                 [&](const PointTerm&, const Correction&, double r) { sum += b * std::log1p(r * r / b); });
+  std::vector<double> sums(static_cast<std::size_t>(pool.size()), 0.0);
+  for_each_point(p, knots, pool, [&](std::size_t part, const PointTerm&, const Correction&, double r) {
+    sums[part] += b * std::log1p(r * r / b);
+  });
+  double sum = std::accumulate(sums.begin(), sums.end(), 0.0);
   for (const auto& t : p.increments)
     sum += increment_residual(t, knots[t.knot], knots[t.knot + 1]).squaredNorm();
   for (const auto& t : p.locks) sum += std::pow(lock_residual(t, knots[t.knot]), 2);
@@ -93,6 +104,22 @@ struct NormalEquations {
   std::size_t first = 0, end = 0;
   std::vector<Matrix6> diagonal, upper;
   std::vector<Vector6> gradient;
+
+  void reset(std::size_t a, std::size_t b) {
+    first = a;
+    end = b;
+    diagonal.assign(b - a, Matrix6::Zero());
+    upper.assign(b - a, Matrix6::Zero());
+    gradient.assign(b - a, Vector6::Zero());
+  }
+  NormalEquations& operator+=(const NormalEquations& o) {
+    for (std::size_t k = 0; k < diagonal.size(); ++k) {
+      diagonal[k] += o.diagonal[k];
+      upper[k] += o.upper[k];
+      gradient[k] += o.gradient[k];
+    }
+    return *this;
+  }
 
   bool free(std::size_t k) const { return k >= first && k < end; }
 
@@ -114,20 +141,21 @@ struct NormalEquations {
 };
 
 // Iteratively reweighted: each point weighted by the Cauchy loss's slope at its residual.
-void linearise(const ChainProblem& p, const std::vector<Knot>& knots, NormalEquations& n) {
-  const std::size_t count = n.end - n.first;
-  n.diagonal.assign(count, Matrix6::Zero());
-  n.upper.assign(count, Matrix6::Zero());
-  n.gradient.assign(count, Vector6::Zero());
+// `parts` holds one set of equations a thread, summed into the first.
+void linearise(const ChainProblem& p, const std::vector<Knot>& knots, ThreadPool& pool,
+               std::vector<NormalEquations>& parts) {
+  for (auto& e : parts) e.reset(parts.front().first, parts.front().end);
   const double b = p.loss_scale * p.loss_scale;
-  for_each_point(p, knots, [&](const PointTerm& t, const Correction& c, double r) {
+  for_each_point(p, knots, pool, [&](std::size_t part, const PointTerm& t, const Correction& c, double r) {
     Eigen::Matrix<double, 1, 6> j;
     j.head<3>() = (c.jr.transpose() * t.q.cross(c.r.transpose() * t.normal)).transpose() / p.point_sigma;
     j.tail<3>() = t.normal.transpose() / p.point_sigma;
     const Eigen::Matrix<double, 1, 6> jb = t.s * j;
     const Eigen::Matrix<double, 1, 1> residual(r);
-    n.add<1>(t.knot, (1 - t.s) * j, t.s > 0 ? &jb : nullptr, residual, 1 / (1 + r * r / b));
+    parts[part].add<1>(t.knot, (1 - t.s) * j, t.s > 0 ? &jb : nullptr, residual, 1 / (1 + r * r / b));
   });
+  NormalEquations& n = parts.front();
+  for (std::size_t k = 1; k < parts.size(); ++k) n += parts[k];
   for (const auto& t : p.increments) {
     Matrix6 ja = Matrix6::Zero();
     ja.topLeftCorner<3, 3>() = -t.rz_t / t.sigma_rotation;
@@ -174,13 +202,13 @@ bool solve_step(const NormalEquations& n, double lambda, std::vector<Vector6>& s
 }  // namespace
 
 int solve_chain(const ChainProblem& problem, std::vector<Knot>& knots, std::size_t first, std::size_t end,
-                int max_iterations) {
+                int max_iterations, ThreadPool& pool) {
   if (end <= first) return 0;
-  NormalEquations n;
-  n.first = first;
-  n.end = end;
-  linearise(problem, knots, n);
-  double current = cost(problem, knots);
+  std::vector<NormalEquations> parts(static_cast<std::size_t>(pool.size()));
+  parts.front().reset(first, end);
+  const NormalEquations& n = parts.front();
+  linearise(problem, knots, pool, parts);
+  double current = cost(problem, knots, pool);
   double lambda = 1e-4;
   std::vector<Vector6> step;
   std::vector<Knot> trial = knots;
@@ -189,14 +217,14 @@ int solve_chain(const ChainProblem& problem, std::vector<Knot>& knots, std::size
       for (std::size_t k = first; k < end; ++k) {
         for (int i = 0; i < 6; ++i) trial[k][i] = knots[k][i] + step[k - first](i);
       }
-      const double next = cost(problem, trial);
+      const double next = cost(problem, trial, pool);
       if (next < current) {
         const double decrease = (current - next) / current;
         std::copy(trial.begin() + first, trial.begin() + end, knots.begin() + first);
         current = next;
         lambda = std::max(lambda / 3, 1e-12);
         if (decrease < 1e-6) return iteration;  // Ceres' default function tolerance
-        linearise(problem, knots, n);
+        linearise(problem, knots, pool, parts);
         continue;
       }
     }

@@ -11,6 +11,10 @@
 #include <cstddef>
 #include <vector>
 
+namespace omniprof {
+class ThreadPool;
+}
+
 namespace omniprof::calib {
 
 using Knot = std::array<double, 6>;
@@ -57,9 +61,9 @@ struct ChainProblem {
   }
 };
 
-/// Minimises the problem over knots [first, end), the others held; returns the
-/// iterations (linearisations) it took, at most `max_iterations`.
+/// Minimises the problem over knots [first, end), the others held, the points shared out
+/// over the pool's threads; returns the iterations it took, at most `max_iterations`.
 int solve_chain(const ChainProblem& problem, std::vector<Knot>& knots, std::size_t first, std::size_t end,
-                int max_iterations);
+                int max_iterations, ThreadPool& pool);
 
 }  // namespace omniprof::calib

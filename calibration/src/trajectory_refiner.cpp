@@ -288,7 +288,7 @@ class WindowSolver {
     for (std::size_t j = first_knot; j < end; ++j) {
       for (const auto& lock : locks[j - first_knot]) problem_.locks.push_back({j, lock});
     }
-    return calib::solve_chain(problem_, drive_.knot_values(), first_knot, end, o_.max_iterations);
+    return calib::solve_chain(problem_, drive_.knot_values(), first_knot, end, o_.max_iterations, pool_);
   }
 
   void add_point(const Correspondence& m) {
