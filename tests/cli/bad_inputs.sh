@@ -125,16 +125,20 @@ signals)
     for _ in $(seq 600); do compgen -G "out/.c.ply.tmp-*" > /dev/null && return 0; sleep 0.1; done
     fail "no temporary file appeared"
   }
+  # Waits for the run that got SIG$1; its exit status must be 128 + N and err.txt match $2.
+  ended_by() {
+    wait $pid
+    local rc=$?
+    [ $rc = $((128 + $(kill -l $1))) ] || fail "SIG$1: exit status $rc: $(cat err.txt)"
+    grep -q "$2" err.txt || fail "the message does not say '$2': $(cat err.txt)"
+    only out
+  }
   for sig in INT TERM HUP; do
     "$omniprof" process big --threads 1 --output out/c.ply 2> err.txt &
     pid=$!
     wait_for_temporary
     kill -$sig $pid
-    wait $pid
-    rc=$?
-    [ $rc = $((128 + $(kill -l $sig))) ] || fail "SIG$sig: exit status $rc: $(cat err.txt)"
-    grep -q "SIG$sig" err.txt || fail "the message does not name SIG$sig: $(cat err.txt)"
-    only out
+    ended_by $sig "SIG$sig"
   done
   # process --refine in its refinement stage: the signal follows its "refining" line at once
   # (stderr through a pipe, no polling), while the refiner works on the 120 frames.
@@ -147,11 +151,7 @@ signals)
     kill -$sig $pid
     cat <&3 > err.txt
     exec 3<&-
-    wait $pid
-    rc=$?
-    [ $rc = $((128 + $(kill -l $sig))) ] || fail "--refine, SIG$sig: exit status $rc: $(cat err.txt)"
-    grep -q "SIG$sig.*refining the trajectory" err.txt || fail "--refine: the message does not say SIG$sig while refining: $(cat err.txt)"
-    only out
+    ended_by $sig "SIG$sig: interrupted while refining the trajectory"
   done
   rm stages
   "$omniprof" process big --threads 1 --output out/c.ply 2> err.txt &

@@ -20,6 +20,16 @@ SimulationConfig corridor(int frames) {
   return c;
 }
 
+// The corridor: odometry jitter 5 mm / 0.3 deg (1 sigma) and a 1 % scale error.
+SimulationConfig jittered_corridor(int frames, std::uint64_t seed) {
+  SimulationConfig c = corridor(frames);
+  c.odometry_error.jitter_position = 0.005;
+  c.odometry_error.jitter_rotation_deg = 0.3;
+  c.odometry_error.scale = 0.01;
+  c.odometry_error.seed = seed;
+  return c;
+}
+
 std::vector<Eigen::Isometry3d> odometry_poses(const std::vector<ScanProfile>& profiles) {
   std::vector<Eigen::Isometry3d> out;
   for (const auto& p : profiles) out.push_back(p.world_base);
@@ -33,12 +43,7 @@ std::vector<Eigen::Isometry3d> odometry_poses(const std::vector<ScanProfile>& pr
 TEST(TrajectoryRefiner, JitteredCorridorGetsWithinAMillimetreOfTheTruth) {
   double squares = 0;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    SimulationConfig c = corridor(240);
-    c.odometry_error.jitter_position = 0.005;
-    c.odometry_error.jitter_rotation_deg = 0.3;
-    c.odometry_error.scale = 0.01;
-    c.odometry_error.seed = seed;
-    const VirtualSensor sensor(c);
+    const VirtualSensor sensor(jittered_corridor(240, seed));
     const auto profiles = test::drive_profiles(sensor, 8, 0.0002);
     const Eigen::Isometry3d mount = sensor.sensor().mount;
     RefinerReport report;
@@ -69,12 +74,7 @@ TEST(TrajectoryRefiner, JitteredCorridorGetsWithinAMillimetreOfTheTruth) {
 TEST(TrajectoryRefiner, JitteredCorridorWallsAreThinAgain) {
   double squares = 0;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    SimulationConfig c = corridor(240);
-    c.odometry_error.jitter_position = 0.005;
-    c.odometry_error.jitter_rotation_deg = 0.3;
-    c.odometry_error.scale = 0.01;
-    c.odometry_error.seed = seed;
-    const VirtualSensor sensor(c);
+    const VirtualSensor sensor(jittered_corridor(240, seed));
     const auto profiles = test::drive_profiles(sensor, 8, 0.0002);
     const auto refined = TrajectoryRefiner(sensor.sensor().mount).refine(profiles);
     const double before = test::corridor_wall_thickness(sensor, profiles, odometry_poses(profiles), 1.0);
@@ -92,11 +92,7 @@ TEST(TrajectoryRefiner, JitteredCorridorWallsAreThinAgain) {
 // true wall. Written to refine_cross_section.png in the test's folder
 // (build/tests); docs/figures/refine_cross_section.png is a copy.
 TEST(TrajectoryRefiner, WallCrossSectionFigure) {
-  SimulationConfig c = corridor(400);
-  c.odometry_error.jitter_position = 0.005;
-  c.odometry_error.jitter_rotation_deg = 0.3;
-  c.odometry_error.scale = 0.01;
-  c.odometry_error.seed = 1;
+  const SimulationConfig c = jittered_corridor(400, 1);
   const VirtualSensor sensor(c);
   const auto profiles = test::drive_profiles(sensor, 8, 0.0002);
   const Eigen::Isometry3d mount = sensor.sensor().mount;
