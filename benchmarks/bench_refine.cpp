@@ -75,11 +75,14 @@ void BM_ProcessRefined(benchmark::State& state) {
   const ProcessOptions o = process_options();
   RefinedProcessOptions refined;
   refined.refiner.threads = 2;
+  double seconds = 0;
   for (auto _ : state) {
     const RefinedProcessResult r = process_refined(o, refined);
-    state.counters["refine_seconds"] = r.report.seconds;
+    seconds += r.report.seconds;
     state.counters["rms_after_mm"] = r.report.rms_after * 1e3;
   }
+  // The mean over the iterations, like the wall clock beside it.
+  state.counters["refine_seconds"] = benchmark::Counter(seconds, benchmark::Counter::kAvgIterations);
 }
 
 }  // namespace
