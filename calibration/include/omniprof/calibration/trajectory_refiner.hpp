@@ -3,7 +3,7 @@
 // Trajectory refinement (docs/reconstruction.md): the odometry of a drive corrected by
 // registering each profile against the surfaces the neighbouring profiles build.
 // A sliding window of knots (corrections of T_world_base, interpolated between
-// knots) is solved with Ceres: point-to-plane residuals under a robust loss plus the
+// knots) is solved by least squares: point-to-plane residuals under a robust loss plus the
 // odometry increments as priors weighted by their uncertainty. Directions the
 // window's geometry does not determine (the axis of a straight corridor) are left
 // to the odometry and reported.
@@ -28,7 +28,7 @@ struct RefinerOptions {
   int neighbour_frames = 30;  ///< profiles on either side whose points build the surfaces
   int passes = 2;             ///< sweeps of the window over the drive
   int rounds = 3;             ///< correspondence searches per window and pass
-  int max_iterations = 8;     ///< Ceres iterations per round
+  int max_iterations = 8;     ///< Levenberg-Marquardt iterations per round
   /// Surface patch radius around a point, metres. Patches much smaller than the drive's
   /// jitter wavelength let the registration bend the walls with the jitter.
   double search_radius = 0.12;
