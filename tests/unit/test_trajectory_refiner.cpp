@@ -2,8 +2,10 @@
 // Trajectory refinement on virtual drives with known truth (docs/reconstruction.md).
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "drive_profiles.hpp"
 #include "omniprof/calibration/trajectory_refiner.hpp"
@@ -139,6 +141,24 @@ TEST(TrajectoryRefiner, CleanOdometryLeavesTheCloudAlone) {
   const double moved = test::rms_between(profiles, odometry_poses(profiles), refined, mount);
   std::printf("clean corridor: refinement moved the points by %.4f mm RMS\n", moved * 1e3);
   EXPECT_LT(moved, 0.05e-3);
+}
+
+// process --refine's Ctrl-C (docs/reliability.md): a raised stop flag ends the
+// refinement with Interrupted at its next correspondence search.
+TEST(TrajectoryRefiner, StopEndsItWithInterrupted) {
+  const VirtualSensor sensor(jittered_corridor(40, 1));
+  const auto profiles = test::drive_profiles(sensor, 8, 0.0002);
+  std::atomic<bool> stop{true};
+  RefinerOptions o;
+  o.stop = &stop;
+  try {
+    TrajectoryRefiner(sensor.sensor().mount, o).refine(profiles);
+    FAIL() << "not interrupted";
+  } catch (const Interrupted& e) {
+    EXPECT_NE(std::string(e.what()).find("refining the trajectory"), std::string::npos) << e.what();
+  }
+  stop = false;
+  EXPECT_EQ(TrajectoryRefiner(sensor.sensor().mount, o).refine(profiles).size(), profiles.size());
 }
 
 TEST(TrajectoryRefiner, BadOptionsAreNamed) {
