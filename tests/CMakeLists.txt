@@ -263,7 +263,10 @@ add_test(NAME cli_capture_fake_exposure COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/s
          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/capture.sh fake_exposure $<TARGET_FILE:omniprof>
          ${CMAKE_CURRENT_BINARY_DIR}/cli_capture_fake_exposure $<TARGET_FILE:omniprof_fake_camera>
          ${CMAKE_CURRENT_SOURCE_DIR}/data/omniprof-fake-camera.xml)
-set_tests_properties(cli_capture_fake_exposure PROPERTIES LABELS "cli;integration" TIMEOUT 300)
+# A closed loop at 10 frames/s: beside the CPU-heavy refiner tests on 2 cores (the sanitizer
+# build) its frames queued for seconds and the loop, acting on old frames, missed its
+# 15-frame convergence once; alone it passed every time.
+set_tests_properties(cli_capture_fake_exposure PROPERTIES LABELS "cli;integration" TIMEOUT 300 RUN_SERIAL ON)
 
 # The parsers' fuzz targets over their corpus (scripts/fuzz.sh runs them under libFuzzer).
 add_subdirectory(fuzz)
