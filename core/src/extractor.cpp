@@ -598,13 +598,15 @@ struct Box {
   int v1 = -1;
 };
 
-// The pixels of a frame as the candidate scan's tests read them (clamped to the image).
-template <typename P>
+// The pixels of a frame as the candidate scan's tests read them; Clamped for cells within
+// kBumpReach of the image's border (every other cell reads them directly).
+template <typename P, bool Clamped>
 struct Neighbourhood {
   const Pixels<P>& px;
 
   int at(int u, int v) const {
-    return px.row(std::clamp(v, 0, px.height - 1))[std::clamp(u, 0, px.width - 1)];
+    if constexpr (Clamped) return px.row(std::clamp(v, 0, px.height - 1))[std::clamp(u, 0, px.width - 1)];
+    return px.row(v)[u];
   }
   // Not alone: a 4-neighbour keeps 30 % of its height above `base` (a line's
   // pixels next to its crest keep 60 %, 1-sigma >= 1 px; a hot pixel's fall to the base).
@@ -622,43 +624,57 @@ struct Neighbourhood {
   }
 };
 
-// The part of the cell [u0, u_end) x [v0, v_end) that can lift a sample of a line: the
-// bounding box of its pixels above `level` that are backed, or none (u1 < u0) when its
-// brightest such pixel does not stand out (half the threshold leaves room for the noise
-// of single pixels). Most cells that are no candidate (a lamp, the rim, a gradient) are
-// told by their brightest pixel `hi` alone.
-template <typename P>
-Box candidate_box(const Neighbourhood<P>& n, int u0, int u_end, int v0, int v_end, int hi, int level,
-                  int base, float threshold) {
+// One candidate cell [u0, u_end) x [v0, v_end) as candidate_box sees it.
+struct CellTest {
+  int u0 = 0;
+  int u_end = 0;
+  int v0 = 0;
+  int v_end = 0;
+  int hi = 0;     // the cell's brightest pixel
+  int level = 0;  // counted pixels are above it ...
+  int base = 0;   // ... and backed above this background
+  float margin = 0;
+};
+
+// The part of a cell that can lift a sample of a line: the bounding box of its pixels
+// above `level` that are backed (counted), or none (u1 < u0) when its brightest counted
+// pixel, the crest, does not stand out (by half the threshold: room for the noise of
+// single pixels). Most cells that are no candidate (a lamp, the rim, a gradient) are told
+// by their brightest pixel alone; when that pixel is backed it is the crest, and only
+// the box is left to find.
+template <typename P, bool Clamped>
+Box candidate_box(const Neighbourhood<P, Clamped>& n, const CellTest& cell) {
   Box box{std::numeric_limits<int>::max(), -1, std::numeric_limits<int>::max(), -1};
-  const float margin = 0.5F * threshold;
-  for (int v = v0; v < v_end; ++v) {
+  bool crest_known = false;
+  for (int v = cell.v0; v < cell.v_end; ++v) {
     const P* row = n.px.row(v);
-    const P* at = std::find(row + u0, row + u_end, static_cast<P>(hi));
-    if (at == row + u_end) continue;
+    const P* at = std::find(row + cell.u0, row + cell.u_end, static_cast<P>(cell.hi));
+    if (at == row + cell.u_end) continue;
     const int u = static_cast<int>(at - row);
-    if (!n.backed(u, v, hi, base)) break;  // a hot pixel: look at every pixel
-    if (!n.stands_out(u, v, hi, margin)) return box;
+    if (!n.backed(u, v, cell.hi, cell.base)) break;  // a hot pixel: the crest is sought
+    if (!n.stands_out(u, v, cell.hi, cell.margin)) return box;
+    crest_known = true;
     break;
   }
   int top = -1;
   int top_u = 0;
   int top_v = 0;
   const auto counts = [&](const P* row, int u, int v) {
-    return row[u] > level && n.backed(u, v, row[u], base);
+    return row[u] > cell.level && n.backed(u, v, row[u], cell.base);
   };
-  for (int v = v0; v < v_end; ++v) {
+  for (int v = cell.v0; v < cell.v_end; ++v) {
     const P* row = n.px.row(v);
     // A row's first and last counted pixels bound the box; between them only the crest is sought.
-    int first = u0;
-    while (first < u_end && !counts(row, first, v)) ++first;
-    if (first == u_end) continue;
-    int last = u_end - 1;
+    int first = cell.u0;
+    while (first < cell.u_end && !counts(row, first, v)) ++first;
+    if (first == cell.u_end) continue;
+    int last = cell.u_end - 1;
     while (!counts(row, last, v)) --last;
     box.u0 = std::min(box.u0, first);
     box.u1 = std::max(box.u1, last);
     box.v0 = std::min(box.v0, v);
     box.v1 = v;
+    if (crest_known) continue;
     for (int u = first; u <= last; ++u) {
       if (row[u] > top && (u == first || u == last || counts(row, u, v))) {
         top = row[u];
@@ -667,7 +683,7 @@ Box candidate_box(const Neighbourhood<P>& n, int u0, int u_end, int v0, int v_en
       }
     }
   }
-  if (top >= 0 && !n.stands_out(top_u, top_v, top, margin)) box.u1 = -1;
+  if (!crest_known && top >= 0 && !n.stands_out(top_u, top_v, top, cell.margin)) box.u1 = -1;
   return box;
 }
 
@@ -684,7 +700,7 @@ bool Extractor::scan(const FrameView& frame) const {
   const Pixels<P> px{frame.data, frame.stride, frame.width, frame.height};
   const float threshold = static_cast<float>(sensor_.extraction.threshold);
   // A peak stands above its background by the threshold, so above the threshold itself.
-  const auto dark = static_cast<std::uint16_t>(std::floor(threshold));
+  const auto dark = static_cast<int>(std::floor(threshold));
   const auto cells = static_cast<std::size_t>(cells_x_) * static_cast<std::size_t>(bands_);
   // Cells not scanned take no part: no maximum, and a floor that never is the least.
   std::fill_n(tmp.cell_max.begin(), cells, 0);
@@ -701,13 +717,15 @@ bool Extractor::scan(const FrameView& frame) const {
                  tmp.cell_floor[at + static_cast<std::size_t>(c)]);
     }
   }
-  // A cell's background is the least floor of the 3 x 3 cells around it: first across.
+  // A cell's background is the least floor of the 3 x 3 cells around it: first across
+  // (the ends apart, so that the middle vectorises).
   const auto nx = static_cast<std::size_t>(cells_x_);
   for (std::size_t i = 0; i < cells; i += nx) {
     const std::uint16_t* f = &tmp.cell_floor[i];
     std::uint16_t* r = &tmp.row_floor[i];
-    for (std::size_t c = 0; c < nx; ++c)
-      r[c] = std::min({f[c], f[c > 0 ? c - 1 : c], f[c + 1 < nx ? c + 1 : c]});
+    r[0] = std::min(f[0], f[nx > 1 ? 1 : 0]);
+    for (std::size_t c = 1; c + 1 < nx; ++c) r[c] = std::min(std::min(f[c - 1], f[c]), f[c + 1]);
+    if (nx > 1) r[nx - 1] = std::min(f[nx - 2], f[nx - 1]);
   }
 
   const std::size_t budget = 4 * rays_.size() + 256;
@@ -716,24 +734,25 @@ bool Extractor::scan(const FrameView& frame) const {
   const float cy = static_cast<float>(sensor_.center.y());
   const BinMap bins{slot_,    rays_.size(), rays_total_,
                     samples_, bin_samples_, static_cast<float>(sensor_.extraction.r_min)};
-  const Neighbourhood<P> near{px};
+  const Neighbourhood<P, true> near_border{px};
+  const Neighbourhood<P, false> inside{px};
   for (const CellRun& run : cell_runs_) {
     const std::size_t at = static_cast<std::size_t>(run.band) * nx;
     const std::size_t up = run.band > 0 ? at - nx : at;
     const std::size_t down = run.band + 1 < bands_ ? at + nx : at;
     for (int c = run.begin; c < run.end; ++c) {
       const auto k = static_cast<std::size_t>(c);
-      const std::uint16_t hi = tmp.cell_max[at + k];
+      const int hi = tmp.cell_max[at + k];
       if (hi <= dark) continue;
-      const std::uint16_t low =
-          std::min({tmp.row_floor[up + k], tmp.row_floor[at + k], tmp.row_floor[down + k]});
-      const float level = std::floor(static_cast<float>(low) + threshold);  // pixel > level <=> above
-      if (static_cast<float>(hi) <= level) continue;
-      const int u0 = c * kCellCols;
-      const int v0 = run.band * kCellRows;
-      const Box box =
-          candidate_box(near, u0, std::min(u0 + kCellCols, frame.width), v0,
-                        std::min(v0 + kCellRows, frame.height), hi, static_cast<int>(level), low, threshold);
+      const int low = std::min({tmp.row_floor[up + k], tmp.row_floor[at + k], tmp.row_floor[down + k]});
+      const int level = low + dark;  // pixel > level <=> above low + threshold (low is whole)
+      if (hi <= level) continue;
+      CellTest cell{c * kCellCols, 0, run.band * kCellRows, 0, hi, level, low, 0.5F * threshold};
+      cell.u_end = std::min(cell.u0 + kCellCols, frame.width);
+      cell.v_end = std::min(cell.v0 + kCellRows, frame.height);
+      const bool interior = cell.u0 >= kBumpReach && cell.u_end + kBumpReach <= frame.width &&
+                            cell.v0 >= kBumpReach && cell.v_end + kBumpReach <= frame.height;
+      const Box box = interior ? candidate_box(inside, cell) : candidate_box(near_border, cell);
       if (box.u1 < box.u0) continue;  // hot pixels, edges
       if (++candidates > budget) return false;
       mark_rays(reach_of_rect(static_cast<float>(box.u0) - cx, static_cast<float>(box.u1) - cx,
