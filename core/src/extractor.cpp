@@ -150,9 +150,10 @@ Scratch& scratch() {
   return s;
 }
 
-// bg[i] = max(min x[i - w .. i], min x[i .. i + w]) for i in [0, n), windows clipped to
-// [0, n) (van Herk / Gil-Werman: three passes whatever w).
-void sliding_background(const float* x, int n, int w, float* pre, float* suf, float* bg) {
+// bg[i] = max(min x[i - w .. i], min x[i .. i + w]) for i in [i0, i1], windows clipped to
+// [0, n) (van Herk / Gil-Werman: three passes whatever w). Only [i0, i1] is written, so
+// what an earlier group of a ray wrote stays exact.
+void sliding_background(const float* x, int n, int w, int i0, int i1, float* pre, float* suf, float* bg) {
   const int span = w + 1;
   for (int b = 0; b < n; b += span) {  // blocks of w + 1: running minima from either end
     const int e = std::min(b + span, n) - 1;
@@ -161,15 +162,19 @@ void sliding_background(const float* x, int n, int w, float* pre, float* suf, fl
     suf[e] = x[e];
     for (int i = e - 1; i >= b; --i) suf[i] = std::min(suf[i + 1], x[i]);
   }
-  const int lo = std::min(w, n);
-  const int hi = std::max(n - w, lo);
-  for (int i = 0; i < lo; ++i)
-    bg[i] = std::max(pre[i], i + w <= n - 1 ? std::min(suf[i], pre[i + w]) : std::min(suf[i], pre[n - 1]));
-  for (int i = lo; i < hi; ++i) bg[i] = std::max(std::min(suf[i - w], pre[i]), std::min(suf[i], pre[i + w]));
-  for (int i = hi; i < n; ++i) {
-    const float left = i - w >= 0 ? std::min(suf[i - w], pre[i]) : pre[i];
-    bg[i] = std::max(left, std::min(suf[i], pre[n - 1]));
-  }
+  // Within w of the ends a window is clipped. Near the far end the right-hand minimum is
+  // taken over the whole last block, reaching left of i: the background there is the lower
+  // one, so a run that nears the end of the ray reaches it and is dropped as cut off.
+  const auto clipped = [&](int i) {
+    const float left = i >= w ? std::min(suf[i - w], pre[i]) : pre[i];
+    const float right = i + w < n ? std::min(suf[i], pre[i + w]) : std::min(suf[i], pre[n - 1]);
+    return std::max(left, right);
+  };
+  for (int i = i0; i <= std::min(i1, w - 1); ++i) bg[i] = clipped(i);
+  const int hi = std::min(i1, n - 1 - w);
+  for (int i = std::max(i0, w); i <= hi; ++i)
+    bg[i] = std::max(std::min(suf[i - w], pre[i]), std::min(suf[i], pre[i + w]));
+  for (int i = std::max({i0, w, n - w}); i <= i1; ++i) bg[i] = clipped(i);
 }
 
 }  // namespace
@@ -392,6 +397,9 @@ void find_peaks(RaySamples<P>& ray, const RayScan& scan, float threshold, int w,
     if (run.first <= scan.k_begin || run.last >= scan.k_end - 1) return;
     if (is_spike(ray, run, bg[run.max_first])) return;
     run.position = 0.5F * static_cast<float>(run.max_first + run.max_last);
+    // The background found for the run's samples is local_background's but near the far end.
+    const int mid = (run.max_first + run.max_last) / 2;
+    run.base = mid + w < scan.k_end ? bg[mid] : local_background(ray, mid, w);
     keep_highest(peaks, run);
   };
   std::uint64_t bins = scan.bins;
@@ -416,8 +424,8 @@ void find_peaks(RaySamples<P>& ray, const RayScan& scan, float threshold, int w,
     const int ea = std::max(ka - w, scan.k_begin);
     const int eb = std::min(kb + w, scan.k_end - 1);
     ray.ensure(ea, eb);
-    sliding_background(&tmp.samples[static_cast<std::size_t>(ea)], eb - ea + 1, w, tmp.prefix.data(),
-                       tmp.suffix.data(), &tmp.background[static_cast<std::size_t>(ea)]);
+    sliding_background(&tmp.samples[static_cast<std::size_t>(ea)], eb - ea + 1, w, ka - ea, kb - ea,
+                       tmp.prefix.data(), tmp.suffix.data(), &tmp.background[static_cast<std::size_t>(ea)]);
     for (int k = ka; k <= kb; ++k) {
       const float value = ray[k];
       const float above = value - bg[k];

@@ -29,6 +29,7 @@ struct Run {
   int max_first = 0;  // the first plateau of the maximum
   int max_last = 0;
   float position = 0;  // rough centre, samples (the top's middle)
+  float base = 0;      // local_background at the top's middle
 };
 
 struct MeasureParams {
@@ -163,8 +164,7 @@ template <typename P>
 bool measure(RaySamples<P>& ray, const Run& run, const MeasureParams& opt, Peak& peak) {
   const int w = opt.background_window;
   ray.ensure(run.first - w, run.last + w);
-  const int mid = (run.max_first + run.max_last) / 2;
-  const double base = local_background(ray, mid, w);
+  const double base = run.base;
   // The window comes from the line's own width: its full width at half height.
   const double half = base + 0.5 * (run.max - base);
   const double xl = crossing(ray, run.max_first, -1, half, w);
