@@ -120,9 +120,26 @@ struct Scratch {
   std::vector<extraction::Run> runs;      // kCandidates per in-fan ray
   extraction::CandidateTable table;
   std::vector<std::int32_t> choice;
-  std::vector<std::int32_t> credible;     // per in-fan ray, under continuity
-  std::vector<Peak> measured;             // kCandidates per in-fan ray, under continuity
-  std::vector<std::uint8_t> measured_ok;  // parallel to measured: measure() succeeded
+  // Under continuity, per in-fan ray: how many credible peaks; the one candidate measured
+  // (measure() succeeded) or the row of `kept` holding the samples of a ray with several,
+  // and which of them are valid.
+  std::vector<std::int32_t> credible;
+  std::vector<Peak> measured;
+  std::vector<std::uint8_t> measured_ok;
+  std::vector<std::int32_t> kept_row;
+  std::vector<std::array<int, 2>> kept_range;
+  std::vector<float> kept;  // rows of samples_per_ray
+  std::size_t kept_rows = 0;
+
+  // A row of `kept` for the held samples of the current ray (it grows to the most rays
+  // with several candidates a frame has shown, then never allocates).
+  std::int32_t keep(std::size_t samples_per_ray, std::array<int, 2> held) {
+    const std::size_t row = kept_rows++;
+    if (kept.size() < kept_rows * samples_per_ray) kept.resize(kept_rows * samples_per_ray);
+    const std::size_t at = row * samples_per_ray;
+    std::copy(samples.begin() + held[0], samples.begin() + held[1] + 1, kept.begin() + at + held[0]);
+    return static_cast<std::int32_t>(row);
+  }
 
   void reserve(std::size_t rays, std::size_t samples_per_ray, std::size_t cells) {
     const auto grow = [](auto& v, std::size_t n) {
@@ -134,8 +151,10 @@ struct Scratch {
     grow(choice, rays);
     grow(credible, rays);
     grow(runs, rays * kCandidates);
-    grow(measured, rays * kCandidates);
-    grow(measured_ok, rays * kCandidates);
+    grow(measured, rays);
+    grow(measured_ok, rays);
+    grow(kept_row, rays);
+    grow(kept_range, rays);
     table.per_ray = kCandidates;
     table.reserve(rays);
     for (auto* v : {&samples, &background, &prefix, &suffix}) grow(*v, samples_per_ray);
@@ -742,6 +761,19 @@ bool Extractor::scan(const FrameView& frame) const {
   const float cy = static_cast<float>(sensor_.center.y());
   const BinMap bins{slot_,    rays_.size(), rays_total_,
                     samples_, bin_samples_, static_cast<float>(sensor_.extraction.r_min)};
+  // A crest stands out of the pixels kBumpReach away on both sides along its row (one of
+  // them in its own cell) or its column (in the cells above and below an interior cell):
+  // where those cells hold no pixel that low, no pixel of the cell can. The floors are
+  // second smallest values, so a lone dead pixel does not count; a cell not scanned might.
+  const float margin = 0.5F * threshold;
+  const auto may_stand_out = [&](std::size_t cell, std::size_t above, std::size_t below, int hi) {
+    const float bar = static_cast<float>(hi) - margin;
+    const auto low_enough = [&](std::uint16_t floor) {
+      return floor == std::numeric_limits<std::uint16_t>::max() || static_cast<float>(floor) < bar;
+    };
+    return static_cast<float>(tmp.cell_floor[cell]) < bar ||
+           (low_enough(tmp.cell_floor[above]) && low_enough(tmp.cell_floor[below]));
+  };
   const Neighbourhood<P, true> near_border{px};
   const Neighbourhood<P, false> inside{px};
   for (const CellRun& run : cell_runs_) {
@@ -755,11 +787,12 @@ bool Extractor::scan(const FrameView& frame) const {
       const int low = std::min({tmp.row_floor[up + k], tmp.row_floor[at + k], tmp.row_floor[down + k]});
       const int level = low + dark;  // pixel > level <=> above low + threshold (low is whole)
       if (hi <= level) continue;
-      CellTest cell{c * kCellCols, 0, run.band * kCellRows, 0, hi, level, low, 0.5F * threshold};
+      CellTest cell{c * kCellCols, 0, run.band * kCellRows, 0, hi, level, low, margin};
       cell.u_end = std::min(cell.u0 + kCellCols, frame.width);
       cell.v_end = std::min(cell.v0 + kCellRows, frame.height);
       const bool interior = cell.u0 >= kBumpReach && cell.u_end + kBumpReach <= frame.width &&
                             cell.v0 >= kBumpReach && cell.v_end + kBumpReach <= frame.height;
+      if (interior && !may_stand_out(at + k, up + k, down + k, hi)) continue;  // a lamp, a gradient
       const Box box = interior ? candidate_box(inside, cell) : candidate_box(near_border, cell);
       if (box.u1 < box.u0) continue;  // hot pixels, edges
       if (++candidates > budget) return false;
@@ -807,8 +840,10 @@ void Extractor::extract_typed(const FrameView& frame, Profile& out) const {
   };
 
   // Per ray: the candidate bins sampled, the peaks found; one selected and measured, or,
-  // under continuity, every candidate measured while its samples are at hand and one
-  // chosen once every ray's candidates are known.
+  // under continuity, a lone candidate measured while its samples are at hand, and the
+  // samples of a ray with several kept until every ray's candidates are known and one is
+  // chosen (a reflection, a glint or a lamp's edge is never measured).
+  tmp.kept_rows = 0;
   for (std::size_t s = 0; s < n_fan; ++s) {
     RayPeaks peaks{&tmp.runs[s * kCandidates], 0, 0};
     tmp.table.count[s] = 0;
@@ -831,7 +866,13 @@ void Extractor::extract_typed(const FrameView& frame, Profile& out) const {
       const std::size_t at = s * kCandidates + static_cast<std::size_t>(i);
       tmp.table.position[at] = peaks.runs[i].position;
       tmp.table.height[at] = peaks.runs[i].height;
-      tmp.measured_ok[at] = measured(s, ray, peaks, peaks.runs[i], tmp.measured[at]) ? 1 : 0;
+    }
+    tmp.kept_row[s] = -1;
+    if (peaks.kept == 1) {
+      tmp.measured_ok[s] = measured(s, ray, peaks, peaks.runs[0], tmp.measured[s]) ? 1 : 0;
+    } else if (peaks.kept > 1) {
+      tmp.kept_range[s] = ray.range();
+      tmp.kept_row[s] = tmp.keep(static_cast<std::size_t>(samples_), ray.range());
     }
   }
   if (!continuity) return;
@@ -840,12 +881,21 @@ void Extractor::extract_typed(const FrameView& frame, Profile& out) const {
   for (std::size_t s = 0; s < n_fan; ++s) {
     if (tmp.table.count[s] == 0) continue;
     const std::int32_t choice = tmp.choice[s];
-    if (options_.keep_rejected) {
-      const RayPeaks peaks{&tmp.runs[s * kCandidates], tmp.table.count[s], tmp.credible[s]};
+    const RayPeaks peaks{&tmp.runs[s * kCandidates], tmp.table.count[s], tmp.credible[s]};
+    if (options_.keep_rejected)
       add_rejected(out, rays_[s], peaks, choice < 0 ? nullptr : &peaks.runs[choice], r_min);
+    if (choice < 0) continue;
+    if (tmp.kept_row[s] < 0) {
+      if (tmp.measured_ok[s]) out.peaks.push_back(tmp.measured[s]);
+      continue;
     }
-    const std::size_t at = s * kCandidates + static_cast<std::size_t>(choice);
-    if (choice >= 0 && tmp.measured_ok[at]) out.peaks.push_back(tmp.measured[at]);
+    const RayGeometry& g = geometry_[s];
+    float* row =
+        tmp.kept.data() + static_cast<std::size_t>(tmp.kept_row[s]) * static_cast<std::size_t>(samples_);
+    RaySamples<P> ray(px, row, cx, cy, r_min, g.cos_phi, g.sin_phi, g.k_begin, g.k_end);
+    ray.adopt(tmp.kept_range[s]);
+    Peak peak;
+    if (measured(s, ray, peaks, peaks.runs[choice], peak)) out.peaks.push_back(peak);
   }
 }
 

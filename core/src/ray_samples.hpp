@@ -98,6 +98,13 @@ class RaySamples {
     }
   }
   float operator[](int k) const { return buf_[k]; }
+  // The samples held in the buffer ([1] < [0]: none), and a buffer's held samples taken
+  // over (the same ray's, kept from an earlier pass).
+  std::array<int, 2> range() const { return {lo_, hi_}; }
+  void adopt(std::array<int, 2> held) {
+    lo_ = held[0];
+    hi_ = held[1];
+  }
   int support_max(int k) const { return px_.support_max(u(k), v(k)); }
 
  private:
