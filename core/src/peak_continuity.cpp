@@ -104,12 +104,41 @@ void chain_lengths(CandidateTable& t, std::size_t slots, float step, int dir,
   }
 }
 
+// From a ray that took its line instead of the reflection, the neighbouring rays in
+// direction dir that chose the same reflection take the line too, where it continues
+// from ray to ray, brighter or not (speckle and dark stretches dim a line below its
+// reflection for a ray or a few).
+void spread_along_line(const CandidateTable& t, std::size_t slots, float step, int mode, std::size_t from,
+                       int dir, std::vector<std::int32_t>& choice) {
+  const auto k = static_cast<std::size_t>(t.per_ray);
+  const auto at = [&](std::size_t s, std::int32_t a) {
+    return t.position[s * k + static_cast<std::size_t>(a)];
+  };
+  for (auto q = static_cast<std::ptrdiff_t>(from) + dir; q >= 0 && q < static_cast<std::ptrdiff_t>(slots);
+       q += dir) {
+    const auto qs = static_cast<std::size_t>(q);
+    const auto ps = static_cast<std::size_t>(q - dir);
+    if (choice[qs] < 0 || choice[ps] < 0 || std::abs(t.ray[qs] - t.ray[ps]) != 1) return;
+    const float line = at(ps, choice[ps]);
+    const float chosen = at(qs, choice[qs]);
+    if (std::abs(chosen - line) <= step) return;  // on the line already
+    std::int32_t found = -1;
+    for (std::int32_t a = 0; a < t.count[qs]; ++a) {
+      if (a != choice[qs] && std::abs(at(qs, a) - chosen + static_cast<float>(mode)) <= kOffsetTolerance &&
+          std::abs(at(qs, a) - line) <= step)
+        found = a;
+    }
+    if (found < 0) return;
+    choice[qs] = found;
+  }
+}
+
 // A secondary reflection runs at a fixed radial offset from the line over its part of the
 // fan, so the offsets from the chosen candidates to the others have a mode there (the
 // choices being right on nearly every ray). Where a ray's choice has another candidate at
 // minus that offset and brighter, the choice is that candidate's reflection (a short piece of line whose
 // reflection runs on into the next piece forms the longer chain): the ray takes the line.
-void prefer_lines_to_their_reflections(CandidateTable& t, std::size_t slots,
+void prefer_lines_to_their_reflections(CandidateTable& t, std::size_t slots, float step,
                                        std::vector<std::int32_t>& choice) {
   std::array<int, 2 * kMaxOffset + 1> votes{};
   const auto k = static_cast<std::size_t>(t.per_ray);
@@ -148,7 +177,16 @@ void prefer_lines_to_their_reflections(CandidateTable& t, std::size_t slots,
     }
   }
   // ...switch to it where they form a run of kMinLineRays neighbouring rays (a piece of
-  // line and its reflection side by side, not a stray pair of peaks).
+  // line and its reflection side by side, not a stray pair of peaks), or where the line
+  // under the run goes on as the choice of the next ray (at a break, the reflection of the
+  // new piece of line continues the old one for a ray or a few).
+  const auto goes_on = [&](std::size_t edge, std::ptrdiff_t next) {
+    if (next < 0 || next >= static_cast<std::ptrdiff_t>(slots)) return false;
+    const auto q = static_cast<std::size_t>(next);
+    if (choice[q] < 0 || t.under[q] >= 0 || std::abs(t.ray[q] - t.ray[edge]) != 1) return false;
+    const float line = t.position[edge * k + static_cast<std::size_t>(t.under[edge])];
+    return std::abs(t.position[q * k + static_cast<std::size_t>(choice[q])] - line) <= step;
+  };
   std::size_t s = 0;
   while (s < slots) {
     if (t.under[s] < 0) {
@@ -157,8 +195,11 @@ void prefer_lines_to_their_reflections(CandidateTable& t, std::size_t slots,
     }
     std::size_t e = s + 1;
     while (e < slots && t.under[e] >= 0 && t.ray[e] - t.ray[e - 1] == 1) ++e;
-    if (e - s >= static_cast<std::size_t>(kMinLineRays)) {
+    if (e - s >= static_cast<std::size_t>(kMinLineRays) || goes_on(s, static_cast<std::ptrdiff_t>(s) - 1) ||
+        goes_on(e - 1, static_cast<std::ptrdiff_t>(e))) {
       for (std::size_t q = s; q < e; ++q) choice[q] = t.under[q];
+      spread_along_line(t, slots, step, mode, s, -1, choice);
+      spread_along_line(t, slots, step, mode, e - 1, +1, choice);
     }
     s = e;
   }
@@ -200,7 +241,7 @@ void choose_by_continuity(CandidateTable& t, std::size_t slots, float step,
     choice[s] = pick;
   }
   drop_strays(t, slots, step, choice);
-  prefer_lines_to_their_reflections(t, slots, choice);
+  prefer_lines_to_their_reflections(t, slots, step, choice);
 }
 
 }  // namespace omniprof::extraction
