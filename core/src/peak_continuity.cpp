@@ -26,6 +26,13 @@ constexpr float kOffsetTolerance = 2.0F;
 // The chain a line under its reflection must be on, and the neighbouring rays that must
 // show the pair, rays (a piece of line, not a glint).
 constexpr int kMinLineRays = 5;
+// The longest piece of other peaks a line may be covered by, rays (glints, a reflection's
+// piece at a break).
+constexpr std::size_t kMaxCovered = 8;
+// The longest piece beyond the end of a line that drop_loose_end judges, rays.
+constexpr std::size_t kMaxLooseEnd = 2;
+// Sweeps of the stray test: a stray's neighbours may be strays themselves.
+constexpr int kStraySweeps = 3;
 
 // Where the chosen line runs on one side of slot s: the median position of the nearest
 // kWitnesses chosen slots (so one stray reflection cannot mislead it) and how many rays away.
@@ -55,8 +62,10 @@ Witness witness(const CandidateTable& t, std::size_t slots, const std::vector<st
 
 // A choice both sides' lines disagree with, where they agree with each other, is a stray
 // (a reflection on a ray that lost the line): the ray takes its candidate on their line, or none.
-void drop_strays(const CandidateTable& t, std::size_t slots, float step, std::vector<std::int32_t>& choice) {
+// Returns whether a choice changed.
+bool drop_strays(const CandidateTable& t, std::size_t slots, float step, std::vector<std::int32_t>& choice) {
   const auto tolerance = [&](std::int32_t rays) { return step + kGapSlope * static_cast<float>(rays - 1); };
+  bool changed = false;
   for (std::size_t s = 0; s < slots; ++s) {
     if (choice[s] < 0) continue;
     const Witness l = witness(t, slots, choice, s, -1);
@@ -71,6 +80,84 @@ void drop_strays(const CandidateTable& t, std::size_t slots, float step, std::ve
     for (int a = 0; a < t.count[s]; ++a) {
       if (fits(a)) choice[s] = a;
     }
+    changed = true;
+  }
+  return changed;
+}
+
+// A piece of a ray or two beyond the end of a line, right next to it but off it, with no
+// line beyond (the first rays of the fan, a gap): a glint, not the line's start; dropped.
+// `edge` is the piece's slot next to the line's nearest choice `line`.
+void drop_loose_end(const CandidateTable& t, float step, std::size_t first, std::size_t end,
+                    const Witness& line, std::size_t edge, std::vector<std::int32_t>& choice) {
+  const auto at = [&](std::size_t s, std::int32_t a) {
+    return t.position[s * static_cast<std::size_t>(t.per_ray) + static_cast<std::size_t>(a)];
+  };
+  if (line.rays != 1 || std::abs(at(edge, choice[edge]) - line.position) <= step) return;
+  for (std::size_t q = first; q < end; ++q) choice[q] = -1;
+}
+
+// The nearest chosen slot on one side of slot s.
+Witness nearest_choice(const CandidateTable& t, std::size_t slots, const std::vector<std::int32_t>& choice,
+                       std::size_t s, int dir) {
+  for (std::ptrdiff_t q = static_cast<std::ptrdiff_t>(s) + dir;
+       q >= 0 && q < static_cast<std::ptrdiff_t>(slots); q += dir) {
+    const auto qs = static_cast<std::size_t>(q);
+    const std::int32_t rays = std::abs(t.ray[qs] - t.ray[s]);
+    if (rays > kMaxGap) break;
+    if (choice[qs] >= 0)
+      return {t.position[qs * static_cast<std::size_t>(t.per_ray) + static_cast<std::size_t>(choice[qs])],
+              rays, true};
+  }
+  return {};
+}
+
+// A short piece of chosen peaks (a glint, a reflection) that the lines on both sides
+// agree on skipping, while every ray of it holds a candidate on their line: the line is
+// there, behind the brighter spot, and those rays take it. A piece of another surface
+// (an object in front of the wall) hides the line and stays. The nearest choices speak
+// for the sides: the line being on every ray of the piece is the test that matters.
+void take_covered_lines(const CandidateTable& t, std::size_t slots, float step,
+                        std::vector<std::int32_t>& choice) {
+  const auto k = static_cast<std::size_t>(t.per_ray);
+  const auto at = [&](std::size_t s, std::int32_t a) {
+    return t.position[s * k + static_cast<std::size_t>(a)];
+  };
+  const auto tolerance = [&](std::int32_t rays) { return step + kGapSlope * static_cast<float>(rays - 1); };
+  std::array<std::int32_t, kMaxCovered> line{};
+  for (std::size_t s = 0; s < slots; ++s) {
+    if (choice[s] < 0) continue;
+    std::size_t e = s + 1;  // the piece: choices continuing each other on neighbouring rays
+    while (e < slots && choice[e] >= 0 && t.ray[e] - t.ray[e - 1] == 1 &&
+           std::abs(at(e, choice[e]) - at(e - 1, choice[e - 1])) <= step)
+      ++e;
+    const std::size_t n = e - s;
+    const Witness l = nearest_choice(t, slots, choice, s, -1);
+    const Witness r = nearest_choice(t, slots, choice, e - 1, +1);
+    const std::size_t piece = s;
+    s = e - 1;
+    if (n <= kMaxLooseEnd && l.found != r.found) {
+      drop_loose_end(t, step, piece, e, l.found ? l : r, l.found ? piece : e - 1, choice);
+      continue;
+    }
+    if (n < 2 || n > kMaxCovered || !l.found || !r.found) continue;
+    const auto span = static_cast<float>(l.rays + r.rays + t.ray[e - 1] - t.ray[piece]);
+    if (std::abs(l.position - r.position) > tolerance(l.rays + r.rays) ||
+        std::abs(at(piece, choice[piece]) - l.position) <= tolerance(l.rays) ||
+        std::abs(at(e - 1, choice[e - 1]) - r.position) <= tolerance(r.rays))
+      continue;
+    bool covered = true;
+    for (std::size_t q = piece; q < e && covered; ++q) {
+      const auto from_left = static_cast<float>(l.rays + t.ray[q] - t.ray[piece]);
+      const float expected = l.position + (r.position - l.position) * from_left / span;
+      line[q - piece] = -1;
+      for (std::int32_t a = 0; a < t.count[q]; ++a) {
+        if (std::abs(at(q, a) - expected) <= step) line[q - piece] = a;
+      }
+      covered = line[q - piece] >= 0;
+    }
+    if (!covered) continue;
+    for (std::size_t q = piece; q < e; ++q) choice[q] = line[q - piece];
   }
 }
 
@@ -187,6 +274,22 @@ void prefer_lines_to_their_reflections(CandidateTable& t, std::size_t slots, flo
     const float line = t.position[edge * k + static_cast<std::size_t>(t.under[edge])];
     return std::abs(t.position[q * k + static_cast<std::size_t>(choice[q])] - line) <= step;
   };
+  // A line goes on beyond the rays where its reflection was chosen (a glint at the
+  // reflection's offset inside a weak line does not): a candidate within a ray or two.
+  const auto continues = [&](std::size_t edge, int dir) {
+    const float line = t.position[edge * k + static_cast<std::size_t>(t.under[edge])];
+    for (int d = 1; d <= 2; ++d) {
+      const std::ptrdiff_t q = static_cast<std::ptrdiff_t>(edge) + dir * d;
+      if (q < 0 || q >= static_cast<std::ptrdiff_t>(slots)) return true;  // the fan's end
+      const auto qs = static_cast<std::size_t>(q);
+      if (std::abs(t.ray[qs] - t.ray[edge]) != d) return true;
+      for (int a = 0; a < t.count[qs]; ++a) {
+        if (std::abs(t.position[qs * k + static_cast<std::size_t>(a)] - line) <= step * static_cast<float>(d))
+          return true;
+      }
+    }
+    return false;
+  };
   std::size_t s = 0;
   while (s < slots) {
     if (t.under[s] < 0) {
@@ -195,8 +298,9 @@ void prefer_lines_to_their_reflections(CandidateTable& t, std::size_t slots, flo
     }
     std::size_t e = s + 1;
     while (e < slots && t.under[e] >= 0 && t.ray[e] - t.ray[e - 1] == 1) ++e;
-    if (e - s >= static_cast<std::size_t>(kMinLineRays) || goes_on(s, static_cast<std::ptrdiff_t>(s) - 1) ||
-        goes_on(e - 1, static_cast<std::ptrdiff_t>(e))) {
+    if ((e - s >= static_cast<std::size_t>(kMinLineRays) || goes_on(s, static_cast<std::ptrdiff_t>(s) - 1) ||
+         goes_on(e - 1, static_cast<std::ptrdiff_t>(e))) &&
+        continues(s, -1) && continues(e - 1, +1)) {
       for (std::size_t q = s; q < e; ++q) choice[q] = t.under[q];
       spread_along_line(t, slots, step, mode, s, -1, choice);
       spread_along_line(t, slots, step, mode, e - 1, +1, choice);
@@ -240,7 +344,9 @@ void choose_by_continuity(CandidateTable& t, std::size_t slots, float step,
     }
     choice[s] = pick;
   }
-  drop_strays(t, slots, step, choice);
+  for (int sweep = 0; sweep < kStraySweeps && drop_strays(t, slots, step, choice); ++sweep) {
+  }
+  take_covered_lines(t, slots, step, choice);
   prefer_lines_to_their_reflections(t, slots, step, choice);
 }
 
