@@ -836,7 +836,8 @@ void Extractor::extract_typed(const FrameView& frame, Profile& out) const {
     peak = Peak{};
     peak.ray = rays_[s];
     peak.ambiguous = peaks.credible > 1;
-    return extraction::measure(ray, run, mp, peak);
+    Run mended;
+    return extraction::measure(ray, extraction::hot_crest(ray, run, mended) ? mended : run, mp, peak);
   };
 
   // Per ray: the candidate bins sampled, the peaks found; one selected and measured, or,

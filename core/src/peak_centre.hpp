@@ -160,6 +160,35 @@ double top_of(const RaySamples<P>& ray, const Run& run) {
   return p;
 }
 
+// A hot pixel on the line would pass for its crest (and make the window as narrow as
+// itself): mended, the crest is sought again among the run's samples. Rare, so kept out
+// of the extractor's code.
+template <typename P>
+[[gnu::noinline]] bool mend_hot_crest(RaySamples<P>& ray, const Run& found, Run& run) {
+  if (!ray.mend_lone_pixel(found.max_first, found.base)) return false;
+  run = found;
+  run.max = ray[run.first];
+  run.max_first = run.max_last = run.first;
+  for (int k = run.first + 1; k <= run.last; ++k) {
+    if (ray[k] > run.max) {
+      run.max = ray[k];
+      run.max_first = run.max_last = k;
+    } else if (ray[k] == run.max && run.max_last == k - 1) {
+      run.max_last = k;
+    }
+  }
+  return true;
+}
+
+// A crest narrower than any line's (the samples either side below half its height, where
+// a line's keep 60 % of it) may be a hot pixel's: true when it was, with the run mended.
+template <typename P>
+bool hot_crest(RaySamples<P>& ray, const Run& found, Run& mended) {
+  const float half = found.base + 0.5F * (found.max - found.base);
+  return ray[found.max_first - 1] < half && ray[found.max_last + 1] < half &&
+         mend_hot_crest(ray, found, mended);
+}
+
 template <typename P>
 bool measure(RaySamples<P>& ray, const Run& run, const MeasureParams& opt, Peak& peak) {
   const int w = opt.background_window;

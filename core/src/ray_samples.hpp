@@ -78,7 +78,7 @@ class RaySamples {
   float v(int k) const { return cy_ + (r_min_ + static_cast<float>(k)) * s_; }
 
   // Makes samples [a, b] (clipped to the ray) available; returns the clipped range.
-  void ensure(int a, int b) {
+  [[gnu::always_inline]] void ensure(int a, int b) {
     a = std::max(a, k_begin_);
     b = std::min(b, k_end_ - 1);
     if (a > b) return;
@@ -105,10 +105,43 @@ class RaySamples {
     lo_ = held[0];
     hi_ = held[1];
   }
+
+  // When the brightest pixel under sample k is a lone one, far above its 4-neighbours (a
+  // hot pixel: they keep less than 30 % of its height above `base`, where a line's keep
+  // 60 %), the held samples it touches are computed as if it had its brightest neighbour's
+  // value. Returns whether it was.
+  bool mend_lone_pixel(int k, float base) {
+    const int x0 = static_cast<int>(u(k));
+    const int y0 = static_cast<int>(v(k));
+    int pu = x0;
+    int pv = y0;
+    for (const int y : {y0, std::min(y0 + 1, px_.height - 1)}) {
+      for (const int x : {x0, std::min(x0 + 1, px_.width - 1)}) {
+        if (px_.row(y)[x] > px_.row(pv)[pu]) {
+          pu = x;
+          pv = y;
+        }
+      }
+    }
+    const auto at = [&](int x, int y) {
+      return static_cast<float>(px_.row(std::clamp(y, 0, px_.height - 1))[std::clamp(x, 0, px_.width - 1)]);
+    };
+    const float value = at(pu, pv);
+    const float best = std::max({at(pu - 1, pv), at(pu + 1, pv), at(pu, pv - 1), at(pu, pv + 1)});
+    if (10.0F * (best - base) >= 3.0F * (value - base)) return false;
+    for (int j = lo_; j <= hi_; ++j) {
+      const float dx = std::abs(u(j) - static_cast<float>(pu));
+      const float dy = std::abs(v(j) - static_cast<float>(pv));
+      if (dx < 1.0F && dy < 1.0F) buf_[j] += (1.0F - dx) * (1.0F - dy) * (best - value);
+    }
+    return true;
+  }
   int support_max(int k) const { return px_.support_max(u(k), v(k)); }
 
  private:
-  void fill(int a, int b) {
+  // Inlined, as ensure() is: every sample passes through them, and the compiler would
+  // otherwise leave them out of line.
+  [[gnu::always_inline]] void fill(int a, int b) {
     if (!interior_ || b - a < 16) {  // short stretches (the usual laser line) gain nothing
       for (int k = a; k <= b; ++k) buf_[k] = px_.bilinear(u(k), v(k));
       return;
