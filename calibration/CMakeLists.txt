@@ -13,6 +13,8 @@ omniprof_add_library(NAME omniprof_calibration EXPORT_NAME calibration SOURCES
   src/chain_problem.cpp
   src/trajectory_refiner.cpp
   src/refined_process.cpp
+  src/mount_calibrator.cpp
+  src/mount_dataset.cpp
   COMPONENTS core io
   PACKAGES "Ceres" "fmt" "nlohmann_json 3" "OpenCV 4 COMPONENTS core imgproc imgcodecs"
   PKGCONFIG fmt opencv4

@@ -19,6 +19,8 @@ pybind11_add_module(omniprof_python MODULE NO_EXTRAS
   src/bind_calibration.cpp
   src/bind_process.cpp
   src/bind_refine.cpp
+  src/bind_mount.cpp
+  src/profile_arrays.cpp
   src/bind_instrument.cpp
 )
 # A package: the compiled part is omniprof._omniprof, re-exported by omniprof/__init__.py

@@ -111,6 +111,9 @@ set_tests_properties(cli_calibrate_args PROPERTIES LABELS cli)
 add_test(NAME cli_calibrate COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_calibrate -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate.cmake)
 set_tests_properties(cli_calibrate PROPERTIES LABELS cli)
+add_test(NAME cli_calibrate_mount COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_calibrate_mount -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate_mount.cmake)
+set_tests_properties(cli_calibrate_mount PROPERTIES LABELS cli)
 
 # A consumer project built against the installed tree with find_package(OmniProf),
 # and its main.cpp again with the flags of the installed omniprof.pc.
@@ -312,3 +315,5 @@ target_include_directories(omniprof_drive_profiles PUBLIC ${CMAKE_CURRENT_SOURCE
 target_link_libraries(omniprof_drive_profiles PUBLIC omniprof::core omniprof::sim omniprof::calibration)
 omniprof_unit_test(test_trajectory_refiner unit/test_trajectory_refiner.cpp)
 target_link_libraries(test_trajectory_refiner PRIVATE omniprof_drive_profiles)
+omniprof_unit_test(test_mount_calibrator unit/test_mount_calibrator.cpp)
+target_link_libraries(test_mount_calibrator PRIVATE omniprof_drive_profiles)

@@ -1,16 +1,20 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// `omniprof calibrate mirror|params`: the mirror centre (from a dataset, or live
-// while the operator turns the stages) and F and b from a target of known width.
+// `omniprof calibrate mirror|params|mount`: the mirror centre (from a dataset, or live
+// while the operator turns the stages), F and b from a target of known width, and the
+// sensor's mount on the robot from a drive with turns.
 #include <fmt/format.h>
 
+#include <charconv>
 #include <chrono>
 #include <filesystem>
+#include <numbers>
 #include <optional>
 
 #include "commands.hpp"
 #include "number_option.hpp"
 #include "omniprof/calibration/calibration_report.hpp"
 #include "omniprof/calibration/mirror_center.hpp"
+#include "omniprof/calibration/mount_dataset.hpp"
 #include "omniprof/calibration/overlay.hpp"
 #include "omniprof/calibration/param_estimation.hpp"
 #include "omniprof/calibration/target_observations.hpp"
@@ -18,6 +22,7 @@
 #include "omniprof/core/frame_source.hpp"
 #include "omniprof/core/sensor_config.hpp"
 #include "omniprof/io/dataset_reader.hpp"
+#include "omniprof/io/process.hpp"
 #include "omniprof/io/sensor_file.hpp"
 #include "target_options.hpp"
 
@@ -320,13 +325,109 @@ void register_params(CLI::App* calibrate, Action& action) {
   });
 }
 
+// --- mount ----------------------------------------------------------------------
+
+struct MountOptions {
+  std::string dataset;
+  std::string sensor;
+  std::string output;
+  std::string frames;
+  bool json = false;
+  MountDatasetOptions run;
+};
+
+// "A:B", frames A to B - 1.
+FrameRange parse_frames(const std::string& text) {
+  FrameRange r;
+  const auto colon = text.find(':');
+  const char* end = text.data() + text.size();
+  const auto a = std::from_chars(text.data(), text.data() + std::min(colon, text.size()), r.begin);
+  const auto b = colon == std::string::npos ? a : std::from_chars(text.data() + colon + 1, end, r.end);
+  if (colon == std::string::npos || a.ec != std::errc() || a.ptr != text.data() + colon ||
+      b.ec != std::errc() || b.ptr != end || r.end <= r.begin) {
+    throw ConfigError("frames", fmt::format("'{}' is not a frame range A:B with A < B", text));
+  }
+  return r;
+}
+
+void print_mount(const MountDatasetResult& r, const std::string& output) {
+  const MountCalibration& c = r.calibration;
+  fmt::print("Mount from {} profiles: {} residuals, RMS {:.3f} -> {:.3f} mm, {} rounds, {:.2f} s\n", r.frames,
+             c.residuals, c.rms_before * 1e3, c.rms_after * 1e3, c.rounds, c.seconds);
+  for (std::size_t k = 0; k < 6; ++k) {
+    const bool angle = k < 3;
+    const double unit = angle ? 180.0 / std::numbers::pi : 1e3;
+    if (c.determined[k]) {
+      fmt::print("  {:<5}  {:+9.4f} {} +- {:.4f}\n", kMountParameters[k], c.correction(k) * unit,
+                 angle ? "deg" : "mm ", c.sigma(static_cast<int>(k)) * unit);
+    } else {
+      fmt::print("  {:<5}  held: this drive does not determine it (kept at the start)\n",
+                 kMountParameters[k]);
+    }
+  }
+  const Eigen::Vector3d& t = c.base_sensor.translation();
+  const Eigen::Quaterniond q(c.base_sensor.linear());
+  fmt::print(
+      "  mount translation ({:.4f}, {:.4f}, {:.4f}) m, rotation (w, x, y, z) ({:.6f}, {:.6f}, {:.6f}, "
+      "{:.6f})\n",
+      t.x(), t.y(), t.z(), q.w(), q.x(), q.y(), q.z());
+  fmt::print("Wrote {}\n", output);
+}
+
+int mount(const MountOptions& o) {
+  const std::optional<fs::path> sensor_file =
+      o.sensor.empty() ? std::nullopt : std::optional<fs::path>(o.sensor);
+  refuse_overwrite(o.output, input_sensor_path(o.dataset, sensor_file));
+  MountDatasetOptions run = o.run;
+  run.dataset = o.dataset;
+  run.sensor = sensor_file;
+  if (!o.frames.empty()) run.frames = parse_frames(o.frames);
+  run.calibration.threads = std::max(1, run.threads);
+  const MountDatasetResult r = calibrate_mount_dataset(run);
+  save_sensor_config(r.sensor, o.output);
+  if (o.json) {
+    nlohmann::json j = nlohmann::json::parse(mount_calibration_json(r.calibration));
+    j["frames"] = r.frames;
+    j["output"] = o.output;
+    print_json(j);
+  } else {
+    print_mount(r, o.output);
+  }
+  return 0;
+}
+
+void register_mount(CLI::App* calibrate, Action& action) {
+  auto o = std::make_shared<MountOptions>();
+  auto* cmd = calibrate->add_subcommand(
+      "mount", "The sensor's mount (lever arm, bore-sight) from a drive with turns past flat surfaces");
+  cmd->add_option("DATASET", o->dataset, "Dataset of the drive, with odometry; its sensor file is the start")
+      ->required();
+  cmd->add_option("--output", o->output, "Sensor file with the new mount to write (never the input)")
+      ->required();
+  cmd->add_option("--sensor", o->sensor, "Start from this sensor file's mount instead of the dataset's");
+  cmd->add_option("--frames", o->frames, "Only frames A to B - 1 (A:B)");
+  cmd->add_option("--threads", o->run.threads, "Worker threads (0: one per core)")
+      ->check(number_in(0, kMaxProcessThreads))
+      ->capture_default_str();
+  cmd->add_option("--point-stride", o->run.point_stride, "Every n-th point of a profile is used")
+      ->check(at_least(1))
+      ->capture_default_str();
+  cmd->add_option("--min-gap", o->run.calibration.min_gap,
+                  "Surfaces are built from profiles at least this many frames from a point's own")
+      ->check(at_least(1))
+      ->capture_default_str();
+  cmd->add_flag("--json", o->json, "Print one JSON object on stdout");
+  cmd->callback([&action, o] { action = [o] { return mount(*o); }; });
+}
+
 }  // namespace
 
 void register_calibrate(CLI::App& app, Action& action) {
-  auto* calibrate = app.add_subcommand("calibrate", "Calibration: mirror centre, then F and b");
+  auto* calibrate = app.add_subcommand("calibrate", "Calibration: mirror centre, then F and b; the mount");
   calibrate->require_subcommand(1);
   register_mirror(calibrate, action);
   register_params(calibrate, action);
+  register_mount(calibrate, action);
 }
 
 }  // namespace omniprof::cli

@@ -134,14 +134,15 @@ void SurfaceGrid::add_cell(const Span& span, const PatchPoint& p, const PatchQue
   const auto r2 = static_cast<float>(radius_ * radius_);
   const auto frame = static_cast<float>(p.frame);
   const auto gap = static_cast<float>(q.gap);
+  const auto reach = static_cast<float>(q.reach);
   Lanes sx = Lanes::Zero(), sy = sx, sz = sx, xx = sx, xy = sx, xz = sx, yy = sx, yz = sx, zz = sx, n = sx;
   for (std::uint32_t i = span.begin; i < span.end; i += 4) {
     const Lanes dx = Eigen::Map<const Lanes>(&xs_[i]) - at.x();
     const Lanes dy = Eigen::Map<const Lanes>(&ys_[i]) - at.y();
     const Lanes dz = Eigen::Map<const Lanes>(&zs_[i]) - at.z();
-    const Lanes inside =
-        ((dx * dx + dy * dy + dz * dz <= r2) && ((Eigen::Map<const Lanes>(&frames_[i]) - frame).abs() >= gap))
-            .select(Lanes::Ones(), Lanes::Zero());
+    const Lanes apart = (Eigen::Map<const Lanes>(&frames_[i]) - frame).abs();
+    const Lanes inside = ((dx * dx + dy * dy + dz * dz <= r2) && (apart >= gap) && (apart <= reach))
+                             .select(Lanes::Ones(), Lanes::Zero());
     const Lanes mx = inside * dx, my = inside * dy, mz = inside * dz;
     sx += mx, sy += my, sz += mz, n += inside;
     xx += mx * dx, xy += mx * dy, xz += mx * dz, yy += my * dy, yz += my * dz, zz += mz * dz;
@@ -153,17 +154,45 @@ void SurfaceGrid::add_cell(const Span& span, const PatchPoint& p, const PatchQue
   m.n += n.sum();
 }
 
+// A cell wholly beyond the radius of p: skipped without reading its points.
+bool SurfaceGrid::beyond(const Span& span, const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d gap =
+      (span.low - p).cwiseMax(p - span.low - Eigen::Vector3d::Constant(cell_)).cwiseMax(0.0);
+  return gap.squaredNorm() > radius_ * radius_;
+}
+
+void SurfaceGrid::members(const PatchPoint& p, const PatchQuery& q, std::vector<PatchMember>& out) const {
+  out.clear();
+  const Eigen::Vector3i c = cell(p.point);
+  const auto r2 = static_cast<float>(radius_ * radius_);
+  const auto frame = static_cast<float>(p.frame);
+  const auto gap = static_cast<float>(q.gap);
+  const auto reach = static_cast<float>(q.reach);
+  for (int dx = -kReach; dx <= kReach; ++dx) {
+    for (int dy = -kReach; dy <= kReach; ++dy) {
+      for (int dz = -kReach; dz <= kReach; ++dz) {
+        const Span s = span(c + Eigen::Vector3i(dx, dy, dz));
+        if (s.begin == s.end || beyond(s, p.point)) continue;
+        // The same float arithmetic as add_cell, so that the members are the fitted points.
+        const Eigen::Vector3f at = (p.point - s.low).cast<float>();
+        for (std::uint32_t i = s.begin; i < s.end; ++i) {
+          const Eigen::Vector3f local(xs_[i], ys_[i], zs_[i]);
+          const float apart = std::abs(frames_[i] - frame);
+          if ((local - at).squaredNorm() > r2 || apart < gap || apart > reach) continue;
+          out.push_back({s.low + local.cast<double>(), static_cast<std::uint32_t>(frames_[i])});
+        }
+      }
+    }
+  }
+}
+
 std::optional<PlanePatch> SurfaceGrid::patch(const PatchPoint& p, const Span* spans,
                                              const PatchQuery& q) const {
   const double r2 = radius_ * radius_;
   Moments m;
   for (int s = 0; s < kSpans; ++s) {
     const Span& span = spans[s];
-    if (span.begin == span.end) continue;
-    // Cells wholly beyond the radius are skipped without reading their points.
-    const Eigen::Vector3d gap =
-        (span.low - p.point).cwiseMax(p.point - span.low - Eigen::Vector3d::Constant(cell_)).cwiseMax(0.0);
-    if (gap.squaredNorm() > r2) continue;
+    if (span.begin == span.end || beyond(span, p.point)) continue;
     add_cell(span, p, q, m);
   }
   const Eigen::Vector3d& sum = m.sum;

@@ -22,10 +22,18 @@ struct PatchQuery {
   double planarity = 0.25;  ///< smallest / middle eigenvalue at most this
   int min_points = 8;
   std::uint32_t gap = 1;  ///< use only profiles at least this many indices from the query's
+  std::uint32_t reach =
+      1U << 24;  ///< ... and at most this many (a frame index is exact in a float up to 2^24)
 };
 
 /// A point whose patch is wanted, and the profile it belongs to.
 struct PatchPoint {
+  Eigen::Vector3d point;
+  std::uint32_t frame = 0;
+};
+
+/// One of the points a patch was fitted to (SurfaceGrid::members).
+struct PatchMember {
   Eigen::Vector3d point;
   std::uint32_t frame = 0;
 };
@@ -45,6 +53,9 @@ class SurfaceGrid {
   /// Queries in the same cell share the cell look-ups; `pool` runs cells in parallel.
   void patches(const std::vector<PatchPoint>& queries, const PatchQuery& query, ThreadPool& pool,
                std::vector<std::optional<PlanePatch>>& out);
+  /// The points the patch of `p` is fitted to (within the radius, of profiles far enough),
+  /// for callers whose residuals move with them (mount calibration). Not vectorised.
+  void members(const PatchPoint& p, const PatchQuery& query, std::vector<PatchMember>& out) const;
 
  private:
   struct Entry {
@@ -62,6 +73,7 @@ class SurfaceGrid {
   std::uint64_t key(const Eigen::Vector3d& p) const;
   Eigen::Vector3i cell(const Eigen::Vector3d& p) const;
   Span span(const Eigen::Vector3i& c) const;
+  bool beyond(const Span& span, const Eigen::Vector3d& p) const;
   void patches_of_cell(std::size_t group, const std::vector<PatchPoint>& queries, const PatchQuery& q,
                        std::vector<std::optional<PlanePatch>>& out) const;
   struct Moments;

@@ -197,6 +197,28 @@ class TrajectoryRefiner:
     def __init__(self, base_sensor: npt.ArrayLike, options: RefinerOptions = ...) -> None: ...
     def refine(self, world_base: list[npt.ArrayLike], points: list[npt.ArrayLike],
                timestamps_ns: list[int]) -> tuple[list[npt.NDArray[np.float64]], dict[str, Any]]: ...
+class MountCalibrationOptions:
+    min_gap: int
+    search_radius: float
+    planarity: float
+    max_distance: float
+    point_sigma: float
+    loss_scale: float
+    max_rounds: int
+    tolerance: float
+    lever: float
+    degeneracy_ratio: float
+    threads: int
+    def __init__(self, **fields: Any) -> None: ...
+
+class MountCalibrator:
+    def __init__(self, options: MountCalibrationOptions = ...) -> None: ...
+    def calibrate(self, world_base: list[npt.ArrayLike], points: list[npt.ArrayLike],
+                  timestamps_ns: list[int], start: npt.ArrayLike) -> dict[str, Any]: ...
+def calibrate_mount(dataset: str | os.PathLike[str], output: Optional[str | os.PathLike[str]] = None,
+                    sensor: Optional[str | os.PathLike[str]] = None,
+                    frames: Optional[tuple[int, int]] = None, point_stride: int = 8, threads: int = 0,
+                    options: Optional[MountCalibrationOptions] = None) -> dict[str, Any]: ...
 def write_odometry(path: str | os.PathLike[str], rows: npt.ArrayLike) -> None: ...
 def pose_at(odometry: npt.ArrayLike, timestamp_ns: int) -> Optional[npt.NDArray[np.float64]]: ...
 

@@ -11,40 +11,10 @@
 #include "omniprof/calibration/refined_process.hpp"
 #include "omniprof/calibration/trajectory_refiner.hpp"
 #include "omniprof/core/errors.hpp"
+#include "profile_arrays.hpp"
 
 namespace omniprof::python {
 namespace {
-
-using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
-
-Eigen::Isometry3d isometry(const Eigen::Matrix4d& m) {
-  Eigen::Isometry3d t;
-  t.matrix() = m;
-  return t;
-}
-
-// One profile a pose and an (N, 3) array of sensor-frame points.
-std::vector<ScanProfile> scan_profiles(const std::vector<Eigen::Matrix4d>& world_base,
-                                       const std::vector<FloatArray>& points,
-                                       const std::vector<std::int64_t>& timestamps_ns) {
-  if (points.size() != world_base.size() || timestamps_ns.size() != world_base.size()) {
-    throw ConfigError("points", fmt::format("{} poses, {} point arrays and {} timestamps: give one of each a "
-                                            "profile",
-                                            world_base.size(), points.size(), timestamps_ns.size()));
-  }
-  std::vector<ScanProfile> profiles(world_base.size());
-  for (std::size_t k = 0; k < profiles.size(); ++k) {
-    const FloatArray& a = points[k];
-    if (a.ndim() != 2 || a.shape(1) != 3) {
-      throw ConfigError(fmt::format("points[{}]", k), "expected an (N, 3) array of sensor-frame points");
-    }
-    profiles[k].timestamp_ns = timestamps_ns[k];
-    profiles[k].world_base = isometry(world_base[k]);
-    const auto v = a.unchecked<2>();
-    for (py::ssize_t i = 0; i < a.shape(0); ++i) profiles[k].points.emplace_back(v(i, 0), v(i, 1), v(i, 2));
-  }
-  return profiles;
-}
 
 void bind_refiner_options(py::module_& m) {
   py::class_<RefinerOptions>(m, "RefinerOptions",

@@ -35,6 +35,7 @@ void bind_extraction(py::module_& m);
 void bind_simulation(py::module_& m);
 void bind_calibration(py::module_& m);
 void bind_refine(py::module_& m);
+void bind_mount(py::module_& m);
 void bind_process(py::module_& m);
 void bind_instrument(py::module_& m);
 

@@ -21,6 +21,7 @@ PYBIND11_MODULE(_omniprof, m) {
   omniprof::python::bind_simulation(m);
   omniprof::python::bind_calibration(m);
   omniprof::python::bind_refine(m);  // before process(), whose signature names RefinerOptions
+  omniprof::python::bind_mount(m);
   omniprof::python::bind_process(m);
   omniprof::python::bind_instrument(m);
   omniprof::register_aravis_source();

@@ -11,10 +11,11 @@
 
 namespace omniprof::test {
 
-std::vector<ScanProfile> drive_profiles(const VirtualSensor& sensor, int ray_stride, double range_noise) {
+std::vector<ScanProfile> drive_profiles(const VirtualSensor& sensor, int ray_stride, double range_noise,
+                                        std::uint64_t seed) {
   const SensorModel model(sensor.true_sensor());
   const auto odometry = sensor.odometry();
-  std::mt19937_64 rng(7);
+  std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, range_noise);
   std::vector<ScanProfile> out;
   for (std::size_t k = 0; k < sensor.frame_count(); ++k) {

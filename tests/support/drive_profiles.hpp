@@ -2,6 +2,7 @@
 #pragma once
 // Profiles of a simulated drive straight from the virtual sensor's ray truth (no
 // rendering), posed by its odometry: fast input for the refinement tests.
+#include <cstdint>
 #include <vector>
 
 #include "omniprof/calibration/trajectory_refiner.hpp"
@@ -10,9 +11,10 @@
 namespace omniprof::test {
 
 /// Every `ray_stride`-th ray's true point of each frame, in the sensor frame, with
-/// Gaussian range noise of `range_noise` metres (seeded), and the odometry pose at
+/// Gaussian range noise of `range_noise` metres (from `seed`), and the odometry pose at
 /// the frame's time.
-std::vector<ScanProfile> drive_profiles(const VirtualSensor& sensor, int ray_stride, double range_noise);
+std::vector<ScanProfile> drive_profiles(const VirtualSensor& sensor, int ray_stride, double range_noise,
+                                        std::uint64_t seed = 7);
 
 /// RMS distance of the profiles' points, posed by `world_base` and `base_sensor`, to the true scene.
 double rms_to_truth(const VirtualSensor& sensor, const std::vector<ScanProfile>& profiles,
