@@ -7,8 +7,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
-#include <numbers>
 #include <cmath>
+#include <numbers>
 #include <optional>
 
 #include "omniprof/core/errors.hpp"
@@ -36,6 +36,7 @@ void validate(const MountCalibrationOptions& o) {
     if (!ok) throw ConfigError(key, what);
   };
   require(o.min_gap >= 1, "min_gap", "must be >= 1");
+  require(o.query_stride >= 1, "query_stride", "must be >= 1");
   require(o.search_radius > 0, "search_radius", "must be > 0");
   require(o.planarity > 0 && o.planarity < 1, "planarity", "must be in (0, 1)");
   require(o.max_distance > 0, "max_distance", "must be > 0");
@@ -136,16 +137,18 @@ class MountProblem {
 
   Residuals linearise(const Eigen::Isometry3d& mount, const Gate& gate) {
     pose(mount);
-    grid_.patches(world_, query_, pool_, patches_);
+    grid_.patches(queries_, query_, pool_, patches_);
     // A point must lie on a flat surface as its own pass saw it: a floor point by a wall,
     // matched to the wall as another pass saw it, is not an error of the mount.
-    grid_.patches(world_, own_, pool_, own_patches_);
-    rows_.assign(world_.size(), std::nullopt);
-    const std::size_t chunks = std::min<std::size_t>(world_.size(), static_cast<std::size_t>(pool_.size()) * 8);
+    grid_.patches(queries_, own_, pool_, own_patches_);
+    rows_.assign(queries_.size(), std::nullopt);
+    const std::size_t chunks =
+        std::min<std::size_t>(queries_.size(), static_cast<std::size_t>(pool_.size()) * 8);
     pool_.parallel_for(chunks, [&](std::size_t c) {
       std::vector<calib::PatchMember> members;
-      for (std::size_t i = c * world_.size() / chunks; i < (c + 1) * world_.size() / chunks; ++i) {
-        if (patches_[i] && own_patches_[i] && std::abs(patches_[i]->normal.dot(own_patches_[i]->normal)) > kParallel)
+      for (std::size_t i = c * queries_.size() / chunks; i < (c + 1) * queries_.size() / chunks; ++i) {
+        if (patches_[i] && own_patches_[i] &&
+            std::abs(patches_[i]->normal.dot(own_patches_[i]->normal)) > kParallel)
           rows_[i] = row(i, *patches_[i], mount, gate, members);
       }
     });
@@ -166,10 +169,11 @@ class MountProblem {
     std::vector<Eigen::Isometry3d> world_sensor;
     for (const auto& p : profiles_) world_sensor.push_back(p.world_base * mount);
     grid_.clear();
-    world_.resize(sensor_.size());
+    queries_.clear();
     for (std::size_t i = 0; i < sensor_.size(); ++i) {
-      world_[i] = {world_sensor[sensor_[i].frame] * sensor_[i].point, sensor_[i].frame};
-      grid_.add(world_[i].point, sensor_[i].frame);
+      const calib::PatchPoint p{world_sensor[sensor_[i].frame] * sensor_[i].point, sensor_[i].frame};
+      grid_.add(p.point, p.frame);
+      if (i % static_cast<std::size_t>(o_.query_stride) == 0) queries_.push_back(p);
     }
     grid_.build();
   }
@@ -194,10 +198,10 @@ class MountProblem {
   std::optional<Row> row(std::size_t i, const calib::PlanePatch& patch, const Eigen::Isometry3d& mount,
                          const Gate& gate, std::vector<calib::PatchMember>& members) const {
     const Eigen::Vector3d& n = patch.normal;
-    const Eigen::Vector3d d = world_[i].point - patch.centroid;
+    const Eigen::Vector3d d = queries_[i].point - patch.centroid;
     const double r = n.dot(d);
     if (!(std::abs(r) <= gate.distance)) return std::nullopt;
-    grid_.members(world_[i], query_, members);
+    grid_.members(queries_[i], query_, members);
     const Eigen::Vector3d e1 = n.unitOrthogonal(), e2 = n.cross(e1);
     Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
     Eigen::Matrix<double, 3, 6> rhs = Eigen::Matrix<double, 3, 6>::Zero();
@@ -208,12 +212,14 @@ class MountProblem {
       normal += at * at.transpose();
       rhs += at * projected(n, m.frame, arm(m.point, m.frame, mount)).transpose();
     }
-    if (!(thickness <= std::pow(gate.thickness, 2) * static_cast<double>(members.size()))) return std::nullopt;
+    if (!(thickness <= std::pow(gate.thickness, 2) * static_cast<double>(members.size())))
+      return std::nullopt;
     const Eigen::LDLT<Eigen::Matrix3d> fit(normal);
     if (fit.info() != Eigen::Success || !(fit.rcond() > 1e-9)) return std::nullopt;
     const Eigen::Vector3d at(1, e1.dot(d), e2.dot(d));
-    const std::uint32_t f = world_[i].frame;
-    Vector6 j = projected(n, f, arm(world_[i].point, f, mount)) - (at.transpose() * fit.solve(rhs)).transpose();
+    const std::uint32_t f = queries_[i].frame;
+    Vector6 j =
+        projected(n, f, arm(queries_[i].point, f, mount)) - (at.transpose() * fit.solve(rhs)).transpose();
     j.head<3>() /= o_.lever;
     return Row{j, r};
   }
@@ -224,7 +230,7 @@ class MountProblem {
   ThreadPool pool_;
   calib::PatchQuery query_, own_;
   std::vector<SensorPoint> sensor_;
-  std::vector<calib::PatchPoint> world_;
+  std::vector<calib::PatchPoint> queries_;  // the points whose residuals are taken
   std::vector<std::optional<calib::PlanePatch>> patches_, own_patches_;
   std::vector<std::optional<Row>> rows_;
 };
@@ -259,6 +265,11 @@ Subspace solve(const NormalEquations& l, double ratio) {
   return s;
 }
 
+// A step's length in predicted sigmas of the mount (Mahalanobis).
+double sigmas(const Vector6& step, const NormalEquations& n) {
+  return std::sqrt(step.dot(n.h * step) / std::max(n.variance, 1e-300));
+}
+
 // The step of one linearisation: iteratively reweighted least squares on its linear
 // residuals (cheap, so the robust weights settle before the next, costly, correspondence
 // search). Also the final normal equations and their subspace.
@@ -277,7 +288,7 @@ Step robust_step(const Residuals& r, const MountCalibrationOptions& o) {
     s.normal = normal_equations(r.rows, s.x, scale);
     s.subspace = solve(s.normal, o.degeneracy_ratio);
     s.x += s.subspace.step;
-    if (s.subspace.step.norm() < o.tolerance) break;
+    if (sigmas(s.subspace.step, s.normal) < o.tolerance) break;
   }
   return s;
 }
@@ -310,16 +321,17 @@ MountCalibration MountCalibrator::calibrate(const std::vector<ScanProfile>& prof
     s = robust_step(r, options_);
     if (r.rows.empty() || s.subspace.held.size() == 6) {
       throw CalibrationError(
-          "the drive determines none of the mount's parameters: no surface is seen again from elsewhere "
-          "(a straight drive?); drive with turns past walls, floor and ceiling");
+          "the drive determines none of the mount's parameters: no flat surface is seen again from elsewhere "
+          "(a straight drive, or odometry too rough for one pass to look flat: process --refine); drive with "
+          "turns past walls, floor and ceiling");
     }
     x = compose(x, s.x, options_.lever);
     gate.distance = std::min(options_.max_distance, kGateSigmas * std::max(r.sigma, options_.point_sigma));
     gate.thickness = kThicknessSigmas * r.sigma;
-    if (s.x.norm() < options_.tolerance) break;
+    if (sigmas(s.x, s.normal) < options_.tolerance) break;
     if (out.rounds == options_.max_rounds || !x.allFinite()) {
-      throw CalibrationError(fmt::format("the mount did not converge in {} rounds (last step {:.3g})",
-                                         out.rounds, s.x.norm()));
+      throw CalibrationError(fmt::format("the mount did not converge in {} rounds (last step {:.3g} sigmas)",
+                                         out.rounds, sigmas(s.x, s.normal)));
     }
   }
   out.correction = x;

@@ -44,7 +44,8 @@ std::string mount_calibration_json(const MountCalibration& c) {
     const double u = units(k);
     parameters[kMountParameters[static_cast<std::size_t>(k)]] = {
         {"correction", c.correction(k) * u},
-        {"sigma", c.determined[static_cast<std::size_t>(k)] ? nlohmann::json(c.sigma(k) * u) : nlohmann::json()},
+        {"sigma",
+         c.determined[static_cast<std::size_t>(k)] ? nlohmann::json(c.sigma(k) * u) : nlohmann::json()},
         {"determined", c.determined[static_cast<std::size_t>(k)]}};
   }
   nlohmann::json covariance = nlohmann::json::array();

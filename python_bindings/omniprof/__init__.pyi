@@ -199,6 +199,7 @@ class TrajectoryRefiner:
                timestamps_ns: list[int]) -> tuple[list[npt.NDArray[np.float64]], dict[str, Any]]: ...
 class MountCalibrationOptions:
     min_gap: int
+    query_stride: int
     search_radius: float
     planarity: float
     max_distance: float

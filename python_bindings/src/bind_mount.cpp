@@ -28,6 +28,8 @@ void bind_mount_options(py::module_& m) {
       .def(py::init(&from_kwargs<MountCalibrationOptions>))
       .def_readwrite("min_gap", &MountCalibrationOptions::min_gap,
                      "patches only from profiles at least this many indices away")
+      .def_readwrite("query_stride", &MountCalibrationOptions::query_stride,
+                     "every n-th point is held against a patch")
       .def_readwrite("search_radius", &MountCalibrationOptions::search_radius, "metres")
       .def_readwrite("planarity", &MountCalibrationOptions::planarity)
       .def_readwrite("max_distance", &MountCalibrationOptions::max_distance, "first round's gate, metres")
@@ -42,8 +44,8 @@ void bind_mount_options(py::module_& m) {
 
 py::dict calibrate_dataset(const std::filesystem::path& dataset, std::optional<std::filesystem::path> output,
                            std::optional<std::filesystem::path> sensor,
-                           std::optional<std::pair<std::size_t, std::size_t>> frames, int point_stride, int threads,
-                           std::optional<MountCalibrationOptions> options) {
+                           std::optional<std::pair<std::size_t, std::size_t>> frames, int point_stride,
+                           int threads, std::optional<MountCalibrationOptions> options) {
   MountDatasetOptions o;
   o.dataset = dataset;
   o.sensor = sensor;

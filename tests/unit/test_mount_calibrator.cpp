@@ -62,8 +62,8 @@ TEST(MountCalibrator, LCorridorRecoversAPerturbedMount) {
     const MountCalibration cal = MountCalibrator().calibrate(profiles, start);
     const auto e = mount_error(cal.base_sensor, truth);
     std::printf("seed %d: %d rounds, %zu residuals, RMS %.3f -> %.3f mm (sigma %.3f mm), %.2f s; held:",
-                static_cast<int>(c.seed), cal.rounds, cal.residuals, cal.rms_before * 1e3, cal.rms_after * 1e3,
-                cal.residual_sigma * 1e3, cal.seconds);
+                static_cast<int>(c.seed), cal.rounds, cal.residuals, cal.rms_before * 1e3,
+                cal.rms_after * 1e3, cal.residual_sigma * 1e3, cal.seconds);
     for (const auto& h : cal.held) std::printf(" %s", h.c_str());
     std::printf("\n");
     for (int k = 0; k < 6; ++k) {

@@ -22,16 +22,19 @@ struct MountCalibrationOptions {
   /// neighbouring profiles share the mount error and agree whatever it is (100: 0.5 m at
   /// the 5 mm frame spacing of the paper).
   int min_gap = 100;
-  double search_radius = 0.12;  ///< surface patch radius, metres
-  double planarity = 0.003;      ///< a patch is flat when its smallest / middle eigenvalue is below this
-  double max_distance = 0.1;    ///< first round: farther from the patch's plane, no correspondence, metres
-  double point_sigma = 0.001;   ///< stated 1-sigma of a point-to-plane residual, metres
-  double loss_scale = 2.0;      ///< Cauchy loss scale, in residual sigmas (robust, at least point_sigma)
-  int max_rounds = 30;          ///< linearisations (a correspondence search each)
-  double tolerance = 1e-7;      ///< stop when a step moves the mount less than this (metres, rad * lever)
-  double lever = 1.0;           ///< metres: rotation and translation compare as rad * lever
+  /// Every n-th point is held against a patch; all of them build the patches. Residuals of
+  /// points a few millimetres apart on one profile tell little more than one of them.
+  int query_stride = 4;
+  double search_radius = 0.12;     ///< surface patch radius, metres
+  double planarity = 0.003;        ///< a patch is flat when its smallest / middle eigenvalue is below this
+  double max_distance = 0.1;       ///< first round: farther from the patch's plane, no correspondence, metres
+  double point_sigma = 0.001;      ///< stated 1-sigma of a point-to-plane residual, metres
+  double loss_scale = 2.0;         ///< Cauchy loss scale, in residual sigmas (robust, at least point_sigma)
+  int max_rounds = 30;             ///< linearisations (a correspondence search each)
+  double tolerance = 0.1;          ///< stop when a step moves the mount less than this many of its sigmas
+  double lever = 1.0;              ///< metres: rotation and translation compare as rad * lever
   double degeneracy_ratio = 1e-7;  ///< eigenvalue / largest below this: held at the start
-  int threads = 1;  ///< threads of the surface fits
+  int threads = 1;                 ///< threads of the surface fits
 };
 
 /// The parameters, in the base frame: the bore-sight correction (roll, pitch, yaw about

@@ -25,7 +25,7 @@ struct MountDatasetOptions {
 
 struct MountDatasetResult {
   MountCalibration calibration;
-  SensorConfig sensor;  ///< the starting sensor file with the estimated mount
+  SensorConfig sensor;     ///< the starting sensor file with the estimated mount
   std::size_t frames = 0;  ///< profiles used
 };
 
