@@ -26,7 +26,7 @@ constexpr double kGateSigmas = 10.0;
 // ... against patches whose points lie closer than this many to their plane (RMS): a
 // patch over an edge can be flat enough by its eigenvalues and still bias the mount.
 constexpr double kThicknessSigmas = 2.0;
-// The far patch and the point's whole neighbourhood agree in normal within 10 degrees.
+// The far patch and the point's own pass agree in normal within 10 degrees.
 const double kParallel = std::cos(10.0 * std::numbers::pi / 180.0);
 // Reweightings of the linearised residuals per correspondence search, at most.
 constexpr int kReweightings = 100;
