@@ -316,4 +316,4 @@ target_link_libraries(omniprof_drive_profiles PUBLIC omniprof::core omniprof::si
 omniprof_unit_test(test_trajectory_refiner unit/test_trajectory_refiner.cpp)
 target_link_libraries(test_trajectory_refiner PRIVATE omniprof_drive_profiles)
 omniprof_unit_test(test_mount_calibrator unit/test_mount_calibrator.cpp)
-target_link_libraries(test_mount_calibrator PRIVATE omniprof_drive_profiles)
+target_link_libraries(test_mount_calibrator PRIVATE omniprof_drive_profiles omniprof_calibration_internal)

@@ -11,6 +11,8 @@
 #include "drive_profiles.hpp"
 #include "omniprof/calibration/mount_calibrator.hpp"
 #include "omniprof/core/errors.hpp"
+#include "omniprof/core/thread_pool.hpp"
+#include "surface_grid.hpp"
 
 using namespace omniprof;
 
@@ -122,4 +124,42 @@ TEST(MountCalibrator, BadOptionsAreNamed) {
   o = {};
   o.point_sigma = -1;
   EXPECT_EQ(key(o), "point_sigma");
+}
+
+// The patch points the calibration's Jacobians read: exactly those patch() fits (within
+// the radius, of frames at least `gap` and at most `reach` from the query's).
+TEST(MountCalibrator, PatchMembersAreTheFittedPoints) {
+  calib::SurfaceGrid grid(0.1);
+  // A floor seen by two passes: frames 0-9 and 200-209, a 1 cm grid of points each.
+  for (std::uint32_t f : {0U, 5U, 9U, 200U, 205U, 209U}) {
+    for (int i = -20; i <= 20; ++i) {
+      for (int j = -20; j <= 20; ++j) grid.add({0.01 * i + 1e-4 * f, 0.01 * j, 0.0}, f);
+    }
+  }
+  grid.build();
+  ThreadPool pool(1);
+  const calib::PatchPoint query{{0.0, 0.0, 0.0}, 5};
+  const auto check = [&](calib::PatchQuery q, std::uint32_t lo, std::uint32_t hi) {
+    std::vector<std::optional<calib::PlanePatch>> patches;
+    grid.patches({query}, q, pool, patches);
+    std::vector<calib::PatchMember> members;
+    grid.members(query, q, members);
+    ASSERT_TRUE(patches[0].has_value());
+    ASSERT_FALSE(members.empty());
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& m : members) {
+      EXPECT_GE(m.frame, lo);
+      EXPECT_LE(m.frame, hi);
+      EXPECT_LE((m.point - query.point).norm(), 0.1 + 1e-6);
+      mean += m.point;
+    }
+    EXPECT_LT((mean / static_cast<double>(members.size()) - patches[0]->centroid).norm(), 1e-6);
+  };
+  calib::PatchQuery far;
+  far.gap = 100;
+  check(far, 200, 209);
+  calib::PatchQuery own;
+  own.gap = 0;
+  own.reach = 99;
+  check(own, 0, 9);
 }
