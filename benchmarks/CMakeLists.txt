@@ -34,4 +34,4 @@ target_link_libraries(bench_live PRIVATE omniprof::live Boost::headers)
 
 # Trajectory refinement against extraction on a 400-frame drive.
 omniprof_benchmark(bench_refine bench_refine.cpp)
-target_link_libraries(bench_refine PRIVATE omniprof::calibration)
+target_link_libraries(bench_refine PRIVATE omniprof::calibration omniprof_drive_profiles)

@@ -2,13 +2,17 @@
 // Trajectory refinement against extraction (docs/reconstruction.md): a 400-frame corridor
 // drive with jittered odometry, processed on 2 threads with and without --refine. The issue
 // asks that refining take less time than extracting: compare BM_ProcessRefined - BM_Process
-// with BM_Process.
+// with BM_Process. And mount calibration on the L corridor's drive (its ray truth, every
+// 8th ray), from a mount 2 degrees and 20 mm off, on 1 and 2 threads.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
 #include <filesystem>
+#include <numbers>
 #include <vector>
 
+#include "drive_profiles.hpp"
+#include "omniprof/calibration/mount_calibrator.hpp"
 #include "omniprof/calibration/refined_process.hpp"
 #include "omniprof/io/dataset_writer.hpp"
 #include "omniprof/io/process.hpp"
@@ -85,7 +89,29 @@ void BM_ProcessRefined(benchmark::State& state) {
   state.counters["refine_seconds"] = benchmark::Counter(seconds, benchmark::Counter::kAvgIterations);
 }
 
+void BM_MountCalibration(benchmark::State& state) {
+  static const VirtualSensor sensor(default_simulation_config("lcorridor"));
+  static const std::vector<ScanProfile> profiles = test::drive_profiles(sensor, 8, 0.0002);
+  const Eigen::Isometry3d truth = sensor.sensor().mount;
+  Eigen::Isometry3d start = truth;
+  start.rotate(Eigen::AngleAxisd(2.0 * std::numbers::pi / 180, Eigen::Vector3d(1, 1, 1).normalized()));
+  start.translation() += 0.020 * Eigen::Vector3d(1, -1, 1).normalized();
+  MountCalibrationOptions options;
+  options.threads = static_cast<int>(state.range(0));
+  const MountCalibrator calibrator(options);
+  for (auto _ : state) {
+    const MountCalibration c = calibrator.calibrate(profiles, start);
+    const Eigen::AngleAxisd rotation((truth.linear().transpose() * c.base_sensor.linear()).eval());
+    state.counters["error_deg"] = rotation.angle() * 180 / std::numbers::pi;
+    // The vertical lever arm is held (docs/reconstruction.md): the horizontal error.
+    state.counters["error_xy_mm"] =
+        (c.base_sensor.translation() - truth.translation()).head<2>().norm() * 1e3;
+  }
+  state.counters["profiles"] = static_cast<double>(profiles.size());
+}
+
 }  // namespace
 
+BENCHMARK(BM_MountCalibration)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(2);
 BENCHMARK(BM_Process)->Unit(benchmark::kSecond)->Iterations(3);
 BENCHMARK(BM_ProcessRefined)->Unit(benchmark::kSecond)->Iterations(3);
