@@ -90,10 +90,6 @@ Reach reach_of_rect(float dx0, float dx1, float dy0, float dy1, int rays) {
 // pixels wide, so a cell's maximum and minimum take one packed max and min a row.
 constexpr int kCellRows = 8;
 constexpr int kCellCols = 16;
-// A line's pixels next to its crest keep 60 % of its height (1-sigma >= 1 px); a hot pixel's
-// fall to the background.
-constexpr int kShareNumerator = 3;  // 30 %
-constexpr int kShareDenominator = 10;
 // Pixels from a candidate's crest to the ones it must outshine: beyond a line's half width
 // (3 sigma of the widest defocus the field preset renders).
 constexpr int kBumpReach = 8;
@@ -635,11 +631,10 @@ struct Neighbourhood {
     if constexpr (Clamped) return px.row(std::clamp(v, 0, px.height - 1))[std::clamp(u, 0, px.width - 1)];
     return px.row(v)[u];
   }
-  // Not alone: a 4-neighbour keeps 30 % of its height above `base` (a line's
-  // pixels next to its crest keep 60 %, 1-sigma >= 1 px; a hot pixel's fall to the base).
+  // Not alone: a 4-neighbour keeps 30 % of its height above `base` (extraction::backed_by).
   bool backed(int u, int v, int value, int base) const {
     const int best = std::max({at(u - 1, v), at(u + 1, v), at(u, v - 1), at(u, v + 1)});
-    return kShareDenominator * (best - base) >= kShareNumerator * (value - base);
+    return extraction::backed_by(best, value, base);
   }
   // Stands out of the pixels kBumpReach away on both sides along its row or its column,
   // as a line's crest does: a lamp's soft edge, a gradient or the rim of the mirror's

@@ -165,7 +165,7 @@ double top_of(const RaySamples<P>& ray, const Run& run) {
 // of the extractor's code.
 template <typename P>
 [[gnu::noinline]] bool mend_hot_crest(RaySamples<P>& ray, const Run& found, Run& run) {
-  if (!ray.mend_lone_pixel(found.max_first, found.base)) return false;
+  if (!ray.mend_lone_pixel(found.max_first, static_cast<int>(std::floor(found.base)))) return false;
   run = found;
   run.max = ray[run.first];
   run.max_first = run.max_last = run.first;
@@ -184,6 +184,9 @@ template <typename P>
 // a line's keep 60 % of it) may be a hot pixel's: true when it was, with the run mended.
 template <typename P>
 bool hot_crest(RaySamples<P>& ray, const Run& found, Run& mended) {
+  // The run may lie outside the samples held (an earlier group of a ray whose samples were
+  // kept): those a pixel next to the crest touches are made held first.
+  ray.ensure(found.first - 2, found.last + 2);
   const float half = found.base + 0.5F * (found.max - found.base);
   return ray[found.max_first - 1] < half && ray[found.max_last + 1] < half &&
          mend_hot_crest(ray, found, mended);

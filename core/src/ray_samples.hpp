@@ -9,6 +9,16 @@
 
 namespace omniprof::extraction {
 
+// A line's pixels next to its crest keep 60 % of its height (1-sigma >= 1 px); a hot
+// pixel's fall to the background: a pixel is backed when a 4-neighbour keeps 30 %.
+constexpr int kShareNumerator = 3;
+constexpr int kShareDenominator = 10;
+
+// Whether a pixel of value `value` has a 4-neighbour as high as `best` above `base`.
+constexpr bool backed_by(int best, int value, int base) {
+  return kShareDenominator * (best - base) >= kShareNumerator * (value - base);
+}
+
 // Reads one frame of pixel type P; all positions it is given are inside the image.
 template <typename P>
 struct Pixels {
@@ -106,11 +116,10 @@ class RaySamples {
     hi_ = held[1];
   }
 
-  // When the brightest pixel under sample k is a lone one, far above its 4-neighbours (a
-  // hot pixel: they keep less than 30 % of its height above `base`, where a line's keep
-  // 60 %), the held samples it touches are computed as if it had its brightest neighbour's
-  // value. Returns whether it was.
-  bool mend_lone_pixel(int k, float base) {
+  // When the brightest pixel under sample k is a lone one, not backed (a hot pixel), the
+  // held samples it touches are computed as if it had its brightest neighbour's value.
+  // Returns whether it was.
+  bool mend_lone_pixel(int k, int base) {
     const int x0 = static_cast<int>(u(k));
     const int y0 = static_cast<int>(v(k));
     int pu = x0;
@@ -123,16 +132,16 @@ class RaySamples {
         }
       }
     }
-    const auto at = [&](int x, int y) {
-      return static_cast<float>(px_.row(std::clamp(y, 0, px_.height - 1))[std::clamp(x, 0, px_.width - 1)]);
+    const auto at = [&](int x, int y) -> int {
+      return px_.row(std::clamp(y, 0, px_.height - 1))[std::clamp(x, 0, px_.width - 1)];
     };
-    const float value = at(pu, pv);
-    const float best = std::max({at(pu - 1, pv), at(pu + 1, pv), at(pu, pv - 1), at(pu, pv + 1)});
-    if (10.0F * (best - base) >= 3.0F * (value - base)) return false;
+    const int value = at(pu, pv);
+    const int best = std::max({at(pu - 1, pv), at(pu + 1, pv), at(pu, pv - 1), at(pu, pv + 1)});
+    if (backed_by(best, value, base)) return false;
     for (int j = lo_; j <= hi_; ++j) {
       const float dx = std::abs(u(j) - static_cast<float>(pu));
       const float dy = std::abs(v(j) - static_cast<float>(pv));
-      if (dx < 1.0F && dy < 1.0F) buf_[j] += (1.0F - dx) * (1.0F - dy) * (best - value);
+      if (dx < 1.0F && dy < 1.0F) buf_[j] += (1.0F - dx) * (1.0F - dy) * static_cast<float>(best - value);
     }
     return true;
   }
