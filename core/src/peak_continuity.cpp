@@ -220,13 +220,9 @@ void spread_along_line(const CandidateTable& t, std::size_t slots, float step, i
   }
 }
 
-// A secondary reflection runs at a fixed radial offset from the line over its part of the
-// fan, so the offsets from the chosen candidates to the others have a mode there (the
-// choices being right on nearly every ray). Where a ray's choice has another candidate at
-// minus that offset and brighter, the choice is that candidate's reflection (a short piece of line whose
-// reflection runs on into the next piece forms the longer chain): the ray takes the line.
-void prefer_lines_to_their_reflections(CandidateTable& t, std::size_t slots, float step,
-                                       std::vector<std::int32_t>& choice) {
+// The mode of the offsets from the chosen candidates to the others, samples; 0 when
+// fewer than kMinReflectedRays rays show it.
+int reflection_offset(const CandidateTable& t, std::size_t slots, const std::vector<std::int32_t>& choice) {
   std::array<int, 2 * kMaxOffset + 1> votes{};
   const auto k = static_cast<std::size_t>(t.per_ray);
   for (std::size_t s = 0; s < slots; ++s) {
@@ -248,8 +244,14 @@ void prefer_lines_to_their_reflections(CandidateTable& t, std::size_t slots, flo
       mode = off;
     }
   }
-  if (best < kMinReflectedRays) return;
-  // The rays whose choice has a brighter candidate on a line at minus the offset...
+  return best < kMinReflectedRays ? 0 : mode;
+}
+
+// t.under: per slot, the candidate brighter than the choice on a line at minus the
+// reflection's offset from it, or -1.
+void mark_lines_under(CandidateTable& t, std::size_t slots, int mode,
+                      const std::vector<std::int32_t>& choice) {
+  const auto k = static_cast<std::size_t>(t.per_ray);
   for (std::size_t s = 0; s < slots; ++s) {
     t.under[s] = -1;
     if (choice[s] < 0) continue;
@@ -263,33 +265,56 @@ void prefer_lines_to_their_reflections(CandidateTable& t, std::size_t slots, flo
       }
     }
   }
-  // ...switch to it where they form a run of kMinLineRays neighbouring rays (a piece of
-  // line and its reflection side by side, not a stray pair of peaks), or where the line
-  // under the run goes on as the choice of the next ray (at a break, the reflection of the
-  // new piece of line continues the old one for a ray or a few).
+}
+
+// Whether the run of slots [s, e) marked by mark_lines_under takes its lines: a run of
+// kMinLineRays neighbouring rays (a piece of line and its reflection side by side, not a
+// stray pair of peaks), or one whose line goes on as the choice of the next ray (at a
+// break, the reflection of the new piece of line continues the old one for a ray or a
+// few); and either way only where the line goes on beyond both ends, as a candidate within
+// a ray or two (a glint at the reflection's offset inside a weak line does not).
+bool run_takes_its_line(const CandidateTable& t, std::size_t slots, float step, std::size_t s, std::size_t e,
+                        const std::vector<std::int32_t>& choice) {
+  const auto k = static_cast<std::size_t>(t.per_ray);
+  const auto line = [&](std::size_t edge) {
+    return t.position[edge * k + static_cast<std::size_t>(t.under[edge])];
+  };
   const auto goes_on = [&](std::size_t edge, std::ptrdiff_t next) {
     if (next < 0 || next >= static_cast<std::ptrdiff_t>(slots)) return false;
     const auto q = static_cast<std::size_t>(next);
     if (choice[q] < 0 || t.under[q] >= 0 || std::abs(t.ray[q] - t.ray[edge]) != 1) return false;
-    const float line = t.position[edge * k + static_cast<std::size_t>(t.under[edge])];
-    return std::abs(t.position[q * k + static_cast<std::size_t>(choice[q])] - line) <= step;
+    return std::abs(t.position[q * k + static_cast<std::size_t>(choice[q])] - line(edge)) <= step;
   };
-  // A line goes on beyond the rays where its reflection was chosen (a glint at the
-  // reflection's offset inside a weak line does not): a candidate within a ray or two.
   const auto continues = [&](std::size_t edge, int dir) {
-    const float line = t.position[edge * k + static_cast<std::size_t>(t.under[edge])];
     for (int d = 1; d <= 2; ++d) {
       const std::ptrdiff_t q = static_cast<std::ptrdiff_t>(edge) + dir * d;
       if (q < 0 || q >= static_cast<std::ptrdiff_t>(slots)) return true;  // the fan's end
       const auto qs = static_cast<std::size_t>(q);
       if (std::abs(t.ray[qs] - t.ray[edge]) != d) return true;
       for (int a = 0; a < t.count[qs]; ++a) {
-        if (std::abs(t.position[qs * k + static_cast<std::size_t>(a)] - line) <= step * static_cast<float>(d))
+        if (std::abs(t.position[qs * k + static_cast<std::size_t>(a)] - line(edge)) <=
+            step * static_cast<float>(d))
           return true;
       }
     }
     return false;
   };
+  const bool long_or_joined = e - s >= static_cast<std::size_t>(kMinLineRays) ||
+                              goes_on(s, static_cast<std::ptrdiff_t>(s) - 1) ||
+                              goes_on(e - 1, static_cast<std::ptrdiff_t>(e));
+  return long_or_joined && continues(s, -1) && continues(e - 1, +1);
+}
+
+// A secondary reflection runs at a fixed radial offset from the line over its part of the
+// fan, so the offsets from the chosen candidates to the others have a mode there (the
+// choices being right on nearly every ray). Where a ray's choice has another candidate at
+// minus that offset and brighter, the choice is that candidate's reflection (a short piece of line whose
+// reflection runs on into the next piece forms the longer chain): the ray takes the line.
+void prefer_lines_to_their_reflections(CandidateTable& t, std::size_t slots, float step,
+                                       std::vector<std::int32_t>& choice) {
+  const int mode = reflection_offset(t, slots, choice);
+  if (mode == 0) return;
+  mark_lines_under(t, slots, mode, choice);
   std::size_t s = 0;
   while (s < slots) {
     if (t.under[s] < 0) {
@@ -298,9 +323,7 @@ void prefer_lines_to_their_reflections(CandidateTable& t, std::size_t slots, flo
     }
     std::size_t e = s + 1;
     while (e < slots && t.under[e] >= 0 && t.ray[e] - t.ray[e - 1] == 1) ++e;
-    if ((e - s >= static_cast<std::size_t>(kMinLineRays) || goes_on(s, static_cast<std::ptrdiff_t>(s) - 1) ||
-         goes_on(e - 1, static_cast<std::ptrdiff_t>(e))) &&
-        continues(s, -1) && continues(e - 1, +1)) {
+    if (run_takes_its_line(t, slots, step, s, e, choice)) {
       for (std::size_t q = s; q < e; ++q) choice[q] = t.under[q];
       spread_along_line(t, slots, step, mode, s, -1, choice);
       spread_along_line(t, slots, step, mode, e - 1, +1, choice);
