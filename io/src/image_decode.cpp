@@ -68,15 +68,40 @@ ImageSize tiff_size(const std::string& name, Bytes b) {
   const std::uint32_t entries = u16(ifd);
   if (ifd + 2 + 12ull * entries > b.size()) throw FormatError(name + ": TIFF directory is truncated");
   ImageSize size;
+  std::uint32_t rows_per_strip = 0;
+  std::uint32_t seen = 0;  // bit per tag 256..258, 277, 278: a tag named twice is a corrupt directory
   for (std::uint32_t k = 0; k < entries; ++k) {
     const std::size_t e = ifd + 2 + 12 * k;
     const std::uint32_t tag = u16(e);
     const std::uint32_t value = u16(e + 2) == 3 ? u16(e + 8) : u32(e + 8);  // SHORT or LONG
+    const int bit = tag >= 256 && tag <= 258 ? static_cast<int>(tag - 256)
+                    : tag == 277             ? 3
+                    : tag == 278             ? 4
+                                             : -1;
+    if (bit >= 0 && (seen & (1u << bit)) != 0) {
+      throw FormatError(fmt::format("{}: TIFF directory names tag {} twice", name, tag));
+    }
+    if (bit >= 0) seen |= 1u << bit;
     if (tag == 256) size.width = value;
     if (tag == 257) size.height = value;
+    if (tag == 278) rows_per_strip = value;
+    // The decoder allocates a strip or tile of every sample before it looks at them: a
+    // frame image has one sample of 8 or 16 bits a pixel.
+    if (tag == 277 && value != 1) {
+      throw FormatError(fmt::format("{}: TIFF has {} samples a pixel (a frame image has 1)", name, value));
+    }
+    if (tag == 258 && value != 8 && value != 16) {
+      throw FormatError(
+          fmt::format("{}: TIFF has {} bits a sample (a frame image has 8 or 16)", name, value));
+    }
     if ((tag == 322 || tag == 323) && (value == 0 || value > kMaxSide)) {
       throw FormatError(fmt::format("{}: TIFF tile side {} is beyond {}", name, value, kMaxSide));
     }
+  }
+  // The decoder allocates a whole strip (2^32 - 1 is the usual "one strip").
+  if (rows_per_strip != 0 && rows_per_strip != ~0u && rows_per_strip > size.height) {
+    throw FormatError(
+        fmt::format("{}: TIFF strips of {} rows in an image of {}", name, rows_per_strip, size.height));
   }
   return size;
 }
