@@ -21,6 +21,7 @@ omniprof_add_library(NAME omniprof_io EXPORT_NAME io SOURCES
   src/image_file.cpp
   src/mcap_writer.cpp
   src/odometry.cpp
+  src/pgm_decode.cpp
   src/process.cpp
   src/raw_frames.cpp
   src/rgb_image.cpp

@@ -6,12 +6,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <opencv2/imgcodecs.hpp>
 
 #include "omniprof/core/errors.hpp"
+#include "pgm_decode.hpp"
 
 namespace omniprof::image_decode {
 namespace {
@@ -28,28 +28,6 @@ ImageSize png_size(const std::string& name, Bytes b) {
     throw FormatError(name + ": PNG without its IHDR header (truncated or damaged)");
   }
   return {big_endian32(b, 16), big_endian32(b, 20)};
-}
-
-// Netpbm: magic, then width and height as decimal tokens, '#' comments between.
-ImageSize pnm_size(const std::string& name, Bytes b) {
-  std::size_t at = 2;
-  std::uint64_t value[2] = {0, 0};
-  for (auto& v : value) {
-    while (at < b.size() && (std::isspace(b[at]) || b[at] == '#')) {
-      if (b[at] == '#') {
-        while (at < b.size() && b[at] != '\n') ++at;
-      } else {
-        ++at;
-      }
-    }
-    const std::size_t start = at;
-    while (at < b.size() && std::isdigit(b[at]) && at - start < 12) v = v * 10 + (b[at++] - '0');
-    if (at == start) throw FormatError(name + ": PGM header without its width and height");
-  }
-  const auto clamp = [](std::uint64_t v) {
-    return static_cast<std::uint32_t>(std::min<std::uint64_t>(v, ~0u));
-  };
-  return {clamp(value[0]), clamp(value[1])};
 }
 
 // Classic TIFF: the first directory's ImageWidth/ImageLength; tile sizes are checked too,
@@ -111,7 +89,7 @@ ImageSize stated_size(const std::string& name, Bytes b) {
   if (b.size() >= 8 && std::memcmp(b.data(), kPng, 8) == 0) return png_size(name, b);
   if (b.size() >= 8 && ((b[0] == 'I' && b[1] == 'I') || (b[0] == 'M' && b[1] == 'M')))
     return tiff_size(name, b);
-  if (b.size() >= 3 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6') return pnm_size(name, b);
+  if (b.size() >= 2 && b[0] == 'P' && b[1] >= '1' && b[1] <= '7') return pgm_header(name, b).size;
   throw FormatError(name + ": not a PGM, PNG or TIFF image (corrupt or another format)");
 }
 
@@ -162,6 +140,12 @@ void decode_grey(const std::string& name, Bytes bytes, cv::Mat& image, std::opti
     throw FormatError(fmt::format("{}: image is {} x {} but the sensor file says {} x {}", name, stated.width,
                                   stated.height, expected->width, expected->height));
   }
+  if (bytes[0] == 'P') {
+    decode_pgm(name, bytes, pgm_header(name, bytes), image);
+    return;
+  }
+  // Only a PNG or classic TIFF signature gets here, and those two decoders claim them
+  // before any other codec OpenCV carries is asked.
   const cv::Mat encoded(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<unsigned char*>(bytes.data()));
   try {
     image = cv::imdecode(encoded, cv::IMREAD_UNCHANGED);

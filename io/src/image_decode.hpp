@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
-// Decoding frame images (PGM/PNM, PNG, TIFF) with every size checked before OpenCV
+// Decoding frame images (binary PGM, PNG, TIFF) with every size checked before OpenCV
 // allocates: a crafted header can otherwise make the decoder reserve gigabytes.
 #include <cstdint>
 #include <filesystem>
@@ -23,7 +23,7 @@ struct ImageSize {
   friend bool operator==(const ImageSize&, const ImageSize&) = default;
 };
 
-/// The size a PNG, PNM or TIFF header states, bounds-checked (also TIFF tile sizes).
+/// The size a PNG, PGM or TIFF header states, bounds-checked (also TIFF tile sizes).
 /// Throws FormatError naming `name` for any other content, a truncated header or a size
 /// beyond the limits.
 ImageSize header_size(const std::string& name, std::span<const unsigned char> bytes);

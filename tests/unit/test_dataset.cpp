@@ -366,6 +366,41 @@ TEST(ImageFile, TiffHeaderBeyondThePixelLimitIsAFormatErrorNamingTheFile) {
               HasSubstr("not a PGM, PNG or TIFF"));
 }
 
+// PGM is read by our own decoder: given a file that only looks like Netpbm, cv::imdecode
+// went on to OpenCV's other codecs (GDCM allocated 2.25 GB for the fuzzer's "P52 244").
+TEST(ImageFile, PgmHeaderIsReadStrictly) {
+  TempDir tmp;
+  const auto error = [&](const std::string& text) {
+    write_text(tmp.path() / "frame.pgm", text);
+    return error_of([&] { (void)read_image(tmp.path() / "frame.pgm"); });
+  };
+  std::string dicom_like = "P52 244\n255\n" + std::string(4096, '\x7f');
+  dicom_like.replace(128, 4, "DICM");
+  EXPECT_THAT(error(dicom_like), HasSubstr("P5 is not followed by whitespace"));
+  EXPECT_THAT(error("P2\n2 1\n255\n1 2\n"), HasSubstr("P2 is not a binary grey PGM (P5)"));
+  EXPECT_THAT(error("P5\n2 1\n0\n\x01\x02"), HasSubstr("maxval 0 is outside 1..65535"));
+  EXPECT_THAT(error("P5\n2 1\n70000\n\x01\x02"), HasSubstr("maxval 70000"));
+  EXPECT_THAT(error("P5\n2 1\n255\n\x01"), HasSubstr("truncated: 1 of its 2 pixel bytes"));
+  EXPECT_THAT(error("P5\n2x 1\n255\n\x01\x02"), HasSubstr("width is not followed by whitespace"));
+  EXPECT_THAT(error("P5\n2 1"), HasSubstr("height is not followed by whitespace"));
+  EXPECT_THAT(error("P5\n99999999999 1\n255\n"), HasSubstr("width has more than 10 digits"));
+  EXPECT_THAT(error("P5\n70000 1\n255\n"), HasSubstr("70000 x 1"));
+}
+
+TEST(ImageFile, PgmWithCommentsAnd16BitSamplesDecodes) {
+  TempDir tmp;
+  static const char kPgm[] = "P5 # made by hand\n3\r\n# rows\n1 1000\n\x01\x02\x03\xe8\x00\x00";
+  write_text(tmp.path() / "frame.pgm", std::string(kPgm, sizeof kPgm - 1));
+  const Frame frame = read_image(tmp.path() / "frame.pgm");
+  const FrameView& image = frame.view();
+  ASSERT_EQ(image.format, PixelFormat::Mono16);
+  ASSERT_EQ(image.width, 3);
+  ASSERT_EQ(image.height, 1);
+  EXPECT_EQ(image.at(0, 0), 0x0102);  // big-endian, as Netpbm says
+  EXPECT_EQ(image.at(1, 0), 1000);
+  EXPECT_EQ(image.at(2, 0), 0);
+}
+
 TEST(DatasetReader, BitDepthMustMatchTheSensorFile) {
   TempDir tmp;
   write_dataset(tmp.path(), ImageFormat::Png, 8, 1);
