@@ -13,6 +13,7 @@ pybind11_add_module(omniprof_python MODULE NO_EXTRAS
   src/bind_design.cpp
   src/bind_sources.cpp
   src/bind_dataset.cpp
+  src/odometry_records.cpp
   src/bind_cloud.cpp
   src/bind_extraction.cpp
   src/bind_simulation.cpp

@@ -4,6 +4,7 @@
 // sensor's mount on the robot from a drive with turns.
 #include <fmt/format.h>
 
+#include <atomic>
 #include <charconv>
 #include <chrono>
 #include <filesystem>
@@ -24,6 +25,7 @@
 #include "omniprof/io/dataset_reader.hpp"
 #include "omniprof/io/process.hpp"
 #include "omniprof/io/sensor_file.hpp"
+#include "omniprof/laser/shutdown_signals.hpp"
 #include "target_options.hpp"
 
 namespace omniprof::cli {
@@ -383,7 +385,23 @@ int mount(const MountOptions& o) {
   run.sensor = sensor_file;
   if (!o.frames.empty()) run.frames = parse_frames(o.frames);
   run.calibration.threads = std::max(1, run.threads);
-  const MountDatasetResult r = calibrate_mount_dataset(run);
+  // SIGINT/SIGTERM/SIGHUP end the extraction at the next frame or the solve at its next
+  // round, with nothing written (docs/reliability.md).
+  std::atomic<bool> stop{false};
+  const ShutdownSignals signals([&stop](int) { stop.store(true); });
+  run.stop = &stop;
+  run.calibrating = [](std::size_t profiles) {
+    fmt::print(stderr, "calibrating the mount from {} profiles\n", profiles);
+  };
+  std::optional<MountDatasetResult> result;
+  try {
+    result = calibrate_mount_dataset(run);
+  } catch (const Interrupted& e) {
+    fmt::print(stderr, "\nomniprof: {}: {}; no output written\n", ShutdownSignals::name(signals.signal()),
+               e.what());
+    return 128 + signals.signal();
+  }
+  const MountDatasetResult& r = *result;
   save_sensor_config(r.sensor, o.output);
   if (o.json) {
     nlohmann::json j = nlohmann::json::parse(mount_calibration_json(r.calibration));

@@ -107,7 +107,9 @@ void register_process_many(CLI::App& app, Action& action) {
   auto* sigma = cmd->add_option("--max-range-sigma", args->max_range_sigma,
                                 "Drop points whose predicted 1-sigma range error exceeds this, metres")
                     ->check(above(0.0));
-  cmd->add_flag("--refine", args->refine, "Trajectory refinement per dataset (not available yet)");
+  cmd->add_flag("--refine", args->refine,
+                "Correct each dataset's odometry first, as process --refine (a task per dataset; "
+                "DIR/NAME.trajectory.csv beside its cloud)");
   cmd->add_flag("--json", args->json, "Print one JSON object on stdout");
   cmd->callback(
       [&action, args, sigma] { action = [args, sigma] { return run(*args, sigma->count() > 0); }; });

@@ -316,6 +316,9 @@ MountCalibration MountCalibrator::calibrate(const std::vector<ScanProfile>& prof
   Residuals r;
   Step s;
   for (out.rounds = 1;; ++out.rounds) {
+    if (options_.stop != nullptr && options_.stop->load()) {
+      throw Interrupted(fmt::format("interrupted while calibrating the mount (round {})", out.rounds));
+    }
     r = problem.linearise(mount_at(start, x), gate);
     if (out.rounds == 1) out.rms_before = r.rms;
     s = robust_step(r, options_);

@@ -13,7 +13,9 @@ namespace omniprof {
 
 MountDatasetResult calibrate_mount_dataset(const MountDatasetOptions& options) {
   if (options.point_stride < 1) throw ConfigError("point_stride", "must be >= 1");
-  const MountCalibrator calibrator(options.calibration);  // bad options fail before any work
+  MountCalibrationOptions calibration = options.calibration;
+  if (calibration.stop == nullptr) calibration.stop = options.stop;
+  const MountCalibrator calibrator(calibration);  // bad options fail before any work
   DatasetReaderOptions ropts;
   ropts.sensor = options.sensor;
   const DatasetReader reader(options.dataset, ropts);
@@ -30,6 +32,7 @@ MountDatasetResult calibrate_mount_dataset(const MountDatasetOptions& options) {
   process_frames(reader, process, {});
   MountDatasetResult result;
   result.frames = profiles.size();
+  if (options.calibrating) options.calibrating(profiles.size());
   result.calibration = calibrator.calibrate(profiles, reader.sensor().mount);
   result.sensor = reader.sensor();
   result.sensor.mount = result.calibration.base_sensor;

@@ -45,14 +45,19 @@ std::string refiner_report_json(const RefinerReport& r) {
   return doc.dump();
 }
 
-RefinedProcessResult process_refined(ProcessOptions options, const RefinedProcessOptions& refined) {
+namespace {
+
+// Makes the pipeline hand its frames to the refiner before writing; the refined poses
+// replace the odometry's and go into `result.trajectory`.
+void refine_before_writing(ProcessOptions& options, const RefinedProcessOptions& refined,
+                           RefinedProcessResult& result) {
   if (refined.point_stride < 1) throw ConfigError("point_stride", "must be >= 1");
-  RefinedProcessResult result;
   const TrajectoryRefiner check(Eigen::Isometry3d::Identity(),
                                 refined.refiner);  // bad options fail before any work
   RefinerOptions refiner_options = refined.refiner;
   if (refiner_options.stop == nullptr) refiner_options.stop = options.stop;
-  options.refine = [&](std::vector<SensorFrameCloud>& frames, const SensorConfig& sensor) {
+  options.refine = [&refined, &result, refiner_options](std::vector<SensorFrameCloud>& frames,
+                                                        const SensorConfig& sensor) {
     if (refined.refining) refined.refining(frames.size());
     const TrajectoryRefiner refiner(sensor.mount, refiner_options);
     const auto poses = refiner.refine(scan_profiles(frames, refined.point_stride), &result.report);
@@ -65,8 +70,27 @@ RefinedProcessResult process_refined(ProcessOptions options, const RefinedProces
       result.trajectory.push_back(sample);
     }
   };
+}
+
+}  // namespace
+
+RefinedProcessResult process_refined(ProcessOptions options, const RefinedProcessOptions& refined) {
+  RefinedProcessResult result;
+  refine_before_writing(options, refined, result);
   result.summary = process_dataset(options);
   if (!refined.trajectory.empty()) write_odometry_csv(refined.trajectory, result.trajectory);
+  return result;
+}
+
+RefinedProcessResult process_frames_refined(const DatasetReader& reader, ProcessOptions options,
+                                            const RefinedProcessOptions& refined,
+                                            std::span<CloudWriter* const> writers) {
+  if (!refined.trajectory.empty()) {
+    throw ConfigError("trajectory", "process_frames_refined returns the trajectory; the caller writes it");
+  }
+  RefinedProcessResult result;
+  refine_before_writing(options, refined, result);
+  result.summary = process_frames(reader, options, writers);
   return result;
 }
 

@@ -9,6 +9,11 @@ cloud writers opened with the options `process` gives them (the sensor's rays an
 beginning each frame before its points: the files equal `omniprof process` of the
 dataset byte for byte in every format, and appear under their names only once complete.
 
+With refinement (`refine=True`, `--refine`) a dataset is one task instead: the refiner
+registers the whole drive at once, so it cannot be split into ranges. The worker runs
+`process --refine` on it and returns its points, frames and refined trajectory; the
+client writes them as above, plus the trajectory (odometry.csv layout).
+
     python3 -m omniprof.distributed DATASET... --output-dir DIR [--format ply] ...
 
 is what `omniprof process-many` runs.
@@ -30,11 +35,10 @@ from distributed.scheduler import KilledWorker
 
 from . import _omniprof
 
-REFINEMENT_ISSUE = "issue 16 (drift-free reconstruction)"
 DEFAULT_FRAMES_PER_TASK = 64
 
-__all__ = ["process_dataset", "process_many", "outputs_in", "CloudOptions", "RangeError", "DatasetFailed", "ProcessManyError",
-           "REFINEMENT_ISSUE", "DEFAULT_FRAMES_PER_TASK"]
+__all__ = ["process_dataset", "process_many", "outputs_in", "trajectory_beside", "CloudOptions", "RangeError",
+           "DatasetFailed", "ProcessManyError", "DEFAULT_FRAMES_PER_TASK"]
 
 
 class RangeError(Exception):
@@ -150,6 +154,22 @@ def _process_range(shipment, begin, end):
                          shipment.dataset, begin, end, _worker_name()) from None
 
 
+def _process_refined(shipment, frames):
+    """The task of a refined dataset: all of it -> (points, frames, summary, trajectory)."""
+    try:
+        return _omniprof.process_frames_refined(_reader(shipment), shipment.max_range_sigma, threads=1)
+    except _omniprof.Error as e:
+        raise RangeError(f"{shipment.dataset}: frames 0..{frames - 1} (refined together) on worker "
+                         f"{_worker_name()}: {e}", shipment.dataset, 0, frames, _worker_name()) from None
+
+
+def trajectory_beside(output):
+    """Where a refined dataset's trajectory goes by default: DIR/NAME.trajectory.csv beside
+    DIR/NAME.EXT, its first output (distinct for every dataset of an output directory)."""
+    path = Path(os.fspath(output))
+    return str(path.with_name(path.stem + ".trajectory.csv"))
+
+
 def _add(total, part):
     """Sums range summaries into the dataset's (`process --json` keys)."""
     if total is None:
@@ -167,16 +187,22 @@ def _add(total, part):
 class _Job:
     """One dataset: its ranges as futures, merged into its outputs in order."""
 
-    def __init__(self, dataset, outputs, sensor, max_range_sigma, cloud):
+    def __init__(self, dataset, outputs, sensor, max_range_sigma, cloud, trajectory=None):
         self.dataset = os.fspath(dataset)
         self.outputs = [os.fspath(o) for o in outputs]
         self.shipment, self.frames = _shipment(dataset, sensor, max_range_sigma)
         self.cloud = cloud
+        self.trajectory = trajectory  # refined: where the trajectory goes; None: not refined
         self.futures, self.scattered = [], None
 
     def submit(self, client, frames_per_task, first_priority):
         shipment = self.shipment
         scattered = _scatter_to_all(client, shipment)
+        if self.trajectory is not None:
+            self.futures = [client.submit(_process_refined, scattered, self.frames, priority=first_priority,
+                                          key=f"omniprof-refined-{shipment.token}", pure=False)]
+            self.scattered = scattered
+            return
         ranges = _omniprof.split_frames(self.frames, frames_per_task)
         # Earlier frames first, so that results arrive about in the order they are merged.
         self.futures = [
@@ -191,11 +217,11 @@ class _Job:
         # The sensor the workers parse: its rays and mount go into the files as with `process`.
         sensor = _omniprof.parse_sensor(self.shipment.sensor_text, self.shipment.sensor_source)
         writers = [self.cloud.open(o, sensor) for o in self.outputs]
-        summary, errors = None, []
+        summary, errors, trajectory = None, [], None
         try:
             for future in self.futures:
                 try:
-                    points, frames, part = future.result()
+                    points, frames, part, *refined = future.result()
                 except (RangeError, KilledWorker) as e:  # KilledWorker: the range killed every worker it met
                     errors.append(e)
                     continue
@@ -205,11 +231,15 @@ class _Job:
                     for writer in writers:
                         writer.write_frames(points, frames)
                     summary = _add(summary, part)
+                    trajectory = refined[0] if refined else None
                 del points, frames
             if errors:
                 return DatasetFailed(self.dataset, errors)
             for writer in writers:
                 writer.commit()
+            if trajectory is not None:  # after the clouds, as `process --refine` writes it
+                _omniprof.write_odometry(self.trajectory, trajectory)
+                summary["refinement"]["trajectory"] = self.trajectory
         finally:
             for writer in writers:
                 writer.discard()  # after commit() a no-op; otherwise the temporary file goes
@@ -270,13 +300,21 @@ def _print_dashboard(client, available=True):
         print("omniprof: no dashboard (the scheduler has none; it needs python3-bokeh)", file=sys.stderr)
 
 
-def _refine_unavailable():
-    raise NotImplementedError(f"refine=True: trajectory refinement is not available yet ({REFINEMENT_ISSUE}); "
-                              "process without it")
+def _trajectories(refine, trajectories, outputs):
+    """Each dataset's trajectory path when refined, else None each."""
+    if trajectories is not None and not refine:
+        raise ValueError("trajectories: needs refine=True")
+    if not refine:
+        return [None] * len(outputs)
+    if trajectories is None:
+        return [trajectory_beside(per[0]) for per in outputs]
+    if len(trajectories) != len(outputs):
+        raise ValueError("trajectories: give one path for each dataset")
+    return [os.fspath(t) for t in trajectories]
 
 
 def process_many(datasets, sensor=None, outputs=None, client=None, frames_per_task=DEFAULT_FRAMES_PER_TASK,
-                 refine=False, max_range_sigma=None, progress=None, cloud=CloudOptions()):
+                 refine=False, max_range_sigma=None, progress=None, cloud=CloudOptions(), trajectories=None):
     """Processes datasets on a Dask cluster; returns one summary dict per dataset (the
     keys of `omniprof process --json`, plus dataset and outputs).
 
@@ -291,19 +329,24 @@ def process_many(datasets, sensor=None, outputs=None, client=None, frames_per_ta
     range whose frames are corrupt fails alone (RangeError names dataset, frames, worker
     and file), the other ranges and datasets finish, and ProcessManyError is raised at
     the end with every result. A failed dataset leaves nothing under its outputs' names.
+
+    refine=True: `process --refine` of each dataset, one task each (the drive is refined as a
+    whole; frames_per_task does not apply), its summary with the `refinement` report; the
+    refined trajectory is written to `trajectories` (one path a dataset) or, by default,
+    trajectory_beside() the dataset's first output, after its clouds.
     """
-    if refine:
-        _refine_unavailable()
     datasets = list(datasets)
     if outputs is None or len(outputs) != len(datasets):
         raise ValueError("outputs: give one output (a path or a list of paths) for each dataset")
     outputs = [[o] if isinstance(o, (str, os.PathLike)) else list(o) for o in outputs]
+    trajectories = _trajectories(refine, trajectories, outputs)
     _check_outputs([o for per in outputs for o in per], cloud)
     own_client = client is None
     if own_client:
         client = _local_client(None)
     try:
-        return _run(client, datasets, outputs, sensor, frames_per_task, max_range_sigma, progress, cloud)
+        return _run(client, datasets, outputs, sensor, frames_per_task, max_range_sigma, progress, cloud,
+                    trajectories)
     finally:
         if own_client:
             cluster = client.cluster
@@ -311,10 +354,11 @@ def process_many(datasets, sensor=None, outputs=None, client=None, frames_per_ta
             cluster.close()
 
 
-def _run(client, datasets, outputs, sensor, frames_per_task, max_range_sigma, progress, cloud):
+def _run(client, datasets, outputs, sensor, frames_per_task, max_range_sigma, progress, cloud, trajectories):
     start = time.monotonic()
     # Every dataset is opened before any work: a missing one fails the call at once.
-    jobs = [_Job(dataset, outs, sensor, max_range_sigma, cloud) for dataset, outs in zip(datasets, outputs)]
+    jobs = [_Job(dataset, outs, sensor, max_range_sigma, cloud, trajectory)
+            for dataset, outs, trajectory in zip(datasets, outputs, trajectories)]
     priority = 0
     for job in jobs:
         job.submit(client, frames_per_task, priority)
@@ -337,12 +381,12 @@ def _run(client, datasets, outputs, sensor, frames_per_task, max_range_sigma, pr
 
 
 def process_dataset(dataset, output, sensor=None, client=None, frames_per_task=DEFAULT_FRAMES_PER_TASK,
-                    refine=False, max_range_sigma=None, progress=None, cloud=CloudOptions()):
+                    refine=False, max_range_sigma=None, progress=None, cloud=CloudOptions(), trajectory=None):
     """One dataset on the cluster: process_many([dataset], ...)[0]; a failure raises its
     DatasetFailed."""
     try:
         return process_many([dataset], sensor, [output], client, frames_per_task, refine, max_range_sigma,
-                            progress, cloud)[0]
+                            progress, cloud, None if trajectory is None else [trajectory])[0]
     except ProcessManyError as e:
         raise e.results[0] from None
 
@@ -378,7 +422,9 @@ def _parser():
     p.add_argument("--sensor", metavar="FILE", help="sensor file for every dataset instead of its sensor.json")
     p.add_argument("--frames-per-task", type=int, default=DEFAULT_FRAMES_PER_TASK, metavar="N")
     p.add_argument("--max-range-sigma", type=float, metavar="M")
-    p.add_argument("--refine", action="store_true", help=f"not available yet ({REFINEMENT_ISSUE})")
+    p.add_argument("--refine", action="store_true",
+                   help="correct the odometry first, as omniprof process --refine: a task per dataset; "
+                        "DIR/NAME.trajectory.csv beside each cloud")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     return p
 
@@ -410,19 +456,18 @@ def main(argv=None):
     if args.frames_per_task < 1:
         _usage_error(parser, "--frames-per-task must be at least 1")
     try:
-        if args.refine:
-            _refine_unavailable()
         os.makedirs(args.output_dir, exist_ok=True)
         outputs = outputs_in(args.output_dir, args.datasets, args.format)
         cloud = CloudOptions(args.organized, args.color, args.crs)
         _check_outputs(outputs, cloud)
         client = _connect(args)
-    except (NotImplementedError, ValueError, OSError, _omniprof.Error) as e:
+    except (ValueError, OSError, _omniprof.Error) as e:
         print(f"omniprof: error: {e}", file=sys.stderr)
         return 1
     try:
+        trajectories = _trajectories(args.refine, None, [[o] for o in outputs])
         results = _run(client, args.datasets, [[o] for o in outputs], args.sensor, args.frames_per_task,
-                       args.max_range_sigma, None if not args.json else False, cloud)
+                       args.max_range_sigma, None if not args.json else False, cloud, trajectories)
         failed = []
     except ProcessManyError as e:
         results = e.results
@@ -450,9 +495,14 @@ def _report(results, as_json):
         print(json.dumps(doc, indent=2))
         return
     for r in done:
+        written = list(r["outputs"])
+        if "refinement" in r:
+            refinement = r["refinement"]
+            written.append(f"{refinement['trajectory']} (refined: RMS {refinement['rms_before'] * 1e3:.2f} -> "
+                           f"{refinement['rms_after'] * 1e3:.2f} mm)")
         print(f"{r['dataset']}: {r['frames']} frames ({r['processed_frames']} processed, "
               f"{r['skipped_frames']} outside the odometry span) -> {r['points']} points, wrote "
-              f"{', '.join(r['outputs'])}")
+              f"{', '.join(written)}")
 
 
 if __name__ == "__main__":

@@ -10,6 +10,7 @@
 
 #include "bindings.hpp"
 #include "numpy_util.hpp"
+#include "odometry_records.hpp"
 #include "omniprof/core/pose.hpp"
 #include "omniprof/io/dataset_reader.hpp"
 #include "omniprof/io/dataset_writer.hpp"
@@ -17,66 +18,6 @@
 
 namespace omniprof::python {
 namespace {
-
-// (N, 8) rows timestamp_ns, x, y, z, qw, qx, qy, qz -> samples (odometry_rows() goes back).
-std::vector<PoseSample> samples_from(const py::object& rows) {
-  const DoubleArray a = require_rows(rows, 8, "odometry");
-  std::vector<PoseSample> out(static_cast<std::size_t>(a.shape(0)));
-  auto r = a.unchecked<2>();
-  for (py::ssize_t i = 0; i < a.shape(0); ++i) {
-    // NaN or a zero quaternion would interpolate to NaN poses; a timestamp beyond int64 is
-    // undefined to convert.
-    const Eigen::Vector4d q(r(i, 4), r(i, 5), r(i, 6), r(i, 7));
-    bool finite = true;
-    for (py::ssize_t j = 0; j < 8; ++j) finite = finite && std::isfinite(r(i, j));
-    if (!finite || std::abs(r(i, 0)) >= 9.2e18 || q.norm() < 1e-9) {
-      throw ConfigError("odometry", "row " + std::to_string(i) +
-                                        (finite ? " has a timestamp beyond int64 or a zero quaternion"
-                                                : " holds a NaN or infinite value"));
-    }
-    auto& s = out[static_cast<std::size_t>(i)];
-    s.timestamp_ns = static_cast<std::int64_t>(r(i, 0));
-    s.position = {r(i, 1), r(i, 2), r(i, 3)};
-    s.rotation = Eigen::Quaterniond(r(i, 4), r(i, 5), r(i, 6), r(i, 7));
-  }
-  return out;
-}
-
-// Odometry without rounding: int64 timestamps (epoch nanoseconds exceed a double's 53 bits).
-struct OdometryRecord {
-  std::int64_t timestamp_ns;
-  double x, y, z, qw, qx, qy, qz;
-};
-using RecordArray = py::array_t<OdometryRecord, py::array::c_style | py::array::forcecast>;
-
-RecordArray odometry_records(std::span<const PoseSample> samples) {
-  RecordArray out(static_cast<py::ssize_t>(samples.size()));
-  auto* r = out.mutable_data();
-  for (const PoseSample& s : samples) {
-    *r++ = {s.timestamp_ns, s.position.x(), s.position.y(), s.position.z(),
-            s.rotation.w(), s.rotation.x(), s.rotation.y(), s.rotation.z()};
-  }
-  return out;
-}
-
-// Structured odometry_dtype records exactly, (N, 8) rows as samples_from() reads them.
-std::vector<PoseSample> odometry_from(const py::object& odometry) {
-  // Equal, not identical: records that crossed a process boundary carry an unpickled dtype.
-  if (!py::isinstance<py::array>(odometry) || !py::reinterpret_borrow<py::array>(odometry)
-                                                   .dtype()
-                                                   .attr("__eq__")(py::dtype::of<OdometryRecord>())
-                                                   .cast<bool>()) {
-    return samples_from(odometry);
-  }
-  const auto a = RecordArray::ensure(odometry);
-  std::vector<PoseSample> out(static_cast<std::size_t>(a.size()));
-  for (py::ssize_t i = 0; i < a.size(); ++i) {
-    const OdometryRecord& r = a.data()[i];
-    out[static_cast<std::size_t>(i)] = {
-        r.timestamp_ns, {r.x, r.y, r.z}, Eigen::Quaterniond(r.qw, r.qx, r.qy, r.qz)};
-  }
-  return out;
-}
 
 // sensor: None (DATASET/sensor.json), a path or a SensorConfig; odometry: None (odometry.csv) or given.
 DatasetReaderOptions reader_options(const py::object& sensor, const py::object& odometry) {
@@ -191,10 +132,11 @@ context manager or call close(); every file is consistent after each frame.)")
   m.def(
       "write_odometry",
       [](const std::filesystem::path& p, const py::object& rows) {
-        write_odometry_csv(p, samples_from(rows));
+        write_odometry_csv(p, odometry_from(rows));
       },
       py::arg("path"), py::arg("rows"),
-      "Writes odometry.csv atomically from (N, 8) rows (timestamp_ns, x, y, z in m, qw..qz).");
+      "Writes odometry.csv atomically from (N, 8) rows (timestamp_ns, x, y, z in m, qw..qz) or "
+      "odometry_dtype records (exact).");
   m.def(
       "pose_at",
       [](const py::object& rows, std::int64_t t_ns) -> std::optional<Eigen::Matrix4d> {

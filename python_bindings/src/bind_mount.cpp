@@ -5,7 +5,10 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <atomic>
+
 #include "bindings.hpp"
+#include "interruptible.hpp"
 #include "keyword_init.hpp"
 #include "omniprof/calibration/mount_calibrator.hpp"
 #include "omniprof/calibration/mount_dataset.hpp"
@@ -53,12 +56,10 @@ py::dict calibrate_dataset(const std::filesystem::path& dataset, std::optional<s
   o.point_stride = point_stride;
   o.threads = threads;
   if (options) o.calibration = *options;
-  MountDatasetResult r;
-  {
-    const py::gil_scoped_release release;
-    r = calibrate_mount_dataset(o);
-    if (output) save_sensor_config(r.sensor, *output);
-  }
+  std::atomic<bool> stop{false};
+  o.stop = &stop;
+  const MountDatasetResult r = run_interruptible(stop, [&] { return calibrate_mount_dataset(o); });
+  if (output) save_sensor_config(r.sensor, *output);
   py::dict d = report(r.calibration);
   d["frames"] = r.frames;
   d["sensor"] = r.sensor;
@@ -80,23 +81,24 @@ MountCalibrator(options=MountCalibrationOptions()); bad options raise ConfigErro
              const std::vector<FloatArray>& points, const std::vector<std::int64_t>& timestamps_ns,
              const Eigen::Matrix4d& start) {
             const auto profiles = scan_profiles(world_base, points, timestamps_ns);
-            MountCalibration c;
-            {
-              const py::gil_scoped_release release;
-              c = calibrator.calibrate(profiles, isometry(start));
-            }
-            return report(c);
+            std::atomic<bool> stop{false};
+            MountCalibrationOptions options = calibrator.options();
+            options.stop = &stop;
+            const MountCalibrator run(options);
+            return report(run_interruptible(stop, [&] { return run.calibrate(profiles, isometry(start)); }));
           },
           py::arg("world_base"), py::arg("points"), py::arg("timestamps_ns"), py::arg("start"),
           "Profiles in time order (odometry T_world_base 4 x 4, sensor-frame points (N, 3), time) and the "
           "starting mount (4 x 4) -> the report of `calibrate mount --json` plus `base_sensor` (4 x 4). "
-          "CalibrationError when the drive determines nothing. The GIL is released.");
+          "CalibrationError when the drive determines nothing. The GIL is released; Ctrl-C raises "
+          "KeyboardInterrupt within a round.");
   m.def("calibrate_mount", &calibrate_dataset, py::arg("dataset"), py::arg("output") = py::none(),
         py::arg("sensor") = py::none(), py::arg("frames") = py::none(), py::arg("point_stride") = 8,
         py::arg("threads") = 0, py::arg("options") = py::none(),
         "`omniprof calibrate mount`: the dataset's drive extracted and calibrated (frames=(A, B): frames A "
         "to B - 1); the sensor file with the new mount written to `output` if given. Returns the report "
-        "plus `base_sensor`, `frames` and `sensor` (SensorConfig). The GIL is released.");
+        "plus `base_sensor`, `frames` and `sensor` (SensorConfig). The GIL is released; Ctrl-C raises "
+        "KeyboardInterrupt within a frame or a round and writes nothing.");
 }
 
 }  // namespace omniprof::python

@@ -4,13 +4,15 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <limits>
 #include <optional>
 
 #include "bindings.hpp"
 #include "frame_record.hpp"
+#include "interruptible.hpp"
+#include "odometry_records.hpp"
 #include "omniprof/calibration/refined_process.hpp"
 #include "omniprof/core/cloud_point.hpp"
 #include "omniprof/core/errors.hpp"
@@ -75,40 +77,19 @@ ProcessOptions pipeline_options(std::optional<double> max_range_sigma, int threa
   return o;
 }
 
-/// Runs the pipeline with the GIL released. Every 0.1 s its progress callback (on the calling
-/// thread) takes the GIL back to run Python's signal handlers, so that Ctrl-C raises
-/// KeyboardInterrupt within a frame instead of after the whole dataset.
+/// Runs the pipeline with the GIL released; Ctrl-C raises KeyboardInterrupt within a frame
+/// (or a correspondence search of the refinement) instead of after the whole dataset.
 template <class Run>
-ProcessSummary run_interruptible(ProcessOptions& o, Run&& run) {
+ProcessSummary run_process(ProcessOptions& o, Run&& run) {
   std::atomic<bool> stop{false};
-  std::optional<py::error_already_set> raised;
-  auto next_check = std::chrono::steady_clock::now();
   o.stop = &stop;
-  o.progress = [&](const ProcessProgress&) {
-    const auto now = std::chrono::steady_clock::now();
-    if (now < next_check) return;
-    next_check = now + std::chrono::milliseconds(100);
-    const py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) {
-      raised.emplace();
-      stop.store(true);
-    }
-  };
-  ProcessSummary s;
-  try {
-    const py::gil_scoped_release release;
-    s = run(o);
-  } catch (const Interrupted&) {
-    if (!raised) throw;
-  }
-  if (raised) throw *raised;
-  return s;
+  return run_interruptible(stop, [&] { return run(o); });
 }
 
 // process(refine=True): the summary with the `refinement` object of `process --refine --json`.
 py::dict process_refined_dict(ProcessOptions& o, RefinedProcessOptions refined) {
   RefinedProcessResult result;
-  const ProcessSummary s = run_interruptible(o, [&](const ProcessOptions& run) {
+  const ProcessSummary s = run_process(o, [&](const ProcessOptions& run) {
     result = process_refined(run, refined);
     return result.summary;
   });
@@ -141,8 +122,7 @@ void bind_process(py::module_& m) {
         }
         if (trajectory || refiner)
           throw ConfigError(trajectory ? "trajectory" : "refiner", "needs refine=True");
-        return summary_dict(
-            run_interruptible(o, [](const ProcessOptions& run) { return process_dataset(run); }));
+        return summary_dict(run_process(o, [](const ProcessOptions& run) { return process_dataset(run); }));
       },
       py::arg("dataset"), py::arg("outputs"), py::arg("sensor") = py::none(),
       py::arg("max_range_sigma") = py::none(), py::arg("threads") = 0, py::arg("organized") = false,
@@ -161,8 +141,8 @@ void bind_process(py::module_& m) {
         o.frames = FrameRange{begin, end};
         VectorWriter sink;
         CloudWriter* const sinks[] = {&sink};
-        const ProcessSummary s = run_interruptible(
-            o, [&](const ProcessOptions& run) { return process_frames(reader, run, sinks); });
+        const ProcessSummary s =
+            run_process(o, [&](const ProcessOptions& run) { return process_frames(reader, run, sinks); });
         return py::make_tuple(adopt(sink.take_points()), adopt(sink.take_frames()), summary_dict(s));
       },
       py::arg("reader"), py::arg("begin"), py::arg("end"), py::arg("max_range_sigma") = py::none(),
@@ -172,6 +152,32 @@ void bind_process(py::module_& m) {
       "array, summary): exactly the points `process` writes for those frames, in its order, and the frames "
       "it "
       "begins (index, timestamp_ns, world_base, points: skipped frames have none). The GIL is released.");
+  m.def(
+      "process_frames_refined",
+      [](const DatasetReader& reader, std::optional<double> max_range_sigma, int threads,
+         std::optional<RefinerOptions> refiner) {
+        ProcessOptions o = pipeline_options(max_range_sigma, threads);
+        RefinedProcessOptions r;
+        if (refiner) r.refiner = *refiner;
+        r.refiner.threads = std::max(1, threads);
+        VectorWriter sink;
+        CloudWriter* const sinks[] = {&sink};
+        RefinedProcessResult result;
+        run_process(o, [&](const ProcessOptions& run) {
+          result = process_frames_refined(reader, run, r, sinks);
+          return result.summary;
+        });
+        py::dict summary = summary_dict(result.summary);
+        summary["refinement"] = py::module_::import("json").attr("loads")(refiner_report_json(result.report));
+        return py::make_tuple(adopt(sink.take_points()), adopt(sink.take_frames()), summary,
+                              odometry_records(result.trajectory));
+      },
+      py::arg("reader"), py::arg("max_range_sigma") = py::none(), py::arg("threads") = 1,
+      py::arg("refiner") = py::none(),
+      "A whole DatasetReader through `process --refine` -> (point_dtype array, frame_dtype array, summary "
+      "with its `refinement` report, trajectory as odometry_dtype records): the points and refined "
+      "trajectory `process --refine` writes, for the caller to write. The GIL is released; Ctrl-C raises "
+      "KeyboardInterrupt within a frame or a correspondence search.");
   m.def(
       "split_frames",
       [](std::size_t frames, std::size_t frames_per_task) {

@@ -6,7 +6,10 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
+
 #include "bindings.hpp"
+#include "interruptible.hpp"
 #include "keyword_init.hpp"
 #include "omniprof/calibration/refined_process.hpp"
 #include "omniprof/calibration/trajectory_refiner.hpp"
@@ -63,11 +66,11 @@ bad options raise ConfigError naming the key.)")
              const std::vector<FloatArray>& points, const std::vector<std::int64_t>& timestamps_ns) {
             const auto profiles = scan_profiles(world_base, points, timestamps_ns);
             RefinerReport report;
-            std::vector<Eigen::Isometry3d> refined;
-            {
-              const py::gil_scoped_release release;
-              refined = refiner.refine(profiles, &report);
-            }
+            std::atomic<bool> stop{false};
+            RefinerOptions options = refiner.options();
+            options.stop = &stop;
+            const TrajectoryRefiner run(refiner.base_sensor(), options);
+            const auto refined = run_interruptible(stop, [&] { return run.refine(profiles, &report); });
             std::vector<Eigen::Matrix4d> out;
             for (const auto& t : refined) out.push_back(t.matrix());
             return py::make_tuple(out,
@@ -76,7 +79,7 @@ bad options raise ConfigError naming the key.)")
           py::arg("world_base"), py::arg("points"), py::arg("timestamps_ns"),
           "Profiles in time order: odometry T_world_base (4 x 4) each, its sensor-frame points ((N, 3)) and "
           "time -> (refined T_world_base list, report dict as process --json's `refinement`). The GIL is "
-          "released.");
+          "released; Ctrl-C raises KeyboardInterrupt within a correspondence search.");
 }
 
 }  // namespace omniprof::python

@@ -7,8 +7,9 @@
 #   bounds    --threads beyond the maximum, /dev/zero as a cloud or sensor file: clear errors, no debris
 #   outputs   every output checked before any work: a bad --overlay/--cloud/--mcap leaves nothing
 #   diskfull  simulate on a full disk leaves no half dataset; the next run needs no --overwrite
-#   signals   process (also while --refine refines, and simulate) on SIGINT/SIGTERM/SIGHUP: exit 128+N,
-#             no output, no temporary; SIGKILL's temporary is removed by the next run
+#   signals   process (also while --refine refines, simulate, and calibrate mount while it solves) on
+#             SIGINT/SIGTERM/SIGHUP: exit 128+N, no output, no temporary; SIGKILL's temporary is
+#             removed by the next run
 set -u
 case_name=$1 omniprof=$2 work=$3
 fail() { echo "FAIL [$case_name]: $*" >&2; exit 1; }
@@ -153,7 +154,20 @@ signals)
     exec 3<&-
     ended_by $sig "SIG$sig: interrupted while refining the trajectory"
   done
-  rm stages
+  # calibrate mount in its solve (a short L corridor, the mount 15 mm off: several rounds).
+  echo '{"lcorridor": {"first_leg": 2.0, "second_leg": 2.0}, "drive": {"frame_spacing": 0.01}}' > short.json
+  "$omniprof" simulate lcorridor --output turn --format pgm --config short.json > /dev/null || fail "simulate failed"
+  python3 -c "import json; s = json.load(open('turn/sensor.json')); s['mount']['translation'][1] += 0.015
+json.dump(s, open('perturbed.json', 'w'))"
+  "$omniprof" calibrate mount turn --sensor perturbed.json --min-gap 50 --output out/m.json 2> stages &
+  pid=$!
+  exec 3< stages
+  while read -r line <&3; do [[ $line == calibrating* ]] && break; done
+  kill -INT $pid
+  cat <&3 > err.txt
+  exec 3<&-
+  ended_by INT "SIGINT: interrupted while calibrating the mount"
+  rm -r stages turn
   "$omniprof" process big --threads 1 --output out/c.ply 2> err.txt &
   pid=$!
   wait_for_temporary

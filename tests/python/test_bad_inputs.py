@@ -79,3 +79,53 @@ def test_process_stops_on_ctrl_c_and_leaves_nothing(tmp_path):
     out, _ = child.communicate(timeout=120)
     assert child.returncode == 3, out
     assert out.strip() == "interrupted []"
+
+
+# TrajectoryRefiner.refine() on a worker thread: Ctrl-C ends it within a correspondence
+# search. The child times one whole refinement, then the same one interrupted as it starts
+# (the interrupting thread gets the GIL once refine() releases it); the interrupted one
+# must end long before a whole one would.
+REFINE_CHILD = """
+import _thread, sys, threading, time
+import numpy as np
+import omniprof
+rng = np.random.default_rng(1)
+t = np.linspace(0.0, 2 * np.pi, 600, endpoint=False)
+box = np.stack([np.zeros_like(t), np.clip(1.5 * np.cos(t), -1, 1), np.clip(1.5 * np.sin(t), -0.5, 1)], axis=1)
+poses, points = [], []
+for k in range(300):
+    pose = np.eye(4)
+    pose[0, 3] = 0.005 * k
+    pose[1, 3] = rng.normal(0, 0.005)
+    poses.append(pose)
+    points.append((box + rng.normal(0, 0.0002, box.shape)).astype(np.float32))
+times = [k * 25_000_000 for k in range(300)]
+refiner = omniprof.TrajectoryRefiner(np.eye(4))
+start = time.monotonic()
+refiner.refine(poses, points, times)
+whole = time.monotonic() - start
+entered = threading.Event()
+def interrupt():
+    entered.wait()
+    _thread.interrupt_main()  # as if Ctrl-C were pressed now
+threading.Thread(target=interrupt, daemon=True).start()
+start = time.monotonic()
+try:
+    entered.set()
+    refiner.refine(poses, points, times)
+except KeyboardInterrupt:
+    print("interrupted", time.monotonic() - start, whole, flush=True)
+    sys.exit(3)
+print("finished", flush=True)
+"""
+
+
+def test_refine_stops_on_ctrl_c():
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(p for p in [os.environ.get("OMNIPROF_PYTHONPATH"), *sys.path] if p)
+    child = subprocess.run([sys.executable, "-c", REFINE_CHILD], capture_output=True, text=True, env=env,
+                           timeout=300)
+    assert child.returncode == 3, child.stdout + child.stderr
+    word, interrupted, whole = child.stdout.split()
+    assert word == "interrupted"
+    assert float(interrupted) < 0.25 * float(whole), child.stdout

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """omniprof.distributed on an in-process LocalCluster, and the frame-range bindings under it.
 The real scheduler and worker processes: tests/integration/test_dask_cluster.py."""
+import json
 import os
 import shutil
 import subprocess
@@ -14,8 +15,12 @@ distributed = pytest.importorskip("distributed")
 from omniprof import distributed as od  # noqa: E402
 
 
-def write_corridor(path, frames, seed, fmt, rays=None):
-    vs = omniprof.VirtualSensor("corridor", frames=frames, seed=seed)
+# Wheel odometry as a robot has it (docs/simulation.md): something for the refiner to correct.
+JITTER = {"odometry_error": {"jitter_position": 0.005, "jitter_rotation_deg": 0.3, "scale": 0.01}}
+
+
+def write_corridor(path, frames, seed, fmt, rays=None, config=None):
+    vs = omniprof.VirtualSensor("corridor", frames=frames, seed=seed, config=config)
     sensor = vs.sensor
     if rays is not None:  # the LAS scan angle and the organised PCD width follow the sensor's rays
         sensor.extraction.rays = rays
@@ -34,6 +39,13 @@ def datasets(tmp_path_factory):
     root = tmp_path_factory.mktemp("datasets")
     return [write_corridor(root / "raw_a", 7, 1, "raw"), write_corridor(root / "png_b", 5, 2, "png"),
             write_corridor(root / "raw_c", 5, 3, "raw", rays=1000)]
+
+
+@pytest.fixture(scope="module")
+def jittered(tmp_path_factory):
+    root = tmp_path_factory.mktemp("jittered")
+    return [write_corridor(root / "jit_a", 40, 4, "raw", config=JITTER),
+            write_corridor(root / "jit_b", 30, 5, "png", config=JITTER)]
 
 
 @pytest.fixture(scope="module")
@@ -157,9 +169,42 @@ def test_bad_arguments_fail_before_any_work(tmp_path, datasets, client):
         od.process_many([tmp_path / "missing"], outputs=[tmp_path / "m.ply"], client=client)
     with pytest.raises(ValueError, match="same name"):
         od.outputs_in(tmp_path, [datasets[0], tmp_path / "raw_a"])
-    with pytest.raises(NotImplementedError, match="issue 16"):
-        od.process_many(datasets, outputs=od.outputs_in(tmp_path, datasets), client=client, refine=True)
+    with pytest.raises(ValueError, match="needs refine=True"):
+        od.process_many(datasets, outputs=od.outputs_in(tmp_path, datasets), client=client,
+                        trajectories=[tmp_path / "t.csv"] * 3)
+    with pytest.raises(ValueError, match="one path for each dataset"):
+        od.process_many(datasets, outputs=od.outputs_in(tmp_path, datasets), client=client, refine=True,
+                        trajectories=[tmp_path / "t.csv"])
     assert os.listdir(tmp_path) == []
+
+
+# A refined dataset is one task; its cloud and trajectory equal process --refine's, byte for byte.
+def test_process_many_refine_equals_process_refine(tmp_path, jittered, client):
+    (tmp_path / "many").mkdir()
+    outputs = od.outputs_in(tmp_path / "many", jittered, "ply")
+    results = od.process_many(jittered, outputs=outputs, client=client, refine=True, progress=False)
+    for ds, out, result in zip(jittered, outputs, results):
+        ref = omniprof.process(ds, [tmp_path / "ref.ply"], threads=1, refine=True, trajectory=tmp_path / "ref.csv")
+        assert open(out, "rb").read() == (tmp_path / "ref.ply").read_bytes()
+        trajectory = od.trajectory_beside(out)
+        assert open(trajectory, "rb").read() == (tmp_path / "ref.csv").read_bytes()
+        refinement = result["refinement"]
+        assert refinement["trajectory"] == trajectory
+        assert refinement["window_count"] == ref["refinement"]["window_count"]
+        assert refinement["rms_after"] < refinement["rms_before"]
+        assert result["points"] == ref["points"] and result["skipped_frames"] == 2
+    assert sorted(os.listdir(tmp_path / "many")) == [
+        "jit_a.ply", "jit_a.trajectory.csv", "jit_b.ply", "jit_b.trajectory.csv"]
+
+
+def test_a_refined_dataset_that_fails_leaves_nothing(tmp_path, jittered, client):
+    bad = shutil.copytree(jittered[1], tmp_path / "bad")
+    sorted((bad / "frames").iterdir())[3].write_bytes(b"not a png")
+    (tmp_path / "out").mkdir()
+    with pytest.raises(od.DatasetFailed, match="refined together") as caught:
+        od.process_dataset(bad, tmp_path / "out" / "bad.ply", client=client, refine=True, progress=False)
+    assert "00000003.png" in str(caught.value)
+    assert os.listdir(tmp_path / "out") == []
 
 
 def cli(*args):
@@ -182,5 +227,15 @@ def test_cli_runtime_errors_exit_1(tmp_path, datasets):
     assert out.returncode == 1 and "omniprof: error: " in out.stderr and "missing" in out.stderr
     out = cli(datasets[0], "--output-dir", tmp_path / "o", "--format", "xyz")
     assert out.returncode == 1 and "xyz" in out.stderr
-    out = cli(datasets[0], "--output-dir", tmp_path / "o", "--refine")
-    assert out.returncode == 1 and "issue 16" in out.stderr
+    out = cli(tmp_path / "missing", "--output-dir", tmp_path / "o", "--refine")
+    assert out.returncode == 1 and "missing" in out.stderr
+
+
+def test_cli_refine_writes_cloud_and_trajectory(tmp_path, jittered):
+    out = cli(jittered[1], "--output-dir", tmp_path, "--refine", "--workers", "1", "--json")
+    assert out.returncode == 0, out.stderr
+    doc = json.loads(out.stdout)
+    refinement = doc["datasets"][0]["refinement"]
+    assert refinement["trajectory"] == str(tmp_path / "jit_b.trajectory.csv")
+    assert len(omniprof.read_odometry(tmp_path / "jit_b.trajectory.csv")) == doc["frames"] - 2
+    assert sorted(os.listdir(tmp_path)) == ["jit_b.ply", "jit_b.trajectory.csv"]

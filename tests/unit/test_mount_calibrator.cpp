@@ -4,6 +4,7 @@
 // corridor determines nothing.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -52,10 +53,15 @@ struct Case {
 TEST(MountCalibrator, LCorridorRecoversAPerturbedMount) {
   const VirtualSensor sensor(default_simulation_config("lcorridor"));
   const Eigen::Isometry3d truth = sensor.sensor().mount;
-  const std::vector<Case> cases = {{{1, 1, 1}, {1, 1, 1}, 1},
-                                   {{-1, 2, 0.5}, {1, -1, 0.3}, 2},
-                                   {{0.3, -1, 1}, {-1, 0.2, -1}, 3},
-                                   {{1, 0, -1}, {0, 1, 1}, 4}};
+  std::vector<Case> cases = {{{1, 1, 1}, {1, 1, 1}, 1},
+                             {{-1, 2, 0.5}, {1, -1, 0.3}, 2},
+                             {{0.3, -1, 1}, {-1, 0.2, -1}, 3},
+                             {{1, 0, -1}, {0, 1, 1}, 4}};
+#ifdef OMNIPROF_SANITIZED_BUILD
+  // Under ASan the four drives take 16 minutes: one finds the memory errors, the other
+  // builds check the statistics over all four.
+  cases.resize(1);
+#endif
   double ratios = 0;
   int count = 0;
   for (const auto& c : cases) {
@@ -83,8 +89,10 @@ TEST(MountCalibrator, LCorridorRecoversAPerturbedMount) {
   }
   const double rms_ratio = std::sqrt(ratios / count);
   std::printf("error / predicted sigma: RMS %.2f over %d parameters\n", rms_ratio, count);
-  EXPECT_GE(rms_ratio, 0.5);
-  EXPECT_LE(rms_ratio, 2.0);
+  if (cases.size() > 1) {
+    EXPECT_GE(rms_ratio, 0.5);
+    EXPECT_LE(rms_ratio, 2.0);
+  }
 }
 
 // A straight corridor: every profile is a cross-section at another place, no surface is
@@ -100,6 +108,24 @@ TEST(MountCalibrator, StraightCorridorDeterminesNothing) {
     FAIL() << "a straight drive calibrated the mount";
   } catch (const CalibrationError& e) {
     EXPECT_NE(std::string(e.what()).find("determines none"), std::string::npos) << e.what();
+  }
+}
+
+// A raised stop ends the solve with Interrupted before its next round (here the first: a
+// straight drive would otherwise end in CalibrationError after it).
+TEST(MountCalibrator, RaisedStopEndsTheSolve) {
+  SimulationConfig c = default_simulation_config("corridor");
+  c.frames = 20;
+  const VirtualSensor sensor(c);
+  const auto profiles = test::drive_profiles(sensor, 8, 0.0002);
+  const std::atomic<bool> stop{true};
+  MountCalibrationOptions o;
+  o.stop = &stop;
+  try {
+    MountCalibrator(o).calibrate(profiles, sensor.sensor().mount);
+    FAIL() << "a raised stop did not end the solve";
+  } catch (const Interrupted& e) {
+    EXPECT_NE(std::string(e.what()).find("calibrating the mount (round 1)"), std::string::npos) << e.what();
   }
 }
 

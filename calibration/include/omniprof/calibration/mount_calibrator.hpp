@@ -8,6 +8,7 @@
 // tell (the vertical lever arm when the base only turns about z) is held and reported.
 #include <Eigen/Geometry>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -35,6 +36,9 @@ struct MountCalibrationOptions {
   double lever = 1.0;              ///< metres: rotation and translation compare as rad * lever
   double degeneracy_ratio = 1e-7;  ///< eigenvalue / largest below this: held at the start
   int threads = 1;                 ///< threads of the surface fits
+  /// When set and it becomes true, calibrate() ends with Interrupted (checked before each
+  /// round's correspondence search).
+  const std::atomic<bool>* stop = nullptr;
 };
 
 /// The parameters, in the base frame: the bore-sight correction (roll, pitch, yaw about
@@ -69,7 +73,10 @@ class MountCalibrator {
   /// `profiles` in time order, posed by odometry; `start` the current mount. Throws
   /// CalibrationError when the drive determines none of the parameters (no surface seen
   /// again from elsewhere: a straight drive) or the solve diverges.
+  /// Throws Interrupted when options.stop is raised.
   MountCalibration calibrate(const std::vector<ScanProfile>& profiles, const Eigen::Isometry3d& start) const;
+
+  const MountCalibrationOptions& options() const { return options_; }
 
  private:
   MountCalibrationOptions options_;

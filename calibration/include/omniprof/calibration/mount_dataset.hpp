@@ -4,6 +4,7 @@
 // handed to MountCalibrator; the sensor file with the new mount (docs/reconstruction.md).
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -19,7 +20,8 @@ struct MountDatasetOptions {
   std::optional<FrameRange> frames;             ///< only these frames
   int point_stride = 8;                         ///< every n-th point of a profile is used
   int threads = 0;                              ///< extraction threads (0: one per core)
-  const std::atomic<bool>* stop = nullptr;      ///< ends the extraction with Interrupted
+  const std::atomic<bool>* stop = nullptr;      ///< ends the extraction or the solve with Interrupted
+  std::function<void(std::size_t profiles)> calibrating;  ///< called once the solve begins
   MountCalibrationOptions calibration;
 };
 

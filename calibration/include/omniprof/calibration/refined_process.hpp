@@ -4,6 +4,7 @@
 // TrajectoryRefiner between extraction and writing (docs/reconstruction.md).
 #include <filesystem>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,14 @@ struct RefinedProcessResult {
 /// process_dataset() with refinement; writes `refined.trajectory` atomically after the clouds.
 /// options.stop also ends the refinement (Interrupted; nothing is left under the outputs).
 RefinedProcessResult process_refined(ProcessOptions options, const RefinedProcessOptions& refined);
+
+/// The same for `options.frames` of an open dataset (all of it when unset), its points
+/// handed to `writers` (none: the trajectory only), which the caller commits: the frames
+/// are refined together, so a range split across calls would be refined piecewise.
+/// `refined.trajectory` must be empty (the result holds it).
+RefinedProcessResult process_frames_refined(const DatasetReader& reader, ProcessOptions options,
+                                            const RefinedProcessOptions& refined,
+                                            std::span<CloudWriter* const> writers);
 
 /// The `refinement` object of `omniprof process --refine --json` without "trajectory", as
 /// JSON text (docs/reconstruction.md).

@@ -85,6 +85,9 @@ class TrajectoryRefiner {
   std::vector<Eigen::Isometry3d> refine(const std::vector<ScanProfile>& profiles,
                                         RefinerReport* report = nullptr) const;
 
+  const Eigen::Isometry3d& base_sensor() const { return base_sensor_; }
+  const RefinerOptions& options() const { return options_; }
+
  private:
   Eigen::Isometry3d base_sensor_;
   RefinerOptions options_;
