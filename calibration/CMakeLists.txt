@@ -11,6 +11,7 @@ omniprof_add_library(NAME omniprof_calibration EXPORT_NAME calibration SOURCES
   src/target_observations.cpp
   src/surface_grid.cpp
   src/chain_problem.cpp
+  src/heading_bias.cpp
   src/trajectory_refiner.cpp
   src/refined_process.cpp
   src/mount_calibrator.cpp

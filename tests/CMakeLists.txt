@@ -318,5 +318,7 @@ target_link_libraries(test_trajectory_refiner PRIVATE omniprof_drive_profiles)
 omniprof_unit_test(test_mount_calibrator unit/test_mount_calibrator.cpp)
 target_link_libraries(test_mount_calibrator PRIVATE omniprof_drive_profiles omniprof_calibration_internal)
 if(OMNIPROF_SANITIZE)
+  # Shorter drives under ASan (40x slower): memory errors show on them as well.
   target_compile_definitions(test_mount_calibrator PRIVATE OMNIPROF_SANITIZED_BUILD)
+  target_compile_definitions(test_trajectory_refiner PRIVATE OMNIPROF_SANITIZED_BUILD)
 endif()

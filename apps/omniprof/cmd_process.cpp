@@ -32,6 +32,7 @@ struct ProcessArgs {
   int threads = 0;
   bool json = false;
   bool refine = false;
+  bool straight_walls = false;
   std::string trajectory;
 };
 
@@ -72,6 +73,7 @@ int run(const ProcessArgs& args, bool sigma_given) {
     if (args.refine) {
       RefinedProcessOptions r;
       r.refiner.threads = std::max(1, args.threads);
+      r.refiner.straight_walls = args.straight_walls;
       r.trajectory = trajectory_path(args);
       r.refining = [](std::size_t frames) {
         fmt::print(stderr, "refining the trajectory of {} frames\n", frames);
@@ -119,6 +121,11 @@ int run(const ProcessArgs& args, bool sigma_given) {
           "refined {} windows ({} with directions left to odometry), residual RMS {:.3f} -> {:.3f} mm, "
           "{:.2f} s\n",
           r.windows.size(), r.degenerate_windows, r.rms_before * 1e3, r.rms_after * 1e3, r.seconds);
+      if (const auto& b = r.heading_bias) {
+        fmt::print("heading bias {:+.4f} +- {:.4f} deg/m from {} walls: {}\n", b->deg_per_m,
+                   b->sigma_deg_per_m, b->walls,
+                   b->applied ? "removed" : "not removed (not told apart from none)");
+      }
       fmt::print("wrote {}\n", trajectory_path(args));
     }
   }
@@ -162,6 +169,10 @@ void register_process(CLI::App& app, Action& action) {
   cmd->add_option(
          "--trajectory", args->trajectory,
          "Where --refine writes the refined trajectory (default: trajectory.csv beside the first output)")
+      ->needs(refine);
+  cmd->add_flag("--straight-walls", args->straight_walls,
+                "With --refine: the walls are straight along each straight stretch of the drive, so the "
+                "odometry's heading drift is estimated from them and removed first")
       ->needs(refine);
   cmd->callback(
       [&action, args, sigma] { action = [args, sigma] { return run(*args, sigma->count() > 0); }; });

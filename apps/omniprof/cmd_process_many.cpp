@@ -31,6 +31,7 @@ struct ProcessManyArgs {
   int frames_per_task = 64;
   double max_range_sigma = 0;
   bool refine = false;
+  bool straight_walls = false;
   bool json = false;
 };
 
@@ -56,6 +57,7 @@ std::vector<std::string> python_argv(const ProcessManyArgs& a, bool sigma_given)
   if (!a.sensor.empty()) argv.insert(argv.end(), {"--sensor", a.sensor});
   if (sigma_given) argv.insert(argv.end(), {"--max-range-sigma", fmt::format("{:.17g}", a.max_range_sigma)});
   if (a.refine) argv.emplace_back("--refine");
+  if (a.straight_walls) argv.emplace_back("--straight-walls");
   if (a.json) argv.emplace_back("--json");
   return argv;
 }
@@ -107,9 +109,14 @@ void register_process_many(CLI::App& app, Action& action) {
   auto* sigma = cmd->add_option("--max-range-sigma", args->max_range_sigma,
                                 "Drop points whose predicted 1-sigma range error exceeds this, metres")
                     ->check(above(0.0));
-  cmd->add_flag("--refine", args->refine,
-                "Correct each dataset's odometry first, as process --refine (a task per dataset; "
-                "DIR/NAME.trajectory.csv beside its cloud)");
+  auto* refine =
+      cmd->add_flag("--refine", args->refine,
+                    "Correct each dataset's odometry first, as process --refine (a task per dataset; "
+                    "DIR/NAME.trajectory.csv beside its cloud)");
+  cmd->add_flag(
+         "--straight-walls", args->straight_walls,
+         "With --refine: remove the odometry's heading drift first, as process --refine --straight-walls")
+      ->needs(refine);
   cmd->add_flag("--json", args->json, "Print one JSON object on stdout");
   cmd->callback(
       [&action, args, sigma] { action = [args, sigma] { return run(*args, sigma->count() > 0); }; });

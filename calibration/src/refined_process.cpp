@@ -35,13 +35,19 @@ std::string refiner_report_json(const RefinerReport& r) {
                        {"rms_after", w.rms_after},
                        {"degenerate", w.degenerate}});
   }
-  const nlohmann::json doc{{"windows", windows},
-                           {"window_count", r.windows.size()},
-                           {"degenerate_windows", r.degenerate_windows},
-                           {"iterations", r.iterations},
-                           {"rms_before", r.rms_before},
-                           {"rms_after", r.rms_after},
-                           {"seconds", r.seconds}};
+  nlohmann::json doc{{"windows", windows},
+                     {"window_count", r.windows.size()},
+                     {"degenerate_windows", r.degenerate_windows},
+                     {"iterations", r.iterations},
+                     {"rms_before", r.rms_before},
+                     {"rms_after", r.rms_after},
+                     {"seconds", r.seconds}};
+  if (const auto& b = r.heading_bias) {
+    doc["heading_bias"] = {
+        {"applied", b->applied},    {"deg_per_m", b->deg_per_m}, {"sigma_deg_per_m", b->sigma_deg_per_m},
+        {"walls", b->walls},        {"points", b->points},       {"rms_before", b->rms_before},
+        {"rms_after", b->rms_after}};
+  }
   return doc.dump();
 }
 

@@ -12,6 +12,7 @@
 #include <numbers>
 
 #include "chain_problem.hpp"
+#include "heading_bias.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/thread_pool.hpp"
 #include "surface_grid.hpp"
@@ -41,8 +42,10 @@ struct Correspondence {
 // The drive being refined: odometry, the profiles' points in the base frame, the knots.
 class Drive {
  public:
-  Drive(const std::vector<ScanProfile>& profiles, const Eigen::Isometry3d& base_sensor, int spacing)
-      : profiles_(profiles), spacing_(spacing) {
+  // `odometry`: the profiles' poses as the refinement starts from them.
+  Drive(const std::vector<ScanProfile>& profiles, std::vector<Eigen::Isometry3d> odometry,
+        const Eigen::Isometry3d& base_sensor, int spacing)
+      : odometry_(std::move(odometry)), spacing_(spacing) {
     points_.resize(profiles.size());
     for (std::size_t f = 0; f < profiles.size(); ++f) {
       for (const auto& p : profiles[f].points) points_[f].push_back(base_sensor * p.cast<double>());
@@ -50,10 +53,10 @@ class Drive {
     knots_.assign((profiles.size() - 1) / spacing + 2, Knot{});
   }
 
-  std::size_t frames() const { return profiles_.size(); }
+  std::size_t frames() const { return odometry_.size(); }
   std::size_t knots() const { return (frames() - 1) / spacing_ + ((frames() - 1) % spacing_ ? 2 : 1); }
   std::size_t knot_frame(std::size_t j) const { return std::min(j * spacing_, frames() - 1); }
-  const Eigen::Isometry3d& odometry(std::size_t f) const { return profiles_[f].world_base; }
+  const Eigen::Isometry3d& odometry(std::size_t f) const { return odometry_[f]; }
   const std::vector<Eigen::Vector3d>& points(std::size_t f) const { return points_[f]; }
   Knot& knot(std::size_t j) { return knots_[j]; }
   std::vector<Knot>& knot_values() { return knots_; }
@@ -75,7 +78,7 @@ class Drive {
   }
 
  private:
-  const std::vector<ScanProfile>& profiles_;
+  std::vector<Eigen::Isometry3d> odometry_;
   std::size_t spacing_;
   std::vector<std::vector<Eigen::Vector3d>> points_;
   std::vector<Knot> knots_;
@@ -330,7 +333,14 @@ std::vector<Eigen::Isometry3d> TrajectoryRefiner::refine(const std::vector<ScanP
   std::vector<Eigen::Isometry3d> out;
   RefinerReport r;
   if (profiles.size() >= 2) {
-    Drive drive(profiles, base_sensor_, options_.knot_spacing);
+    std::vector<Eigen::Isometry3d> odometry;
+    for (const auto& p : profiles) odometry.push_back(p.world_base);
+    if (options_.straight_walls) {
+      r.heading_bias = calib::estimate_heading_bias(profiles, base_sensor_);
+      if (r.heading_bias->applied)
+        odometry = calib::remove_heading_bias(profiles, r.heading_bias->deg_per_m * kDeg);
+    }
+    Drive drive(profiles, std::move(odometry), base_sensor_, options_.knot_spacing);
     WindowSolver solver(drive, options_);
     const std::size_t step = static_cast<std::size_t>(options_.window_frames / options_.knot_spacing);
     std::vector<RefinerWindow> first_pass;

@@ -12,7 +12,9 @@ namespace {
 
 using Bytes = std::span<const unsigned char>;
 
-bool is_space(unsigned char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f'; }
+bool is_space(unsigned char c) {
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
+}
 
 // Whitespace and comments, then a decimal number; `what` names it in the error.
 std::uint32_t number(const std::string& name, Bytes b, std::size_t& at, const char* what) {
@@ -61,7 +63,8 @@ void decode_pgm(const std::string& name, Bytes b, const PgmHeader& h, cv::Mat& i
   const std::size_t row = std::size_t{h.size.width} * (wide ? 2 : 1);
   const std::size_t need = row * h.size.height;
   if (b.size() - h.data < need) {
-    throw FormatError(fmt::format("{}: PGM is truncated: {} of its {} pixel bytes", name, b.size() - h.data, need));
+    throw FormatError(
+        fmt::format("{}: PGM is truncated: {} of its {} pixel bytes", name, b.size() - h.data, need));
   }
   const int rows = static_cast<int>(h.size.height);
   const int cols = static_cast<int>(h.size.width);

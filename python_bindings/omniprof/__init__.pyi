@@ -193,6 +193,7 @@ class RefinerOptions:
     degeneracy_ratio: float
     knot_degeneracy_ratio: float
     significance: float
+    straight_walls: bool
     threads: int
     def __init__(self, **fields: Any) -> None: ...
 

@@ -37,7 +37,8 @@ from . import _omniprof
 
 DEFAULT_FRAMES_PER_TASK = 64
 
-__all__ = ["process_dataset", "process_many", "outputs_in", "trajectory_beside", "CloudOptions", "RangeError",
+__all__ = ["process_dataset", "process_many", "outputs_in", "trajectory_beside", "CloudOptions", "Refinement",
+           "RangeError",
            "DatasetFailed", "ProcessManyError", "DEFAULT_FRAMES_PER_TASK"]
 
 
@@ -86,6 +87,16 @@ class CloudOptions:
 
 
 @dataclasses.dataclass(frozen=True)
+class Refinement:
+    """The settings of `omniprof process --refine` that a refined dataset's task takes:
+    --straight-walls (docs/reconstruction.md). refine=True is Refinement()."""
+    straight_walls: bool = False
+
+    def options(self):
+        return _omniprof.RefinerOptions(straight_walls=self.straight_walls)
+
+
+@dataclasses.dataclass(frozen=True)
 class _Shipment:
     """What every task of a dataset needs besides its range: scattered once."""
     token: str
@@ -94,6 +105,7 @@ class _Shipment:
     sensor_source: str
     odometry: object  # odometry_dtype records, exact
     max_range_sigma: object
+    refinement: object = None  # a Refinement: the dataset is refined, as one task
 
 
 def _sensor_file(dataset, sensor):
@@ -105,7 +117,7 @@ def _sensor_file(dataset, sensor):
     raise _omniprof.IoError(f"{dataset} has no sensor.json (give the sensor file with sensor=)")
 
 
-def _shipment(dataset, sensor, max_range_sigma):
+def _shipment(dataset, sensor, max_range_sigma, refinement=None):
     """Opens the dataset on the client (every error the CLI gives, before any work) and
     returns its shipment and frame count."""
     dataset = os.path.abspath(os.fspath(dataset))
@@ -116,7 +128,7 @@ def _shipment(dataset, sensor, max_range_sigma):
     except OSError as e:
         raise _omniprof.IoError(f"cannot read {source}: {e.strerror}") from None
     return _Shipment(uuid.uuid4().hex, dataset, text, str(source), reader.odometry_records,
-                     max_range_sigma), len(reader)
+                     max_range_sigma, refinement), len(reader)
 
 
 # One reader a dataset per worker process: indexing frames.raw or frames.csv once, not per task.
@@ -157,7 +169,8 @@ def _process_range(shipment, begin, end):
 def _process_refined(shipment, frames):
     """The task of a refined dataset: all of it -> (points, frames, summary, trajectory)."""
     try:
-        return _omniprof.process_frames_refined(_reader(shipment), shipment.max_range_sigma, threads=1)
+        return _omniprof.process_frames_refined(_reader(shipment), shipment.max_range_sigma, threads=1,
+                                                refiner=shipment.refinement.options())
     except _omniprof.Error as e:
         raise RangeError(f"{shipment.dataset}: frames 0..{frames - 1} (refined together) on worker "
                          f"{_worker_name()}: {e}", shipment.dataset, 0, frames, _worker_name()) from None
@@ -187,10 +200,10 @@ def _add(total, part):
 class _Job:
     """One dataset: its ranges as futures, merged into its outputs in order."""
 
-    def __init__(self, dataset, outputs, sensor, max_range_sigma, cloud, trajectory=None):
+    def __init__(self, dataset, outputs, sensor, max_range_sigma, cloud, trajectory=None, refinement=None):
         self.dataset = os.fspath(dataset)
         self.outputs = [os.fspath(o) for o in outputs]
-        self.shipment, self.frames = _shipment(dataset, sensor, max_range_sigma)
+        self.shipment, self.frames = _shipment(dataset, sensor, max_range_sigma, refinement)
         self.cloud = cloud
         self.trajectory = trajectory  # refined: where the trajectory goes; None: not refined
         self.futures, self.scattered = [], None
@@ -330,23 +343,25 @@ def process_many(datasets, sensor=None, outputs=None, client=None, frames_per_ta
     and file), the other ranges and datasets finish, and ProcessManyError is raised at
     the end with every result. A failed dataset leaves nothing under its outputs' names.
 
-    refine=True: `process --refine` of each dataset, one task each (the drive is refined as a
-    whole; frames_per_task does not apply), its summary with the `refinement` report; the
-    refined trajectory is written to `trajectories` (one path a dataset) or, by default,
-    trajectory_beside() the dataset's first output, after its clouds.
+    refine=True (or a Refinement, e.g. Refinement(straight_walls=True)): `process --refine`
+    of each dataset, one task each (the drive is refined as a whole; frames_per_task does
+    not apply), its summary with the `refinement` report; the refined trajectory is written
+    to `trajectories` (one path a dataset) or, by default, trajectory_beside() the dataset's
+    first output, after its clouds.
     """
+    refinement = Refinement() if refine is True else (refine or None)
     datasets = list(datasets)
     if outputs is None or len(outputs) != len(datasets):
         raise ValueError("outputs: give one output (a path or a list of paths) for each dataset")
     outputs = [[o] if isinstance(o, (str, os.PathLike)) else list(o) for o in outputs]
-    trajectories = _trajectories(refine, trajectories, outputs)
+    trajectories = _trajectories(refinement is not None, trajectories, outputs)
     _check_outputs([o for per in outputs for o in per], cloud)
     own_client = client is None
     if own_client:
         client = _local_client(None)
     try:
         return _run(client, datasets, outputs, sensor, frames_per_task, max_range_sigma, progress, cloud,
-                    trajectories)
+                    trajectories, refinement)
     finally:
         if own_client:
             cluster = client.cluster
@@ -354,10 +369,11 @@ def process_many(datasets, sensor=None, outputs=None, client=None, frames_per_ta
             cluster.close()
 
 
-def _run(client, datasets, outputs, sensor, frames_per_task, max_range_sigma, progress, cloud, trajectories):
+def _run(client, datasets, outputs, sensor, frames_per_task, max_range_sigma, progress, cloud, trajectories,
+         refinement):
     start = time.monotonic()
     # Every dataset is opened before any work: a missing one fails the call at once.
-    jobs = [_Job(dataset, outs, sensor, max_range_sigma, cloud, trajectory)
+    jobs = [_Job(dataset, outs, sensor, max_range_sigma, cloud, trajectory, refinement)
             for dataset, outs, trajectory in zip(datasets, outputs, trajectories)]
     priority = 0
     for job in jobs:
@@ -425,6 +441,9 @@ def _parser():
     p.add_argument("--refine", action="store_true",
                    help="correct the odometry first, as omniprof process --refine: a task per dataset; "
                         "DIR/NAME.trajectory.csv beside each cloud")
+    p.add_argument("--straight-walls", action="store_true",
+                   help="with --refine: remove the odometry's heading drift first, as omniprof process "
+                        "--refine --straight-walls")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     return p
 
@@ -451,6 +470,8 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if args.workers is not None and args.workers < 1:
         _usage_error(parser, "--workers must be at least 1")
+    if args.straight_walls and not args.refine:
+        _usage_error(parser, "--straight-walls needs --refine")
     if args.workers is not None and args.scheduler is not None:
         _usage_error(parser, "--workers sizes a local cluster: it cannot go with --scheduler")
     if args.frames_per_task < 1:
@@ -465,9 +486,10 @@ def main(argv=None):
         print(f"omniprof: error: {e}", file=sys.stderr)
         return 1
     try:
+        refinement = Refinement(args.straight_walls) if args.refine else None
         trajectories = _trajectories(args.refine, None, [[o] for o in outputs])
         results = _run(client, args.datasets, [[o] for o in outputs], args.sensor, args.frames_per_task,
-                       args.max_range_sigma, None if not args.json else False, cloud, trajectories)
+                       args.max_range_sigma, None if not args.json else False, cloud, trajectories, refinement)
         failed = []
     except ProcessManyError as e:
         results = e.results

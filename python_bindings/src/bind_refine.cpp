@@ -44,6 +44,8 @@ void bind_refiner_options(py::module_& m) {
       .def_readwrite("degeneracy_ratio", &RefinerOptions::degeneracy_ratio)
       .def_readwrite("knot_degeneracy_ratio", &RefinerOptions::knot_degeneracy_ratio)
       .def_readwrite("significance", &RefinerOptions::significance)
+      .def_readwrite("straight_walls", &RefinerOptions::straight_walls,
+                     "walls straight along each straight stretch: the heading-rate bias is removed first")
       .def_readwrite("threads", &RefinerOptions::threads);
 }
 

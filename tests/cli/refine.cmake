@@ -62,3 +62,37 @@ execute_process(COMMAND ${OMNIPROF} process ${WORK}/drive --output ${WORK}/bad.p
 if(NOT rc OR NOT err MATCHES "--refine" OR EXISTS ${WORK}/bad.ply)
   message(FATAL_ERROR "--trajectory without --refine: status ${rc}, ${err}")
 endif()
+
+# --straight-walls: a short L corridor (straight stretches of 2.5 m, a frame each
+# centimetre) whose odometry drifts 0.5 deg/m in heading. The bias is found and removed;
+# the cloud comes within 2 mm of the truth, where --refine alone leaves it centimetres off.
+file(WRITE ${WORK}/drift.json
+     [=[{"lcorridor": {"first_leg": 3.5, "second_leg": 3.5}, "drive": {"frame_spacing": 0.01},
+        "odometry_error": {"heading_bias_deg_per_m": 0.5}}]=])
+run_json(sim_l simulate lcorridor --output ${WORK}/turn --format pgm --config ${WORK}/drift.json)
+run_json(walls process ${WORK}/turn --output ${WORK}/walls.ply --refine --straight-walls --threads 2)
+string(JSON applied GET "${walls}" refinement heading_bias applied)
+string(JSON bias GET "${walls}" refinement heading_bias deg_per_m)
+message(STATUS "straight walls: heading bias ${bias} deg/m, removed: ${applied}")
+if(NOT applied OR bias LESS 0.48 OR bias GREATER 0.52)
+  message(FATAL_ERROR "--straight-walls: ${walls}")
+endif()
+run_json(eval_walls evaluate ${WORK}/walls.ply --truth ${WORK}/turn)
+string(JSON rms_walls GET "${eval_walls}" rms)
+message(STATUS "straight walls: world error RMS ${rms_walls} m")
+if(NOT rms_walls LESS 0.002)
+  message(FATAL_ERROR "--straight-walls left the L corridor ${rms_walls} m RMS off")
+endif()
+run_json(local process ${WORK}/turn --output ${WORK}/local.ply --refine --threads 2)
+string(JSON bias_key ERROR_VARIABLE no_bias GET "${local}" refinement heading_bias)
+run_json(eval_local evaluate ${WORK}/local.ply --truth ${WORK}/turn)
+string(JSON rms_local GET "${eval_local}" rms)
+message(STATUS "--refine alone: world error RMS ${rms_local} m")
+if(NOT no_bias OR NOT rms_local GREATER 0.01)
+  message(FATAL_ERROR "--refine without --straight-walls: ${rms_local} m, ${local}")
+endif()
+execute_process(COMMAND ${OMNIPROF} process ${WORK}/turn --output ${WORK}/bad.ply --straight-walls
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "--refine" OR EXISTS ${WORK}/bad.ply)
+  message(FATAL_ERROR "--straight-walls without --refine: status ${rc}, ${err}")
+endif()

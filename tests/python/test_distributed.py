@@ -179,6 +179,14 @@ def test_bad_arguments_fail_before_any_work(tmp_path, datasets, client):
 
 
 # A refined dataset is one task; its cloud and trajectory equal process --refine's, byte for byte.
+def test_a_refined_dataset_takes_the_refinement_settings(tmp_path, jittered, client):
+    result = od.process_dataset(jittered[1], tmp_path / "w.ply", client=client, progress=False,
+                                refine=od.Refinement(straight_walls=True))
+    assert "heading_bias" in result["refinement"]
+    plain = od.process_dataset(jittered[1], tmp_path / "p.ply", client=client, progress=False, refine=True)
+    assert "heading_bias" not in plain["refinement"]
+
+
 def test_process_many_refine_equals_process_refine(tmp_path, jittered, client):
     (tmp_path / "many").mkdir()
     outputs = od.outputs_in(tmp_path / "many", jittered, "ply")
@@ -216,7 +224,8 @@ def cli(*args):
 
 @pytest.mark.parametrize("args", [[], ["ds"], ["ds", "--output-dir", "o", "--workers", "0"],
                                   ["ds", "--output-dir", "o", "--workers", "2", "--scheduler", "tcp://x:1"],
-                                  ["ds", "--output-dir", "o", "--frames-per-task", "0"]])
+                                  ["ds", "--output-dir", "o", "--frames-per-task", "0"],
+                                  ["ds", "--output-dir", "o", "--straight-walls"]])
 def test_cli_usage_errors_exit_2(args):
     out = cli(*args)
     assert out.returncode == 2 and out.stderr.startswith("omniprof: error: "), out.stderr
@@ -232,10 +241,11 @@ def test_cli_runtime_errors_exit_1(tmp_path, datasets):
 
 
 def test_cli_refine_writes_cloud_and_trajectory(tmp_path, jittered):
-    out = cli(jittered[1], "--output-dir", tmp_path, "--refine", "--workers", "1", "--json")
+    out = cli(jittered[1], "--output-dir", tmp_path, "--refine", "--straight-walls", "--workers", "1", "--json")
     assert out.returncode == 0, out.stderr
     doc = json.loads(out.stdout)
     refinement = doc["datasets"][0]["refinement"]
+    assert refinement["heading_bias"]["walls"] == 0  # 30 frames: no straight stretch of 2 m
     assert refinement["trajectory"] == str(tmp_path / "jit_b.trajectory.csv")
     assert len(omniprof.read_odometry(tmp_path / "jit_b.trajectory.csv")) == doc["frames"] - 2
     assert sorted(os.listdir(tmp_path)) == ["jit_b.ply", "jit_b.trajectory.csv"]

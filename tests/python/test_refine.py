@@ -41,6 +41,14 @@ def test_process_refine_reports_and_writes_the_trajectory(drive):
     assert len(poses) == 50
 
 
+def test_straight_walls_are_reported(drive):
+    # 50 frames are 25 cm: no straight stretch of 2 m, so no bias is removed, and it says so.
+    options = omniprof.RefinerOptions(window_frames=25, straight_walls=True)
+    out = omniprof.process(drive / "drive", [drive / "walls.ply"], refine=True, refiner=options)
+    bias = out["refinement"]["heading_bias"]
+    assert bias["walls"] == 0 and not bias["applied"] and bias["deg_per_m"] == 0
+
+
 def test_process_refine_options_need_refine(drive):
     with pytest.raises(omniprof.ConfigError, match="needs refine=True"):
         omniprof.process(drive / "drive", [drive / "x.ply"], trajectory=drive / "t.csv")

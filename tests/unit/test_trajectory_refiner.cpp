@@ -38,6 +38,20 @@ std::vector<Eigen::Isometry3d> odometry_poses(const std::vector<ScanProfile>& pr
   return out;
 }
 
+struct StraightWallsRun {
+  std::vector<Eigen::Isometry3d> refined;
+  RefinerReport report;
+};
+
+StraightWallsRun refine_with_straight_walls(const VirtualSensor& sensor,
+                                            const std::vector<ScanProfile>& profiles) {
+  RefinerOptions o;
+  o.straight_walls = true;
+  StraightWallsRun run;
+  run.refined = TrajectoryRefiner(sensor.sensor().mount, o).refine(profiles, &run.report);
+  return run;
+}
+
 }  // namespace
 
 // The corridor (jitter 5 mm / 0.3 deg, 1 % scale) over five odometry seeds: the
@@ -140,6 +154,61 @@ TEST(TrajectoryRefiner, CleanOdometryLeavesTheCloudAlone) {
   const auto refined = TrajectoryRefiner(mount).refine(profiles);
   const double moved = test::rms_between(profiles, odometry_poses(profiles), refined, mount);
   std::printf("clean corridor: refinement moved the points by %.4f mm RMS\n", moved * 1e3);
+  EXPECT_LT(moved, 0.05e-3);
+}
+
+// The L corridor with a heading drift of 0.5 deg/m: every leg bends into an arc that
+// neighbouring profiles agree with (walls about 15 cm off at the legs' ends, with or
+// without registration alone). With straight_walls the bias is estimated from the walls
+// of both legs and removed; then each leg's points are within 2 mm of the truth (RMS).
+TEST(TrajectoryRefiner, StraightWallsTakeTheHeadingDriftOutOfTheLCorridor) {
+  SimulationConfig c = default_simulation_config("lcorridor");
+  c.odometry_error.heading_bias_deg_per_m = 0.5;
+#ifdef OMNIPROF_SANITIZED_BUILD
+  // Under ASan the 12 m drive takes minutes: legs of 3 m, a frame each centimetre.
+  c.lcorridor.first_leg = c.lcorridor.second_leg = 3.0;
+  c.drive.frame_spacing = 0.01;
+#endif
+  const VirtualSensor sensor(c);
+  const auto profiles = test::drive_profiles(sensor, 8, 0.0002);
+  const Eigen::Isometry3d mount = sensor.sensor().mount;
+  const auto [refined, report] = refine_with_straight_walls(sensor, profiles);
+  ASSERT_TRUE(report.heading_bias.has_value());
+  const HeadingBiasReport& b = *report.heading_bias;
+  std::printf(
+      "L corridor, 0.5 deg/m: bias %.4f +- %.4f deg/m from %d walls (%zu points: %.2f -> %.3f mm RMS), %.2f "
+      "s\n",
+      b.deg_per_m, b.sigma_deg_per_m, b.walls, b.points, b.rms_before * 1e3, b.rms_after * 1e3,
+      report.seconds);
+  EXPECT_TRUE(b.applied);
+  EXPECT_GE(b.walls, 4);  // both sides of both legs (a leg may be cut where it leaves the turn)
+  EXPECT_NEAR(b.deg_per_m, 0.5, 0.01);
+  const std::size_t half = profiles.size() / 2;  // the corner is halfway
+  for (const auto& [first, last] : {std::pair<std::size_t, std::size_t>{0, half}, {half, profiles.size()}}) {
+    const std::vector<ScanProfile> leg(profiles.begin() + first, profiles.begin() + last);
+    const auto odometry = odometry_poses(leg);
+    const std::vector<Eigen::Isometry3d> after(refined.begin() + first, refined.begin() + last);
+    const double e0 = test::rms_to_truth(sensor, leg, odometry, mount);
+    const double e1 = test::rms_to_truth(sensor, leg, after, mount);
+    std::printf("  frames %zu-%zu: point error to truth RMS %.2f mm -> %.3f mm\n", first, last - 1, e0 * 1e3,
+                e1 * 1e3);
+    EXPECT_LE(e1, 2e-3);
+  }
+}
+
+// Clean odometry in a straight corridor (a leg of 2.4 m): straight_walls finds no bias to
+// speak of and the cloud stays where it was.
+TEST(TrajectoryRefiner, StraightWallsLeaveCleanOdometryAlone) {
+  const VirtualSensor sensor(corridor(480));
+  const auto profiles = test::drive_profiles(sensor, 8, 0.0002);
+  const auto [refined, report] = refine_with_straight_walls(sensor, profiles);
+  ASSERT_TRUE(report.heading_bias.has_value());
+  const double moved = test::rms_between(profiles, odometry_poses(profiles), refined, sensor.sensor().mount);
+  std::printf("clean corridor, straight walls: bias %.5f +- %.5f deg/m (%d walls), cloud moved %.4f mm RMS\n",
+              report.heading_bias->deg_per_m, report.heading_bias->sigma_deg_per_m,
+              report.heading_bias->walls, moved * 1e3);
+  EXPECT_EQ(report.heading_bias->walls, 2);
+  EXPECT_LT(std::abs(report.heading_bias->deg_per_m), 0.005);
   EXPECT_LT(moved, 0.05e-3);
 }
 

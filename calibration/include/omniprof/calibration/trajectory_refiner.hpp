@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 #include <atomic>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,10 @@ struct RefinerOptions {
   /// more than this many noise variances per free parameter (0: always kept).
   double significance = 10.0;
   int threads = 1;  ///< threads of the surface fits
+  /// The walls run straight along every straight stretch of the drive (a corridor, not a
+  /// curving tunnel): the odometry's heading-rate bias, which bends each stretch into an arc
+  /// that local registration cannot see, is estimated from them and removed first.
+  bool straight_walls = false;
   /// When set and it becomes true, refine() ends with Interrupted (checked before each
   /// correspondence search, every few tens of milliseconds).
   const std::atomic<bool>* stop = nullptr;
@@ -66,7 +71,20 @@ struct RefinerWindow {
       degenerate;  ///< directions left to odometry: roll, pitch, yaw, x, y, z (base frame)
 };
 
+/// The odometry's heading-rate bias taken out before registration (RefinerOptions::straight_walls).
+struct HeadingBiasReport {
+  bool applied =
+      false;  ///< false: no straight leg with a wall, within 3 sigmas of none, or at the search's edge
+  double deg_per_m = 0;        ///< the estimate, removed when applied
+  double sigma_deg_per_m = 0;  ///< from the fit's curvature, a profile's points on a wall one observation
+  int walls = 0;               ///< walls (a side of a straight leg) used
+  std::size_t points = 0;      ///< wall points the lines were fitted to
+  double rms_before = 0;       ///< those points about their walls' lines under the odometry, metres
+  double rms_after = 0;        ///< the same with the bias removed
+};
+
 struct RefinerReport {
+  std::optional<HeadingBiasReport> heading_bias;  ///< set with straight_walls
   std::vector<RefinerWindow> windows;
   std::size_t degenerate_windows = 0;
   int iterations = 0;
