@@ -11,7 +11,7 @@ namespace omniprof::calib {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kSignificance = 3;      // sigmas a bias must exceed to be removed
+constexpr double kSignificance = 3;        // sigmas a bias must exceed to be removed
 constexpr std::size_t kWallPoints = 4000;  // at most, a wall
 
 struct WallPoint {
@@ -23,7 +23,8 @@ using Wall = std::vector<WallPoint>;
 std::vector<double> travelled(const std::vector<ScanProfile>& profiles) {
   std::vector<double> s(profiles.size(), 0.0);
   for (std::size_t k = 1; k < profiles.size(); ++k) {
-    s[k] = s[k - 1] + (profiles[k].world_base.translation() - profiles[k - 1].world_base.translation()).norm();
+    s[k] =
+        s[k - 1] + (profiles[k].world_base.translation() - profiles[k - 1].world_base.translation()).norm();
   }
   return s;
 }
@@ -57,8 +58,8 @@ std::vector<std::pair<std::size_t, std::size_t>> straight_legs(const std::vector
 
 // A leg's wall points, left and right: where the profile runs vertically (its tangent
 // between the neighbouring points within 5 degrees of the base's z) away from the axis.
-std::array<Wall, 2> leg_walls(const std::vector<ScanProfile>& profiles, std::pair<std::size_t, std::size_t> leg,
-                              const Eigen::Isometry3d& base_sensor) {
+std::array<Wall, 2> leg_walls(const std::vector<ScanProfile>& profiles,
+                              std::pair<std::size_t, std::size_t> leg, const Eigen::Isometry3d& base_sensor) {
   std::array<Wall, 2> walls;
   for (std::size_t k = leg.first; k < leg.second; ++k) {
     const auto& points = profiles[k].points;
@@ -91,7 +92,8 @@ std::pair<double, std::size_t> trimmed_line_cost(const std::vector<Eigen::Vector
   std::vector<std::size_t> use(xy.size());
   for (std::size_t i = 0; i < xy.size(); ++i) use[i] = i;
   std::vector<double> r2, sorted;
-  const std::size_t n = std::max<std::size_t>(3, static_cast<std::size_t>(keep * static_cast<double>(xy.size())));
+  const std::size_t n =
+      std::max<std::size_t>(3, static_cast<std::size_t>(keep * static_cast<double>(xy.size())));
   for (int round = 0; round < 3; ++round) {
     line_residuals(xy, use, r2);
     sorted = r2;
@@ -159,7 +161,8 @@ double minimise(const WallCost& cost, double limit) {
 
 }  // namespace
 
-std::vector<Eigen::Isometry3d> remove_heading_bias(const std::vector<ScanProfile>& profiles, double rad_per_m) {
+std::vector<Eigen::Isometry3d> remove_heading_bias(const std::vector<ScanProfile>& profiles,
+                                                   double rad_per_m) {
   std::vector<Eigen::Isometry3d> out;
   out.reserve(profiles.size());
   for (std::size_t k = 0; k < profiles.size(); ++k) {
@@ -169,14 +172,16 @@ std::vector<Eigen::Isometry3d> remove_heading_bias(const std::vector<ScanProfile
     }
     Eigen::Isometry3d step = profiles[k - 1].world_base.inverse() * profiles[k].world_base;
     const double d = step.translation().norm();
-    step.linear() = Eigen::AngleAxisd(-rad_per_m * d, Eigen::Vector3d::UnitZ()).toRotationMatrix() * step.linear();
+    step.linear() =
+        Eigen::AngleAxisd(-rad_per_m * d, Eigen::Vector3d::UnitZ()).toRotationMatrix() * step.linear();
     out.push_back(out.back() * step);
   }
   return out;
 }
 
 HeadingBiasReport estimate_heading_bias(const std::vector<ScanProfile>& profiles,
-                                        const Eigen::Isometry3d& base_sensor, const HeadingBiasSettings& settings) {
+                                        const Eigen::Isometry3d& base_sensor,
+                                        const HeadingBiasSettings& settings) {
   HeadingBiasReport report;
   std::vector<Wall> walls;
   for (const auto& leg : straight_legs(profiles, travelled(profiles), settings)) {

@@ -24,6 +24,7 @@ using calib::Knot;
 using calib::Vector6;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr const char* kDirectionNames[6] = {"roll", "pitch", "yaw", "x", "y", "z"};
+constexpr double kSettled = 0.05;  // point sigmas: a round that moves no knot more ends the window
 
 Eigen::Isometry3d correction(const Knot& x) {
   const Eigen::Vector3d w(x[0], x[1], x[2]);
@@ -144,7 +145,10 @@ class WindowSolver {
       const auto locks = degenerate(matches, first_knot, end, w);
       free_parameters = 0;
       for (const auto& l : locks) free_parameters += 6 - rank(l);
+      const std::vector<Knot> before(&drive_.knot(first_knot), &drive_.knot(first_knot) + (end - first_knot));
       w.iterations += run(matches, locks, first_knot, end_knot);
+      // Knots that barely moved would find the same correspondences again.
+      if (largest_move(before, first_knot) < kSettled * o_.point_sigma) break;
     }
     keep_if_significant(matches, start, first_knot, free_parameters);
     w.rms_after = rms(matches);
@@ -167,6 +171,17 @@ class WindowSolver {
     if ((before - after) / noise > o_.significance * static_cast<double>(free_parameters)) {
       std::copy(solved.begin(), solved.end(), &drive_.knot(first_knot));
     }
+  }
+
+  // The largest change of the window's knots from `before`, rotations as rad * lever.
+  double largest_move(const std::vector<Knot>& before, std::size_t first_knot) {
+    double move = 0;
+    for (std::size_t k = 0; k < before.size(); ++k) {
+      const Knot& now = drive_.knot(first_knot + k);
+      for (int i = 0; i < 6; ++i)
+        move = std::max(move, std::abs(now[i] - before[k][i]) * (i < 3 ? o_.lever : 1.0));
+    }
+    return move;
   }
 
   std::vector<Correspondence> correspond(std::size_t fa, std::size_t fb) {
