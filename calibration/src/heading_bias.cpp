@@ -86,8 +86,9 @@ void line_residuals(const std::vector<Eigen::Vector2d>& xy, const std::vector<st
   for (std::size_t i = 0; i < xy.size(); ++i) r2[i] = std::pow(normal.dot(xy[i] - mean), 2);
 }
 
-// Sum of squares of the wall's `keep` fraction nearest its line (fitted to them, twice:
-// pillars, doors and niches stand off the wall), and that count.
+// Sum of squares of the wall's `keep` fraction nearest its line, and that count: the line
+// is fitted to all points, then twice to the nearest (pillars, doors and niches stand off
+// the wall).
 std::pair<double, std::size_t> trimmed_line_cost(const std::vector<Eigen::Vector2d>& xy, double keep) {
   std::vector<std::size_t> use(xy.size());
   for (std::size_t i = 0; i < xy.size(); ++i) use[i] = i;

@@ -63,7 +63,7 @@ double crossing(const RaySamples<P>& ray, int from, int dir, double level, int l
   if (!ray.valid(k + dir) || std::abs(k + dir - from) > limit) return k;
   const double a = ray[k];
   const double b = ray[k + dir];
-  return k + dir * (a - level) / (a - b);
+  return a > b ? k + dir * (a - level) / (a - b) : k;  // a flat top at the level: no crossing between
 }
 
 // Sums of one fixed-point step over the window [c - h, c + h].
@@ -195,6 +195,9 @@ bool hot_crest(RaySamples<P>& ray, const Run& found, Run& mended) {
 template <typename P>
 bool measure(RaySamples<P>& ray, const Run& run, const MeasureParams& opt, Peak& peak) {
   const int w = opt.background_window;
+  // Nothing above the background (a top in saturation as high as what is around it, or a
+  // hot pixel's crest once mended) is no peak: its half height would be its top.
+  if (!(run.max > run.base)) return false;
   ray.ensure(run.first - w, run.last + w);
   const double base = run.base;
   // The window comes from the line's own width: its full width at half height.

@@ -247,6 +247,59 @@ TEST(Extractor, AllBlackAndAllWhiteFramesYieldNoPeaks) {
   }
 }
 
+// Hot pixels at full scale scattered over a noisy frame, on and off the line: a crest that
+// was a hot pixel's is mended, and when nothing stands above the background after that,
+// it is no peak (it once went on with a window of NaN width). Every peak reported is finite
+// and inside the annulus, under each selection.
+TEST(Extractor, HotPixelsGiveNoPeakOfTheirOwnAndNothingNonFinite) {
+  SyntheticFrameSpec spec;
+  spec.lines = {test::wavy_ring(140, 1.5)};
+  const Frame frame = render_synthetic(spec);
+  const FrameView& v = frame.view();
+  std::vector<std::uint8_t> pixels(v.data, v.data + v.stride * v.height);
+  std::uint32_t state = 12345;
+  for (int i = 0; i < 4000; ++i) {
+    state = state * 1664525U + 1013904223U;
+    pixels[(state >> 8) % pixels.size()] = 255;
+  }
+  FrameView hot = v;
+  hot.data = pixels.data();
+  for (PeakSelection selection : {PeakSelection::Strongest, PeakSelection::Continuity}) {
+    ExtractorOptions o;
+    o.selection = selection;
+    const Profile p = Extractor(sensor_for(spec, 40, 235), o).extract(hot);
+    EXPECT_GT(p.rays_with_peak, p.rays_in_fan * 9 / 10);
+    for (const Peak& peak : p.peaks) {
+      ASSERT_TRUE(std::isfinite(peak.radius) && std::isfinite(peak.sigma) && std::isfinite(peak.width))
+          << "ray " << peak.ray;
+      EXPECT_GE(peak.radius, 40);
+      EXPECT_LE(peak.radius, 235);
+    }
+  }
+}
+
+// Rays that begin inside a saturated patch (a lamp, a self-reflection at full scale): a run
+// whose background is as high as its top is no peak, and nothing reported is non-finite
+// (such a run's half-height crossing once came out as 0 / 0).
+TEST(Extractor, RaysStartingInSaturationGiveNothingNonFinite) {
+  for (double spot : {60.0, 90.0, 130.0}) {
+    SyntheticFrameSpec spec;
+    spec.lines = {test::wavy_ring(160, 2.0)};
+    spec.spot_radius = spot;
+    spec.spot_level = 255;
+    const Frame frame = render_synthetic(spec);
+    for (PeakSelection selection : {PeakSelection::Strongest, PeakSelection::Continuity}) {
+      ExtractorOptions o;
+      o.selection = selection;
+      const Profile p = Extractor(sensor_for(spec, 40, 235), o).extract(frame.view());
+      for (const Peak& peak : p.peaks) {
+        ASSERT_TRUE(std::isfinite(peak.radius) && std::isfinite(peak.sigma) && std::isfinite(peak.width))
+            << "spot " << spot << ", ray " << peak.ray;
+      }
+    }
+  }
+}
+
 TEST(Extractor, PeakCutByTheImageEdgeIsNotReported) {
   SyntheticFrameSpec spec;
   spec.lines = {RingLine{[](double) { return 239.0; }, 2.0, 150.0}};  // crosses the top and bottom rows
