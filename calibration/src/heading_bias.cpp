@@ -109,14 +109,42 @@ std::pair<double, std::size_t> trimmed_line_cost(const std::vector<Eigen::Vector
   return {sum, use.size()};
 }
 
+// The odometry increments between profiles, taken once: every cost evaluation integrates
+// them again with another bias.
+struct Increments {
+  Eigen::Isometry3d first;
+  std::vector<Eigen::Isometry3d> steps;  // from profile k - 1 to k
+  std::vector<double> lengths;
+
+  explicit Increments(const std::vector<ScanProfile>& profiles) : first(profiles.front().world_base) {
+    for (std::size_t k = 1; k < profiles.size(); ++k) {
+      steps.push_back(profiles[k - 1].world_base.inverse() * profiles[k].world_base);
+      lengths.push_back(steps.back().translation().norm());
+    }
+  }
+
+  std::vector<Eigen::Isometry3d> integrate(double rad_per_m) const {
+    std::vector<Eigen::Isometry3d> out{first};
+    out.reserve(steps.size() + 1);
+    for (std::size_t k = 0; k < steps.size(); ++k) {
+      Eigen::Isometry3d step = steps[k];
+      step.linear() =
+          Eigen::AngleAxisd(-rad_per_m * lengths[k], Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+          step.linear();
+      out.push_back(out.back() * step);
+    }
+    return out;
+  }
+};
+
 class WallCost {
  public:
   WallCost(const std::vector<ScanProfile>& profiles, std::vector<Wall> walls, double keep)
-      : profiles_(profiles), walls_(std::move(walls)), keep_(keep) {}
+      : increments_(profiles), walls_(std::move(walls)), keep_(keep) {}
 
   // Mean squared distance of the kept wall points to their lines with `bias` removed.
   double operator()(double bias, std::size_t* count = nullptr) const {
-    const auto poses = remove_heading_bias(profiles_, bias);
+    const auto poses = increments_.integrate(bias);
     double sum = 0;
     std::size_t n = 0;
     std::vector<Eigen::Vector2d> xy;
@@ -132,7 +160,7 @@ class WallCost {
   }
 
  private:
-  const std::vector<ScanProfile>& profiles_;
+  Increments increments_;
   std::vector<Wall> walls_;
   double keep_;
 };
@@ -164,20 +192,8 @@ double minimise(const WallCost& cost, double limit) {
 
 std::vector<Eigen::Isometry3d> remove_heading_bias(const std::vector<ScanProfile>& profiles,
                                                    double rad_per_m) {
-  std::vector<Eigen::Isometry3d> out;
-  out.reserve(profiles.size());
-  for (std::size_t k = 0; k < profiles.size(); ++k) {
-    if (k == 0) {
-      out.push_back(profiles[0].world_base);
-      continue;
-    }
-    Eigen::Isometry3d step = profiles[k - 1].world_base.inverse() * profiles[k].world_base;
-    const double d = step.translation().norm();
-    step.linear() =
-        Eigen::AngleAxisd(-rad_per_m * d, Eigen::Vector3d::UnitZ()).toRotationMatrix() * step.linear();
-    out.push_back(out.back() * step);
-  }
-  return out;
+  if (profiles.empty()) return {};
+  return Increments(profiles).integrate(rad_per_m);
 }
 
 HeadingBiasReport estimate_heading_bias(const std::vector<ScanProfile>& profiles,

@@ -211,7 +211,7 @@ class _Job:
     def submit(self, client, frames_per_task, first_priority):
         shipment = self.shipment
         scattered = _scatter_to_all(client, shipment)
-        if self.trajectory is not None:
+        if shipment.refinement is not None:
             self.futures = [client.submit(_process_refined, scattered, self.frames, priority=first_priority,
                                           key=f"omniprof-refined-{shipment.token}", pure=False)]
             self.scattered = scattered
