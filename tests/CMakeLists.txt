@@ -100,7 +100,7 @@ add_test(NAME cli_corridor COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omn
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_corridor -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/corridor.cmake)
 set_tests_properties(cli_corridor PROPERTIES LABELS cli)
 add_test(NAME cli_refine COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
-         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_refine -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/refine.cmake)
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_refine -DSANITIZED=${OMNIPROF_SANITIZE} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/refine.cmake)
 set_tests_properties(cli_refine PROPERTIES LABELS cli)
 add_test(NAME cli_corridor_field COMMAND ${CMAKE_COMMAND} -DOMNIPROF=$<TARGET_FILE:omniprof>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_corridor_field -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/corridor_field.cmake)

@@ -54,53 +54,51 @@ StraightWallsRun refine_with_straight_walls(const VirtualSensor& sensor,
 
 }  // namespace
 
-// The issue's corridor (jitter 5 mm / 0.3 deg, 1 % scale) over five odometry seeds: the
-// world error RMS over all of them <= 1 mm, each drive at least 4 times better than before.
-TEST(TrajectoryRefiner, JitteredCorridorGetsWithinAMillimetreOfTheTruth) {
+// The issue's corridor (jitter 5 mm / 0.3 deg, 1 % scale) over five odometry seeds, both
+// of its figures on the same refined drives:
+// - the world error RMS over all of them <= 1 mm, each drive at least 4 times better;
+// - the local wall thickness (RMS about best-fit planes over 1 m patches of walls, floor
+//   and ceiling): 6.2-6.8 mm before, 0.31-0.69 mm after (0.55 mm over all five;
+//   docs/reconstruction.md). The issue asks for 0.5 mm: the slow part of the jitter still
+//   bends the larger patches; this holds the figure reached.
+TEST(TrajectoryRefiner, JitteredCorridorGetsWithinAMillimetreOfTheTruthAndItsWallsThin) {
+#ifdef OMNIPROF_SANITIZED_BUILD
+  constexpr std::uint64_t seeds = 3;  // under ASan each drive takes a minute
+#else
+  constexpr std::uint64_t seeds = 5;
+#endif
   double squares = 0;
-  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+  double thickness_squares = 0;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
     const VirtualSensor sensor(jittered_corridor(240, seed));
     const auto profiles = test::drive_profiles(sensor, 8, 0.0002);
     const Eigen::Isometry3d mount = sensor.sensor().mount;
     RefinerReport report;
     const auto refined = TrajectoryRefiner(mount).refine(profiles, &report);
-    const double before = test::rms_to_truth(sensor, profiles, odometry_poses(profiles), mount);
+    const auto odometry = odometry_poses(profiles);
+    const double before = test::rms_to_truth(sensor, profiles, odometry, mount);
     const double after = test::rms_to_truth(sensor, profiles, refined, mount);
+    const double thick_before = test::corridor_wall_thickness(sensor, profiles, odometry, 1.0);
+    const double thick_after = test::corridor_wall_thickness(sensor, profiles, refined, 1.0);
     std::printf(
-        "jittered corridor, seed %d: point error to truth RMS %.3f mm -> %.3f mm; residual %.3f -> %.3f mm, "
-        "%zu windows (%zu degenerate), %d iterations, %.2f s\n",
-        static_cast<int>(seed), before * 1e3, after * 1e3, report.rms_before * 1e3, report.rms_after * 1e3,
-        report.windows.size(), report.degenerate_windows, report.iterations, report.seconds);
+        "jittered corridor, seed %d: point error to truth RMS %.3f mm -> %.3f mm; wall thickness over 1 m "
+        "patches %.3f mm -> %.3f mm RMS; residual %.3f -> %.3f mm, %zu windows (%zu degenerate), %d "
+        "iterations, %.2f s\n",
+        static_cast<int>(seed), before * 1e3, after * 1e3, thick_before * 1e3, thick_after * 1e3,
+        report.rms_before * 1e3, report.rms_after * 1e3, report.windows.size(), report.degenerate_windows,
+        report.iterations, report.seconds);
     EXPECT_LT(after, 0.25 * before) << "seed " << seed;
+    EXPECT_LT(thick_after, 0.125 * thick_before) << "seed " << seed;
     EXPECT_LT(report.rms_after, report.rms_before);
     // The straight corridor says nothing along its axis: every window leaves x to the odometry.
     EXPECT_EQ(report.degenerate_windows, report.windows.size());
     for (const auto& w : report.windows)
       EXPECT_NE(std::find(w.degenerate.begin(), w.degenerate.end(), "x"), w.degenerate.end());
     squares += after * after;
+    thickness_squares += thick_after * thick_after;
   }
-  EXPECT_LE(std::sqrt(squares / 5), 1e-3);
-}
-
-// The issue's second corridor figure, the local wall thickness (RMS about best-fit planes
-// over 1 m patches of walls, floor and ceiling), over the five drives: 6.2-6.8 mm before,
-// 0.31-0.69 mm after (0.55 mm over all five; docs/reconstruction.md). The issue asks for
-// 0.5 mm: the slow part of the jitter still bends the larger patches; this holds the
-// figure reached.
-TEST(TrajectoryRefiner, JitteredCorridorWallsAreThinAgain) {
-  double squares = 0;
-  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    const VirtualSensor sensor(jittered_corridor(240, seed));
-    const auto profiles = test::drive_profiles(sensor, 8, 0.0002);
-    const auto refined = TrajectoryRefiner(sensor.sensor().mount).refine(profiles);
-    const double before = test::corridor_wall_thickness(sensor, profiles, odometry_poses(profiles), 1.0);
-    const double after = test::corridor_wall_thickness(sensor, profiles, refined, 1.0);
-    std::printf("jittered corridor, seed %d: wall thickness over 1 m patches %.3f mm -> %.3f mm RMS\n",
-                static_cast<int>(seed), before * 1e3, after * 1e3);
-    EXPECT_LT(after, 0.125 * before) << "seed " << seed;
-    squares += after * after;
-  }
-  EXPECT_LE(std::sqrt(squares / 5), 0.6e-3);
+  EXPECT_LE(std::sqrt(squares / seeds), 1e-3);
+  EXPECT_LE(std::sqrt(thickness_squares / seeds), 0.6e-3);
 }
 
 // docs/reconstruction.md's figure: a horizontal cut through the corridor's left wall
@@ -108,7 +106,11 @@ TEST(TrajectoryRefiner, JitteredCorridorWallsAreThinAgain) {
 // true wall. Written to refine_cross_section.png in the test's folder
 // (build/tests); docs/figures/refine_cross_section.png is a copy.
 TEST(TrajectoryRefiner, WallCrossSectionFigure) {
+#ifdef OMNIPROF_SANITIZED_BUILD
+  const SimulationConfig c = jittered_corridor(160, 1);
+#else
   const SimulationConfig c = jittered_corridor(400, 1);
+#endif
   const VirtualSensor sensor(c);
   const auto profiles = test::drive_profiles(sensor, 8, 0.0002);
   const Eigen::Isometry3d mount = sensor.sensor().mount;
