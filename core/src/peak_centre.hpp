@@ -35,7 +35,7 @@ struct Run {
 struct MeasureParams {
   int max_width = 32;
   double noise_sigma = 2;
-  int background_samples = 3;
+  int background_samples = 6;
   int background_window = 16;  // samples each side of a sample whose minimum is its background
   int max_value = 255;
   float r_min = 0;

@@ -14,7 +14,7 @@ string(JSON rms GET "${eval}" rms)
 string(JSON p99 GET "${eval}" p99)
 string(JSON coverage GET "${eval}" min_coverage)
 message(STATUS "field corridor: RMS ${rms} m, p99 ${p99} m, worst frame coverage ${coverage}")
-# Issue 14 asks for RMS <= 0.3 mm and p99 <= 2 mm (0.28 mm and 0.88 mm measured).
+# Issue 14 asks for RMS <= 0.3 mm and p99 <= 2 mm (0.26 mm and 0.83 mm measured).
 if(p99 GREATER 0.002 OR rms GREATER 0.0003 OR coverage LESS 0.97)
   message(FATAL_ERROR "field corridor failed: ${eval}")
 endif()

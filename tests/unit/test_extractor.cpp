@@ -5,6 +5,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <thread>
 #include <vector>
@@ -66,6 +67,35 @@ void expect_accurate(const Profile& p, const RingLine& line, double max_mean_abs
   EXPECT_GT(s.count, p.rays_in_fan * 95 / 100) << "peaks found";
   EXPECT_LE(s.mean_abs, max_mean_abs);
   for (double b : s.phase_bias) EXPECT_LE(std::abs(b), max_bias) << "bias in a subpixel phase bin";
+}
+
+// Issue 14's bound for clean frames, on the frame docs/performance.md times: the default
+// sensor (2320 x 1728, 2048 rays, threshold 20), a line of sigma 2 px and 150 grey levels
+// over 5, noise sigma 2, the lens' saturated self-reflection inside r_min; four noise seeds.
+TEST(Extractor, TheBenchmarkRingStaysWithinTwoHundredthsOfAPixel) {
+  const SensorConfig sensor = default_sensor_config(2320, 1728);
+  const RingLine line = test::wavy_ring(520.0, 2.0);
+  double sum = 0;
+  int count = 0;
+  for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+    SyntheticFrameSpec spec;
+    spec.width = sensor.camera.width;
+    spec.height = sensor.camera.height;
+    spec.cx = sensor.center.x();
+    spec.cy = sensor.center.y();
+    spec.seed = seed;
+    spec.lines = {line};
+    spec.spot_radius = 40;
+    spec.spot_level = 200;
+    const Frame frame = test::render_synthetic(spec);
+    const Profile p = Extractor(sensor).extract(frame.view());
+    EXPECT_EQ(p.rays_with_peak, p.rays_in_fan) << "seed " << seed;
+    const ErrorStats e = errors(p, line);
+    sum += e.mean_abs * e.count;
+    count += e.count;
+  }
+  std::printf("benchmark ring: mean absolute radius error %.4f px over %d rays\n", sum / count, count);
+  EXPECT_LE(sum / count, 0.02);
 }
 
 class GaussianLine : public ::testing::TestWithParam<double> {};

@@ -28,7 +28,7 @@ struct ExtractorOptions {
   int max_width = 32;          ///< pixels: cap on the centre-of-mass window
   double noise_sigma = 2.0;    ///< grey levels (image's own depth), drives Peak::sigma
   int min_separation = 3;      ///< below-threshold samples that split two peaks on one ray
-  int background_samples = 3;  ///< samples each side of the window that set the local background
+  int background_samples = 6;  ///< samples each side of the window that set the local background
   bool keep_rejected = false;  ///< fill Profile::rejected with the candidates not chosen
 };
 
