@@ -24,6 +24,7 @@ import importlib.util
 import json
 import os
 import sys
+import tempfile
 import threading
 import time
 import uuid
@@ -295,14 +296,31 @@ def _progress(jobs):
     return thread
 
 
-def _local_client(workers):
-    """A LocalCluster of `workers` single-threaded worker processes; prints the dashboard link."""
-    dashboard = importlib.util.find_spec("bokeh") is not None
-    cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
-                                       dashboard_address=":8787" if dashboard else None)
-    client = distributed.Client(cluster)
-    _print_dashboard(client, dashboard)
-    return client
+class _LocalClient:
+    """A LocalCluster of `workers` single-threaded worker processes and its client; prints
+    the dashboard link. The workers' scratch space is a temporary directory of its own,
+    removed by close(): Dask's default, dask-worker-space in the system's temporary
+    directory, outlives the call."""
+
+    def __init__(self, workers):
+        self._scratch = tempfile.TemporaryDirectory(prefix="omniprof-dask-")
+        try:
+            dashboard = importlib.util.find_spec("bokeh") is not None
+            self._cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
+                                                     dashboard_address=":8787" if dashboard else None,
+                                                     local_directory=self._scratch.name)
+        except BaseException:
+            self._scratch.cleanup()
+            raise
+        self.client = distributed.Client(self._cluster)
+        _print_dashboard(self.client, dashboard)
+
+    def close(self):
+        try:
+            self.client.close()
+            self._cluster.close()
+        finally:
+            self._scratch.cleanup()
 
 
 def _print_dashboard(client, available=True):
@@ -356,17 +374,13 @@ def process_many(datasets, sensor=None, outputs=None, client=None, frames_per_ta
     outputs = [[o] if isinstance(o, (str, os.PathLike)) else list(o) for o in outputs]
     trajectories = _trajectories(refinement is not None, trajectories, outputs)
     _check_outputs([o for per in outputs for o in per], cloud)
-    own_client = client is None
-    if own_client:
-        client = _local_client(None)
+    own = _LocalClient(None) if client is None else None
     try:
-        return _run(client, datasets, outputs, sensor, frames_per_task, max_range_sigma, progress, cloud,
-                    trajectories, refinement)
+        return _run(own.client if own else client, datasets, outputs, sensor, frames_per_task,
+                    max_range_sigma, progress, cloud, trajectories, refinement)
     finally:
-        if own_client:
-            cluster = client.cluster
-            client.close()
-            cluster.close()
+        if own:
+            own.close()
 
 
 def _run(client, datasets, outputs, sensor, frames_per_task, max_range_sigma, progress, cloud, trajectories,
@@ -453,15 +467,23 @@ def _usage_error(parser, message):
     sys.exit(2)
 
 
+class _RemoteClient:
+    """A client of a running scheduler (its address or scheduler file); close() leaves the
+    cluster running."""
+
+    def __init__(self, scheduler):
+        if os.path.isfile(scheduler):
+            self.client = distributed.Client(scheduler_file=scheduler)
+        else:
+            self.client = distributed.Client(scheduler, timeout="30s")
+        _print_dashboard(self.client)
+
+    def close(self):
+        self.client.close()
+
+
 def _connect(args):
-    if args.scheduler is None:
-        return _local_client(args.workers)
-    if os.path.isfile(args.scheduler):
-        client = distributed.Client(scheduler_file=args.scheduler)
-    else:
-        client = distributed.Client(args.scheduler, timeout="30s")
-    _print_dashboard(client)
-    return client
+    return _LocalClient(args.workers) if args.scheduler is None else _RemoteClient(args.scheduler)
 
 
 def main(argv=None):
@@ -481,14 +503,14 @@ def main(argv=None):
         outputs = outputs_in(args.output_dir, args.datasets, args.format)
         cloud = CloudOptions(args.organized, args.color, args.crs)
         _check_outputs(outputs, cloud)
-        client = _connect(args)
+        connection = _connect(args)
     except (ValueError, OSError, _omniprof.Error) as e:
         print(f"omniprof: error: {e}", file=sys.stderr)
         return 1
     try:
         refinement = Refinement(args.straight_walls) if args.refine else None
         trajectories = _trajectories(args.refine, None, [[o] for o in outputs])
-        results = _run(client, args.datasets, [[o] for o in outputs], args.sensor, args.frames_per_task,
+        results = _run(connection.client, args.datasets, [[o] for o in outputs], args.sensor, args.frames_per_task,
                        args.max_range_sigma, None if not args.json else False, cloud, trajectories, refinement)
         failed = []
     except ProcessManyError as e:
@@ -498,10 +520,7 @@ def main(argv=None):
         print(f"omniprof: error: {e}", file=sys.stderr)
         return 1
     finally:
-        cluster = getattr(client, "cluster", None) if args.scheduler is None else None
-        client.close()
-        if cluster is not None:
-            cluster.close()
+        connection.close()
     _report(results, args.json)
     for f in failed:
         print(f"omniprof: error: {f}", file=sys.stderr)

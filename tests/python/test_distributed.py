@@ -215,11 +215,12 @@ def test_a_refined_dataset_that_fails_leaves_nothing(tmp_path, jittered, client)
     assert os.listdir(tmp_path / "out") == []
 
 
-def cli(*args):
+def cli(*args, env=None):
     binary = os.environ.get("OMNIPROF_BIN")
     if not binary:
         pytest.skip("OMNIPROF_BIN not set (run through CTest)")
-    return subprocess.run([binary, "process-many", *map(str, args)], capture_output=True, text=True, timeout=120)
+    return subprocess.run([binary, "process-many", *map(str, args)], capture_output=True, text=True, timeout=120,
+                          env=env)
 
 
 @pytest.mark.parametrize("args", [[], ["ds"], ["ds", "--output-dir", "o", "--workers", "0"],
@@ -241,11 +242,19 @@ def test_cli_runtime_errors_exit_1(tmp_path, datasets):
 
 
 def test_cli_refine_writes_cloud_and_trajectory(tmp_path, jittered):
-    out = cli(jittered[1], "--output-dir", tmp_path, "--refine", "--straight-walls", "--workers", "1", "--json")
+    # The local cluster's scratch space goes with it: nothing is left in the temporary directory.
+    scratch = tmp_path / "tmp"
+    scratch.mkdir()
+    out_dir = tmp_path / "out"
+    env = {k: v for k, v in os.environ.items() if k != "DASK_TEMPORARY_DIRECTORY"}
+    env["TMPDIR"] = str(scratch)
+    out = cli(jittered[1], "--output-dir", out_dir, "--refine", "--straight-walls", "--workers", "1",
+              "--json", env=env)
     assert out.returncode == 0, out.stderr
+    assert os.listdir(scratch) == []
     doc = json.loads(out.stdout)
     refinement = doc["datasets"][0]["refinement"]
     assert refinement["heading_bias"]["walls"] == 0  # 30 frames: no straight stretch of 2 m
-    assert refinement["trajectory"] == str(tmp_path / "jit_b.trajectory.csv")
-    assert len(omniprof.read_odometry(tmp_path / "jit_b.trajectory.csv")) == doc["frames"] - 2
-    assert sorted(os.listdir(tmp_path)) == ["jit_b.ply", "jit_b.trajectory.csv"]
+    assert refinement["trajectory"] == str(out_dir / "jit_b.trajectory.csv")
+    assert len(omniprof.read_odometry(out_dir / "jit_b.trajectory.csv")) == doc["frames"] - 2
+    assert sorted(os.listdir(out_dir)) == ["jit_b.ply", "jit_b.trajectory.csv"]
