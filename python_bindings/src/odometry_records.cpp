@@ -9,25 +9,33 @@
 
 namespace omniprof::python {
 
+namespace {
+
+// A NaN or a zero quaternion would interpolate to NaN poses; q is (w, x, y, z).
+PoseSample checked_sample(py::ssize_t row, std::int64_t timestamp_ns, const Eigen::Vector3d& position,
+                          const Eigen::Vector4d& q) {
+  if (!position.allFinite() || !q.allFinite())
+    throw ConfigError("odometry", "row " + std::to_string(row) + " holds a NaN or infinite value");
+  if (q.norm() < 1e-9) throw ConfigError("odometry", "row " + std::to_string(row) + " has a zero quaternion");
+  return {timestamp_ns, position, Eigen::Quaterniond(q(0), q(1), q(2), q(3))};
+}
+
+}  // namespace
+
 std::vector<PoseSample> samples_from(const py::object& rows) {
   const DoubleArray a = require_rows(rows, 8, "odometry");
   std::vector<PoseSample> out(static_cast<std::size_t>(a.shape(0)));
   auto r = a.unchecked<2>();
   for (py::ssize_t i = 0; i < a.shape(0); ++i) {
-    // NaN or a zero quaternion would interpolate to NaN poses; a timestamp beyond int64 is
-    // undefined to convert.
-    const Eigen::Vector4d q(r(i, 4), r(i, 5), r(i, 6), r(i, 7));
-    bool finite = true;
-    for (py::ssize_t j = 0; j < 8; ++j) finite = finite && std::isfinite(r(i, j));
-    if (!finite || std::abs(r(i, 0)) >= 9.2e18 || q.norm() < 1e-9) {
+    // A timestamp that is no number or beyond int64 is undefined to convert.
+    if (!std::isfinite(r(i, 0)) || std::abs(r(i, 0)) >= 9.2e18) {
       throw ConfigError("odometry", "row " + std::to_string(i) +
-                                        (finite ? " has a timestamp beyond int64 or a zero quaternion"
-                                                : " holds a NaN or infinite value"));
+                                        (std::isfinite(r(i, 0)) ? " has a timestamp beyond int64"
+                                                                : " holds a NaN or infinite value"));
     }
-    auto& s = out[static_cast<std::size_t>(i)];
-    s.timestamp_ns = static_cast<std::int64_t>(r(i, 0));
-    s.position = {r(i, 1), r(i, 2), r(i, 3)};
-    s.rotation = Eigen::Quaterniond(r(i, 4), r(i, 5), r(i, 6), r(i, 7));
+    out[static_cast<std::size_t>(i)] =
+        checked_sample(i, static_cast<std::int64_t>(r(i, 0)), {r(i, 1), r(i, 2), r(i, 3)},
+                       {r(i, 4), r(i, 5), r(i, 6), r(i, 7)});
   }
   return out;
 }
@@ -54,8 +62,8 @@ std::vector<PoseSample> odometry_from(const py::object& odometry) {
   std::vector<PoseSample> out(static_cast<std::size_t>(a.size()));
   for (py::ssize_t i = 0; i < a.size(); ++i) {
     const OdometryRecord& r = a.data()[i];
-    out[static_cast<std::size_t>(i)] = {
-        r.timestamp_ns, {r.x, r.y, r.z}, Eigen::Quaterniond(r.qw, r.qx, r.qy, r.qz)};
+    out[static_cast<std::size_t>(i)] =
+        checked_sample(i, r.timestamp_ns, {r.x, r.y, r.z}, {r.qw, r.qx, r.qy, r.qz});
   }
   return out;
 }

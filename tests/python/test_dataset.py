@@ -176,6 +176,23 @@ def test_odometry_round_trip_and_slerp(tmp_path):
         omniprof.pose_at(np.zeros((2, 7)), 0)
 
 
+@pytest.mark.parametrize("column, value, message", [(1, np.nan, "row 1 holds a NaN or infinite value"),
+                                                     (7, np.inf, "row 1 holds a NaN or infinite value"),
+                                                     (4, 0.0, "row 1 has a zero quaternion")])
+def test_bad_odometry_rows_are_named_as_rows_and_as_records(tmp_path, column, value, message):
+    rows = np.array([[0, 0, 0, 0, 1, 0, 0, 0], [1_000_000_000, 2.0, 0, 1.0, 1, 0, 0, 0]])
+    rows[1, column] = value
+    if column == 4:
+        rows[1, 4:] = 0
+    records = np.zeros(2, dtype=omniprof.odometry_dtype)
+    for i, name in enumerate(omniprof.odometry_dtype.names):
+        records[name] = rows[:, i]
+    for given in (rows, records):
+        with pytest.raises(omniprof.Error, match=message):
+            omniprof.write_odometry(tmp_path / "odometry.csv", given)
+        assert not (tmp_path / "odometry.csv").exists()
+
+
 def test_cloud_writer_points_commit_and_discard(tmp_path):
     path = tmp_path / "c.pcd"
     w = omniprof.open_cloud_writer(path)
