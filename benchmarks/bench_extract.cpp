@@ -26,7 +26,7 @@ namespace {
 
 struct Scene {
   SensorConfig sensor = default_sensor_config(2320, 1728);
-  test::RingLine line = test::wavy_ring(520.0, 2.0);
+  test::RingLine line;  // the truth of the frames
   std::vector<Frame> frames;
   Frame lit;  // lit everywhere: the diagonal ramp of Aravis's fake camera, no line
 
@@ -39,15 +39,9 @@ struct Scene {
     }
     lit = Frame(std::move(ramp), FrameView{nullptr, w, h, w, PixelFormat::Mono8, 8}, {});
     for (std::uint32_t seed = 1; seed <= 4; ++seed) {
-      test::SyntheticFrameSpec spec;
-      spec.width = sensor.camera.width;
-      spec.height = sensor.camera.height;
-      spec.cx = sensor.center.x();
-      spec.cy = sensor.center.y();
-      spec.seed = seed;
-      spec.lines = {line};
-      spec.spot_radius = 40;  // the lens' self-reflection inside r_min
-      spec.spot_level = 200;
+      const test::SyntheticFrameSpec spec = test::benchmark_ring(sensor.camera.width, sensor.camera.height,
+                                                                 sensor.center.x(), sensor.center.y(), seed);
+      line = spec.lines[0];
       frames.push_back(test::render_synthetic(spec));
     }
   }

@@ -61,4 +61,17 @@ RingLine wavy_ring(double mean_radius, double sigma, double amplitude) {
   return line;
 }
 
+SyntheticFrameSpec benchmark_ring(int width, int height, double cx, double cy, std::uint32_t seed) {
+  SyntheticFrameSpec spec;
+  spec.width = width;
+  spec.height = height;
+  spec.cx = cx;
+  spec.cy = cy;
+  spec.seed = seed;
+  spec.lines = {wavy_ring(520.0, 2.0)};
+  spec.spot_radius = 40;
+  spec.spot_level = 200;
+  return spec;
+}
+
 }  // namespace omniprof::test

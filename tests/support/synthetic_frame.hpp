@@ -41,4 +41,8 @@ Frame render_synthetic(const SyntheticFrameSpec& spec);
 /// A ring whose radius varies smoothly with phi, so the subpixel phase sweeps over the rays.
 RingLine wavy_ring(double mean_radius, double sigma, double amplitude = 150.0);
 
+/// The frame docs/performance.md times (bench_extract): wavy_ring(520, 2) about (cx, cy)
+/// and the lens' saturated self-reflection inside r_min (a disc of 40 px at 200).
+SyntheticFrameSpec benchmark_ring(int width, int height, double cx, double cy, std::uint32_t seed);
+
 }  // namespace omniprof::test

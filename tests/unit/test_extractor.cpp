@@ -74,23 +74,15 @@ void expect_accurate(const Profile& p, const RingLine& line, double max_mean_abs
 // over 5, noise sigma 2, the lens' saturated self-reflection inside r_min; four noise seeds.
 TEST(Extractor, TheBenchmarkRingStaysWithinTwoHundredthsOfAPixel) {
   const SensorConfig sensor = default_sensor_config(2320, 1728);
-  const RingLine line = test::wavy_ring(520.0, 2.0);
   double sum = 0;
   int count = 0;
   for (std::uint32_t seed = 1; seed <= 4; ++seed) {
-    SyntheticFrameSpec spec;
-    spec.width = sensor.camera.width;
-    spec.height = sensor.camera.height;
-    spec.cx = sensor.center.x();
-    spec.cy = sensor.center.y();
-    spec.seed = seed;
-    spec.lines = {line};
-    spec.spot_radius = 40;
-    spec.spot_level = 200;
+    const SyntheticFrameSpec spec = test::benchmark_ring(sensor.camera.width, sensor.camera.height,
+                                                         sensor.center.x(), sensor.center.y(), seed);
     const Frame frame = test::render_synthetic(spec);
     const Profile p = Extractor(sensor).extract(frame.view());
     EXPECT_EQ(p.rays_with_peak, p.rays_in_fan) << "seed " << seed;
-    const ErrorStats e = errors(p, line);
+    const ErrorStats e = errors(p, spec.lines[0]);
     sum += e.mean_abs * e.count;
     count += e.count;
   }
