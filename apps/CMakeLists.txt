@@ -23,6 +23,7 @@ add_executable(omniprof
   omniprof/cmd_measure.cpp
   omniprof/cmd_serve.cpp
   omniprof/usage_error.cpp
+  omniprof/interruptible.cpp
 )
 omniprof_target_settings(omniprof)
 target_link_libraries(omniprof PRIVATE omniprof::core omniprof_core_internal omniprof::io omniprof::sim omniprof::plot

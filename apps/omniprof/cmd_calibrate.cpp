@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "interruptible.hpp"
 #include "number_option.hpp"
 #include "omniprof/calibration/calibration_report.hpp"
 #include "omniprof/calibration/mirror_center.hpp"
@@ -25,7 +26,6 @@
 #include "omniprof/io/dataset_reader.hpp"
 #include "omniprof/io/process.hpp"
 #include "omniprof/io/sensor_file.hpp"
-#include "omniprof/laser/shutdown_signals.hpp"
 #include "target_options.hpp"
 
 namespace omniprof::cli {
@@ -387,20 +387,15 @@ int mount(const MountOptions& o) {
   run.calibration.threads = std::max(1, run.threads);
   // SIGINT/SIGTERM/SIGHUP end the extraction at the next frame or the solve at its next
   // round, with nothing written (docs/reliability.md).
-  std::atomic<bool> stop{false};
-  const ShutdownSignals signals([&stop](int) { stop.store(true); });
-  run.stop = &stop;
   run.calibrating = [](std::size_t profiles) {
     fmt::print(stderr, "calibrating the mount from {} profiles\n", profiles);
   };
   std::optional<MountDatasetResult> result;
-  try {
+  const auto interrupted = run_interruptible([&](const std::atomic<bool>& stop) {
+    run.stop = &stop;
     result = calibrate_mount_dataset(run);
-  } catch (const Interrupted& e) {
-    fmt::print(stderr, "\nomniprof: {}: {}; no output written\n", ShutdownSignals::name(signals.signal()),
-               e.what());
-    return 128 + signals.signal();
-  }
+  });
+  if (interrupted) return *interrupted;
   const MountDatasetResult& r = *result;
   save_sensor_config(r.sensor, o.output);
   if (o.json) {

@@ -10,11 +10,11 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "interruptible.hpp"
 #include "number_option.hpp"
 #include "omniprof/calibration/refined_process.hpp"
 #include "omniprof/core/errors.hpp"
 #include "omniprof/io/process.hpp"
-#include "omniprof/laser/shutdown_signals.hpp"
 #include "progress_line.hpp"
 
 namespace omniprof::cli {
@@ -64,12 +64,10 @@ int run(const ProcessArgs& args, bool sigma_given) {
   }
   // SIGINT/SIGTERM/SIGHUP end the run at the next frame; no output is left, not even
   // its temporary files (docs/reliability.md).
-  std::atomic<bool> stop{false};
-  const ShutdownSignals signals([&stop](int) { stop.store(true); });
-  options.stop = &stop;
   std::optional<RefinedProcessResult> refined;
   ProcessSummary s;
-  try {
+  const auto interrupted = run_interruptible([&](const std::atomic<bool>& stop) {
+    options.stop = &stop;
     if (args.refine) {
       RefinedProcessOptions r;
       r.refiner.threads = std::max(1, args.threads);
@@ -83,11 +81,8 @@ int run(const ProcessArgs& args, bool sigma_given) {
     } else {
       s = process_dataset(options);
     }
-  } catch (const Interrupted& e) {
-    fmt::print(stderr, "\nomniprof: {}: {}; no output written\n", ShutdownSignals::name(signals.signal()),
-               e.what());
-    return 128 + signals.signal();
-  }
+  });
+  if (interrupted) return *interrupted;
   if (args.json) {
     nlohmann::json doc{{"frames", s.frames},
                        {"points", s.points},
