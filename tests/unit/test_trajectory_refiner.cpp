@@ -55,12 +55,10 @@ StraightWallsRun refine_with_straight_walls(const VirtualSensor& sensor,
 }  // namespace
 
 // The issue's corridor (jitter 5 mm / 0.3 deg, 1 % scale) over five odometry seeds, both
-// of its figures on the same refined drives:
-// - the world error RMS over all of them <= 1 mm, each drive at least 4 times better;
+// of its figures on the same refined drives (docs/reconstruction.md):
+// - the world error RMS over all of them <= 1 mm (0.87 mm), each drive at least 4 times better;
 // - the local wall thickness (RMS about best-fit planes over 1 m patches of walls, floor
-//   and ceiling): 6.2-6.8 mm before, 0.31-0.69 mm after (0.55 mm over all five;
-//   docs/reconstruction.md). The issue asks for 0.5 mm: the slow part of the jitter still
-//   bends the larger patches; this holds the figure reached.
+//   and ceiling) <= 0.5 mm: 6.2-6.8 mm before, 0.30-0.45 mm after (0.40 mm over all five).
 TEST(TrajectoryRefiner, JitteredCorridorGetsWithinAMillimetreOfTheTruthAndItsWallsThin) {
 #ifdef OMNIPROF_SANITIZED_BUILD
   constexpr std::uint64_t seeds = 3;  // under ASan each drive takes a minute
@@ -98,7 +96,7 @@ TEST(TrajectoryRefiner, JitteredCorridorGetsWithinAMillimetreOfTheTruthAndItsWal
     thickness_squares += thick_after * thick_after;
   }
   EXPECT_LE(std::sqrt(squares / seeds), 1e-3);
-  EXPECT_LE(std::sqrt(thickness_squares / seeds), 0.6e-3);
+  EXPECT_LE(std::sqrt(thickness_squares / seeds), 0.5e-3);
 }
 
 // docs/reconstruction.md's figure: a horizontal cut through the corridor's left wall

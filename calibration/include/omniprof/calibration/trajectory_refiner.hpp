@@ -28,11 +28,11 @@ struct RefinerOptions {
   int knot_spacing = 1;       ///< profiles between knots of the correction (1: a knot each)
   int neighbour_frames = 30;  ///< profiles on either side whose points build the surfaces
   int passes = 2;             ///< sweeps of the window over the drive
-  int rounds = 3;             ///< correspondence searches per window and pass
+  int rounds = 2;             ///< correspondence searches per window and pass
   int max_iterations = 8;     ///< Levenberg-Marquardt iterations per round
   /// Surface patch radius around a point, metres. Patches much smaller than the drive's
   /// jitter wavelength let the registration bend the walls with the jitter.
-  double search_radius = 0.12;
+  double search_radius = 0.16;
   double planarity = 0.01;     ///< a patch is flat when its smallest / middle eigenvalue is below this
   double max_distance = 0.03;  ///< farther from the patch's plane: no correspondence, metres
   double point_sigma = 0.001;  ///< 1-sigma of a point-to-plane residual, metres
@@ -45,7 +45,7 @@ struct RefinerOptions {
   double drift_rotation_deg = 0.5;      ///< degrees per metre
   double lever = 1.0;                   ///< metres: rotation and translation compare as rad * lever
   double degeneracy_ratio = 1e-3;       ///< eigenvalue / largest below this: left to odometry
-  double knot_degeneracy_ratio = 1e-2;  ///< the same for each knot's own correction (not reported)
+  double knot_degeneracy_ratio = 1e-6;  ///< the same for each knot's own correction (not reported)
   /// A window's update is kept only if it lowers the point-to-plane sum of squares by
   /// more than this many noise variances per free parameter (0: always kept).
   double significance = 10.0;
