@@ -304,21 +304,25 @@ class _LocalClient:
 
     def __init__(self, workers):
         self._scratch = tempfile.TemporaryDirectory(prefix="omniprof-dask-")
+        self._cluster = None
+        self.client = None
         try:
             dashboard = importlib.util.find_spec("bokeh") is not None
             self._cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
                                                      dashboard_address=":8787" if dashboard else None,
                                                      local_directory=self._scratch.name)
+            self.client = distributed.Client(self._cluster)
+            _print_dashboard(self.client, dashboard)
         except BaseException:
-            self._scratch.cleanup()
+            self.close()
             raise
-        self.client = distributed.Client(self._cluster)
-        _print_dashboard(self.client, dashboard)
 
     def close(self):
         try:
-            self.client.close()
-            self._cluster.close()
+            if self.client is not None:
+                self.client.close()
+            if self._cluster is not None:
+                self._cluster.close()
         finally:
             self._scratch.cleanup()
 
