@@ -130,10 +130,11 @@ endif()
 # and Dask's scratch space stay in the build tree (their defaults are in /tmp).
 set(OMNIPROF_PYTEST_TMP ${CMAKE_CURRENT_BINARY_DIR}/pytest-tmp)
 file(MAKE_DIRECTORY ${OMNIPROF_PYTEST_TMP})
+set(OMNIPROF_PYTEST ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider)
 set(OMNIPROF_DASK_TMP "DASK_TEMPORARY_DIRECTORY=${CMAKE_CURRENT_BINARY_DIR}/dask-tmp")
 if(OMNIPROF_BUILD_PYTHON)
   add_test(NAME python_tests
-           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider --basetemp=${OMNIPROF_PYTEST_TMP}/python
+           COMMAND ${OMNIPROF_PYTEST} --basetemp=${OMNIPROF_PYTEST_TMP}/python
                    ${CMAKE_CURRENT_SOURCE_DIR}/python --ignore=${CMAKE_CURRENT_SOURCE_DIR}/python/test_aravis.py)
   set_tests_properties(python_tests PROPERTIES LABELS python
     ENVIRONMENT "OMNIPROF_PYTHONPATH=${CMAKE_BINARY_DIR}/python_bindings;OMNIPROF_BIN=$<TARGET_FILE:omniprof>;${OMNIPROF_DASK_TMP}")
@@ -143,8 +144,8 @@ endif()
 # loopback, in a network namespace of their own.
 if(OMNIPROF_BUILD_PYTHON)
   add_test(NAME dask_cluster
-           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh ${Python_EXECUTABLE} -m pytest -q
-                   -p no:cacheprovider --basetemp=${OMNIPROF_PYTEST_TMP}/dask_cluster
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh ${OMNIPROF_PYTEST}
+                   --basetemp=${OMNIPROF_PYTEST_TMP}/dask_cluster
                    ${CMAKE_CURRENT_SOURCE_DIR}/integration/test_dask_cluster.py)
   set_tests_properties(dask_cluster PROPERTIES LABELS integration TIMEOUT 600
     ENVIRONMENT "OMNIPROF_PYTHONPATH=${CMAKE_BINARY_DIR}/python_bindings;OMNIPROF_BIN=$<TARGET_FILE:omniprof>;${OMNIPROF_DASK_TMP}")
@@ -159,7 +160,7 @@ set_tests_properties(formats_clouds PROPERTIES LABELS formats FIXTURES_SETUP for
 if(OMNIPROF_BUILD_PYTHON)
   foreach(reader open3d pcl)
     add_test(NAME formats_${reader}
-             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider --basetemp=${OMNIPROF_PYTEST_TMP}/${reader}
+             COMMAND ${OMNIPROF_PYTEST} --basetemp=${OMNIPROF_PYTEST_TMP}/${reader}
                      ${CMAKE_CURRENT_SOURCE_DIR}/formats/test_${reader}.py)
     set_tests_properties(formats_${reader} PROPERTIES LABELS "formats;python" FIXTURES_REQUIRED formats_clouds
       ENVIRONMENT "OMNIPROF_PYTHONPATH=${CMAKE_BINARY_DIR}/python_bindings;OMNIPROF_CLOUDS=${OMNIPROF_CLOUDS}")
@@ -240,7 +241,7 @@ target_link_libraries(omniprof_fake_camera PRIVATE omniprof::core omniprof::io o
 # aravis: sources from Python, against the fake camera started by the test, in a namespace of its own.
 if(OMNIPROF_BUILD_PYTHON)
   add_test(NAME python_aravis COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/support/netns_run.sh
-           ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider --basetemp=${OMNIPROF_PYTEST_TMP}/aravis
+           ${OMNIPROF_PYTEST} --basetemp=${OMNIPROF_PYTEST_TMP}/aravis
            ${CMAKE_CURRENT_SOURCE_DIR}/python/test_aravis.py)
   set_tests_properties(python_aravis PROPERTIES LABELS "python;integration" TIMEOUT 300
     ENVIRONMENT "OMNIPROF_PYTHONPATH=${CMAKE_BINARY_DIR}/python_bindings;OMNIPROF_FAKE_CAMERA=$<TARGET_FILE:omniprof_fake_camera>;OMNIPROF_FAKE_CAMERA_XML=${CMAKE_CURRENT_SOURCE_DIR}/data/omniprof-fake-camera.xml")
