@@ -10,6 +10,10 @@
 #include <numbers>
 #include <string>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "omniprof/core/errors.hpp"
 #include "omniprof/core/sensor_model.hpp"
 #include "peak_centre.hpp"
@@ -123,17 +127,21 @@ struct Scratch {
   std::vector<Peak> measured;
   std::vector<std::uint8_t> measured_ok;
   std::vector<std::int32_t> kept_row;
-  std::vector<std::array<int, 2>> kept_range;
+  std::vector<extraction::HeldSamples> kept_held;
   std::vector<float> kept;  // rows of samples_per_ray
   std::size_t kept_rows = 0;
 
   // A row of `kept` for the held samples of the current ray (it grows to the most rays
   // with several candidates a frame has shown, then never allocates).
-  std::int32_t keep(std::size_t samples_per_ray, std::array<int, 2> held) {
+  std::int32_t keep(std::size_t samples_per_ray, const extraction::HeldSamples& held) {
     const std::size_t row = kept_rows++;
     if (kept.size() < kept_rows * samples_per_ray) kept.resize(kept_rows * samples_per_ray);
     const std::size_t at = row * samples_per_ray;
-    std::copy(samples.begin() + held[0], samples.begin() + held[1] + 1, kept.begin() + at + held[0]);
+    for (int i = 0; i < held.count; ++i) {
+      const auto [a, b] = held.range[static_cast<std::size_t>(i)];
+      std::copy(samples.begin() + a, samples.begin() + b + 1,
+                kept.begin() + static_cast<std::ptrdiff_t>(at) + a);
+    }
     return static_cast<std::int32_t>(row);
   }
 
@@ -150,7 +158,7 @@ struct Scratch {
     grow(measured, rays);
     grow(measured_ok, rays);
     grow(kept_row, rays);
-    grow(kept_range, rays);
+    grow(kept_held, rays);
     table.per_ray = kCandidates;
     table.reserve(rays);
     for (auto* v : {&samples, &background, &prefix, &suffix}) grow(*v, samples_per_ray);
@@ -167,8 +175,10 @@ Scratch& scratch() {
 
 // bg[i] = max(min x[i - w .. i], min x[i .. i + w]) for i in [i0, i1], windows clipped to
 // [0, n) (van Herk / Gil-Werman: three passes whatever w). Only [i0, i1] is written, so
-// what an earlier group of a ray wrote stays exact.
-void sliding_background(const float* x, int n, int w, int i0, int i1, float* pre, float* suf, float* bg) {
+// what an earlier group of a ray wrote stays exact. An AVX2 clone where the CPU has it
+// (the same minima and maxima, twice the lanes).
+[[gnu::target_clones("avx2", "default")]] void sliding_background(const float* x, int n, int w, int i0,
+                                                                  int i1, float* pre, float* suf, float* bg) {
   const int span = w + 1;
   for (int b = 0; b < n; b += span) {  // blocks of w + 1: running minima from either end
     const int e = std::min(b + span, n) - 1;
@@ -664,15 +674,50 @@ struct CellTest {
 // single pixels). Most cells that are no candidate (a lamp, the rim, a gradient) are told
 // by their brightest pixel alone; when that pixel is backed it is the crest, and only
 // the box is left to find.
+// Bit j set where p[j] > level (Above) or p[j] == level, for j < cols <= kCellCols;
+// branch-free, so a cell's noisy pixels cost no mispredicted branches. A whole cell's
+// width is one or two vector compares where SSE2 is there.
+template <bool Above, typename P>
+std::uint32_t lane_mask(const P* p, int cols, int level) {
+#if defined(__SSE2__)
+  if (cols == kCellCols) {
+    const auto load = [](const P* q) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(q)); };
+    if constexpr (sizeof(P) == 1) {
+      if (Above && level >= 255) return 0;
+      const __m128i x = load(p);
+      const __m128i hit =
+          Above ? _mm_cmpeq_epi8(_mm_max_epu8(x, _mm_set1_epi8(static_cast<char>(level + 1))), x)
+                : _mm_cmpeq_epi8(x, _mm_set1_epi8(static_cast<char>(level)));
+      return static_cast<std::uint32_t>(_mm_movemask_epi8(hit));
+    } else {
+      // No unsigned 16-bit compare in SSE2: flip the sign bits and compare signed.
+      const __m128i flip = _mm_set1_epi16(static_cast<short>(0x8000));
+      const __m128i l = _mm_xor_si128(_mm_set1_epi16(static_cast<short>(level)), flip);
+      const auto half = [&](const P* q) {
+        const __m128i x = _mm_xor_si128(load(q), flip);
+        return Above ? _mm_cmpgt_epi16(x, l) : _mm_cmpeq_epi16(x, l);
+      };
+      return static_cast<std::uint32_t>(_mm_movemask_epi8(_mm_packs_epi16(half(p), half(p + 8))));
+    }
+  }
+#endif
+  std::uint32_t m = 0;
+  for (int j = 0; j < cols; ++j) {
+    const bool hit = Above ? p[j] > level : p[j] == level;
+    m |= static_cast<std::uint32_t>(hit) << j;
+  }
+  return m;
+}
+
 template <typename P, bool Clamped>
 Box candidate_box(const Neighbourhood<P, Clamped>& n, const CellTest& cell) {
   Box box{std::numeric_limits<int>::max(), -1, std::numeric_limits<int>::max(), -1};
+  const int cols = cell.u_end - cell.u0;
   bool crest_known = false;
   for (int v = cell.v0; v < cell.v_end; ++v) {
-    const P* row = n.px.row(v);
-    const P* at = std::find(row + cell.u0, row + cell.u_end, static_cast<P>(cell.hi));
-    if (at == row + cell.u_end) continue;
-    const int u = static_cast<int>(at - row);
+    const std::uint32_t at = lane_mask<false>(n.px.row(v) + cell.u0, cols, cell.hi);
+    if (at == 0) continue;
+    const int u = cell.u0 + std::countr_zero(at);
     if (!n.backed(u, v, cell.hi, cell.base)) break;  // a hot pixel: the crest is sought
     if (!n.stands_out(u, v, cell.hi, cell.margin)) return box;
     crest_known = true;
@@ -681,24 +726,25 @@ Box candidate_box(const Neighbourhood<P, Clamped>& n, const CellTest& cell) {
   int top = -1;
   int top_u = 0;
   int top_v = 0;
-  const auto counts = [&](const P* row, int u, int v) {
-    return row[u] > cell.level && n.backed(u, v, row[u], cell.base);
-  };
   for (int v = cell.v0; v < cell.v_end; ++v) {
     const P* row = n.px.row(v);
-    // A row's first and last counted pixels bound the box; between them only the crest is sought.
-    int first = cell.u0;
-    while (first < cell.u_end && !counts(row, first, v)) ++first;
-    if (first == cell.u_end) continue;
-    int last = cell.u_end - 1;
-    while (!counts(row, last, v)) --last;
+    const auto backed = [&](int j) { return n.backed(cell.u0 + j, v, row[cell.u0 + j], cell.base); };
+    // A row's first and last counted pixels (above the level, backed) bound the box;
+    // between them only the crest is sought.
+    std::uint32_t m = lane_mask<true>(row + cell.u0, cols, cell.level);
+    while (m != 0 && !backed(std::countr_zero(m))) m &= m - 1;
+    if (m == 0) continue;
+    while (!backed(31 - std::countl_zero(m))) m &= ~(1U << (31 - std::countl_zero(m)));
+    const int first = cell.u0 + std::countr_zero(m);
+    const int last = cell.u0 + 31 - std::countl_zero(m);
     box.u0 = std::min(box.u0, first);
     box.u1 = std::max(box.u1, last);
     box.v0 = std::min(box.v0, v);
     box.v1 = v;
     if (crest_known) continue;
-    for (int u = first; u <= last; ++u) {
-      if (row[u] > top && (u == first || u == last || counts(row, u, v))) {
+    for (; m != 0; m &= m - 1) {
+      const int u = cell.u0 + std::countr_zero(m);
+      if (row[u] > top && (u == first || u == last || n.backed(u, v, row[u], cell.base))) {
         top = row[u];
         top_u = u;
         top_v = v;
@@ -867,8 +913,8 @@ void Extractor::extract_typed(const FrameView& frame, Profile& out) const {
     if (peaks.kept == 1) {
       tmp.measured_ok[s] = measured(s, ray, peaks, peaks.runs[0], tmp.measured[s]) ? 1 : 0;
     } else if (peaks.kept > 1) {
-      tmp.kept_range[s] = ray.range();
-      tmp.kept_row[s] = tmp.keep(static_cast<std::size_t>(samples_), ray.range());
+      tmp.kept_held[s] = ray.held();
+      tmp.kept_row[s] = tmp.keep(static_cast<std::size_t>(samples_), ray.held());
     }
   }
   if (!continuity) return;
@@ -889,7 +935,7 @@ void Extractor::extract_typed(const FrameView& frame, Profile& out) const {
     float* row =
         tmp.kept.data() + static_cast<std::size_t>(tmp.kept_row[s]) * static_cast<std::size_t>(samples_);
     RaySamples<P> ray(px, row, cx, cy, r_min, g.cos_phi, g.sin_phi, g.k_begin, g.k_end);
-    ray.adopt(tmp.kept_range[s]);
+    ray.adopt(tmp.kept_held[s]);
     Peak peak;
     if (measured(s, ray, peaks, peaks.runs[choice], peak)) out.peaks.push_back(peak);
   }

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 namespace omniprof::extraction {
 
@@ -58,7 +59,15 @@ struct Pixels {
   }
 };
 
-// One ray's samples, computed on demand into a contiguous range of the scratch buffer.
+// The samples a ray's buffer holds: disjoint ranges in radial order, as many as a ray has
+// groups of candidates (a line, its reflection, a lamp) and a few more.
+struct HeldSamples {
+  static constexpr int kMost = 6;
+  std::array<std::array<int, 2>, kMost + 1> range{};  // one more while merging
+  int count = 0;
+};
+
+// One ray's samples, computed on demand into ranges of the scratch buffer.
 template <typename P>
 class RaySamples {
  public:
@@ -78,7 +87,11 @@ class RaySamples {
       return u(k) >= 0.0F && v(k) >= 0.0F && u(k) < static_cast<float>(px.width - 1) &&
              v(k) < static_cast<float>(px.height - 1);
     };
-    interior_ = k_begin < k_end && inside(k_begin) && inside(k_end - 1) && px.stride % sizeof(P) == 0;
+    // Offsets into the image are 32-bit in the fast path (half the work of 64-bit ones).
+    const auto elements =
+        static_cast<std::int64_t>(px.height) * (px.stride / static_cast<std::ptrdiff_t>(sizeof(P)));
+    interior_ = k_begin < k_end && inside(k_begin) && inside(k_end - 1) && px.stride % sizeof(P) == 0 &&
+                elements <= std::numeric_limits<std::int32_t>::max();
   }
 
   int begin() const { return k_begin_; }
@@ -87,34 +100,21 @@ class RaySamples {
   float u(int k) const { return cx_ + (r_min_ + static_cast<float>(k)) * c_; }
   float v(int k) const { return cy_ + (r_min_ + static_cast<float>(k)) * s_; }
 
-  // Makes samples [a, b] (clipped to the ray) available; returns the clipped range.
+  // Makes samples [a, b] (clipped to the ray) available.
   [[gnu::always_inline]] void ensure(int a, int b) {
     a = std::max(a, k_begin_);
     b = std::min(b, k_end_ - 1);
     if (a > b) return;
-    if (lo_ > hi_ || b < lo_ - 1 || a > hi_ + 1) {  // disjoint: start a new range
-      fill(a, b);
-      lo_ = a;
-      hi_ = b;
-      return;
+    for (int i = 0; i < held_.count; ++i) {
+      if (held_.range[i][0] <= a && b <= held_.range[i][1]) return;
     }
-    if (a < lo_) {
-      fill(a, lo_ - 1);
-      lo_ = a;
-    }
-    if (b > hi_) {
-      fill(hi_ + 1, b);
-      hi_ = b;
-    }
+    extend(a, b);
   }
   float operator[](int k) const { return buf_[k]; }
-  // The samples held in the buffer ([1] < [0]: none), and a buffer's held samples taken
-  // over (the same ray's, kept from an earlier pass).
-  std::array<int, 2> range() const { return {lo_, hi_}; }
-  void adopt(std::array<int, 2> held) {
-    lo_ = held[0];
-    hi_ = held[1];
-  }
+  // The samples held in the buffer, and a buffer's held samples taken over (the same
+  // ray's, kept from an earlier pass).
+  const HeldSamples& held() const { return held_; }
+  void adopt(const HeldSamples& held) { held_ = held; }
 
   // When the brightest pixel under sample k is a lone one, not backed (a hot pixel), the
   // held samples it touches are computed as if it had its brightest neighbour's value.
@@ -138,16 +138,52 @@ class RaySamples {
     const int value = at(pu, pv);
     const int best = std::max({at(pu - 1, pv), at(pu + 1, pv), at(pu, pv - 1), at(pu, pv + 1)});
     if (backed_by(best, value, base)) return false;
-    for (int j = lo_; j <= hi_; ++j) {
-      const float dx = std::abs(u(j) - static_cast<float>(pu));
-      const float dy = std::abs(v(j) - static_cast<float>(pv));
-      if (dx < 1.0F && dy < 1.0F) buf_[j] += (1.0F - dx) * (1.0F - dy) * static_cast<float>(best - value);
+    for (int i = 0; i < held_.count; ++i) {
+      for (int j = held_.range[i][0]; j <= held_.range[i][1]; ++j) {
+        const float dx = std::abs(u(j) - static_cast<float>(pu));
+        const float dy = std::abs(v(j) - static_cast<float>(pv));
+        if (dx < 1.0F && dy < 1.0F) buf_[j] += (1.0F - dx) * (1.0F - dy) * static_cast<float>(best - value);
+      }
     }
     return true;
   }
   int support_max(int k) const { return px_.support_max(u(k), v(k)); }
 
  private:
+  // Fills what of [a, b] no held range covers and merges the ranges it meets into one; a
+  // range beyond the most the buffer tracks is forgotten (the one farthest from [a, b]),
+  // and computed again if it is needed again.
+  void extend(int a, int b) {
+    auto& r = held_.range;
+    int first = 0;  // the ranges [first, last) meet [a, b]
+    while (first < held_.count && r[first][1] < a - 1) ++first;
+    int last = first;
+    int k = a;  // the first sample of [a, b] not yet known to be held
+    std::array<int, 2> merged{a, b};
+    for (; last < held_.count && r[last][0] <= b + 1; ++last) {
+      if (r[last][0] > k) fill(k, r[last][0] - 1);
+      k = std::max(k, r[last][1] + 1);
+      merged = {std::min(merged[0], r[last][0]), std::max(merged[1], r[last][1])};
+    }
+    if (k <= b) fill(k, b);
+    const auto tail = r.begin() + last;
+    const auto end = r.begin() + held_.count;
+    if (last == first) {
+      std::copy_backward(tail, end, end + 1);
+    } else {
+      std::copy(tail, end, r.begin() + first + 1);
+    }
+    r[first] = merged;
+    held_.count += 1 - (last - first);
+    if (held_.count > HeldSamples::kMost) {
+      const int end_at = held_.count - 1;
+      const bool drop_first =
+          first == end_at || (first > 0 && merged[0] - r[0][1] > r[end_at][0] - merged[1]);
+      if (drop_first) std::copy(r.begin() + 1, r.begin() + held_.count, r.begin());
+      --held_.count;
+    }
+  }
+
   // Inlined, as ensure() is: every sample passes through them, and the compiler would
   // otherwise leave them out of line.
   [[gnu::always_inline]] void fill(int a, int b) {
@@ -155,13 +191,19 @@ class RaySamples {
       for (int k = a; k <= b; ++k) buf_[k] = px_.bilinear(u(k), v(k));
       return;
     }
+    fill_interior(a, b);
+  }
+
+  // An AVX2 clone where the CPU has it: twice the lanes for the positions and weights,
+  // and the same operations (no fused multiply-add), so the same values.
+  [[gnu::target_clones("avx2", "default")]] void fill_interior(int a, int b) {
     // Away from the image's last row and column the four pixels are always there: the
     // positions and weights of a chunk are computed in one vectorisable pass, the pixels
     // read in a second. Same arithmetic as Pixels::bilinear, so the same values.
     constexpr int kChunk = 64;
     const std::ptrdiff_t row = px_.stride / static_cast<std::ptrdiff_t>(sizeof(P));
     const P* base = px_.row(0);
-    std::array<std::ptrdiff_t, kChunk> at;  // written before read: no zeroing per call
+    std::array<std::int32_t, kChunk> at;  // written before read: no zeroing per call
     std::array<float, kChunk> fx;
     std::array<float, kChunk> fy;
     for (int k0 = a; k0 <= b; k0 += kChunk) {
@@ -173,7 +215,7 @@ class RaySamples {
         const int y0 = static_cast<int>(vk);
         fx[i] = uk - static_cast<float>(x0);
         fy[i] = vk - static_cast<float>(y0);
-        at[i] = y0 * row + x0;
+        at[i] = y0 * static_cast<std::int32_t>(row) + x0;
       }
       for (int i = 0; i < n; ++i) {
         const P* p = base + at[i];
@@ -193,8 +235,7 @@ class RaySamples {
   float cx_, cy_, r_min_, c_, s_;
   int k_begin_, k_end_;
   bool interior_ = false;  // every sample's four pixels exist
-  int lo_ = 0;
-  int hi_ = -1;
+  HeldSamples held_;
 };
 
 }  // namespace omniprof::extraction

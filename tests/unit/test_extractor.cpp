@@ -247,6 +247,59 @@ TEST(Extractor, SecondWeakerReflectionSelection) {
   expect_accurate(Extractor(sensor, near).extract(frame.view()), main, 0.03, 0.01);
 }
 
+// Eight rings on every ray, each farther from the next than a peak's samples and their
+// background reach: more separate stretches of samples than a ray's buffer holds at once,
+// so some are computed again. Whichever ring a selection picks is measured exactly as in
+// a frame that holds that ring alone.
+TEST(Extractor, EachOfManyRingsOnARayIsMeasuredAsWhenAlone) {
+  SyntheticFrameSpec spec;
+  spec.width = 1280;
+  spec.height = 960;
+  spec.cx = 639.5;
+  spec.cy = 479.5;
+  constexpr int kRings = 8;
+  constexpr int kBrightest = 5;
+  for (int i = 0; i < kRings; ++i) {
+    spec.lines.push_back(test::wavy_ring(70.0 + 50.0 * i, 2.0, i == kBrightest ? 200.0 : 60.0 + 12.0 * i));
+  }
+  const SensorConfig sensor = sensor_for(spec, 40, 470);
+  const Frame all = render_synthetic(spec);
+  std::vector<Frame> alone;
+  for (const RingLine& ring : spec.lines) {
+    SyntheticFrameSpec one = spec;
+    one.lines = {ring};
+    alone.push_back(render_synthetic(one));
+  }
+  for (const PeakSelection selection : {PeakSelection::Nearest, PeakSelection::Farthest,
+                                        PeakSelection::Strongest, PeakSelection::Continuity}) {
+    ExtractorOptions options;
+    options.selection = selection;
+    const Extractor ex(sensor, options);
+    const Profile p = ex.extract(all.view());
+    EXPECT_EQ(p.rays_with_peak, p.rays_in_fan) << peak_selection_name(selection);
+    std::vector<Profile> single;
+    for (const Frame& f : alone) single.push_back(ex.extract(f.view()));
+    int chosen[kRings] = {};
+    for (const Peak& peak : p.peaks) {
+      const int ring = std::clamp(static_cast<int>(std::lround((peak.radius - 70.0) / 50.0)), 0, kRings - 1);
+      ++chosen[ring];
+      const auto& q = single[static_cast<std::size_t>(ring)].peaks;
+      const auto same = std::find_if(q.begin(), q.end(), [&](const Peak& o) { return o.ray == peak.ray; });
+      ASSERT_NE(same, q.end()) << "ray " << peak.ray;
+      EXPECT_EQ(peak.radius, same->radius) << "ray " << peak.ray << " ring " << ring;
+      EXPECT_EQ(peak.sigma, same->sigma);
+      EXPECT_EQ(peak.width, same->width);
+      EXPECT_TRUE(peak.ambiguous);
+    }
+    // A ray keeps its four highest candidates (rings 4 to 7) and selects among them.
+    const int expected = selection == PeakSelection::Nearest     ? 4
+                         : selection == PeakSelection::Farthest  ? kRings - 1
+                         : selection == PeakSelection::Strongest ? kBrightest
+                                                                 : -1;
+    if (expected >= 0) EXPECT_EQ(chosen[expected], p.rays_with_peak) << peak_selection_name(selection);
+  }
+}
+
 TEST(Extractor, WeakerReflectionNearerThanTheLine) {
   SyntheticFrameSpec spec;
   const RingLine main = test::wavy_ring(190.0, 2.0);
