@@ -172,15 +172,18 @@ BENCHMARK(BM_ExtractorCorridor)->ArgName("field")->Arg(0)->Arg(1)->Unit(benchmar
 BENCHMARK(BM_OpenCvRemapCorridor)->ArgName("field")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ExtractBatch)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// Collects frames per second by benchmark name to print the ratios after the table.
+// Collects frames per second by benchmark name (the best repetition) to print the ratios
+// after the table.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
       const auto it = run.counters.find("items_per_second");
-      if (it != run.counters.end() && run.run_type == Run::RT_Iteration)
-        fps_[run.benchmark_name()] = it->second;
+      if (it == run.counters.end() || run.run_type != Run::RT_Iteration) continue;
+      // The fastest of the repetitions: a busy host only ever adds time.
+      const auto [at, fresh] = fps_.try_emplace(run.benchmark_name(), it->second);
+      if (!fresh && it->second.value > at->second.value) at->second = it->second;
     }
   }
   void print_ratios() const {

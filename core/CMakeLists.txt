@@ -8,6 +8,7 @@ omniprof_add_library(NAME omniprof_core EXPORT_NAME core SOURCES
   src/exposure_controller.cpp
   src/exposure_merge.cpp
   src/extractor.cpp
+  src/ray_samples_avx2.cpp
   src/peak_continuity.cpp
   src/frame.cpp
   src/frame_range.cpp

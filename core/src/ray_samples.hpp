@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "ray_samples_avx2.hpp"
+
 namespace omniprof::extraction {
 
 // A line's pixels next to its crest keep 60 % of its height (1-sigma >= 1 px); a hot
@@ -92,6 +94,11 @@ class RaySamples {
         static_cast<std::int64_t>(px.height) * (px.stride / static_cast<std::ptrdiff_t>(sizeof(P)));
     interior_ = k_begin < k_end && inside(k_begin) && inside(k_end - 1) && px.stride % sizeof(P) == 0 &&
                 elements <= std::numeric_limits<std::int32_t>::max();
+    // The gathers read 8-bit pixels from two bytes before each: every sample below the
+    // first row or right of the first two columns.
+    const bool below_first_row = v(k_begin) >= 1.0F && v(k_end - 1) >= 1.0F;
+    const bool right_of_first_columns = u(k_begin) >= 2.0F && u(k_end - 1) >= 2.0F;
+    avx2_ = interior_ && cpu_has_avx2() && (sizeof(P) == 2 || below_first_row || right_of_first_columns);
   }
 
   int begin() const { return k_begin_; }
@@ -194,9 +201,13 @@ class RaySamples {
     fill_interior(a, b);
   }
 
-  // An AVX2 clone where the CPU has it: twice the lanes for the positions and weights,
-  // and the same operations (no fused multiply-add), so the same values.
-  [[gnu::target_clones("avx2", "default")]] void fill_interior(int a, int b) {
+  void fill_interior(int a, int b) {
+    if (avx2_) {
+      bilinear_avx2(px_.row(0),
+                    static_cast<std::int32_t>(px_.stride / static_cast<std::ptrdiff_t>(sizeof(P))),
+                    RayLine{cx_, cy_, r_min_, c_, s_}, a, b, buf_);
+      return;
+    }
     // Away from the image's last row and column the four pixels are always there: the
     // positions and weights of a chunk are computed in one vectorisable pass, the pixels
     // read in a second. Same arithmetic as Pixels::bilinear, so the same values.
@@ -235,6 +246,7 @@ class RaySamples {
   float cx_, cy_, r_min_, c_, s_;
   int k_begin_, k_end_;
   bool interior_ = false;  // every sample's four pixels exist
+  bool avx2_ = false;      // ... and the AVX2 gathers may read them
   HeldSamples held_;
 };
 
