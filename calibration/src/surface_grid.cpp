@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 
 #include "omniprof/core/thread_pool.hpp"
@@ -16,6 +17,22 @@ namespace {
 std::uint64_t pack(const Eigen::Vector3i& c) {
   const auto coord = [](int v) { return static_cast<std::uint64_t>(v + (1 << 20)) & 0x1FFFFF; };
   return coord(c.x()) << 42 | coord(c.y()) << 21 | coord(c.z());
+}
+
+// Eight float lanes: one AVX2 register in add_cell's AVX2 clone, two SSE ones otherwise;
+// the same operations either way (no fused multiply-add), so the same sums.
+using Lanes [[gnu::vector_size(32)]] = float;
+constexpr int kLanes = 8;
+
+// The lanes from p on (through a reference: a 32-byte vector returned by value would
+// pass differently in the two clones).
+[[gnu::always_inline]] inline void load(Lanes& v, const float* p) { std::memcpy(&v, p, sizeof v); }
+
+// The lanes summed in one fixed order, in double.
+[[gnu::always_inline]] inline double lane_sum(const Lanes& v) {
+  double s = 0;
+  for (int i = 0; i < kLanes; ++i) s += v[i];
+  return s;
 }
 
 }  // namespace
@@ -58,9 +75,9 @@ void SurfaceGrid::build() {
   starts_.push_back(static_cast<std::uint32_t>(xs_.size()));
 }
 
-// Fills the last cell up to a multiple of four with points no radius reaches.
+// Fills the last cell up to a multiple of eight (add_cell's lanes) with points no radius reaches.
 void SurfaceGrid::pad() {
-  while (xs_.size() % 4 != 0) {
+  while (xs_.size() % kLanes != 0) {
     xs_.push_back(1e30F);
     ys_.push_back(0);
     zs_.push_back(0);
@@ -107,51 +124,48 @@ void SurfaceGrid::patches(const std::vector<PatchPoint>& queries, const PatchQue
 void SurfaceGrid::patches_of_cell(std::size_t group, const std::vector<PatchPoint>& queries,
                                   const PatchQuery& q, std::vector<std::optional<PlanePatch>>& out) const {
   const Eigen::Vector3i c = cell(queries[order_[groups_[group]]].point);
-  std::array<Span, kSpans> spans;
+  std::array<Span, kSpans> spans;  // the occupied ones
   int n = 0;
   for (int dx = -kReach; dx <= kReach; ++dx) {
     for (int dy = -kReach; dy <= kReach; ++dy) {
-      for (int dz = -kReach; dz <= kReach; ++dz) spans[n++] = span(c + Eigen::Vector3i(dx, dy, dz));
+      for (int dz = -kReach; dz <= kReach; ++dz) {
+        spans[n] = span(c + Eigen::Vector3i(dx, dy, dz));
+        if (spans[n].begin != spans[n].end) ++n;
+      }
     }
   }
   for (std::uint32_t i = groups_[group]; i < groups_[group + 1]; ++i)
-    out[order_[i]] = patch(queries[order_[i]], spans.data(), q);
+    out[order_[i]] = patch(queries[order_[i]], {spans.data(), static_cast<std::size_t>(n)}, q);
 }
 
-// Sums over the points of a patch relative to its query point: well conditioned.
+// Sums over the points of a patch relative to its query point, per float lane: the query
+// point is the origin whatever cell a point is in, so the lanes add up across cells, and
+// are summed into doubles once a patch.
 struct SurfaceGrid::Moments {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
-  double n = 0;
+  Lanes sx{}, sy{}, sz{}, xx{}, xy{}, xz{}, yy{}, yz{}, zz{}, n{};
 };
 
-// Four points at a time (the cells are padded to fours), in float lanes: a cell's
-// coordinates are local to its corner, so float keeps about 10 nm; the lanes are summed
-// into the double moments once per cell.
-void SurfaceGrid::add_cell(const Span& span, const PatchPoint& p, const PatchQuery& q, Moments& m) const {
-  using Lanes = Eigen::Array4f;
+// Eight points at a time (the cells are padded to eights), in float lanes: a cell's
+// coordinates are local to its corner, so float keeps about 10 nm.
+[[gnu::target_clones("avx2", "default")]] void SurfaceGrid::add_cell(const Span& span, const PatchPoint& p,
+                                                                     const PatchQuery& q, Moments& m) const {
   const Eigen::Vector3f at = (p.point - span.low).cast<float>();
   const auto r2 = static_cast<float>(radius_ * radius_);
   const auto frame = static_cast<float>(p.frame);
   const auto gap = static_cast<float>(q.gap);
   const auto reach = static_cast<float>(q.reach);
-  Lanes sx = Lanes::Zero(), sy = sx, sz = sx, xx = sx, xy = sx, xz = sx, yy = sx, yz = sx, zz = sx, n = sx;
-  for (std::uint32_t i = span.begin; i < span.end; i += 4) {
-    const Lanes dx = Eigen::Map<const Lanes>(&xs_[i]) - at.x();
-    const Lanes dy = Eigen::Map<const Lanes>(&ys_[i]) - at.y();
-    const Lanes dz = Eigen::Map<const Lanes>(&zs_[i]) - at.z();
-    const Lanes apart = (Eigen::Map<const Lanes>(&frames_[i]) - frame).abs();
-    const Lanes inside = ((dx * dx + dy * dy + dz * dz <= r2) && (apart >= gap) && (apart <= reach))
-                             .select(Lanes::Ones(), Lanes::Zero());
-    const Lanes mx = inside * dx, my = inside * dy, mz = inside * dz;
-    sx += mx, sy += my, sz += mz, n += inside;
-    xx += mx * dx, xy += mx * dy, xz += mx * dz, yy += my * dy, yz += my * dz, zz += mz * dz;
+  const Lanes zero{};
+  for (std::uint32_t i = span.begin; i < span.end; i += kLanes) {
+    Lanes x, y, z, f;
+    load(x, &xs_[i]), load(y, &ys_[i]), load(z, &zs_[i]), load(f, &frames_[i]);
+    const Lanes dx = x - at.x(), dy = y - at.y(), dz = z - at.z();
+    const Lanes ahead = f - frame;
+    const Lanes apart = ahead < 0 ? -ahead : ahead;
+    const auto inside = (dx * dx + dy * dy + dz * dz <= r2) & (apart >= gap) & (apart <= reach);
+    const Lanes mx = inside ? dx : zero, my = inside ? dy : zero, mz = inside ? dz : zero;
+    m.sx += mx, m.sy += my, m.sz += mz, m.n += inside ? zero + 1.0F : zero;
+    m.xx += mx * dx, m.xy += mx * dy, m.xz += mx * dz, m.yy += my * dy, m.yz += my * dz, m.zz += mz * dz;
   }
-  m.sum += Eigen::Vector3d(sx.sum(), sy.sum(), sz.sum());
-  Eigen::Matrix3d outer;
-  outer << xx.sum(), xy.sum(), xz.sum(), xy.sum(), yy.sum(), yz.sum(), xz.sum(), yz.sum(), zz.sum();
-  m.outer += outer;
-  m.n += n.sum();
 }
 
 // A cell wholly beyond the radius of p: skipped without reading its points.
@@ -186,18 +200,18 @@ void SurfaceGrid::members(const PatchPoint& p, const PatchQuery& q, std::vector<
   }
 }
 
-std::optional<PlanePatch> SurfaceGrid::patch(const PatchPoint& p, const Span* spans,
+std::optional<PlanePatch> SurfaceGrid::patch(const PatchPoint& p, std::span<const Span> cells,
                                              const PatchQuery& q) const {
   const double r2 = radius_ * radius_;
   Moments m;
-  for (int s = 0; s < kSpans; ++s) {
-    const Span& span = spans[s];
-    if (span.begin == span.end || beyond(span, p.point)) continue;
-    add_cell(span, p, q, m);
+  for (const Span& cell : cells) {
+    if (!beyond(cell, p.point)) add_cell(cell, p, q, m);
   }
-  const Eigen::Vector3d& sum = m.sum;
-  const Eigen::Matrix3d& outer = m.outer;
-  const int n = static_cast<int>(m.n);
+  const Eigen::Vector3d sum(lane_sum(m.sx), lane_sum(m.sy), lane_sum(m.sz));
+  const double xy = lane_sum(m.xy), xz = lane_sum(m.xz), yz = lane_sum(m.yz);
+  Eigen::Matrix3d outer;
+  outer << lane_sum(m.xx), xy, xz, xy, lane_sum(m.yy), yz, xz, yz, lane_sum(m.zz);
+  const int n = static_cast<int>(lane_sum(m.n));
   if (n < q.min_points) return std::nullopt;
   const Eigen::Vector3d mean = sum / n;
   const Eigen::Matrix3d cov = outer / n - mean * mean.transpose();

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 namespace omniprof {
@@ -79,12 +80,14 @@ class SurfaceGrid {
   struct Moments;
   void pad();
   void add_cell(const Span& span, const PatchPoint& p, const PatchQuery& q, Moments& m) const;
-  std::optional<PlanePatch> patch(const PatchPoint& p, const Span* spans, const PatchQuery& q) const;
+  /// The patch of p from the points of the occupied cells around its own.
+  std::optional<PlanePatch> patch(const PatchPoint& p, std::span<const Span> cells,
+                                  const PatchQuery& q) const;
 
   double radius_;
   double cell_;
   std::vector<Entry> entries_;  // sorted by key after build()
-  // The points of each cell, relative to its corner, padded to a multiple of four (a
+  // The points of each cell, relative to its corner, padded to a multiple of eight (a
   // frame index is exact in a float up to 2^24).
   std::vector<float> xs_, ys_, zs_, frames_;
   std::vector<std::uint64_t> keys_;    // the occupied cells, ascending
