@@ -19,7 +19,7 @@ std::uint64_t pack(const Eigen::Vector3i& c) {
   return coord(c.x()) << 42 | coord(c.y()) << 21 | coord(c.z());
 }
 
-// Eight float lanes: one AVX2 register in add_cell's AVX2 clone, two SSE ones otherwise;
+// Eight float lanes: one AVX2 register in add_cells' AVX2 clone, two SSE ones otherwise;
 // the same operations either way (no fused multiply-add), so the same sums.
 using Lanes [[gnu::vector_size(32)]] = float;
 constexpr int kLanes = 8;
@@ -75,7 +75,7 @@ void SurfaceGrid::build() {
   starts_.push_back(static_cast<std::uint32_t>(xs_.size()));
 }
 
-// Fills the last cell up to a multiple of eight (add_cell's lanes) with points no radius reaches.
+// Fills the last cell up to a multiple of eight (add_cells' lanes) with points no radius reaches.
 void SurfaceGrid::pad() {
   while (xs_.size() % kLanes != 0) {
     xs_.push_back(1e30F);
@@ -85,16 +85,22 @@ void SurfaceGrid::pad() {
   }
 }
 
-SurfaceGrid::Span SurfaceGrid::span(const Eigen::Vector3i& c) const {
-  Span s;
-  s.low = c.cast<double>() * cell_;
-  const auto it = std::lower_bound(keys_.begin(), keys_.end(), pack(c));
-  if (it != keys_.end() && *it == pack(c)) {
-    const auto k = static_cast<std::size_t>(it - keys_.begin());
-    s.begin = starts_[k];
-    s.end = starts_[k + 1];
+int SurfaceGrid::occupied_around(const Eigen::Vector3i& c, Span* out) const {
+  int n = 0;
+  for (int dx = -kReach; dx <= kReach; ++dx) {
+    for (int dy = -kReach; dy <= kReach; ++dy) {
+      // A column's cells differ in z only, the lowest bits of their keys: one search a column.
+      const Eigen::Vector3i first = c + Eigen::Vector3i(dx, dy, -kReach);
+      const std::uint64_t last = pack(c + Eigen::Vector3i(dx, dy, kReach));
+      for (auto it = std::lower_bound(keys_.begin(), keys_.end(), pack(first));
+           it != keys_.end() && *it <= last; ++it) {
+        const auto k = static_cast<std::size_t>(it - keys_.begin());
+        const int z = first.z() + static_cast<int>(*it - pack(first));
+        out[n++] = {starts_[k], starts_[k + 1], Eigen::Vector3d(first.x(), first.y(), z) * cell_};
+      }
+    }
   }
-  return s;
+  return n;
 }
 
 void SurfaceGrid::patches(const std::vector<PatchPoint>& queries, const PatchQuery& query, ThreadPool& pool,
@@ -124,16 +130,8 @@ void SurfaceGrid::patches(const std::vector<PatchPoint>& queries, const PatchQue
 void SurfaceGrid::patches_of_cell(std::size_t group, const std::vector<PatchPoint>& queries,
                                   const PatchQuery& q, std::vector<std::optional<PlanePatch>>& out) const {
   const Eigen::Vector3i c = cell(queries[order_[groups_[group]]].point);
-  std::array<Span, kSpans> spans;  // the occupied ones
-  int n = 0;
-  for (int dx = -kReach; dx <= kReach; ++dx) {
-    for (int dy = -kReach; dy <= kReach; ++dy) {
-      for (int dz = -kReach; dz <= kReach; ++dz) {
-        spans[n] = span(c + Eigen::Vector3i(dx, dy, dz));
-        if (spans[n].begin != spans[n].end) ++n;
-      }
-    }
-  }
+  std::array<Span, kSpans> spans;
+  const int n = occupied_around(c, spans.data());
   for (std::uint32_t i = groups_[group]; i < groups_[group + 1]; ++i)
     out[order_[i]] = patch(queries[order_[i]], {spans.data(), static_cast<std::size_t>(n)}, q);
 }
@@ -145,57 +143,58 @@ struct SurfaceGrid::Moments {
   Lanes sx{}, sy{}, sz{}, xx{}, xy{}, xz{}, yy{}, yz{}, zz{}, n{};
 };
 
-// Eight points at a time (the cells are padded to eights), in float lanes: a cell's
-// coordinates are local to its corner, so float keeps about 10 nm.
-[[gnu::target_clones("avx2", "default")]] void SurfaceGrid::add_cell(const Span& span, const PatchPoint& p,
-                                                                     const PatchQuery& q, Moments& m) const {
-  const Eigen::Vector3f at = (p.point - span.low).cast<float>();
-  const auto r2 = static_cast<float>(radius_ * radius_);
-  const auto frame = static_cast<float>(p.frame);
-  const auto gap = static_cast<float>(q.gap);
-  const auto reach = static_cast<float>(q.reach);
-  const Lanes zero{};
-  for (std::uint32_t i = span.begin; i < span.end; i += kLanes) {
-    Lanes x, y, z, f;
-    load(x, &xs_[i]), load(y, &ys_[i]), load(z, &zs_[i]), load(f, &frames_[i]);
-    const Lanes dx = x - at.x(), dy = y - at.y(), dz = z - at.z();
-    const Lanes ahead = f - frame;
-    const Lanes apart = ahead < 0 ? -ahead : ahead;
-    const auto inside = (dx * dx + dy * dy + dz * dz <= r2) & (apart >= gap) & (apart <= reach);
-    const Lanes mx = inside ? dx : zero, my = inside ? dy : zero, mz = inside ? dz : zero;
-    m.sx += mx, m.sy += my, m.sz += mz, m.n += inside ? zero + 1.0F : zero;
-    m.xx += mx * dx, m.xy += mx * dy, m.xz += mx * dz, m.yy += my * dy, m.yz += my * dz, m.zz += mz * dz;
-  }
-}
-
-// A cell wholly beyond the radius of p: skipped without reading its points.
-bool SurfaceGrid::beyond(const Span& span, const Eigen::Vector3d& p) const {
+// A cell wholly beyond the radius of p: skipped without reading its points. Inlined into
+// add_cells' clones too.
+[[gnu::always_inline]] inline bool SurfaceGrid::beyond(const Span& span, const Eigen::Vector3d& p) const {
   const Eigen::Vector3d gap =
       (span.low - p).cwiseMax(p - span.low - Eigen::Vector3d::Constant(cell_)).cwiseMax(0.0);
   return gap.squaredNorm() > radius_ * radius_;
 }
 
-void SurfaceGrid::members(const PatchPoint& p, const PatchQuery& q, std::vector<PatchMember>& out) const {
-  out.clear();
-  const Eigen::Vector3i c = cell(p.point);
+// Eight points at a time (the cells are padded to eights), in float lanes: a cell's
+// coordinates are local to its corner, so float keeps about 10 nm.
+[[gnu::target_clones("avx2", "default")]] void SurfaceGrid::add_cells(std::span<const Span> cells,
+                                                                      const PatchPoint& p,
+                                                                      const PatchQuery& q, Moments& m) const {
   const auto r2 = static_cast<float>(radius_ * radius_);
   const auto frame = static_cast<float>(p.frame);
   const auto gap = static_cast<float>(q.gap);
   const auto reach = static_cast<float>(q.reach);
-  for (int dx = -kReach; dx <= kReach; ++dx) {
-    for (int dy = -kReach; dy <= kReach; ++dy) {
-      for (int dz = -kReach; dz <= kReach; ++dz) {
-        const Span s = span(c + Eigen::Vector3i(dx, dy, dz));
-        if (s.begin == s.end || beyond(s, p.point)) continue;
-        // The same float arithmetic as add_cell, so that the members are the fitted points.
-        const Eigen::Vector3f at = (p.point - s.low).cast<float>();
-        for (std::uint32_t i = s.begin; i < s.end; ++i) {
-          const Eigen::Vector3f local(xs_[i], ys_[i], zs_[i]);
-          const float apart = std::abs(frames_[i] - frame);
-          if ((local - at).squaredNorm() > r2 || apart < gap || apart > reach) continue;
-          out.push_back({s.low + local.cast<double>(), static_cast<std::uint32_t>(frames_[i])});
-        }
-      }
+  const Lanes zero{};
+  for (const Span& cell : cells) {
+    if (beyond(cell, p.point)) continue;
+    const Eigen::Vector3f at = (p.point - cell.low).cast<float>();
+    for (std::uint32_t i = cell.begin; i < cell.end; i += kLanes) {
+      Lanes x, y, z, f;
+      load(x, &xs_[i]), load(y, &ys_[i]), load(z, &zs_[i]), load(f, &frames_[i]);
+      const Lanes dx = x - at.x(), dy = y - at.y(), dz = z - at.z();
+      const Lanes ahead = f - frame;
+      const Lanes apart = ahead < 0 ? -ahead : ahead;
+      const auto inside = (dx * dx + dy * dy + dz * dz <= r2) & (apart >= gap) & (apart <= reach);
+      const Lanes mx = inside ? dx : zero, my = inside ? dy : zero, mz = inside ? dz : zero;
+      m.sx += mx, m.sy += my, m.sz += mz, m.n += inside ? zero + 1.0F : zero;
+      m.xx += mx * dx, m.xy += mx * dy, m.xz += mx * dz, m.yy += my * dy, m.yz += my * dz, m.zz += mz * dz;
+    }
+  }
+}
+
+void SurfaceGrid::members(const PatchPoint& p, const PatchQuery& q, std::vector<PatchMember>& out) const {
+  out.clear();
+  const auto r2 = static_cast<float>(radius_ * radius_);
+  const auto frame = static_cast<float>(p.frame);
+  const auto gap = static_cast<float>(q.gap);
+  const auto reach = static_cast<float>(q.reach);
+  std::array<Span, kSpans> spans;
+  const int n = occupied_around(cell(p.point), spans.data());
+  for (const Span& s : std::span<const Span>(spans.data(), static_cast<std::size_t>(n))) {
+    if (beyond(s, p.point)) continue;
+    // The same float arithmetic as add_cells, so that the members are the fitted points.
+    const Eigen::Vector3f at = (p.point - s.low).cast<float>();
+    for (std::uint32_t i = s.begin; i < s.end; ++i) {
+      const Eigen::Vector3f local(xs_[i], ys_[i], zs_[i]);
+      const float apart = std::abs(frames_[i] - frame);
+      if ((local - at).squaredNorm() > r2 || apart < gap || apart > reach) continue;
+      out.push_back({s.low + local.cast<double>(), static_cast<std::uint32_t>(frames_[i])});
     }
   }
 }
@@ -204,9 +203,7 @@ std::optional<PlanePatch> SurfaceGrid::patch(const PatchPoint& p, std::span<cons
                                              const PatchQuery& q) const {
   const double r2 = radius_ * radius_;
   Moments m;
-  for (const Span& cell : cells) {
-    if (!beyond(cell, p.point)) add_cell(cell, p, q, m);
-  }
+  add_cells(cells, p, q, m);
   const Eigen::Vector3d sum(lane_sum(m.sx), lane_sum(m.sy), lane_sum(m.sz));
   const double xy = lane_sum(m.xy), xz = lane_sum(m.xz), yz = lane_sum(m.yz);
   Eigen::Matrix3d outer;

@@ -73,13 +73,15 @@ class SurfaceGrid {
 
   std::uint64_t key(const Eigen::Vector3d& p) const;
   Eigen::Vector3i cell(const Eigen::Vector3d& p) const;
-  Span span(const Eigen::Vector3i& c) const;
   bool beyond(const Span& span, const Eigen::Vector3d& p) const;
   void patches_of_cell(std::size_t group, const std::vector<PatchPoint>& queries, const PatchQuery& q,
                        std::vector<std::optional<PlanePatch>>& out) const;
   struct Moments;
   void pad();
-  void add_cell(const Span& span, const PatchPoint& p, const PatchQuery& q, Moments& m) const;
+  /// The points of `cells` within the radius of p, of profiles far enough, into m.
+  void add_cells(std::span<const Span> cells, const PatchPoint& p, const PatchQuery& q, Moments& m) const;
+  /// The occupied cells among the 5x5x5 around c, into out (room for kSpans); their count.
+  int occupied_around(const Eigen::Vector3i& c, Span* out) const;
   /// The patch of p from the points of the occupied cells around its own.
   std::optional<PlanePatch> patch(const PatchPoint& p, std::span<const Span> cells,
                                   const PatchQuery& q) const;
