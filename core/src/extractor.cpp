@@ -668,12 +668,6 @@ struct CellTest {
   float margin = 0;
 };
 
-// The part of a cell that can lift a sample of a line: the bounding box of its pixels
-// above `level` that are backed (counted), or none (u1 < u0) when its brightest counted
-// pixel, the crest, does not stand out (by half the threshold: room for the noise of
-// single pixels). Most cells that are no candidate (a lamp, the rim, a gradient) are told
-// by their brightest pixel alone; when that pixel is backed it is the crest, and only
-// the box is left to find.
 // Bit j set where p[j] > level (Above) or p[j] == level, for j < cols <= kCellCols;
 // branch-free, so a cell's noisy pixels cost no mispredicted branches. A whole cell's
 // width is one or two vector compares where SSE2 is there.
@@ -709,6 +703,12 @@ std::uint32_t lane_mask(const P* p, int cols, int level) {
   return m;
 }
 
+// The part of a cell that can lift a sample of a line: the bounding box of its pixels
+// above `level` that are backed (counted), or none (u1 < u0) when its brightest counted
+// pixel, the crest, does not stand out (by half the threshold: room for the noise of
+// single pixels). Most cells that are no candidate (a lamp, the rim, a gradient) are told
+// by their brightest pixel alone; when that pixel is backed it is the crest, and only
+// the box is left to find.
 template <typename P, bool Clamped>
 Box candidate_box(const Neighbourhood<P, Clamped>& n, const CellTest& cell) {
   Box box{std::numeric_limits<int>::max(), -1, std::numeric_limits<int>::max(), -1};
