@@ -203,9 +203,10 @@ class RaySamples {
 
   void fill_interior(int a, int b) {
     if (avx2_) {
-      bilinear_avx2(px_.row(0),
-                    static_cast<std::int32_t>(px_.stride / static_cast<std::ptrdiff_t>(sizeof(P))),
-                    RayLine{cx_, cy_, r_min_, c_, s_}, a, b, buf_);
+      const int rest = bilinear_avx2(
+          px_.row(0), static_cast<std::int32_t>(px_.stride / static_cast<std::ptrdiff_t>(sizeof(P))),
+          RayLine{cx_, cy_, r_min_, c_, s_}, a, b, buf_);
+      for (int k = rest; k <= b; ++k) buf_[k] = px_.bilinear(u(k), v(k));
       return;
     }
     // Away from the image's last row and column the four pixels are always there: the

@@ -23,29 +23,10 @@ template <typename P>
   }
 }
 
-// One sample with the scalar arithmetic (the tail of a stretch).
-template <typename P>
-[[gnu::target("avx2")]] float one(const P* image, std::int32_t row, const RayLine& ray, int k) {
-  const float u = ray.cx + (ray.r_min + static_cast<float>(k)) * ray.c;
-  const float v = ray.cy + (ray.r_min + static_cast<float>(k)) * ray.s;
-  const int x0 = static_cast<int>(u);
-  const int y0 = static_cast<int>(v);
-  const float fx = u - static_cast<float>(x0);
-  const float fy = v - static_cast<float>(y0);
-  const P* p = image + (y0 * row + x0);
-  const float p00 = p[0];
-  const float p01 = p[1];
-  const float p10 = p[row];
-  const float p11 = p[row + 1];
-  const float top = p00 + fx * (p01 - p00);
-  const float bottom = p10 + fx * (p11 - p10);
-  return top + fy * (bottom - top);
-}
-
 // Separate multiplies and adds, never fused: the values equal the scalar path's.
 template <typename P>
-[[gnu::target("avx2")]] void samples(const P* image, std::int32_t row, const RayLine& ray, int a, int b,
-                                     float* out) {
+[[gnu::target("avx2")]] int samples(const P* image, std::int32_t row, const RayLine& ray, int a, int b,
+                                    float* out) {
   const __m256 cx = _mm256_set1_ps(ray.cx);
   const __m256 cy = _mm256_set1_ps(ray.cy);
   const __m256 r_min = _mm256_set1_ps(ray.r_min);
@@ -70,7 +51,7 @@ template <typename P>
     const __m256 bottom = _mm256_add_ps(p10, _mm256_mul_ps(fx, _mm256_sub_ps(p11, p10)));
     _mm256_storeu_ps(out + k, _mm256_add_ps(top, _mm256_mul_ps(fy, _mm256_sub_ps(bottom, top))));
   }
-  for (; k <= b; ++k) out[k] = one(image, row, ray, k);
+  return k;
 }
 
 }  // namespace
@@ -80,14 +61,13 @@ bool cpu_has_avx2() {
   return has;
 }
 
-void bilinear_avx2(const std::uint8_t* image, std::int32_t row, const RayLine& ray, int a, int b,
-                   float* out) {
-  samples(image, row, ray, a, b, out);
+int bilinear_avx2(const std::uint8_t* image, std::int32_t row, const RayLine& ray, int a, int b, float* out) {
+  return samples(image, row, ray, a, b, out);
 }
 
-void bilinear_avx2(const std::uint16_t* image, std::int32_t row, const RayLine& ray, int a, int b,
-                   float* out) {
-  samples(image, row, ray, a, b, out);
+int bilinear_avx2(const std::uint16_t* image, std::int32_t row, const RayLine& ray, int a, int b,
+                  float* out) {
+  return samples(image, row, ray, a, b, out);
 }
 
 }  // namespace omniprof::extraction

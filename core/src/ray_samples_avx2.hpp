@@ -18,11 +18,11 @@ struct RayLine {
 // Whether this CPU runs bilinear_avx2 (checked once).
 bool cpu_has_avx2();
 
-// out[k] for k in [a, b], the same arithmetic as Pixels::bilinear, so the same values. The
+// out[k] for k in [a, b], eight at a time, with the same arithmetic as Pixels::bilinear, so
+// the same values; returns the first k not computed (fewer than eight are left). The
 // caller guarantees for every sample: its four pixels are in the image, its offset
 // y0 * row + x0 fits 32 bits, and (8-bit pixels) the two bytes before it are in the image too.
-void bilinear_avx2(const std::uint8_t* image, std::int32_t row, const RayLine& ray, int a, int b, float* out);
-void bilinear_avx2(const std::uint16_t* image, std::int32_t row, const RayLine& ray, int a, int b,
-                   float* out);
+int bilinear_avx2(const std::uint8_t* image, std::int32_t row, const RayLine& ray, int a, int b, float* out);
+int bilinear_avx2(const std::uint16_t* image, std::int32_t row, const RayLine& ray, int a, int b, float* out);
 
 }  // namespace omniprof::extraction
