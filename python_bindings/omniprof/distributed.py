@@ -29,6 +29,7 @@ import threading
 import time
 import uuid
 from collections import OrderedDict
+from concurrent.futures import CancelledError
 from pathlib import Path
 
 import distributed
@@ -198,6 +199,10 @@ def _add(total, part):
     return total
 
 
+# Times a task whose result was lost while being gathered is submitted again.
+_RESUBMITS = 2
+
+
 class _Job:
     """One dataset: its ranges as futures, merged into its outputs in order."""
 
@@ -207,24 +212,38 @@ class _Job:
         self.shipment, self.frames = _shipment(dataset, sensor, max_range_sigma, refinement)
         self.cloud = cloud
         self.trajectory = trajectory  # refined: where the trajectory goes; None: not refined
-        self.futures, self.scattered = [], None
+        self.futures, self.scattered, self.tasks = [], None, []
 
     def submit(self, client, frames_per_task, first_priority):
         shipment = self.shipment
         scattered = _scatter_to_all(client, shipment)
         if shipment.refinement is not None:
-            self.futures = [client.submit(_process_refined, scattered, self.frames, priority=first_priority,
-                                          key=f"omniprof-refined-{shipment.token}", pure=False)]
-            self.scattered = scattered
-            return
-        ranges = _omniprof.split_frames(self.frames, frames_per_task)
-        # Earlier frames first, so that results arrive about in the order they are merged.
-        self.futures = [
-            client.submit(_process_range, scattered, b, e, key=f"omniprof-range-{shipment.token}-{b}",
-                          priority=first_priority - i, pure=False)
-            for i, (b, e) in enumerate(ranges)
-        ]
-        self.scattered = scattered
+            self.tasks = [(_process_refined, (scattered, self.frames), f"omniprof-refined-{shipment.token}",
+                           first_priority)]
+        else:
+            ranges = _omniprof.split_frames(self.frames, frames_per_task)
+            # Earlier frames first, so that results arrive about in the order they are merged.
+            self.tasks = [(_process_range, (scattered, b, e), f"omniprof-range-{shipment.token}-{b}",
+                           first_priority - i) for i, (b, e) in enumerate(ranges)]
+        self.client, self.scattered = client, scattered
+        self.futures = [self._submit(i) for i in range(len(self.tasks))]
+
+    def _submit(self, i, attempt=0):
+        fn, args, key, priority = self.tasks[i]
+        return self.client.submit(fn, *args, key=key if attempt == 0 else f"{key}-again{attempt}",
+                                  priority=priority, pure=False)
+
+    def _result(self, i):
+        """Task i's result. A result lost with its worker while it was being gathered comes
+        back cancelled (a known race in distributed): such a task is submitted again."""
+        for attempt in range(1, _RESUBMITS + 2):
+            try:
+                return self.futures[i].result()
+            except CancelledError:
+                if attempt > _RESUBMITS:
+                    raise
+                self.futures[i].release()
+                self.futures[i] = self._submit(i, attempt)
 
     def merge(self):
         """Writes the outputs; returns the summary or a DatasetFailed (outputs discarded)."""
@@ -233,14 +252,14 @@ class _Job:
         writers = [self.cloud.open(o, sensor) for o in self.outputs]
         summary, errors, trajectory = None, [], None
         try:
-            for future in self.futures:
+            for i in range(len(self.futures)):
                 try:
-                    points, frames, part, *refined = future.result()
+                    points, frames, part, *refined = self._result(i)
                 except (RangeError, KilledWorker) as e:  # KilledWorker: the range killed every worker it met
                     errors.append(e)
                     continue
                 finally:
-                    future.release()
+                    self.futures[i].release()
                 if not errors:
                     for writer in writers:
                         writer.write_frames(points, frames)

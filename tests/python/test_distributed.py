@@ -131,6 +131,17 @@ def test_process_many_takes_the_writer_options_of_process(tmp_path, datasets, cl
     assert (tmp_path / f"c.{ext}").read_bytes() == reference(ds, tmp_path / f"r.{ext}", cloud)
 
 
+def test_a_range_that_comes_back_cancelled_is_submitted_again(tmp_path, datasets, client):
+    # What distributed reports when the worker holding a result dies while it is gathered.
+    out = tmp_path / "a.ply"
+    job = od._Job(datasets[0], [out], None, None, od.CloudOptions())
+    job.submit(client, 2, 0)
+    client.cancel(job.futures[1])
+    result = job.merge()
+    assert result["frames"] == len(omniprof.DatasetReader(datasets[0]))
+    assert out.read_bytes() == reference(datasets[0], tmp_path / "ref.ply")
+
+
 def test_write_frames_checks_the_point_count(tmp_path, datasets):
     reader = omniprof.DatasetReader(datasets[0])
     points, frames, _ = omniprof.process_frames(reader, 1, 3)
