@@ -161,6 +161,9 @@ struct SurfaceGrid::Moments {
   const auto gap = static_cast<float>(q.gap);
   const auto reach = static_cast<float>(q.reach);
   const Lanes zero{};
+  // Summed in a local copy: the compiler cannot tell that `m` does not alias the point
+  // arrays, and would store all ten sums every eight points.
+  Moments a = m;
   for (const Span& cell : cells) {
     if (beyond(cell, p.point)) continue;
     const Eigen::Vector3f at = (p.point - cell.low).cast<float>();
@@ -172,10 +175,11 @@ struct SurfaceGrid::Moments {
       const Lanes apart = ahead < 0 ? -ahead : ahead;
       const auto inside = (dx * dx + dy * dy + dz * dz <= r2) & (apart >= gap) & (apart <= reach);
       const Lanes mx = inside ? dx : zero, my = inside ? dy : zero, mz = inside ? dz : zero;
-      m.sx += mx, m.sy += my, m.sz += mz, m.n += inside ? zero + 1.0F : zero;
-      m.xx += mx * dx, m.xy += mx * dy, m.xz += mx * dz, m.yy += my * dy, m.yz += my * dz, m.zz += mz * dz;
+      a.sx += mx, a.sy += my, a.sz += mz, a.n += inside ? zero + 1.0F : zero;
+      a.xx += mx * dx, a.xy += mx * dy, a.xz += mx * dz, a.yy += my * dy, a.yz += my * dz, a.zz += mz * dz;
     }
   }
+  m = a;
 }
 
 void SurfaceGrid::members(const PatchPoint& p, const PatchQuery& q, std::vector<PatchMember>& out) const {
