@@ -194,24 +194,52 @@ class WindowSolver {
       for (const auto& q : drive_.points(f)) grid_.add(pose * q, static_cast<std::uint32_t>(f));
     }
     grid_.build();
-    queries_.clear();
-    for (std::size_t f = fa; f < fb; ++f) {
-      const Eigen::Isometry3d pose = drive_.pose(f);
-      for (const auto& q : drive_.points(f)) queries_.push_back({pose * q, static_cast<std::uint32_t>(f)});
-    }
-    grid_.patches(queries_, {.planarity = o_.planarity}, pool_, patches_);
+    pose_queries(fa, fb);
+    // A patch leaves out the points of its query's profile and of the profile on either
+    // side, so also those of a pair's second profile when it shares the first's patch.
+    grid_.patches(queries_, {.planarity = o_.planarity, .gap = 2}, pool_, patches_);
     std::vector<Correspondence> out;
     std::size_t i = 0;
     for (std::size_t f = fa; f < fb; ++f) {
       for (const auto& q : drive_.points(f)) {
-        const auto& patch = patches_[i];
-        if (patch && std::abs(patch->normal.dot(queries_[i].point - patch->centroid)) < o_.max_distance) {
+        const auto& patch = patches_[leaders_[i]];
+        if (patch && std::abs(patch->normal.dot(worlds_[i] - patch->centroid)) < o_.max_distance) {
           out.push_back({f, &q, *patch});
         }
         ++i;
       }
     }
     return out;
+  }
+
+  // The window's points in the world (worlds_), the points whose patches are fitted
+  // (queries_) and, for every point, the query whose patch it is held against (leaders_).
+  // The profiles are taken in pairs: a point of the second within an eighth of the search
+  // radius of the first's point of the same index shares its patch (neighbouring profiles
+  // are millimetres apart, their patches nearly the same points), so about half the
+  // patches are fitted.
+  void pose_queries(std::size_t fa, std::size_t fb) {
+    queries_.clear();
+    worlds_.clear();
+    leaders_.clear();
+    const double share = o_.search_radius / 8;
+    std::size_t first = 0;  // where the previous profile's points start in worlds_
+    for (std::size_t f = fa; f < fb; ++f) {
+      const Eigen::Isometry3d pose = drive_.pose(f);
+      const bool second = (f - fa) % 2 == 1;
+      const std::size_t begin = worlds_.size();
+      const auto& points = drive_.points(f);
+      for (std::size_t j = 0; j < points.size(); ++j) {
+        worlds_.push_back(pose * points[j]);
+        if (second && first + j < begin && (worlds_.back() - worlds_[first + j]).norm() < share) {
+          leaders_.push_back(leaders_[first + j]);
+          continue;
+        }
+        queries_.push_back({worlds_.back(), static_cast<std::uint32_t>(f)});
+        leaders_.push_back(static_cast<std::uint32_t>(queries_.size() - 1));
+      }
+      first = begin;
+    }
   }
 
   double rms(const std::vector<Correspondence>& matches) const {
@@ -330,7 +358,9 @@ class WindowSolver {
   const RefinerOptions& o_;
   calib::SurfaceGrid grid_;
   ThreadPool pool_;
+  std::vector<Eigen::Vector3d> worlds_;
   std::vector<calib::PatchPoint> queries_;
+  std::vector<std::uint32_t> leaders_;
   std::vector<std::optional<calib::PlanePatch>> patches_;
   calib::ChainProblem problem_;
 };
