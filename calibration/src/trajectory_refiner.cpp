@@ -188,13 +188,17 @@ class WindowSolver {
     const std::size_t n = static_cast<std::size_t>(o_.neighbour_frames);
     const std::size_t ga = fa > n ? fa - n : 0;
     const std::size_t gb = std::min(drive_.frames(), fb + n);
+    pose_queries(fa, fb);
+    // The grid holds the neighbours' points and the window's, already posed in worlds_.
     grid_.clear();
+    std::size_t posed = 0;
     for (std::size_t f = ga; f < gb; ++f) {
-      const Eigen::Isometry3d pose = drive_.pose(f);
-      for (const auto& q : drive_.points(f)) grid_.add(pose * q, static_cast<std::uint32_t>(f));
+      const bool inside = f >= fa && f < fb;
+      const Eigen::Isometry3d pose = inside ? Eigen::Isometry3d::Identity() : drive_.pose(f);
+      for (const auto& q : drive_.points(f))
+        grid_.add(inside ? worlds_[posed++] : pose * q, static_cast<std::uint32_t>(f));
     }
     grid_.build();
-    pose_queries(fa, fb);
     // A patch leaves out the points of its query's profile and of the profile on either
     // side, so also those of a pair's second profile when it shares the first's patch.
     grid_.patches(queries_, {.planarity = o_.planarity, .gap = 2}, pool_, patches_);
