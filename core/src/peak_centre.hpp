@@ -91,22 +91,24 @@ struct BackgroundFit {
 template <typename P>
 bool fit_background(RaySamples<P>& ray, int ka, int kb, int nb, BackgroundFit& fit) {
   ray.ensure(ka - nb, kb + nb);
+  // The sides' samples inside the ray, each side in the order j = 1 .. nb.
+  const int l0 = std::max(1, ka - ray.end() + 1);
+  const int l1 = std::min(nb, ka - ray.begin());
+  const int r0 = std::max(1, ray.begin() - kb);
+  const int r1 = std::min(nb, ray.end() - 1 - kb);
   double sl = 0, sr = 0, ql = 0, qr = 0, pl = 0, pr = 0;
-  int nl = 0, nr = 0;
-  for (int j = 1; j <= nb; ++j) {
-    if (ray.valid(ka - j)) {
-      sl += ray[ka - j];
-      ql += static_cast<double>(ray[ka - j]) * ray[ka - j];
-      pl += ka - j;
-      ++nl;
-    }
-    if (ray.valid(kb + j)) {
-      sr += ray[kb + j];
-      qr += static_cast<double>(ray[kb + j]) * ray[kb + j];
-      pr += kb + j;
-      ++nr;
-    }
+  for (int j = l0; j <= l1; ++j) {
+    sl += ray[ka - j];
+    ql += static_cast<double>(ray[ka - j]) * ray[ka - j];
+    pl += ka - j;
   }
+  for (int j = r0; j <= r1; ++j) {
+    sr += ray[kb + j];
+    qr += static_cast<double>(ray[kb + j]) * ray[kb + j];
+    pr += kb + j;
+  }
+  const int nl = std::max(l1 - l0 + 1, 0);
+  const int nr = std::max(r1 - r0 + 1, 0);
   if (nl + nr == 0) return false;
   fit = {ka, kb};
   fit.offset = (sl + sr) / (nl + nr);
@@ -134,15 +136,24 @@ bool window_sums(RaySamples<P>& ray, double c, double h, int nb, BackgroundFit& 
   out.noise = fit.noise;
   out.slope_sigma = fit.slope_sigma;
   out.background = fit.offset + fit.slope * c;
-  for (int k = std::max(ka, ray.begin()); k <= std::min(kb, ray.end() - 1); ++k) {
-    const double w = std::min(b, k + 0.5) - std::max(a, k - 0.5);  // the cell's fraction inside
-    if (w <= 0) continue;
+  const auto add = [&](int k, double w) {  // w: the cell's fraction inside the window
     const double value = w * (ray[k] - (fit.offset + fit.slope * k));
     out.m0 += value;
     out.m1 += value * k;
     out.spread += w * w * (k - c) * (k - c);
     out.moment += w * (k - c) * (k - c);
-  }
+  };
+  const auto edge = [&](int k) {
+    const double w = std::min(b, k + 0.5) - std::max(a, k - 0.5);
+    if (w > 0) add(k, w);
+  };
+  // Only the window's end cells are cut; every cell between lies wholly inside (w = 1
+  // exactly, which the compiler then multiplies by no more).
+  int k = std::max(ka, ray.begin());
+  const int last = std::min(kb, ray.end() - 1);
+  if (k == ka && k <= last) edge(k++);
+  for (; k <= last && k < kb; ++k) add(k, 1.0);
+  if (k <= last) edge(k);
   return out.m0 > 0;
 }
 
