@@ -112,8 +112,8 @@ struct Scratch {
   std::vector<float> hi;
   std::vector<float> samples;
   std::vector<float> background;  // per sample of the current ray
-  std::vector<float> work_a;      // sliding-minimum work space
-  std::vector<float> work_b;
+  std::vector<float> prefix;      // sliding-minimum work space
+  std::vector<float> suffix;
   std::vector<std::uint16_t> cell_max;    // per cell of the scan grid (0 where not scanned)
   std::vector<std::uint16_t> cell_floor;  // per cell (the largest value where not scanned)
   std::vector<std::uint16_t> row_floor;   // per cell: the least floor of it and its left and right
@@ -161,7 +161,7 @@ struct Scratch {
     grow(kept_held, rays);
     table.per_ray = kCandidates;
     table.reserve(rays);
-    for (auto* v : {&samples, &background, &work_a, &work_b}) grow(*v, samples_per_ray);
+    for (auto* v : {&samples, &background, &prefix, &suffix}) grow(*v, samples_per_ray);
     grow(cell_max, cells);
     grow(cell_floor, cells);
     grow(row_floor, cells);
@@ -173,61 +173,33 @@ Scratch& scratch() {
   return s;
 }
 
-// out[j] = min(in[j], in[j + d]) for j in [lo, hi]: one step of the sliding minimum's
-// doubling, a vector wide.
-void min_shifted(const float* __restrict in, int d, int lo, int hi, float* __restrict out) {
-  for (int j = lo; j <= hi; ++j) out[j] = std::min(in[j], in[j + d]);
-}
-
 // bg[i] = max(min x[i - w .. i], min x[i .. i + w]) for i in [i0, i1], windows clipped to
-// [0, n). The minima over w + 1 samples come by doubling (a sparse table: log2(w) passes
-// that vectorise, where a running minimum is a chain of dependent steps). Only [i0, i1]
-// of bg is written, so what an earlier group of a ray wrote stays exact; `a` and `b` are
-// work space. An AVX2 clone where the CPU has it (the same minima, twice the lanes).
+// [0, n) (van Herk / Gil-Werman: three passes whatever w). Only [i0, i1] is written, so
+// what an earlier group of a ray wrote stays exact. An AVX2 clone where the CPU has it
+// (the same minima and maxima, twice the lanes).
 [[gnu::target_clones("avx2", "default")]] void sliding_background(const float* x, int n, int w, int i0,
-                                                                  int i1, float* a, float* b, float* bg) {
+                                                                  int i1, float* pre, float* suf, float* bg) {
   const int span = w + 1;
-  // win[j] = min x[j .. j + w] where some i in [i0, i1] needs it (j = i - w or j = i).
-  const int lo = std::max(i0 - w, 0);
-  const int hi = std::min(i1, n - 1 - w);
-  float* win = a;
-  float* spare = b;
-  if (lo <= hi) {
-    const float* m = x;  // m[j] = min x[j .. j + d - 1]
-    int d = 1;
-    for (; 2 * d <= span; d *= 2) {
-      min_shifted(m, d, lo, hi + span - 2 * d, win);
-      m = win;
-      std::swap(win, spare);
-    }
-    min_shifted(m, span - d, lo, hi, win);  // two windows of d overlapping over w + 1
+  for (int b = 0; b < n; b += span) {  // blocks of w + 1: running minima from either end
+    const int e = std::min(b + span, n) - 1;
+    pre[b] = x[b];
+    for (int i = b + 1; i <= e; ++i) pre[i] = std::min(pre[i - 1], x[i]);
+    suf[e] = x[e];
+    for (int i = e - 1; i >= b; --i) suf[i] = std::min(suf[i + 1], x[i]);
   }
-  for (int i = std::max(i0, w); i <= hi; ++i) bg[i] = std::max(win[i - w], win[i]);
   // Within w of the ends a window is clipped. Near the far end the right-hand minimum is
-  // taken from the start of the last block of w + 1 samples, reaching left of i: the
-  // background there is the lower one, so a run that nears the end of the ray reaches it
-  // and is dropped as cut off.
-  const int last_block = (n - 1) / span * span;
-  const int far = std::max(i0, n - w);
-  float* tail = spare;  // tail[k] = min x[k .. n - 1]
-  if (far <= i1) {
-    float t = x[n - 1];
-    for (int k = n - 1; k >= std::min(far, last_block); --k) tail[k] = t = std::min(t, x[k]);
-  }
-  const auto clipped = [&](int i, float head) {
-    const float left = i >= w ? win[i - w] : head;
-    const float right = i + w < n ? win[i] : tail[std::min(i, last_block)];
+  // taken over the whole last block, reaching left of i: the background there is the lower
+  // one, so a run that nears the end of the ray reaches it and is dropped as cut off.
+  const auto clipped = [&](int i) {
+    const float left = i >= w ? std::min(suf[i - w], pre[i]) : pre[i];
+    const float right = i + w < n ? std::min(suf[i], pre[i + w]) : std::min(suf[i], pre[n - 1]);
     return std::max(left, right);
   };
-  if (i0 < w) {
-    float head = x[0];  // min x[0 .. i]
-    for (int k = 1; k < i0; ++k) head = std::min(head, x[k]);
-    for (int i = i0; i <= std::min(i1, w - 1); ++i) {
-      head = std::min(head, x[i]);
-      bg[i] = clipped(i, head);
-    }
-  }
-  for (int i = std::max({i0, w, far}); i <= i1; ++i) bg[i] = clipped(i, 0.0F);
+  for (int i = i0; i <= std::min(i1, w - 1); ++i) bg[i] = clipped(i);
+  const int hi = std::min(i1, n - 1 - w);
+  for (int i = std::max(i0, w); i <= hi; ++i)
+    bg[i] = std::max(std::min(suf[i - w], pre[i]), std::min(suf[i], pre[i + w]));
+  for (int i = std::max({i0, w, n - w}); i <= i1; ++i) bg[i] = clipped(i);
 }
 
 }  // namespace
@@ -435,23 +407,6 @@ void keep_highest(RayPeaks& peaks, const Run& run) {
   if (run.height > low->height) *low = run;
 }
 
-// The first k in [k, kb] whose sample stands above its background by more than
-// `threshold`, or kb + 1: most of a ray's samples are background, and between runs they
-// are skipped eight at a time.
-inline int next_above(const float* x, const float* bg, int k, int kb, float threshold) {
-#if defined(__SSE2__)
-  const __m128 t = _mm_set1_ps(threshold);
-  for (; k + 7 <= kb; k += 8) {
-    const __m128 a = _mm_sub_ps(_mm_loadu_ps(x + k), _mm_loadu_ps(bg + k));
-    const __m128 b = _mm_sub_ps(_mm_loadu_ps(x + k + 4), _mm_loadu_ps(bg + k + 4));
-    const int m = _mm_movemask_ps(_mm_cmpgt_ps(a, t)) | (_mm_movemask_ps(_mm_cmpgt_ps(b, t)) << 4);
-    if (m != 0) return k + std::countr_zero(static_cast<unsigned>(m));
-  }
-#endif
-  while (k <= kb && !(x[k] - bg[k] > threshold)) ++k;
-  return k;
-}
-
 // Samples the marked bins of a ray and collects its peaks: runs of samples more than
 // `threshold` above their local background (sliding_background over +-w samples),
 // merged across gaps narrower than min_separation.
@@ -461,7 +416,6 @@ void find_peaks(RaySamples<P>& ray, const RayScan& scan, float threshold, int w,
   Run current;
   bool open = false;
   int gap = 0;
-  const float* x = tmp.samples.data();
   const float* bg = tmp.background.data();
   // A run touching the end of the ray is cut off: its centre cannot be measured.
   const auto close = [&](Run run) {
@@ -496,12 +450,8 @@ void find_peaks(RaySamples<P>& ray, const RayScan& scan, float threshold, int w,
     const int eb = std::min(kb + w, scan.k_end - 1);
     ray.ensure(ea, eb);
     sliding_background(&tmp.samples[static_cast<std::size_t>(ea)], eb - ea + 1, w, ka - ea, kb - ea,
-                       tmp.work_a.data(), tmp.work_b.data(), &tmp.background[static_cast<std::size_t>(ea)]);
+                       tmp.prefix.data(), tmp.suffix.data(), &tmp.background[static_cast<std::size_t>(ea)]);
     for (int k = ka; k <= kb; ++k) {
-      if (!open) {
-        k = next_above(x, bg, k, kb, threshold);
-        if (k > kb) break;
-      }
       const float value = ray[k];
       const float above = value - bg[k];
       if (above > threshold) {

@@ -68,66 +68,56 @@ double crossing(const RaySamples<P>& ray, int from, int dir, double level, int l
 
 // Sums of one fixed-point step over the window [c - h, c + h].
 struct WindowSums {
-  double m0 = 0;          // sum of w (I - B)
-  double m1 = 0;          // sum of w (I - B) k
-  double spread = 0;      // sum of w^2 (k - c)^2: noise propagation
-  double moment = 0;      // sum of w (k - c)^2: background slope propagation
-  double background = 0;  // B at c
+  double m0 = 0;           // sum of w (I - B)
+  double m1 = 0;           // sum of w (I - B) k
+  double spread = 0;       // sum of w^2 (k - c)^2: noise propagation
+  double moment = 0;       // sum of w (k - c)^2: background slope propagation
+  double background = 0;   // B at c
+  double noise = 0;        // rms of the background samples about their side means
+  double slope_sigma = 0;  // uncertainty of the background's slope per unit noise
 };
 
 // A straight background through the means of the nb samples either side of the window
-// [ka, kb]: unbiased on a gradient. The sides' sums are kept for the noise and the
-// slope's uncertainty, which only the last window's fit is asked for.
+// [ka, kb]: unbiased on a gradient.
 struct BackgroundFit {
   int ka = 0;
   int kb = -1;  // kb < ka: not fitted yet
   double offset = 0;
   double slope = 0;
-  double sl = 0, sr = 0, ql = 0, qr = 0;  // the sides' sums of I and I^2
-  int nl = 0, nr = 0;
-  double spacing = 0;  // between the sides' mean positions
-
-  // The rms of the background samples about their side means.
-  double noise() const {
-    const double ss = (nl > 0 ? ql - sl * sl / nl : 0) + (nr > 0 ? qr - sr * sr / nr : 0);
-    const int dof = nl + nr - (nl > 0 ? 1 : 0) - (nr > 0 ? 1 : 0);
-    return dof > 0 ? std::sqrt(std::max(ss, 0.0) / dof) : 0.0;
-  }
-  // The uncertainty of the slope per unit noise.
-  double slope_sigma() const { return nl > 0 && nr > 0 ? std::sqrt(1.0 / nl + 1.0 / nr) / spacing : 0.0; }
+  double noise = 0;        // rms of the background samples about their side means
+  double slope_sigma = 0;  // uncertainty of the slope per unit noise
 };
 
 template <typename P>
 bool fit_background(RaySamples<P>& ray, int ka, int kb, int nb, BackgroundFit& fit) {
   ray.ensure(ka - nb, kb + nb);
-  // The sides' samples inside the ray, each side in the order j = 1 .. nb.
-  const int l0 = std::max(1, ka - ray.end() + 1);
-  const int l1 = std::min(nb, ka - ray.begin());
-  const int r0 = std::max(1, ray.begin() - kb);
-  const int r1 = std::min(nb, ray.end() - 1 - kb);
-  double sl = 0, sr = 0, ql = 0, qr = 0;
-  for (int j = l0; j <= l1; ++j) {
-    sl += ray[ka - j];
-    ql += static_cast<double>(ray[ka - j]) * ray[ka - j];
+  double sl = 0, sr = 0, ql = 0, qr = 0, pl = 0, pr = 0;
+  int nl = 0, nr = 0;
+  for (int j = 1; j <= nb; ++j) {
+    if (ray.valid(ka - j)) {
+      sl += ray[ka - j];
+      ql += static_cast<double>(ray[ka - j]) * ray[ka - j];
+      pl += ka - j;
+      ++nl;
+    }
+    if (ray.valid(kb + j)) {
+      sr += ray[kb + j];
+      qr += static_cast<double>(ray[kb + j]) * ray[kb + j];
+      pr += kb + j;
+      ++nr;
+    }
   }
-  for (int j = r0; j <= r1; ++j) {
-    sr += ray[kb + j];
-    qr += static_cast<double>(ray[kb + j]) * ray[kb + j];
-  }
-  const int nl = std::max(l1 - l0 + 1, 0);
-  const int nr = std::max(r1 - r0 + 1, 0);
   if (nl + nr == 0) return false;
-  fit = {.ka = ka, .kb = kb, .sl = sl, .sr = sr, .ql = ql, .qr = qr, .nl = nl, .nr = nr};
+  fit = {ka, kb};
+  fit.offset = (sl + sr) / (nl + nr);
   if (nl > 0 && nr > 0) {
-    // A side's positions are consecutive: their mean is a half-integer, exactly.
-    const double pl = ka - 0.5 * (l0 + l1);
-    const double pr = kb + 0.5 * (r0 + r1);
-    fit.spacing = pr - pl;
-    fit.slope = (sr / nr - sl / nl) / fit.spacing;
-    fit.offset = sl / nl - fit.slope * pl;
-  } else {
-    fit.offset = (sl + sr) / (nl + nr);
+    fit.slope = (sr / nr - sl / nl) / (pr / nr - pl / nl);
+    fit.offset = sl / nl - fit.slope * (pl / nl);
   }
+  const double ss = (nl > 0 ? ql - sl * sl / nl : 0) + (nr > 0 ? qr - sr * sr / nr : 0);
+  const int dof = nl + nr - (nl > 0 ? 1 : 0) - (nr > 0 ? 1 : 0);
+  fit.noise = dof > 0 ? std::sqrt(std::max(ss, 0.0) / dof) : 0.0;
+  fit.slope_sigma = nl > 0 && nr > 0 ? std::sqrt(1.0 / nl + 1.0 / nr) / (pr / nr - pl / nl) : 0.0;
   return true;
 }
 
@@ -141,25 +131,18 @@ bool window_sums(RaySamples<P>& ray, double c, double h, int nb, BackgroundFit& 
   const int kb = static_cast<int>(std::floor(b + 0.5));
   if ((ka != fit.ka || kb != fit.kb) && !fit_background(ray, ka, kb, nb, fit)) return false;
   out = {};
+  out.noise = fit.noise;
+  out.slope_sigma = fit.slope_sigma;
   out.background = fit.offset + fit.slope * c;
-  const auto add = [&](int k, double w) {  // w: the cell's fraction inside the window
+  for (int k = std::max(ka, ray.begin()); k <= std::min(kb, ray.end() - 1); ++k) {
+    const double w = std::min(b, k + 0.5) - std::max(a, k - 0.5);  // the cell's fraction inside
+    if (w <= 0) continue;
     const double value = w * (ray[k] - (fit.offset + fit.slope * k));
     out.m0 += value;
     out.m1 += value * k;
     out.spread += w * w * (k - c) * (k - c);
     out.moment += w * (k - c) * (k - c);
-  };
-  const auto edge = [&](int k) {
-    const double w = std::min(b, k + 0.5) - std::max(a, k - 0.5);
-    if (w > 0) add(k, w);
-  };
-  // Only the window's end cells are cut; every cell between lies wholly inside (w = 1
-  // exactly, which the compiler then multiplies by no more).
-  int k = std::max(ka, ray.begin());
-  const int last = std::min(kb, ray.end() - 1);
-  if (k == ka && k <= last) edge(k++);
-  for (; k <= last && k < kb; ++k) add(k, 1.0);
-  if (k <= last) edge(k);
+  }
   return out.m0 > 0;
 }
 
@@ -253,9 +236,9 @@ bool measure(RaySamples<P>& ray, const Run& run, const MeasureParams& opt, Peak&
     c = c2;
   }
   // Noise: the configured floor, or what the background samples show when it is more.
-  const double s = std::max(opt.noise_sigma, 2.5 * fit.noise());
+  const double s = std::max(opt.noise_sigma, 2.5 * sums.noise);
   const double from_noise = s * std::sqrt(sums.spread) / sums.m0;
-  const double from_slope = s * fit.slope_sigma() * sums.moment / sums.m0;
+  const double from_slope = s * sums.slope_sigma * sums.moment / sums.m0;
   peak.radius = opt.r_min + c;
   peak.intensity = static_cast<float>(run.max - sums.background);
   peak.width = static_cast<float>(2 * h);

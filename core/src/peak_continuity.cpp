@@ -56,12 +56,8 @@ Witness witness(const CandidateTable& t, std::size_t slots, const std::vector<st
         t.position[qs * static_cast<std::size_t>(t.per_ray) + static_cast<std::size_t>(choice[qs])], rays};
   }
   if (n < kWitnesses) return {};
-  // The median of the three (by position, then rays), without sorting them.
-  static_assert(kWitnesses == 3);
-  auto [a, b, c] = seen;
-  if (b < a) std::swap(a, b);
-  const auto& median = c < a ? a : (c < b ? c : b);
-  return {median.first, median.second, true};
+  std::sort(seen.begin(), seen.end());
+  return {seen[1].first, seen[1].second, true};
 }
 
 // A choice both sides' lines disagree with, where they agree with each other, is a stray
