@@ -22,6 +22,7 @@ struct BenchExtractOptions {
   std::string sensor;
   int iterations = 200;
   int threads = 1;
+  std::string selection = "strongest";
   bool baselines = true;
   bool json = false;
 };
@@ -63,15 +64,20 @@ void register_bench(CLI::App& app, Action& action) {
   cmd->add_option("--threads", opts->threads, "Threads of the batch (1: the calling thread only)")
       ->check(number_in(1, 256))
       ->capture_default_str();
+  cmd->add_option("--selection", opts->selection,
+                  "Peak a ray reports: strongest, nearest, farthest or continuity (as extract takes it)")
+      ->capture_default_str();
   cmd->add_flag("!--no-baselines", opts->baselines, "Skip timing the OpenCV way and the read pass");
   cmd->add_flag("--json", opts->json, "Print one JSON object on stdout");
   cmd->callback([&action, opts] {
     action = [opts] {
       if (opts->iterations < 1) throw ConfigError("iterations", "must be at least 1");
       if (opts->threads < 1 || opts->threads > 256) throw ConfigError("threads", "must be between 1 and 256");
+      ExtractorOptions eo;
+      eo.selection = parse_peak_selection(opts->selection);
       const ImageInput in = load_image_input(opts->image, opts->sensor);
       const FrameView view = in.frame.view();
-      const Extractor extractor(in.sensor);
+      const Extractor extractor(in.sensor, eo);
       Profile profile;
       Timing ours;
       if (opts->threads == 1) {

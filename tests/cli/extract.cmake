@@ -62,6 +62,17 @@ foreach(key fps ms_per_frame peaks threads opencv_fps memory_floor_fps speedup_v
     message(FATAL_ERROR "bench extract: missing JSON key ${key}: ${out}")
   endif()
 endforeach()
+# The selection field frames are extracted with; the ring's one line is found either way.
+run_ok(out ${OMNIPROF} bench extract ${WORK}/ring.pgm --iterations 3 --selection continuity --no-baselines --json)
+string(JSON peaks GET "${out}" peaks)
+if(peaks LESS 1400)
+  message(FATAL_ERROR "bench extract --selection continuity: only ${peaks} peaks")
+endif()
+execute_process(COMMAND ${OMNIPROF} bench extract ${WORK}/ring.pgm --selection loudest
+                ERROR_VARIABLE err RESULT_VARIABLE rc)
+if(NOT rc OR NOT err MATCHES "selection")
+  message(FATAL_ERROR "bench extract --selection loudest: expected an error naming the selection, got ${rc}: ${err}")
+endif()
 
 # Bad input: a corrupt image, a missing one, a sensor of another size, a bad selection.
 file(WRITE ${WORK}/corrupt.png "this is not a PNG")
