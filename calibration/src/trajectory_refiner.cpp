@@ -189,15 +189,22 @@ class WindowSolver {
     const std::size_t ga = fa > n ? fa - n : 0;
     const std::size_t gb = std::min(drive_.frames(), fb + n);
     pose_queries(fa, fb);
-    // The grid holds the neighbours' points and the window's, already posed in worlds_.
+    // The grid holds the neighbours' points and the window's, already posed in worlds_,
+    // in frame order.
     grid_.clear();
+    const auto add_neighbours = [&](std::size_t from, std::size_t to) {
+      for (std::size_t f = from; f < to; ++f) {
+        const Eigen::Isometry3d pose = drive_.pose(f);
+        for (const auto& q : drive_.points(f)) grid_.add(pose * q, static_cast<std::uint32_t>(f));
+      }
+    };
+    add_neighbours(ga, fa);
     std::size_t posed = 0;
-    for (std::size_t f = ga; f < gb; ++f) {
-      const bool inside = f >= fa && f < fb;
-      const Eigen::Isometry3d pose = inside ? Eigen::Isometry3d::Identity() : drive_.pose(f);
-      for (const auto& q : drive_.points(f))
-        grid_.add(inside ? worlds_[posed++] : pose * q, static_cast<std::uint32_t>(f));
+    for (std::size_t f = fa; f < fb; ++f) {
+      for (std::size_t j = 0; j < drive_.points(f).size(); ++j)
+        grid_.add(worlds_[posed++], static_cast<std::uint32_t>(f));
     }
+    add_neighbours(fb, gb);
     grid_.build();
     // A patch leaves out the points of its query's profile and of the profile on either
     // side, so also those of a pair's second profile when it shares the first's patch.
