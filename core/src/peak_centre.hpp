@@ -69,7 +69,7 @@ double crossing(const RaySamples<P>& ray, int from, int dir, double level, int l
 // Sums of one fixed-point step over the window [c - h, c + h].
 struct WindowSums {
   double m0 = 0;           // sum of w (I - B)
-  double m1 = 0;           // sum of w (I - B) k
+  double centroid = 0;     // sum of w (I - B) k / m0
   double spread = 0;       // sum of w^2 (k - c)^2: noise propagation
   double moment = 0;       // sum of w (k - c)^2: background slope propagation
   double background = 0;   // B at c
@@ -78,7 +78,8 @@ struct WindowSums {
 };
 
 // A straight background through the means of the nb samples either side of the window
-// [ka, kb]: unbiased on a gradient.
+// [ka, kb]: unbiased on a gradient. With it, the sums over the window's inner samples
+// (weight 1 whatever c): a step that keeps the window's samples adds only its two edges.
 struct BackgroundFit {
   int ka = 0;
   int kb = -1;  // kb < ka: not fitted yet
@@ -86,38 +87,74 @@ struct BackgroundFit {
   double slope = 0;
   double noise = 0;        // rms of the background samples about their side means
   double slope_sigma = 0;  // uncertainty of the slope per unit noise
+  // Inner samples [i0, i1], positions j = k - ka: their count, sum j, sum j^2, and
+  // sum (I - B) and sum (I - B) j.
+  int i0 = 0;
+  int i1 = -1;
+  double n = 0;
+  double sj = 0;
+  double sjj = 0;
+  double m0 = 0;
+  double m1 = 0;
 };
+
+// Sum of the integers [a, b] and of their squares (0 <= a <= b + 1).
+inline double sum_of(int a, int b) { return 0.5 * (b - a + 1) * (a + b); }
+inline double sum_of_squares(int a, int b) {
+  const auto upto = [](double x) { return x * (x + 1) * (2 * x + 1) / 6; };  // 0^2 + ... + x^2
+  return upto(b) - upto(a - 1);
+}
+
+// Sums of the samples [a, b] and of their squares (none when a > b).
+template <typename P>
+void side_sums(const RaySamples<P>& ray, int a, int b, double& sum, double& squares) {
+  for (int k = a; k <= b; ++k) {
+    sum += ray[k];
+    squares += static_cast<double>(ray[k]) * ray[k];
+  }
+}
 
 template <typename P>
 bool fit_background(RaySamples<P>& ray, int ka, int kb, int nb, BackgroundFit& fit) {
   ray.ensure(ka - nb, kb + nb);
-  double sl = 0, sr = 0, ql = 0, qr = 0, pl = 0, pr = 0;
-  int nl = 0, nr = 0;
-  for (int j = 1; j <= nb; ++j) {
-    if (ray.valid(ka - j)) {
-      sl += ray[ka - j];
-      ql += static_cast<double>(ray[ka - j]) * ray[ka - j];
-      pl += ka - j;
-      ++nl;
-    }
-    if (ray.valid(kb + j)) {
-      sr += ray[kb + j];
-      qr += static_cast<double>(ray[kb + j]) * ray[kb + j];
-      pr += kb + j;
-      ++nr;
-    }
-  }
+  const int l0 = std::max(ka - nb, ray.begin());
+  const int l1 = std::min(ka - 1, ray.end() - 1);
+  const int r0 = std::max(kb + 1, ray.begin());
+  const int r1 = std::min(kb + nb, ray.end() - 1);
+  const int nl = std::max(l1 - l0 + 1, 0);
+  const int nr = std::max(r1 - r0 + 1, 0);
   if (nl + nr == 0) return false;
+  double sl = 0, sr = 0, ql = 0, qr = 0;
+  side_sums(ray, l0, l1, sl, ql);
+  side_sums(ray, r0, r1, sr, qr);
   fit = {ka, kb};
   fit.offset = (sl + sr) / (nl + nr);
+  const double ml = nl > 0 ? sl / nl : 0;  // the sides' means and mean positions
+  const double mr = nr > 0 ? sr / nr : 0;
   if (nl > 0 && nr > 0) {
-    fit.slope = (sr / nr - sl / nl) / (pr / nr - pl / nl);
-    fit.offset = sl / nl - fit.slope * (pl / nl);
+    const double run = 0.5 * (r0 + r1) - 0.5 * (l0 + l1);
+    fit.slope = (mr - ml) / run;
+    fit.offset = ml - fit.slope * 0.5 * (l0 + l1);
+    fit.slope_sigma = std::sqrt(1.0 / nl + 1.0 / nr) / run;
   }
-  const double ss = (nl > 0 ? ql - sl * sl / nl : 0) + (nr > 0 ? qr - sr * sr / nr : 0);
+  const double ss = (ql - sl * ml) + (qr - sr * mr);
   const int dof = nl + nr - (nl > 0 ? 1 : 0) - (nr > 0 ? 1 : 0);
   fit.noise = dof > 0 ? std::sqrt(std::max(ss, 0.0) / dof) : 0.0;
-  fit.slope_sigma = nl > 0 && nr > 0 ? std::sqrt(1.0 / nl + 1.0 / nr) / (pr / nr - pl / nl) : 0.0;
+
+  fit.i0 = std::max(ka + 1, ray.begin());
+  fit.i1 = std::min(kb - 1, ray.end() - 1);
+  if (fit.i0 > fit.i1) return true;
+  double sx = 0, sxj = 0;
+  for (int k = fit.i0; k <= fit.i1; ++k) {
+    sx += ray[k];
+    sxj += static_cast<double>(ray[k]) * (k - ka);
+  }
+  fit.n = fit.i1 - fit.i0 + 1;
+  fit.sj = sum_of(fit.i0 - ka, fit.i1 - ka);
+  fit.sjj = sum_of_squares(fit.i0 - ka, fit.i1 - ka);
+  const double b0 = fit.offset + fit.slope * ka;  // the background at ka
+  fit.m0 = sx - fit.n * b0 - fit.slope * fit.sj;
+  fit.m1 = sxj - b0 * fit.sj - fit.slope * fit.sjj;
   return true;
 }
 
@@ -127,23 +164,32 @@ template <typename P>
 bool window_sums(RaySamples<P>& ray, double c, double h, int nb, BackgroundFit& fit, WindowSums& out) {
   const double a = c - h;
   const double b = c + h;
+  // h >= 1.5: ka + 1 < kb, and every sample between them lies wholly inside.
   const int ka = static_cast<int>(std::ceil(a - 0.5));
   const int kb = static_cast<int>(std::floor(b + 0.5));
   if ((ka != fit.ka || kb != fit.kb) && !fit_background(ray, ka, kb, nb, fit)) return false;
-  out = {};
+  const double cj = c - ka;
+  double m0 = fit.m0;
+  double m1 = fit.m1;
+  out.moment = fit.sjj - 2 * cj * fit.sj + cj * cj * fit.n;
+  out.spread = out.moment;
+  // The edge samples count with the fraction of their 1-px cell inside the window.
+  const auto edge = [&](int k, double w) {
+    if (!ray.valid(k) || w <= 0) return;
+    const double value = w * (ray[k] - (fit.offset + fit.slope * k));
+    m0 += value;
+    m1 += value * (k - ka);
+    out.spread += w * w * (k - c) * (k - c);
+    out.moment += w * (k - c) * (k - c);
+  };
+  edge(ka, std::min(b, ka + 0.5) - a);
+  edge(kb, b - std::max(a, kb - 0.5));
+  out.m0 = m0;
+  out.centroid = ka + m1 / m0;
   out.noise = fit.noise;
   out.slope_sigma = fit.slope_sigma;
   out.background = fit.offset + fit.slope * c;
-  for (int k = std::max(ka, ray.begin()); k <= std::min(kb, ray.end() - 1); ++k) {
-    const double w = std::min(b, k + 0.5) - std::max(a, k - 0.5);  // the cell's fraction inside
-    if (w <= 0) continue;
-    const double value = w * (ray[k] - (fit.offset + fit.slope * k));
-    out.m0 += value;
-    out.m1 += value * k;
-    out.spread += w * w * (k - c) * (k - c);
-    out.moment += w * (k - c) * (k - c);
-  }
-  return out.m0 > 0;
+  return m0 > 0;
 }
 
 // The start point: the middle of a flat top, or the vertex of the parabola through the top three.
@@ -214,7 +260,7 @@ bool measure(RaySamples<P>& ray, const Run& run, const MeasureParams& opt, Peak&
   BackgroundFit fit;
   const auto step = [&](double c, double& next) {
     if (!window_sums(ray, c, h, nb, fit, sums)) return false;
-    next = std::clamp(sums.m1 / sums.m0, p - h, p + h);
+    next = std::clamp(sums.centroid, p - h, p + h);
     return true;
   };
   double c0 = p;
