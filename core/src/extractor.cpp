@@ -117,6 +117,7 @@ struct Scratch {
   std::vector<std::uint16_t> cell_max;    // per cell of the scan grid (0 where not scanned)
   std::vector<std::uint16_t> cell_floor;  // per cell (the largest value where not scanned)
   std::vector<std::uint16_t> row_floor;   // per cell: the least floor of it and its left and right
+  std::vector<std::uint8_t> bright;       // per cell of the run at hand: its maximum clears its level
   std::vector<extraction::Run> runs;      // kCandidates per in-fan ray
   extraction::CandidateTable table;
   std::vector<std::int32_t> choice;
@@ -165,6 +166,7 @@ struct Scratch {
     grow(cell_max, cells);
     grow(cell_floor, cells);
     grow(row_floor, cells);
+    grow(bright, cells);
   }
 };
 
@@ -623,6 +625,19 @@ void cell_range(const P* p, std::ptrdiff_t stride, int rows, int cols, std::uint
   floor = fold<false, P, L::kCount>(second[0]);
 }
 
+// bright[i] = 1 where hi[i] > min(up[i], at[i], down[i]) + dark: the cells of a run whose
+// maximum stands above the least floor around them by the threshold. One vectorised pass:
+// tested cell by cell, each cost two branches (on a lit frame most cells are above `dark`).
+[[gnu::target_clones("avx2", "default")]] void bright_cells(const std::uint16_t* hi, const std::uint16_t* up,
+                                                            const std::uint16_t* at,
+                                                            const std::uint16_t* down, int n, int dark,
+                                                            std::uint8_t* bright) {
+  for (int i = 0; i < n; ++i) {
+    const int low = std::min(std::min(up[i], at[i]), down[i]);
+    bright[i] = hi[i] > low + dark ? 1 : 0;
+  }
+}
+
 // The pixels of a candidate cell that can be a line's.
 struct Box {
   int u0 = 0;
@@ -821,13 +836,25 @@ bool Extractor::scan(const FrameView& frame) const {
     const std::size_t at = static_cast<std::size_t>(run.band) * nx;
     const std::size_t up = run.band > 0 ? at - nx : at;
     const std::size_t down = run.band + 1 < bands_ ? at + nx : at;
-    for (int c = run.begin; c < run.end; ++c) {
+    const auto b = static_cast<std::size_t>(run.begin);
+    const int n = run.end - run.begin;
+    bright_cells(&tmp.cell_max[at + b], &tmp.row_floor[up + b], &tmp.row_floor[at + b],
+                 &tmp.row_floor[down + b], n, dark, tmp.bright.data());
+    for (int i = 0; i < n; ++i) {
+      if (i + 8 <= n) {  // most cells are not bright: skipped eight at a time
+        std::uint64_t eight = 0;
+        std::memcpy(&eight, &tmp.bright[static_cast<std::size_t>(i)], sizeof eight);
+        if (eight == 0) {
+          i += 7;
+          continue;
+        }
+      }
+      if (tmp.bright[static_cast<std::size_t>(i)] == 0) continue;
+      const int c = run.begin + i;
       const auto k = static_cast<std::size_t>(c);
       const int hi = tmp.cell_max[at + k];
-      if (hi <= dark) continue;
       const int low = std::min({tmp.row_floor[up + k], tmp.row_floor[at + k], tmp.row_floor[down + k]});
       const int level = low + dark;  // pixel > level <=> above low + threshold (low is whole)
-      if (hi <= level) continue;
       CellTest cell{c * kCellCols, 0, run.band * kCellRows, 0, hi, level, low, margin};
       cell.u_end = std::min(cell.u0 + kCellCols, frame.width);
       cell.v_end = std::min(cell.v0 + kCellRows, frame.height);
