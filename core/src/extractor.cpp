@@ -436,8 +436,8 @@ void find_peaks(RaySamples<P>& ray, const RayScan& scan, float threshold, int w,
     const int b0 = std::countr_zero(bins);
     const int b1 = b0 + std::countr_one(bins >> b0);  // one past the group
     bins = b1 >= 64 ? 0 : bins & (~0ULL << b1);
-    const int ka = std::max({b0 * scan.bin, scan.k_begin, static_cast<int>(std::ceil(scan.lo))});
-    const int kb = std::min({b1 * scan.bin, scan.k_end, static_cast<int>(std::floor(scan.hi)) + 1}) - 1;
+    const int ka = std::max({b0 * scan.bin, scan.k_begin, extraction::ceil_to_int(scan.lo)});
+    const int kb = std::min({b1 * scan.bin, scan.k_end, extraction::floor_to_int(scan.hi) + 1}) - 1;
     if (ka > kb) continue;
     if (ka > next && open) {
       gap += ka - next;

@@ -98,6 +98,17 @@ struct BackgroundFit {
   double m1 = 0;
 };
 
+// floor and ceil of a finite x within the int range: one conversion and a compare, where
+// std::floor and std::ceil without SSE4.1 (the baseline x86-64 code) take about 20 instructions.
+inline int floor_to_int(double x) {
+  const int i = static_cast<int>(x);  // truncates toward zero
+  return static_cast<double>(i) > x ? i - 1 : i;
+}
+inline int ceil_to_int(double x) {
+  const int i = static_cast<int>(x);
+  return static_cast<double>(i) < x ? i + 1 : i;
+}
+
 // Sum of the integers [a, b] and of their squares (0 <= a <= b + 1).
 inline double sum_of(int a, int b) { return 0.5 * (b - a + 1) * (a + b); }
 inline double sum_of_squares(int a, int b) {
@@ -165,8 +176,8 @@ bool window_sums(RaySamples<P>& ray, double c, double h, int nb, BackgroundFit& 
   const double a = c - h;
   const double b = c + h;
   // h >= 1.5: ka + 1 < kb, and every sample between them lies wholly inside.
-  const int ka = static_cast<int>(std::ceil(a - 0.5));
-  const int kb = static_cast<int>(std::floor(b + 0.5));
+  const int ka = ceil_to_int(a - 0.5);
+  const int kb = floor_to_int(b + 0.5);
   if ((ka != fit.ka || kb != fit.kb) && !fit_background(ray, ka, kb, nb, fit)) return false;
   const double cj = c - ka;
   double m0 = fit.m0;
