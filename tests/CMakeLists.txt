@@ -58,6 +58,8 @@ omniprof_unit_test(test_virtual_sensor unit/test_virtual_sensor.cpp)
 omniprof_unit_test(test_sim_extraction unit/test_sim_extraction.cpp)
 omniprof_unit_test(test_odometry_error unit/test_odometry_error.cpp)
 omniprof_unit_test(test_field_extraction unit/test_field_extraction.cpp)
+omniprof_unit_test(test_peak_centre unit/test_peak_centre.cpp)
+target_link_libraries(test_peak_centre PRIVATE omniprof_core_internal)
 
 # Ring datasets with known radii for the pipeline and CLI tests.
 add_library(omniprof_ring_dataset STATIC support/ring_dataset.cpp)
